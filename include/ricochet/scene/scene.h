@@ -1,0 +1,56 @@
+#ifndef ricochet_scene_scene_h
+#define ricochet_scene_scene_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <ricochet/postprocess/output_writers.h>
+#include <ricochet/scene/input.h>
+#include <ricochet/solid/explicit_solid.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ricochet
+{
+  /**
+   * One study: reads and validates the whole parameter file in the
+   * constructor (no work is done on bad input), builds the modules the scene
+   * needs and runs the time loop in run().
+   */
+  template <int dim>
+  class Scene
+  {
+  public:
+    Scene(MPI_Comm comm, dealii::ParameterHandler &prm, const InputLayout &layout);
+
+    /// Runs the study; writes summary.json, timeseries.csv and fields.
+    void
+    run();
+
+    /// Access for tests that drive a scene directly.
+    ExplicitSolid<dim> &
+    solid_model()
+    {
+      return *solid;
+    }
+
+  private:
+    std::vector<std::string>
+    time_series_columns() const;
+    std::vector<double>
+    time_series_row(const std::vector<ParticleState<dim>> &states, double dt) const;
+
+    MPI_Comm                              comm;
+    dealii::ConditionalOStream            pcout;
+    SimulationParameters                  simulation;
+    typename ExplicitSolid<dim>::Parameters solid_parameters;
+    std::vector<ParticleDescription<dim>> particles;
+    std::vector<ElasticMaterial>          particle_materials;
+    std::unique_ptr<ExplicitSolid<dim>>   solid;
+    double                                initial_energy = 0;
+  };
+} // namespace ricochet
+
+#endif
