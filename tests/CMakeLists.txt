@@ -13,3 +13,43 @@ endfunction()
 
 ricochet_cxx_test(jaumann_simple_shear)
 ricochet_cxx_test(kernel_consistency)
+ricochet_cxx_test(spinning_particle)
+ricochet_cxx_test(free_vibration)
+
+# Bad input: a clear message naming subsection, entry, value and what is
+# allowed, a non-zero exit code, and no work done.
+function(ricochet_error_test name edit regex)
+  add_test(NAME bad_input_${name}
+           COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE}
+                   ${TEST_DIR}/inputs/base.prm "${edit}" "${regex}")
+endfunction()
+ricochet_error_test(unknown_entry "s/set Radius = 1e-3/set Radus = 1e-3/"
+                    "Particles/Particle 0.*line 11.*Radus.*declared")
+ricochet_error_test(wrong_type "s/set Density = 7850/set Density = heavy/"
+                    "Materials/steel.*heavy.*Density.*does not match")
+ricochet_error_test(density_negative "s/set Density = 7850/set Density = -7850/"
+                    "Materials/steel.*Density.*-7850.*> 0")
+ricochet_error_test(youngs_modulus_zero "s/set Young's modulus = 200e9/set Young's modulus = 0/"
+                    "Materials/steel.*Young's modulus.*0.*> 0")
+ricochet_error_test(poisson_half "s/set Poisson's ratio = 0.3/set Poisson's ratio = 0.5/"
+                    "Materials/steel.*Poisson's ratio.*0.5.*open interval .-1, 0.5")
+ricochet_error_test(poisson_below "s/set Poisson's ratio = 0.3/set Poisson's ratio = -1.2/"
+                    "Poisson's ratio.*-1.2.*open interval")
+ricochet_error_test(radius_zero "0,/set Radius = 1e-3/s//set Radius = 0/"
+                    "Particle 0.*Radius.*0.*> 0")
+ricochet_error_test(end_time_zero "s/set End time = 1e-7/set End time = 0/"
+                    "Simulation.*End time.*0.*> 0")
+ricochet_error_test(overlap "s/set Center = 1.1e-3, 0/set Center = 0.5e-3, 0/"
+                    "particles 0 and 1 overlap at t = 0")
+ricochet_error_test(missing_mesh "0,/set Shape = disk/s//set Shape = mesh file\\n    set Mesh file = no-such-mesh.msh/"
+                    "Particle 0.*Mesh file.*no-such-mesh.msh.*readable")
+ricochet_error_test(unknown_material "0,/    set Radius = 1e-3/s//    set Radius = 1e-3\\n    set Material = unobtainium/"
+                    "Particle 0.*Material.*unobtainium.*steel")
+ricochet_error_test(shape_dimension "0,/set Shape = disk/s//set Shape = sphere/"
+                    "Shape.*sphere.*2D")
+
+# Parallel: the same time series on 1 and 2 ranks.
+add_test(NAME mpi_two_ranks_same_timeseries
+         COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/two_spheres_mpi.prm 2)
+set_tests_properties(mpi_two_ranks_same_timeseries PROPERTIES PROCESSORS 2)

@@ -3,10 +3,23 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <sstream>
+
 namespace ricochet
 {
   namespace parameters
   {
+    namespace
+    {
+      std::string
+      number(const double x)
+      {
+        std::ostringstream s;
+        s << x;
+        return s.str();
+      }
+    } // namespace
+
     void
     require(const bool         ok,
             const std::string &where,
@@ -39,8 +52,8 @@ namespace ricochet
               where,
               entry,
               prm.get(entry),
-              "a number in the open interval (" + std::to_string(low) + ", " +
-                std::to_string(high) + ")");
+              "a number in the open interval (" + number(low) + ", " + number(high) +
+                ")");
       return value;
     }
 

@@ -8,6 +8,8 @@
 #include <deal.II/base/utilities.h>
 
 #include <fstream>
+#include <regex>
+#include <sstream>
 
 namespace ricochet
 {
@@ -89,10 +91,63 @@ namespace ricochet
     prm.leave_subsection();
   }
 
+  namespace
+  {
+    // The subsection path (A/B/C) open at a line of a parameter file.
+    std::string
+    subsection_at_line(const std::string &filename, const unsigned int line_number)
+    {
+      std::ifstream            file(filename);
+      std::vector<std::string> path;
+      std::string              line;
+      for (unsigned int n = 1; n < line_number && std::getline(file, line); ++n)
+        {
+          line = Utilities::trim(line.substr(0, line.find('#')));
+          if (line.rfind("subsection ", 0) == 0)
+            path.push_back(Utilities::trim(line.substr(11)));
+          else if (line == "end" && !path.empty())
+            path.pop_back();
+        }
+      std::string result;
+      for (const auto &p : path)
+        result += (result.empty() ? "" : "/") + p;
+      return result.empty() ? "(top level)" : result;
+    }
+  } // namespace
+
   void
   parse_input_file(ParameterHandler &prm, const std::string &filename)
   {
-    prm.parse_input(filename, "", false);
+    try
+      {
+        prm.parse_input(filename, "", false);
+      }
+    catch (const ExceptionBase &e)
+      {
+        // deal.II names the line; add the subsection and put it on one line.
+        std::ostringstream info;
+        e.print_info(info);
+        std::string message;
+        for (const auto &word : Utilities::break_text_into_lines(info.str(), 1000, ' '))
+          message += (message.empty() ? "" : " ") + Utilities::trim(word);
+        std::string       flat;
+        std::istringstream words(message);
+        for (std::string w; words >> w;)
+          flat += (flat.empty() ? "" : " ") + w;
+        const auto at = flat.find("Line <");
+        if (at != std::string::npos)
+          {
+            const unsigned int line = std::stoi(flat.substr(at + 6));
+            const auto         rest = flat.find(">:", at);
+            flat = "In subsection <" + subsection_at_line(filename, line) + "> (line " +
+                   std::to_string(line) + "): " +
+                   (rest == std::string::npos ? flat : Utilities::trim(flat.substr(rest + 2)));
+            flat = std::regex_replace(flat, std::regex(" of file <[^>]*>"), "");
+          }
+        AssertThrow(false,
+                    ExcInputError(flat + " (ricochet --print-parameters lists every entry "
+                                         "with its allowed values)"));
+      }
   }
 
   void

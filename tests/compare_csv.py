@@ -1,0 +1,41 @@
+#!/usr/bin/python3
+"""compare_csv.py A.csv B.csv TOLERANCE
+
+Compares two CSV files with the same header column by column: every value
+must agree within TOLERANCE times the scale of its quantity, the largest
+magnitude over the column and, for vector components (names ending in x, y
+or z), over the sibling components. A component that is zero up to round-off
+is then judged against the size of its vector. Columns that are relative
+errors (names containing "error") have the natural scale 1. Prints the worst
+column."""
+import sys
+import numpy as np
+
+a_file, b_file, tolerance = sys.argv[1], sys.argv[2], float(sys.argv[3])
+header_a = open(a_file).readline().strip().split(",")
+header_b = open(b_file).readline().strip().split(",")
+if header_a != header_b:
+    sys.exit("FAIL: the headers differ")
+a = np.loadtxt(a_file, delimiter=",", skiprows=1, ndmin=2)
+b = np.loadtxt(b_file, delimiter=",", skiprows=1, ndmin=2)
+if a.shape != b.shape:
+    sys.exit(f"FAIL: shapes differ {a.shape} vs {b.shape}")
+def group(name):
+    return name[:-1] if name[-1] in "xyz" else name
+
+scales = {}
+for j, name in enumerate(header_a):
+    m = max(np.abs(a[:, j]).max(), np.abs(b[:, j]).max())
+    scales[group(name)] = max(scales.get(group(name), 0.0), m)
+worst, worst_name = 0.0, ""
+for j, name in enumerate(header_a):
+    scale = max(scales[group(name)], 1.0) if "error" in name else scales[group(name)]
+    if scale == 0:
+        continue
+    error = np.abs(a[:, j] - b[:, j]).max() / scale
+    if error > worst:
+        worst, worst_name = error, name
+status = "PASS" if worst <= tolerance else "FAIL"
+print(f"{status}: largest difference {worst:.3e} of the column scale in <{worst_name}> "
+      f"({a.shape[0]} rows, tolerance {tolerance})")
+sys.exit(0 if status == "PASS" else 1)
