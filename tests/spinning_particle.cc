@@ -9,6 +9,10 @@
 //    measured 2.16); in 3D it is
 //    below 1.5 rho omega^2 R^2. A non-objective update would give stresses
 //    of order G * 2 rad ~ 1e11 Pa, 1e4 times larger.
+// Each case runs on a uniform mesh and on one locally refined toward the
+// surface (hanging nodes on the curved boundary): there the reference
+// geometry must lie in the constrained FE space, or a rotation strains the
+// hanging nodes (measured before that fix: internal energy 1e4 x larger).
 #include <ricochet/solid/explicit_solid.h>
 
 #include <deal.II/base/mpi.h>
@@ -40,12 +44,14 @@ static_von_mises_plane_strain(const double rho, const double omega, const double
 
 template <int dim>
 void
-spin(const unsigned int refinement)
+spin(const unsigned int refinement, const unsigned int local_levels)
 {
   const double omega = 1e5, radius = 1e-3;
   std::vector<ParticleDescription<dim>> particles(1);
   particles[0].radius            = radius;
   particles[0].global_refinement = refinement;
+  particles[0].local_refinement_levels       = local_levels; // hanging nodes
+  particles[0].local_refinement_direction[0] = 1;
   particles[0].velocity[0]       = 20;
   particles[0].velocity[1]       = -10;
   particles[0].angular_velocity[2] = omega;
@@ -67,7 +73,8 @@ spin(const unsigned int refinement)
         max_vm = std::max(max_vm, solid.max_von_mises_stress());
     }
   const auto        s   = solid.particle_states()[0];
-  const std::string tag = std::to_string(dim) + "D: ";
+  const std::string tag =
+    std::to_string(dim) + "D" + (local_levels ? " (hanging nodes)" : "") + ": ";
   check_below(tag + "relative change of linear momentum",
               (s.mass * s.velocity - s0.mass * s0.velocity).norm() / (s0.mass * s0.velocity.norm()),
               1e-12);
@@ -90,7 +97,9 @@ int
 main(int argc, char *argv[])
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  spin<2>(3);
-  spin<3>(2);
+  spin<2>(3, 0);
+  spin<2>(3, 1);
+  spin<3>(2, 0);
+  spin<3>(2, 1);
   return ricochet_test::result();
 }

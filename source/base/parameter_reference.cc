@@ -56,10 +56,14 @@ namespace ricochet
           {
             const auto &entry = child.second;
             wrap_comment(out, indent, entry.get<std::string>("documentation", ""));
+            // Physical ranges (> 0, open intervals) are checked when the
+            // value is read and stated in the documentation.
+            std::string allowed = entry.get<std::string>("pattern_description", "");
+            if (allowed == "[Double -MAX_DOUBLE...MAX_DOUBLE (inclusive)]")
+              allowed = "a real number, in the range the text gives";
             wrap_comment(out, indent,
                          "Default: " + entry.get<std::string>("default_value", "") +
-                           "  Allowed: " +
-                           entry.get<std::string>("pattern_description", ""));
+                           "  Allowed: " + allowed);
             out << indent << "set " << demangle(child.first) << " = "
                 << entry.get<std::string>("default_value", "") << "\n\n";
           }

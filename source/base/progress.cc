@@ -1,6 +1,7 @@
 #include <ricochet/base/progress.h>
 
 #include <iomanip>
+#include <sstream>
 
 namespace ricochet
 {
@@ -31,9 +32,12 @@ namespace ricochet
     const double wall    = std::chrono::duration<double>(now - start).count();
     const double fraction = time / end_time;
     const double left    = fraction > 0 ? wall * (1. - fraction) / fraction : 0;
-    out << "  step " << step << "  t = " << std::setprecision(4)
-        << std::scientific << time << " s  dt = " << dt << " s  "
-        << std::fixed << std::setprecision(1) << 100. * fraction
-        << " %  about " << left << " s left" << std::defaultfloat << std::endl;
+    // Format into a local stream so the caller's stream keeps its flags.
+    std::ostringstream line;
+    line << "  step " << step << "  t = " << std::setprecision(4)
+         << std::scientific << time << " s  dt = " << dt << " s  " << std::fixed
+         << std::setprecision(1) << 100. * fraction << " %  about " << left
+         << " s left";
+    out << line.str() << std::endl;
   }
 } // namespace ricochet

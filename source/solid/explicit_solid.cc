@@ -81,6 +81,7 @@ namespace ricochet
   ExplicitSolid<dim>::setup()
   {
     create_particle_triangulation(particles, triangulation);
+    mapping.initialize(MappingQ<dim>(parameters.degree), triangulation);
     dof_handler.distribute_dofs(fe);
     owned_dofs = dof_handler.locally_owned_dofs();
 
@@ -112,27 +113,18 @@ namespace ricochet
     inverse_mass.reinit(u);
 
     setup_constraint_tables();
+    setup_reference_geometry();
     setup_kernel_data();
     setup_mass();
     setup_node_tables();
 
-    // Rigid-body initial velocity of every particle.
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          const auto &particle = particles[cell->material_id()];
-          const auto  points   = fe.get_unit_support_points();
-          std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-          cell->get_dof_indices(dofs);
-          for (unsigned int i = 0; i < dofs.size(); ++i)
-            if (owned_dofs.is_element(dofs[i]))
-              {
-                const auto x =
-                  mapping.transform_unit_to_real_cell(cell, points[i]);
-                v[dofs[i]] = particle.rigid_velocity(
-                  x)[fe.system_to_component_index(i).first];
-              }
-        }
+    // Rigid-body initial velocity of every particle, at the owned nodes.
+    for (unsigned int n = 0; n < node_dofs.size(); ++n)
+      {
+        const auto w = particles[node_particle[n]].rigid_velocity(node_position[n]);
+        for (unsigned int d = 0; d < dim; ++d)
+          v.local_element(node_dofs[n][d]) = w[d];
+      }
     u = 0;
     stress.assign(elements.stress_size(), 0.);
     min_det_per_lane.assign(std::size_t(elements.n_batches) *
@@ -154,6 +146,40 @@ namespace ricochet
     VectorTools::interpolate(mapping, dof_handler, velocity, v);
     v.update_ghost_values();
     distribute_constraints(v);
+  }
+
+  namespace
+  {
+    template <int dim>
+    class Position : public Function<dim>
+    {
+    public:
+      Position()
+        : Function<dim>(dim)
+      {}
+      double
+      value(const Point<dim> &p, const unsigned int component) const override
+      {
+        return p[component];
+      }
+    };
+  } // namespace
+
+  template <int dim>
+  void
+  ExplicitSolid<dim>::setup_reference_geometry()
+  {
+    // The reference geometry as a field of the FE space itself: the support
+    // points from the manifolds, with hanging nodes moved to where their
+    // constraints put them. Then the mesh is watertight and every rigid
+    // motion u = (R - I) X lies in the constrained FE space, which is what
+    // makes the discrete update objective on locally refined curved meshes.
+    VectorType position(u);
+    position.zero_out_ghost_values();
+    VectorTools::interpolate(mapping, dof_handler, Position<dim>(), position);
+    position.update_ghost_values();
+    distribute_constraints(position);
+    mapping.initialize(MappingQ<dim>(parameters.degree), dof_handler, position, false);
   }
 
   template <int dim>
@@ -347,11 +373,13 @@ namespace ricochet
     std::vector<bool> seen(owned_dofs.n_elements(), false);
     std::vector<unsigned int> dof_particle(owned_dofs.n_elements(), 0);
     const auto &partitioner = *u.get_partitioner();
-    const auto  points      = fe.base_element(0).get_unit_support_points();
-    const unsigned int nn   = points.size();
+    const Quadrature<dim> support(fe.base_element(0).get_unit_support_points());
+    FEValues<dim>         fe_values(mapping, fe, support, update_quadrature_points);
+    const unsigned int    nn = support.size();
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
+          fe_values.reinit(cell);
           cell->get_dof_indices(dofs);
           for (unsigned int a = 0; a < nn; ++a)
             {
@@ -370,8 +398,7 @@ namespace ricochet
                   dof_particle[node[d]] = cell->material_id();
                 }
               node_dofs.push_back(node);
-              node_position.push_back(
-                mapping.transform_unit_to_real_cell(cell, points[a]));
+              node_position.push_back(fe_values.quadrature_point(a));
               node_particle.push_back(cell->material_id());
             }
         }

@@ -7,7 +7,7 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
-#include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
@@ -213,6 +213,8 @@ namespace ricochet
     void
     setup_constraint_tables();
     void
+    setup_reference_geometry();
+    void
     setup_kernel_data();
     void
     setup_mass();
@@ -231,7 +233,8 @@ namespace ricochet
     std::vector<ElasticMaterial>                  materials;
     dealii::parallel::distributed::Triangulation<dim> triangulation;
     dealii::FESystem<dim>                         fe;
-    dealii::MappingQ<dim>                         mapping;
+    // Reference geometry of degree p from the manifolds, cached once.
+    dealii::MappingQCache<dim>                    mapping;
     dealii::DoFHandler<dim>                       dof_handler;
     dealii::IndexSet                              owned_dofs;
     dealii::AffineConstraints<double>             constraints;
