@@ -10,110 +10,111 @@
 
 namespace
 {
-  void
-  print_usage(std::ostream &out)
-  {
-    out << "Usage: ricochet [options] file.prm\n"
-           "       mpirun -np N ricochet file.prm\n\n"
-           "Options:\n"
-           "  --help               print this text\n"
-           "  --print-parameters   print every entry with its documentation,\n"
-           "                       default and allowed values, in .prm form\n"
-           "  --check file.prm     parse and validate the file, do no work\n";
-  }
+void
+print_usage (std::ostream &out)
+{
+  out << "Usage: ricochet [options] file.prm\n"
+         "       mpirun -np N ricochet file.prm\n\n"
+         "Options:\n"
+         "  --help               print this text\n"
+         "  --print-parameters   print every entry with its documentation,\n"
+         "                       default and allowed values, in .prm form\n"
+         "  --check file.prm     parse and validate the file, do no work\n";
+}
 } // namespace
 
 int
-main(int argc, char *argv[])
+main (int argc, char *argv[])
 {
   using namespace dealii;
-  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const MPI_Comm comm = MPI_COMM_WORLD;
-  const bool     root = Utilities::MPI::this_mpi_process(comm) == 0;
+  Utilities::MPI::MPI_InitFinalize mpi (argc, argv, 1);
+  const MPI_Comm                   comm = MPI_COMM_WORLD;
+  const bool root = Utilities::MPI::this_mpi_process (comm) == 0;
 
   bool        check_only = false;
   std::string filename;
   for (int i = 1; i < argc; ++i)
-    {
-      const std::string arg = argv[i];
-      if (arg == "--help" || arg == "-h")
-        {
-          if (root)
-            print_usage(std::cout);
-          return 0;
-        }
-      else if (arg == "--print-parameters")
-        {
-          ParameterHandler prm;
-          ricochet::declare_parameters(prm, ricochet::InputLayout());
-          if (root)
-            ricochet::print_parameter_reference(prm, std::cout);
-          return 0;
-        }
-      else if (arg == "--check")
-        check_only = true;
-      else if (!arg.empty() && arg[0] == '-')
-        {
-          if (root)
-            {
-              std::cerr << "ricochet: unknown option <" << arg << ">\n\n";
-              print_usage(std::cerr);
-            }
-          return 2;
-        }
-      else if (filename.empty())
-        filename = arg;
-      else
-        {
-          if (root)
-            std::cerr << "ricochet: give one parameter file, not <" << filename
-                      << "> and <" << arg << ">\n";
-          return 2;
-        }
-    }
-  if (filename.empty())
+  {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h")
     {
       if (root)
-        print_usage(std::cerr);
+        print_usage (std::cout);
+      return 0;
+    }
+    else if (arg == "--print-parameters")
+    {
+      ParameterHandler prm;
+      ricochet::declare_parameters (prm, ricochet::InputLayout ());
+      if (root)
+        ricochet::print_parameter_reference (prm, std::cout);
+      return 0;
+    }
+    else if (arg == "--check")
+      check_only = true;
+    else if (!arg.empty () && arg[0] == '-')
+    {
+      if (root)
+      {
+        std::cerr << "ricochet: unknown option <" << arg << ">\n\n";
+        print_usage (std::cerr);
+      }
       return 2;
     }
+    else if (filename.empty ())
+      filename = arg;
+    else
+    {
+      if (root)
+        std::cerr << "ricochet: give one parameter file, not <" << filename
+                  << "> and <" << arg << ">\n";
+      return 2;
+    }
+  }
+  if (filename.empty ())
+  {
+    if (root)
+      print_usage (std::cerr);
+    return 2;
+  }
 
   try
+  {
+    const auto       layout = ricochet::read_input_layout (filename);
+    ParameterHandler prm;
+    ricochet::declare_parameters (prm, layout);
+    ricochet::parse_input_file (prm, filename);
+    if (layout.dimension == 2)
     {
-      const auto       layout = ricochet::read_input_layout(filename);
-      ParameterHandler prm;
-      ricochet::declare_parameters(prm, layout);
-      ricochet::parse_input_file(prm, filename);
-      if (layout.dimension == 2)
-        {
-          ricochet::Scene<2> scene(comm, prm, layout);
-          if (!check_only)
-            scene.run();
-        }
-      else
-        {
-          ricochet::Scene<3> scene(comm, prm, layout);
-          if (!check_only)
-            scene.run();
-        }
-      if (check_only && root)
-        std::cout << "ricochet: " << filename << " is valid\n";
+      ricochet::Scene<2> scene (comm, prm, layout);
+      if (!check_only)
+        scene.run ();
     }
+    else
+    {
+      ricochet::Scene<3> scene (comm, prm, layout);
+      if (!check_only)
+        scene.run ();
+    }
+    if (check_only && root)
+      std::cout << "ricochet: " << filename << " is valid\n";
+  }
   catch (const ExceptionBase &e)
+  {
+    if (root)
     {
-      if (root)
-        {
-          std::cerr << "ricochet: error in <" << filename << ">:\n";
-          e.print_info(std::cerr);
-          std::cerr << std::endl;
-        }
-      return 1;
+      std::cerr << "ricochet: error in <" << filename << ">:\n";
+      e.print_info (std::cerr);
+      std::cerr << std::endl;
     }
+    return 1;
+  }
   catch (const std::exception &e)
-    {
-      if (root)
-        std::cerr << "ricochet: error in <" << filename << ">:\n" << e.what() << std::endl;
-      return 1;
-    }
+  {
+    if (root)
+      std::cerr << "ricochet: error in <" << filename << ">:\n"
+                << e.what () << std::endl;
+    return 1;
+  }
   return 0;
 }

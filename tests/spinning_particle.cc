@@ -26,80 +26,104 @@ using ricochet_test::check_close;
 
 // Largest static von Mises stress of a rotating plane-strain solid cylinder.
 double
-static_von_mises_plane_strain(const double rho, const double omega, const double b, const double nu)
+static_von_mises_plane_strain (const double rho,
+                               const double omega,
+                               const double b,
+                               const double nu)
 {
   double result = 0;
   for (unsigned int i = 0; i <= 1000; ++i)
-    {
-      const double r  = b * i / 1000.;
-      const double w  = rho * omega * omega / (8 * (1 - nu));
-      const double sr = w * (3 - 2 * nu) * (b * b - r * r);
-      const double st = w * ((3 - 2 * nu) * b * b - (1 + 2 * nu) * r * r);
-      const double sz = nu * (sr + st);
-      result          = std::max(result, std::sqrt(0.5 * ((sr - st) * (sr - st) + (st - sz) * (st - sz) +
-                                                 (sz - sr) * (sz - sr))));
-    }
+  {
+    const double r  = b * i / 1000.;
+    const double w  = rho * omega * omega / (8 * (1 - nu));
+    const double sr = w * (3 - 2 * nu) * (b * b - r * r);
+    const double st = w * ((3 - 2 * nu) * b * b - (1 + 2 * nu) * r * r);
+    const double sz = nu * (sr + st);
+    result          = std::max (
+        result,
+        std::sqrt (0.5 * ((sr - st) * (sr - st) + (st - sz) * (st - sz) +
+                          (sz - sr) * (sz - sr))));
+  }
   return result;
 }
 
 template <int dim>
 void
-spin(const unsigned int refinement, const unsigned int local_levels)
+spin (const unsigned int refinement, const unsigned int local_levels)
 {
-  const double omega = 1e5, radius = 1e-3;
-  std::vector<ParticleDescription<dim>> particles(1);
-  particles[0].radius            = radius;
-  particles[0].global_refinement = refinement;
+  const double                          omega = 1e5, radius = 1e-3;
+  std::vector<ParticleDescription<dim>> particles (1);
+  particles[0].radius                        = radius;
+  particles[0].global_refinement             = refinement;
   particles[0].local_refinement_levels       = local_levels; // hanging nodes
   particles[0].local_refinement_direction[0] = 1;
-  particles[0].velocity[0]       = 20;
-  particles[0].velocity[1]       = -10;
-  particles[0].angular_velocity[2] = omega;
+  particles[0].velocity[0]                   = 20;
+  particles[0].velocity[1]                   = -10;
+  particles[0].angular_velocity[2]           = omega;
   if (dim == 3)
     particles[0].angular_velocity[0] = 0.3 * omega; // tilted axis
   const ElasticMaterial steel;
-  ExplicitSolid<dim>    solid(MPI_COMM_WORLD, typename ExplicitSolid<dim>::Parameters(), particles, {steel});
-  solid.setup();
-  const double dt = solid.compute_time_step().step();
-  const auto   s0 = solid.particle_states()[0];
+  ExplicitSolid<dim>    solid (MPI_COMM_WORLD,
+                            typename ExplicitSolid<dim>::Parameters (),
+                            particles,
+                            {steel});
+  solid.setup ();
+  const double dt = solid.compute_time_step ().step ();
+  const auto   s0 = solid.particle_states ()[0];
 
-  const double w_norm  = s0.angular_velocity.norm();
-  const auto   n_steps = static_cast<unsigned int>(2.0 / w_norm / dt);
+  const double w_norm  = s0.angular_velocity.norm ();
+  const auto   n_steps = static_cast<unsigned int> (2.0 / w_norm / dt);
   double       max_vm  = 0;
   for (unsigned int n = 0; n < n_steps; ++n)
-    {
-      solid.step(dt);
-      if (n % 10 == 0)
-        max_vm = std::max(max_vm, solid.max_von_mises_stress());
-    }
-  const auto        s   = solid.particle_states()[0];
-  const std::string tag =
-    std::to_string(dim) + "D" + (local_levels ? " (hanging nodes)" : "") + ": ";
-  check_below(tag + "relative change of linear momentum",
-              (s.mass * s.velocity - s0.mass * s0.velocity).norm() / (s0.mass * s0.velocity.norm()),
-              1e-12);
-  check_below(tag + "relative change of angular momentum",
-              (s.angular_momentum - s0.angular_momentum).norm() / s0.angular_momentum.norm(), 1e-10);
-  check_below(tag + "relative energy balance error",
-              std::abs(s.kinetic_energy + s.internal_energy - s0.kinetic_energy) / s0.kinetic_energy, 1e-6);
-  check_close(tag + "angular velocity after 2 rad (relative)", s.angular_velocity.norm() / w_norm, 1., 2e-3);
+  {
+    solid.step (dt);
+    if (n % 10 == 0)
+      max_vm = std::max (max_vm, solid.max_von_mises_stress ());
+  }
+  const auto        s   = solid.particle_states ()[0];
+  const std::string tag = std::to_string (dim) + "D" +
+                          (local_levels ? " (hanging nodes)" : "") + ": ";
+  check_below (tag + "relative change of linear momentum",
+               (s.mass * s.velocity - s0.mass * s0.velocity).norm () /
+                   (s0.mass * s0.velocity.norm ()),
+               1e-12);
+  check_below (tag + "relative change of angular momentum",
+               (s.angular_momentum - s0.angular_momentum).norm () /
+                   s0.angular_momentum.norm (),
+               1e-10);
+  check_below (
+      tag + "relative energy balance error",
+      std::abs (s.kinetic_energy + s.internal_energy - s0.kinetic_energy) /
+          s0.kinetic_energy,
+      1e-6);
+  check_close (tag + "angular velocity after 2 rad (relative)",
+               s.angular_velocity.norm () / w_norm,
+               1.,
+               2e-3);
   const double rho_w2_r2 = steel.density * w_norm * w_norm * radius * radius;
   if (dim == 2)
-    {
-      const double reference = static_von_mises_plane_strain(steel.density, omega, radius, steel.poissons_ratio);
-      check_close(tag + "max von Mises / static centrifugal max (in [0.5, 2.5])", max_vm / reference, 1.5, 1.0);
-    }
+  {
+    const double reference = static_von_mises_plane_strain (
+        steel.density, omega, radius, steel.poissons_ratio);
+    check_close (tag + "max von Mises / static centrifugal max (in [0.5, 2.5])",
+                 max_vm / reference,
+                 1.5,
+                 1.0);
+  }
   else
-    check_close(tag + "max von Mises / (rho omega^2 R^2) (in [0.1, 1.5])", max_vm / rho_w2_r2, 0.8, 0.7);
+    check_close (tag + "max von Mises / (rho omega^2 R^2) (in [0.1, 1.5])",
+                 max_vm / rho_w2_r2,
+                 0.8,
+                 0.7);
 }
 
 int
-main(int argc, char *argv[])
+main (int argc, char *argv[])
 {
-  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  spin<2>(3, 0);
-  spin<2>(3, 1);
-  spin<3>(2, 0);
-  spin<3>(2, 1);
-  return ricochet_test::result();
+  Utilities::MPI::MPI_InitFinalize mpi (argc, argv, 1);
+  spin<2> (3, 0);
+  spin<2> (3, 1);
+  spin<3> (2, 0);
+  spin<3> (2, 1);
+  return ricochet_test::result ();
 }

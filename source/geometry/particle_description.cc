@@ -8,125 +8,155 @@
 
 namespace ricochet
 {
-  template <int dim>
-  void
-  ParticleDescription<dim>::declare_parameters(dealii::ParameterHandler &prm)
+template <int dim>
+void
+ParticleDescription<dim>::declare_parameters (dealii::ParameterHandler &prm)
+{
+  using namespace dealii::Patterns;
+  prm.declare_entry ("Shape",
+                     "sphere",
+                     Selection ("sphere|disk|mesh file"),
+                     "sphere (3D) or disk (2D) of the given radius, or a Gmsh "
+                     ".msh file whose coordinates are relative to the center.");
+  prm.declare_entry (
+      "Radius", "1e-3", Double (), "Radius [m] of a sphere or disk, > 0.");
+  prm.declare_entry (
+      "Mesh file", "", Anything (), "Gmsh .msh file for Shape = mesh file.");
+  prm.declare_entry ("Center",
+                     "0, 0, 0",
+                     parameters::vector_pattern (),
+                     "Initial position of the particle center [m].");
+  prm.declare_entry ("Velocity",
+                     "0, 0, 0",
+                     parameters::vector_pattern (),
+                     "Initial translational velocity [m/s].");
+  prm.declare_entry ("Angular velocity",
+                     "0, 0, 0",
+                     List (Double (), 1, 3),
+                     "Initial angular velocity [rad/s]: three components in "
+                     "3D; in 2D one number (about z) or 0, 0, wz.");
+  prm.declare_entry ("Material",
+                     "steel",
+                     Anything (),
+                     "Name of a material declared in subsection Materials.");
+  prm.declare_entry ("Global refinement",
+                     "2",
+                     Integer (0, 12),
+                     "Number of uniform refinements of the coarse mesh.");
+  prm.declare_entry ("Local refinement levels",
+                     "0",
+                     Integer (0, 12),
+                     "Extra refinements of the cells near the point of the "
+                     "surface in the direction 'Local refinement direction' "
+                     "from the center (the expected contact zone).");
+  prm.declare_entry (
+      "Local refinement direction",
+      "1, 0, 0",
+      parameters::vector_pattern (),
+      "Direction from the center to the expected contact point.");
+  prm.declare_entry ("Local refinement radius",
+                     "0.3",
+                     Double (),
+                     "Cells whose center lies within this distance of the "
+                     "contact point are refined, as a fraction of the particle "
+                     "size, > 0.");
+}
+
+template <int dim>
+void
+ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
+                                            const std::string &where)
+{
+  const std::string shape_name = prm.get ("Shape");
+  if (shape_name == "mesh file")
   {
-    using namespace dealii::Patterns;
-    prm.declare_entry("Shape",
-                      "sphere",
-                      Selection("sphere|disk|mesh file"),
-                      "sphere (3D) or disk (2D) of the given radius, or a Gmsh "
-                      ".msh file whose coordinates are relative to the center.");
-    prm.declare_entry("Radius", "1e-3", Double(), "Radius [m] of a sphere or disk, > 0.");
-    prm.declare_entry("Mesh file", "", Anything(), "Gmsh .msh file for Shape = mesh file.");
-    prm.declare_entry("Center", "0, 0, 0", parameters::vector_pattern(),
-                      "Initial position of the particle center [m].");
-    prm.declare_entry("Velocity", "0, 0, 0", parameters::vector_pattern(),
-                      "Initial translational velocity [m/s].");
-    prm.declare_entry("Angular velocity",
-                      "0, 0, 0",
-                      List(Double(), 1, 3),
-                      "Initial angular velocity [rad/s]: three components in "
-                      "3D; in 2D one number (about z) or 0, 0, wz.");
-    prm.declare_entry("Material", "steel", Anything(),
-                      "Name of a material declared in subsection Materials.");
-    prm.declare_entry("Global refinement", "2", Integer(0, 12),
-                      "Number of uniform refinements of the coarse mesh.");
-    prm.declare_entry("Local refinement levels", "0", Integer(0, 12),
-                      "Extra refinements of the cells near the point of the "
-                      "surface in the direction 'Local refinement direction' "
-                      "from the center (the expected contact zone).");
-    prm.declare_entry("Local refinement direction", "1, 0, 0",
-                      parameters::vector_pattern(),
-                      "Direction from the center to the expected contact point.");
-    prm.declare_entry("Local refinement radius", "0.3", Double(),
-                      "Cells whose center lies within this distance of the "
-                      "contact point are refined, as a fraction of the particle "
-                      "size, > 0.");
+    shape     = Shape::mesh_file;
+    mesh_file = prm.get ("Mesh file");
+    std::ifstream file (mesh_file);
+    AssertThrow (file.good (),
+                 ExcBadParameter (where,
+                                  "Mesh file",
+                                  mesh_file,
+                                  "the path of a readable Gmsh .msh file"));
+  }
+  else
+  {
+    shape = Shape::ball;
+    parameters::require ((shape_name == "sphere") == (dim == 3),
+                         where,
+                         "Shape",
+                         shape_name,
+                         dim == 3 ? "sphere or mesh file in a 3D study"
+                                  : "disk or mesh file in a 2D study");
+  }
+  radius = parameters::get_positive (prm, where, "Radius");
+  center =
+      dealii::Point<dim> (parameters::get_vector<dim> (prm, where, "Center"));
+  velocity = parameters::get_vector<dim> (prm, where, "Velocity");
+
+  const auto n_omega =
+      dealii::Utilities::split_string_list (prm.get ("Angular velocity"))
+          .size ();
+  const auto w = parameters::get_triple (prm, "Angular velocity");
+  if (dim == 2)
+  {
+    parameters::require (n_omega == 1 ||
+                             (n_omega == 3 && w[0] == 0 && w[1] == 0),
+                         where,
+                         "Angular velocity",
+                         prm.get ("Angular velocity"),
+                         "one number (about z), or 0, 0, wz, in a 2D study");
+    angular_velocity[2] = (n_omega == 1 ? w[0] : w[2]);
+  }
+  else
+  {
+    parameters::require (n_omega == 3,
+                         where,
+                         "Angular velocity",
+                         prm.get ("Angular velocity"),
+                         "three numbers in a 3D study");
+    for (unsigned int d = 0; d < 3; ++d)
+      angular_velocity[d] = w[d];
   }
 
-  template <int dim>
-  void
-  ParticleDescription<dim>::parse_parameters(const dealii::ParameterHandler &prm,
-                                             const std::string &where)
+  material                = prm.get ("Material");
+  global_refinement       = prm.get_integer ("Global refinement");
+  local_refinement_levels = prm.get_integer ("Local refinement levels");
+  local_refinement_direction =
+      parameters::get_vector<dim> (prm, where, "Local refinement direction");
+  parameters::require (local_refinement_direction.norm () > 0,
+                       where,
+                       "Local refinement direction",
+                       prm.get ("Local refinement direction"),
+                       "a non-zero vector");
+  local_refinement_direction /= local_refinement_direction.norm ();
+  local_refinement_radius =
+      parameters::get_positive (prm, where, "Local refinement radius");
+}
+
+template <int dim>
+dealii::Tensor<1, dim>
+ParticleDescription<dim>::rigid_velocity (const dealii::Point<dim> &x) const
+{
+  dealii::Tensor<1, dim> v = velocity;
+  const auto             r = x - center;
+  if (dim == 2)
   {
-    const std::string shape_name = prm.get("Shape");
-    if (shape_name == "mesh file")
-      {
-        shape     = Shape::mesh_file;
-        mesh_file = prm.get("Mesh file");
-        std::ifstream file(mesh_file);
-        AssertThrow(file.good(),
-                    ExcBadParameter(where, "Mesh file", mesh_file,
-                                    "the path of a readable Gmsh .msh file"));
-      }
-    else
-      {
-        shape = Shape::ball;
-        parameters::require((shape_name == "sphere") == (dim == 3), where,
-                            "Shape", shape_name,
-                            dim == 3 ? "sphere or mesh file in a 3D study"
-                                     : "disk or mesh file in a 2D study");
-      }
-    radius = parameters::get_positive(prm, where, "Radius");
-    center = dealii::Point<dim>(parameters::get_vector<dim>(prm, where, "Center"));
-    velocity = parameters::get_vector<dim>(prm, where, "Velocity");
-
-    const auto n_omega =
-      dealii::Utilities::split_string_list(prm.get("Angular velocity")).size();
-    const auto w = parameters::get_triple(prm, "Angular velocity");
-    if (dim == 2)
-      {
-        parameters::require(n_omega == 1 || (n_omega == 3 && w[0] == 0 && w[1] == 0),
-                            where, "Angular velocity", prm.get("Angular velocity"),
-                            "one number (about z), or 0, 0, wz, in a 2D study");
-        angular_velocity[2] = (n_omega == 1 ? w[0] : w[2]);
-      }
-    else
-      {
-        parameters::require(n_omega == 3, where, "Angular velocity",
-                            prm.get("Angular velocity"), "three numbers in a 3D study");
-        for (unsigned int d = 0; d < 3; ++d)
-          angular_velocity[d] = w[d];
-      }
-
-    material                = prm.get("Material");
-    global_refinement       = prm.get_integer("Global refinement");
-    local_refinement_levels = prm.get_integer("Local refinement levels");
-    local_refinement_direction =
-      parameters::get_vector<dim>(prm, where, "Local refinement direction");
-    parameters::require(local_refinement_direction.norm() > 0, where,
-                        "Local refinement direction",
-                        prm.get("Local refinement direction"), "a non-zero vector");
-    local_refinement_direction /= local_refinement_direction.norm();
-    local_refinement_radius =
-      parameters::get_positive(prm, where, "Local refinement radius");
+    v[0] -= angular_velocity[2] * r[1];
+    v[1] += angular_velocity[2] * r[0];
   }
-
-  template <int dim>
-  dealii::Tensor<1, dim>
-  ParticleDescription<dim>::rigid_velocity(const dealii::Point<dim> &x) const
+  else
   {
-    dealii::Tensor<1, dim> v = velocity;
-    const auto             r = x - center;
-    if (dim == 2)
-      {
-        v[0] -= angular_velocity[2] * r[1];
-        v[1] += angular_velocity[2] * r[0];
-      }
-    else
-      {
-        dealii::Tensor<1, 3> r3, w = angular_velocity;
-        for (unsigned int d = 0; d < dim; ++d)
-          r3[d] = r[d];
-        const auto wxr = dealii::cross_product_3d(w, r3);
-        for (unsigned int d = 0; d < dim; ++d)
-          v[d] += wxr[d];
-      }
-    return v;
+    dealii::Tensor<1, 3> r3, w = angular_velocity;
+    for (unsigned int d = 0; d < dim; ++d)
+      r3[d] = r[d];
+    const auto wxr = dealii::cross_product_3d (w, r3);
+    for (unsigned int d = 0; d < dim; ++d)
+      v[d] += wxr[d];
   }
+  return v;
+}
 
-  template struct ParticleDescription<2>;
-  template struct ParticleDescription<3>;
+template struct ParticleDescription<2>;
+template struct ParticleDescription<3>;
 } // namespace ricochet

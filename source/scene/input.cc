@@ -13,172 +13,191 @@
 
 namespace ricochet
 {
-  using namespace dealii;
+using namespace dealii;
 
-  namespace
-  {
-    void
-    declare_layout_entries(ParameterHandler &prm)
-    {
-      prm.enter_subsection("Simulation");
-      prm.declare_entry("Dimension", "3", Patterns::Integer(2, 3),
-                        "2 (plane strain) or 3.");
-      prm.leave_subsection();
-      prm.enter_subsection("Particles");
-      prm.declare_entry("Number of particles", "1", Patterns::Integer(1),
-                        "Number of particles; each is described in a "
-                        "subsection 'Particle i', i = 0, 1, ...");
-      prm.leave_subsection();
-      prm.enter_subsection("Materials");
-      prm.declare_entry("Names", "steel", Patterns::List(Patterns::Anything(), 1),
-                        "Comma-separated material names; each is described in "
-                        "a subsection of that name.");
-      prm.leave_subsection();
-    }
-  } // namespace
+namespace
+{
+void
+declare_layout_entries (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Simulation");
+  prm.declare_entry (
+      "Dimension", "3", Patterns::Integer (2, 3), "2 (plane strain) or 3.");
+  prm.leave_subsection ();
+  prm.enter_subsection ("Particles");
+  prm.declare_entry ("Number of particles",
+                     "1",
+                     Patterns::Integer (1),
+                     "Number of particles; each is described in a "
+                     "subsection 'Particle i', i = 0, 1, ...");
+  prm.leave_subsection ();
+  prm.enter_subsection ("Materials");
+  prm.declare_entry ("Names",
+                     "steel",
+                     Patterns::List (Patterns::Anything (), 1),
+                     "Comma-separated material names; each is described in "
+                     "a subsection of that name.");
+  prm.leave_subsection ();
+}
+} // namespace
 
-  InputLayout
-  read_input_layout(const std::string &filename)
+InputLayout
+read_input_layout (const std::string &filename)
+{
   {
-    {
-      std::ifstream file(filename);
-      AssertThrow(file.good(),
-                  ExcInputError("cannot open the parameter file <" + filename + ">"));
-    }
-    ParameterHandler prm;
-    declare_layout_entries(prm);
-    prm.parse_input(filename, "", true);
-    InputLayout layout;
-    prm.enter_subsection("Simulation");
-    layout.dimension = prm.get_integer("Dimension");
-    prm.leave_subsection();
-    prm.enter_subsection("Particles");
-    layout.n_particles = prm.get_integer("Number of particles");
-    prm.leave_subsection();
-    prm.enter_subsection("Materials");
-    layout.material_names = Utilities::split_string_list(prm.get("Names"));
-    prm.leave_subsection();
-    for (unsigned int i = 0; i < layout.material_names.size(); ++i)
-      for (unsigned int j = i + 1; j < layout.material_names.size(); ++j)
-        AssertThrow(layout.material_names[i] != layout.material_names[j],
-                    ExcBadParameter("Materials", "Names", layout.material_names[i],
+    std::ifstream file (filename);
+    AssertThrow (
+        file.good (),
+        ExcInputError ("cannot open the parameter file <" + filename + ">"));
+  }
+  ParameterHandler prm;
+  declare_layout_entries (prm);
+  prm.parse_input (filename, "", true);
+  InputLayout layout;
+  prm.enter_subsection ("Simulation");
+  layout.dimension = prm.get_integer ("Dimension");
+  prm.leave_subsection ();
+  prm.enter_subsection ("Particles");
+  layout.n_particles = prm.get_integer ("Number of particles");
+  prm.leave_subsection ();
+  prm.enter_subsection ("Materials");
+  layout.material_names = Utilities::split_string_list (prm.get ("Names"));
+  prm.leave_subsection ();
+  for (unsigned int i = 0; i < layout.material_names.size (); ++i)
+    for (unsigned int j = i + 1; j < layout.material_names.size (); ++j)
+      AssertThrow (layout.material_names[i] != layout.material_names[j],
+                   ExcBadParameter ("Materials",
+                                    "Names",
+                                    layout.material_names[i],
                                     "each material name only once"));
-    return layout;
-  }
+  return layout;
+}
 
-  void
-  declare_parameters(ParameterHandler &prm, const InputLayout &layout)
+void
+declare_parameters (ParameterHandler &prm, const InputLayout &layout)
+{
+  declare_layout_entries (prm);
+  SimulationParameters::declare_parameters (prm);
+  // The solid module's entries do not depend on the dimension.
+  ExplicitSolid<3>::Parameters::declare_parameters (prm);
+  prm.enter_subsection ("Particles");
+  for (unsigned int p = 0; p < layout.n_particles; ++p)
   {
-    declare_layout_entries(prm);
-    SimulationParameters::declare_parameters(prm);
-    // The solid module's entries do not depend on the dimension.
-    ExplicitSolid<3>::Parameters::declare_parameters(prm);
-    prm.enter_subsection("Particles");
-    for (unsigned int p = 0; p < layout.n_particles; ++p)
-      {
-        prm.enter_subsection("Particle " + std::to_string(p));
-        ParticleDescription<3>::declare_parameters(prm);
-        prm.leave_subsection();
-      }
-    prm.leave_subsection();
-    prm.enter_subsection("Materials");
-    for (const auto &name : layout.material_names)
-      {
-        prm.enter_subsection(name);
-        ElasticMaterial::declare_parameters(prm);
-        prm.leave_subsection();
-      }
-    prm.leave_subsection();
+    prm.enter_subsection ("Particle " + std::to_string (p));
+    ParticleDescription<3>::declare_parameters (prm);
+    prm.leave_subsection ();
   }
-
-  namespace
+  prm.leave_subsection ();
+  prm.enter_subsection ("Materials");
+  for (const auto &name : layout.material_names)
   {
-    // The subsection path (A/B/C) open at a line of a parameter file.
-    std::string
-    subsection_at_line(const std::string &filename, const unsigned int line_number)
+    prm.enter_subsection (name);
+    ElasticMaterial::declare_parameters (prm);
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+}
+
+namespace
+{
+// The subsection path (A/B/C) open at a line of a parameter file.
+std::string
+subsection_at_line (const std::string &filename, const unsigned int line_number)
+{
+  std::ifstream            file (filename);
+  std::vector<std::string> path;
+  std::string              line;
+  for (unsigned int n = 1; n < line_number && std::getline (file, line); ++n)
+  {
+    line = Utilities::trim (line.substr (0, line.find ('#')));
+    if (line.rfind ("subsection ", 0) == 0)
+      path.push_back (Utilities::trim (line.substr (11)));
+    else if (line == "end" && !path.empty ())
+      path.pop_back ();
+  }
+  std::string result;
+  for (const auto &p : path)
+    result += (result.empty () ? "" : "/") + p;
+  return result.empty () ? "(top level)" : result;
+}
+} // namespace
+
+void
+parse_input_file (ParameterHandler &prm, const std::string &filename)
+{
+  try
+  {
+    prm.parse_input (filename, "", false);
+  }
+  catch (const ExceptionBase &e)
+  {
+    // deal.II names the line; add the subsection and put it on one line.
+    std::ostringstream info;
+    e.print_info (info);
+    std::string message;
+    for (const auto &word :
+         Utilities::break_text_into_lines (info.str (), 1000, ' '))
+      message += (message.empty () ? "" : " ") + Utilities::trim (word);
+    std::string        flat;
+    std::istringstream words (message);
+    for (std::string w; words >> w;)
+      flat += (flat.empty () ? "" : " ") + w;
+    const auto at = flat.find ("Line <");
+    if (at != std::string::npos)
     {
-      std::ifstream            file(filename);
-      std::vector<std::string> path;
-      std::string              line;
-      for (unsigned int n = 1; n < line_number && std::getline(file, line); ++n)
-        {
-          line = Utilities::trim(line.substr(0, line.find('#')));
-          if (line.rfind("subsection ", 0) == 0)
-            path.push_back(Utilities::trim(line.substr(11)));
-          else if (line == "end" && !path.empty())
-            path.pop_back();
-        }
-      std::string result;
-      for (const auto &p : path)
-        result += (result.empty() ? "" : "/") + p;
-      return result.empty() ? "(top level)" : result;
+      const unsigned int line = std::stoi (flat.substr (at + 6));
+      const auto         rest = flat.find (">:", at);
+      flat = "In subsection <" + subsection_at_line (filename, line) +
+             "> (line " + std::to_string (line) + "): " +
+             (rest == std::string::npos
+                  ? flat
+                  : Utilities::trim (flat.substr (rest + 2)));
+      flat = std::regex_replace (flat, std::regex (" of file <[^>]*>"), "");
     }
-  } // namespace
-
-  void
-  parse_input_file(ParameterHandler &prm, const std::string &filename)
-  {
-    try
-      {
-        prm.parse_input(filename, "", false);
-      }
-    catch (const ExceptionBase &e)
-      {
-        // deal.II names the line; add the subsection and put it on one line.
-        std::ostringstream info;
-        e.print_info(info);
-        std::string message;
-        for (const auto &word : Utilities::break_text_into_lines(info.str(), 1000, ' '))
-          message += (message.empty() ? "" : " ") + Utilities::trim(word);
-        std::string       flat;
-        std::istringstream words(message);
-        for (std::string w; words >> w;)
-          flat += (flat.empty() ? "" : " ") + w;
-        const auto at = flat.find("Line <");
-        if (at != std::string::npos)
-          {
-            const unsigned int line = std::stoi(flat.substr(at + 6));
-            const auto         rest = flat.find(">:", at);
-            flat = "In subsection <" + subsection_at_line(filename, line) + "> (line " +
-                   std::to_string(line) + "): " +
-                   (rest == std::string::npos ? flat : Utilities::trim(flat.substr(rest + 2)));
-            flat = std::regex_replace(flat, std::regex(" of file <[^>]*>"), "");
-          }
-        AssertThrow(false,
-                    ExcInputError(flat + " (ricochet --print-parameters lists every entry "
-                                         "with its allowed values)"));
-      }
+    AssertThrow (
+        false,
+        ExcInputError (flat + " (ricochet --print-parameters lists every entry "
+                              "with its allowed values)"));
   }
+}
 
-  void
-  SimulationParameters::declare_parameters(ParameterHandler &prm)
-  {
-    prm.enter_subsection("Simulation");
-    prm.declare_entry("End time", "1e-6", Patterns::Double(),
-                      "Simulated time [s], > 0.");
-    prm.declare_entry("Output directory", "output", Patterns::Anything(),
-                      "Folder for summary.json, timeseries.csv and fields; "
-                      "created if missing.");
-    prm.declare_entry("Field output interval", "0", Patterns::Integer(0),
-                      "Write VTU/PVD fields every this many steps (and at the "
-                      "start and end); 0 writes none.");
-    prm.declare_entry("Time series interval", "10", Patterns::Integer(1),
-                      "Write a row of timeseries.csv every this many steps.");
-    prm.declare_entry("Progress interval", "5", Patterns::Double(0),
-                      "Seconds of wall time between progress lines.");
-    prm.leave_subsection();
-  }
+void
+SimulationParameters::declare_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Simulation");
+  prm.declare_entry (
+      "End time", "1e-6", Patterns::Double (), "Simulated time [s], > 0.");
+  prm.declare_entry ("Output directory",
+                     "output",
+                     Patterns::Anything (),
+                     "Folder for summary.json, timeseries.csv and fields; "
+                     "created if missing.");
+  prm.declare_entry ("Field output interval",
+                     "0",
+                     Patterns::Integer (0),
+                     "Write VTU/PVD fields every this many steps (and at the "
+                     "start and end); 0 writes none.");
+  prm.declare_entry ("Time series interval",
+                     "10",
+                     Patterns::Integer (1),
+                     "Write a row of timeseries.csv every this many steps.");
+  prm.declare_entry ("Progress interval",
+                     "5",
+                     Patterns::Double (0),
+                     "Seconds of wall time between progress lines.");
+  prm.leave_subsection ();
+}
 
-  void
-  SimulationParameters::parse_parameters(ParameterHandler &prm)
-  {
-    prm.enter_subsection("Simulation");
-    dimension             = prm.get_integer("Dimension");
-    end_time              = parameters::get_positive(prm, "Simulation", "End time");
-    output_directory      = prm.get("Output directory");
-    field_output_interval = prm.get_integer("Field output interval");
-    time_series_interval  = prm.get_integer("Time series interval");
-    progress_interval     = prm.get_double("Progress interval");
-    prm.leave_subsection();
-  }
+void
+SimulationParameters::parse_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Simulation");
+  dimension        = prm.get_integer ("Dimension");
+  end_time         = parameters::get_positive (prm, "Simulation", "End time");
+  output_directory = prm.get ("Output directory");
+  field_output_interval = prm.get_integer ("Field output interval");
+  time_series_interval  = prm.get_integer ("Time series interval");
+  progress_interval     = prm.get_double ("Progress interval");
+  prm.leave_subsection ();
+}
 } // namespace ricochet

@@ -15,261 +15,280 @@
 
 namespace ricochet
 {
-  using namespace dealii;
+using namespace dealii;
 
-  namespace
+namespace
+{
+// Radius of the sphere about the center that holds a particle.
+template <int dim>
+double
+bounding_radius (const ParticleDescription<dim> &particle)
+{
+  if (particle.shape == ParticleDescription<dim>::Shape::ball)
+    return particle.radius;
+  Triangulation<dim> tria;
+  GridIn<dim>        grid_in;
+  grid_in.attach_triangulation (tria);
+  std::ifstream file (particle.mesh_file);
+  grid_in.read_msh (file);
+  double r = 0;
+  for (const auto &v : tria.get_vertices ())
+    r = std::max (r, v.norm ());
+  return r;
+}
+} // namespace
+
+template <int dim>
+Scene<dim>::Scene (MPI_Comm           comm,
+                   ParameterHandler  &prm,
+                   const InputLayout &layout)
+    : comm (comm),
+      pcout (std::cout, Utilities::MPI::this_mpi_process (comm) == 0)
+{
+  simulation.parse_parameters (prm);
+  AssertThrow (simulation.dimension == dim, ExcInternalError ());
+  solid_parameters.parse_parameters (prm);
+
+  std::map<std::string, ElasticMaterial> materials;
+  prm.enter_subsection ("Materials");
+  for (const auto &name : layout.material_names)
   {
-    // Radius of the sphere about the center that holds a particle.
-    template <int dim>
-    double
-    bounding_radius(const ParticleDescription<dim> &particle)
+    prm.enter_subsection (name);
+    ElasticMaterial material;
+    material.name = name;
+    material.parse_parameters (prm, "Materials/" + name);
+    materials[name] = material;
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+
+  prm.enter_subsection ("Particles");
+  particles.resize (layout.n_particles);
+  for (unsigned int p = 0; p < layout.n_particles; ++p)
+  {
+    const std::string where = "Particles/Particle " + std::to_string (p);
+    prm.enter_subsection ("Particle " + std::to_string (p));
+    particles[p].parse_parameters (prm, where);
+    const auto  m = materials.find (particles[p].material);
+    std::string names;
+    for (const auto &n : layout.material_names)
+      names += (names.empty () ? "" : ", ") + n;
+    AssertThrow (m != materials.end (),
+                 ExcBadParameter (where,
+                                  "Material",
+                                  particles[p].material,
+                                  "one of the names in Materials/Names (" +
+                                      names + ")"));
+    particle_materials.push_back (m->second);
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+
+  std::vector<double> radii;
+  for (const auto &p : particles)
+    radii.push_back (bounding_radius (p));
+  check_no_initial_overlap (particles, radii);
+}
+
+template <int dim>
+std::vector<std::string>
+Scene<dim>::time_series_columns () const
+{
+  const char              *axes[3] = {"x", "y", "z"};
+  std::vector<std::string> columns{"step", "time", "dt"};
+  for (unsigned int p = 0; p < particles.size (); ++p)
+  {
+    const std::string pre = "p" + std::to_string (p) + "_";
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back (pre + axes[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back (pre + "v" + axes[d]);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      columns.push_back (pre + "w" + axes[d]);
+    columns.push_back (pre + "kinetic_energy");
+    columns.push_back (pre + "internal_energy");
+  }
+  for (const auto name : {"total_kinetic_energy",
+                          "total_internal_energy",
+                          "total_energy",
+                          "energy_balance_error"})
+    columns.push_back (name);
+  for (unsigned int d = 0; d < dim; ++d)
+    columns.push_back (std::string ("momentum_") + axes[d]);
+  for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+    columns.push_back (std::string ("angular_momentum_") + axes[d]);
+  columns.push_back ("max_von_mises_stress");
+  return columns;
+}
+
+template <int dim>
+std::vector<double>
+Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
+                             const double                           dt) const
+{
+  std::vector<double> row{double (solid->n_steps ()), solid->time (), dt};
+  double              ke = 0, ie = 0;
+  Tensor<1, dim>      momentum;
+  Tensor<1, 3>        angular;
+  for (const auto &s : states)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      row.push_back (s.centroid[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      row.push_back (s.velocity[d]);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      row.push_back (s.angular_velocity[d]);
+    row.push_back (s.kinetic_energy);
+    row.push_back (s.internal_energy);
+    ke += s.kinetic_energy;
+    ie += s.internal_energy;
+    momentum += s.mass * s.velocity;
+    angular += s.angular_momentum;
+  }
+  row.push_back (ke);
+  row.push_back (ie);
+  row.push_back (ke + ie);
+  row.push_back (initial_energy > 0
+                     ? (ke + ie - initial_energy) / initial_energy
+                     : ke + ie);
+  for (unsigned int d = 0; d < dim; ++d)
+    row.push_back (momentum[d]);
+  for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+    row.push_back (angular[d]);
+  row.push_back (solid->max_von_mises_stress ());
+  return row;
+}
+
+template <int dim>
+void
+Scene<dim>::run ()
+{
+  ProgressReporter progress (pcout.get_stream (), simulation.progress_interval);
+  const bool       root = Utilities::MPI::this_mpi_process (comm) == 0;
+  if (root)
+    std::filesystem::create_directories (simulation.output_directory);
+  MPI_Barrier (comm);
+
+  solid = std::make_unique<ExplicitSolid<dim>> (
+      comm, solid_parameters, particles, particle_materials);
+  solid->setup ();
+  const auto   report = solid->compute_time_step ();
+  const double dt     = report.step ();
+
+  pcout << "Ricochet: " << dim << "D, " << particles.size () << " particle(s), "
+        << solid->n_cells () << " cells, " << solid->n_dofs () << " dofs, Q"
+        << solid_parameters.degree << ", "
+        << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s)\n"
+        << "  time step " << dt << " s = " << report.safety_factor
+        << " x critical " << report.critical_step
+        << " s (2/omega_max, omega_max = " << report.omega_max << " rad/s)\n"
+        << "  limited by the element wave transit in particle "
+        << report.particle << " at (" << report.location
+        << "): smallest vertex distance " << report.min_vertex_distance
+        << " m, P-wave speed " << report.wave_speed << " m/s\n"
+        << "  " << std::ceil (simulation.end_time / dt)
+        << " steps to t = " << simulation.end_time << " s" << std::endl;
+
+  auto states    = solid->particle_states ();
+  initial_energy = 0;
+  for (const auto &s : states)
+    initial_energy += s.kinetic_energy + s.internal_energy;
+  const auto initial_states = states;
+
+  TimeSeriesWriter series (simulation.output_directory + "/timeseries.csv",
+                           time_series_columns (),
+                           root);
+  double           max_energy_error = 0;
+  auto             write_row        = [&] (const double step_dt)
+  {
+    states         = solid->particle_states ();
+    const auto row = time_series_row (states, step_dt);
+    series.write_row (row);
+    const double error =
+        std::abs (row[row.size () - 2 - (dim == 2 ? 1 : 3) - dim]);
+    max_energy_error = std::max (max_energy_error, error);
+  };
+  std::vector<std::pair<double, std::string>> pvd;
+  unsigned int                                field_index  = 0;
+  auto                                        write_fields = [&] ()
+  {
+    pvd.emplace_back (
+        solid->time (),
+        solid->write_fields (simulation.output_directory, field_index++));
+    if (root)
     {
-      if (particle.shape == ParticleDescription<dim>::Shape::ball)
-        return particle.radius;
-      Triangulation<dim> tria;
-      GridIn<dim>        grid_in;
-      grid_in.attach_triangulation(tria);
-      std::ifstream file(particle.mesh_file);
-      grid_in.read_msh(file);
-      double r = 0;
-      for (const auto &v : tria.get_vertices())
-        r = std::max(r, v.norm());
-      return r;
+      std::ofstream out (simulation.output_directory + "/solid.pvd");
+      DataOutBase::write_pvd_record (out, pvd);
     }
-  } // namespace
+  };
 
-  template <int dim>
-  Scene<dim>::Scene(MPI_Comm comm, ParameterHandler &prm, const InputLayout &layout)
-    : comm(comm)
-    , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
+  write_row (0.);
+  if (simulation.field_output_interval > 0)
+    write_fields ();
+  while (solid->time () < simulation.end_time * (1. - 1e-12))
   {
-    simulation.parse_parameters(prm);
-    AssertThrow(simulation.dimension == dim, ExcInternalError());
-    solid_parameters.parse_parameters(prm);
-
-    std::map<std::string, ElasticMaterial> materials;
-    prm.enter_subsection("Materials");
-    for (const auto &name : layout.material_names)
-      {
-        prm.enter_subsection(name);
-        ElasticMaterial material;
-        material.name = name;
-        material.parse_parameters(prm, "Materials/" + name);
-        materials[name] = material;
-        prm.leave_subsection();
-      }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Particles");
-    particles.resize(layout.n_particles);
-    for (unsigned int p = 0; p < layout.n_particles; ++p)
-      {
-        const std::string where = "Particles/Particle " + std::to_string(p);
-        prm.enter_subsection("Particle " + std::to_string(p));
-        particles[p].parse_parameters(prm, where);
-        const auto m = materials.find(particles[p].material);
-        std::string names;
-        for (const auto &n : layout.material_names)
-          names += (names.empty() ? "" : ", ") + n;
-        AssertThrow(m != materials.end(),
-                    ExcBadParameter(where, "Material", particles[p].material,
-                                    "one of the names in Materials/Names (" + names + ")"));
-        particle_materials.push_back(m->second);
-        prm.leave_subsection();
-      }
-    prm.leave_subsection();
-
-    std::vector<double> radii;
-    for (const auto &p : particles)
-      radii.push_back(bounding_radius(p));
-    check_no_initial_overlap(particles, radii);
+    const double step_dt = std::min (dt, simulation.end_time - solid->time ());
+    solid->step (step_dt);
+    const bool last = solid->time () >= simulation.end_time * (1. - 1e-12);
+    if (solid->n_steps () % simulation.time_series_interval == 0 || last)
+      write_row (step_dt);
+    if (simulation.field_output_interval > 0 &&
+        (solid->n_steps () % simulation.field_output_interval == 0 || last))
+      write_fields ();
+    progress.update (
+        solid->n_steps (), solid->time (), step_dt, simulation.end_time);
   }
 
-  template <int dim>
-  std::vector<std::string>
-  Scene<dim>::time_series_columns() const
+  const double wall = progress.elapsed ();
+  Summary      summary;
+  summary.add ("dimension", double (dim));
+  summary.add ("n_particles", double (particles.size ()));
+  summary.add ("n_cells", double (solid->n_cells ()));
+  summary.add ("n_dofs", double (solid->n_dofs ()));
+  summary.add ("n_mpi_ranks", double (Utilities::MPI::n_mpi_processes (comm)));
+  summary.add ("fe_degree", double (solid_parameters.degree));
+  summary.add ("end_time", solid->time ());
+  summary.add ("time_step", dt);
+  summary.add ("critical_time_step", report.critical_step);
+  summary.add ("n_steps", double (solid->n_steps ()));
+  summary.add ("wall_time", wall);
+  summary.add ("solid_kernel_time",
+               Utilities::MPI::max (solid->kernel_seconds (), comm));
+  summary.add ("initial_energy", initial_energy);
+  summary.add ("energy_balance_error_max", max_energy_error);
+  const char *axes[3] = {"x", "y", "z"};
+  for (unsigned int p = 0; p < particles.size (); ++p)
   {
-    const char *axes[3] = {"x", "y", "z"};
-    std::vector<std::string> columns{"step", "time", "dt"};
-    for (unsigned int p = 0; p < particles.size(); ++p)
-      {
-        const std::string pre = "p" + std::to_string(p) + "_";
-        for (unsigned int d = 0; d < dim; ++d)
-          columns.push_back(pre + axes[d]);
-        for (unsigned int d = 0; d < dim; ++d)
-          columns.push_back(pre + "v" + axes[d]);
-        for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-          columns.push_back(pre + "w" + axes[d]);
-        columns.push_back(pre + "kinetic_energy");
-        columns.push_back(pre + "internal_energy");
-      }
-    for (const auto name : {"total_kinetic_energy", "total_internal_energy",
-                            "total_energy", "energy_balance_error"})
-      columns.push_back(name);
+    const std::string pre = "p" + std::to_string (p) + "_";
+    summary.add (pre + "mass", states[p].mass);
     for (unsigned int d = 0; d < dim; ++d)
-      columns.push_back(std::string("momentum_") + axes[d]);
-    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-      columns.push_back(std::string("angular_momentum_") + axes[d]);
-    columns.push_back("max_von_mises_stress");
-    return columns;
-  }
-
-  template <int dim>
-  std::vector<double>
-  Scene<dim>::time_series_row(const std::vector<ParticleState<dim>> &states,
-                              const double                           dt) const
-  {
-    std::vector<double> row{double(solid->n_steps()), solid->time(), dt};
-    double              ke = 0, ie = 0;
-    Tensor<1, dim>      momentum;
-    Tensor<1, 3>        angular;
-    for (const auto &s : states)
-      {
-        for (unsigned int d = 0; d < dim; ++d)
-          row.push_back(s.centroid[d]);
-        for (unsigned int d = 0; d < dim; ++d)
-          row.push_back(s.velocity[d]);
-        for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-          row.push_back(s.angular_velocity[d]);
-        row.push_back(s.kinetic_energy);
-        row.push_back(s.internal_energy);
-        ke += s.kinetic_energy;
-        ie += s.internal_energy;
-        momentum += s.mass * s.velocity;
-        angular += s.angular_momentum;
-      }
-    row.push_back(ke);
-    row.push_back(ie);
-    row.push_back(ke + ie);
-    row.push_back(initial_energy > 0 ? (ke + ie - initial_energy) / initial_energy : ke + ie);
+      summary.add (pre + "initial_v" + axes[d], initial_states[p].velocity[d]);
     for (unsigned int d = 0; d < dim; ++d)
-      row.push_back(momentum[d]);
-    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-      row.push_back(angular[d]);
-    row.push_back(solid->max_von_mises_stress());
-    return row;
+      summary.add (pre + "final_v" + axes[d], states[p].velocity[d]);
+    summary.add (pre + "final_speed", states[p].velocity.norm ());
+    summary.add (pre + "final_kinetic_energy", states[p].kinetic_energy);
+    summary.add (pre + "final_internal_energy", states[p].internal_energy);
   }
+  if (root)
+    summary.write (simulation.output_directory + "/summary.json");
 
-  template <int dim>
-  void
-  Scene<dim>::run()
-  {
-    ProgressReporter progress(pcout.get_stream(), simulation.progress_interval);
-    const bool       root = Utilities::MPI::this_mpi_process(comm) == 0;
-    if (root)
-      std::filesystem::create_directories(simulation.output_directory);
-    MPI_Barrier(comm);
+  pcout << "Done: " << solid->n_steps () << " steps in " << wall
+        << " s wall time ("
+        << 1e9 * Utilities::MPI::max (solid->kernel_seconds (), comm) /
+               (double (solid->n_steps ()) * solid->n_cells () /
+                Utilities::MPI::n_mpi_processes (comm))
+        << " ns per element-step in the solid kernel)\n";
+  for (unsigned int p = 0; p < particles.size (); ++p)
+    pcout << "  particle " << p << ": speed "
+          << initial_states[p].velocity.norm () << " -> "
+          << states[p].velocity.norm () << " m/s, kinetic energy "
+          << states[p].kinetic_energy << " J, internal energy "
+          << states[p].internal_energy << " J\n";
+  pcout << "  largest energy balance error " << max_energy_error
+        << " (relative)\n"
+        << "  results in " << simulation.output_directory << "/" << std::endl;
+}
 
-    solid = std::make_unique<ExplicitSolid<dim>>(comm, solid_parameters, particles,
-                                                 particle_materials);
-    solid->setup();
-    const auto report = solid->compute_time_step();
-    const double dt   = report.step();
-
-    pcout << "Ricochet: " << dim << "D, " << particles.size() << " particle(s), "
-          << solid->n_cells() << " cells, " << solid->n_dofs() << " dofs, Q"
-          << solid_parameters.degree << ", " << Utilities::MPI::n_mpi_processes(comm)
-          << " MPI rank(s)\n"
-          << "  time step " << dt << " s = " << report.safety_factor
-          << " x critical " << report.critical_step << " s (2/omega_max, omega_max = "
-          << report.omega_max << " rad/s)\n"
-          << "  limited by the element wave transit in particle " << report.particle
-          << " at (" << report.location << "): smallest vertex distance "
-          << report.min_vertex_distance << " m, P-wave speed " << report.wave_speed
-          << " m/s\n"
-          << "  " << std::ceil(simulation.end_time / dt) << " steps to t = "
-          << simulation.end_time << " s" << std::endl;
-
-    auto states = solid->particle_states();
-    initial_energy = 0;
-    for (const auto &s : states)
-      initial_energy += s.kinetic_energy + s.internal_energy;
-    const auto initial_states = states;
-
-    TimeSeriesWriter series(simulation.output_directory + "/timeseries.csv",
-                            time_series_columns(), root);
-    double max_energy_error = 0;
-    auto   write_row        = [&](const double step_dt) {
-      states = solid->particle_states();
-      const auto row = time_series_row(states, step_dt);
-      series.write_row(row);
-      const double error = std::abs(row[row.size() - 2 - (dim == 2 ? 1 : 3) - dim]);
-      max_energy_error   = std::max(max_energy_error, error);
-    };
-    std::vector<std::pair<double, std::string>> pvd;
-    unsigned int                                field_index = 0;
-    auto                                        write_fields = [&]() {
-      pvd.emplace_back(solid->time(),
-                       solid->write_fields(simulation.output_directory, field_index++));
-      if (root)
-        {
-          std::ofstream out(simulation.output_directory + "/solid.pvd");
-          DataOutBase::write_pvd_record(out, pvd);
-        }
-    };
-
-    write_row(0.);
-    if (simulation.field_output_interval > 0)
-      write_fields();
-    while (solid->time() < simulation.end_time * (1. - 1e-12))
-      {
-        const double step_dt = std::min(dt, simulation.end_time - solid->time());
-        solid->step(step_dt);
-        const bool last = solid->time() >= simulation.end_time * (1. - 1e-12);
-        if (solid->n_steps() % simulation.time_series_interval == 0 || last)
-          write_row(step_dt);
-        if (simulation.field_output_interval > 0 &&
-            (solid->n_steps() % simulation.field_output_interval == 0 || last))
-          write_fields();
-        progress.update(solid->n_steps(), solid->time(), step_dt, simulation.end_time);
-      }
-
-    const double wall = progress.elapsed();
-    Summary      summary;
-    summary.add("dimension", double(dim));
-    summary.add("n_particles", double(particles.size()));
-    summary.add("n_cells", double(solid->n_cells()));
-    summary.add("n_dofs", double(solid->n_dofs()));
-    summary.add("n_mpi_ranks", double(Utilities::MPI::n_mpi_processes(comm)));
-    summary.add("fe_degree", double(solid_parameters.degree));
-    summary.add("end_time", solid->time());
-    summary.add("time_step", dt);
-    summary.add("critical_time_step", report.critical_step);
-    summary.add("n_steps", double(solid->n_steps()));
-    summary.add("wall_time", wall);
-    summary.add("solid_kernel_time", Utilities::MPI::max(solid->kernel_seconds(), comm));
-    summary.add("initial_energy", initial_energy);
-    summary.add("energy_balance_error_max", max_energy_error);
-    const char *axes[3] = {"x", "y", "z"};
-    for (unsigned int p = 0; p < particles.size(); ++p)
-      {
-        const std::string pre = "p" + std::to_string(p) + "_";
-        summary.add(pre + "mass", states[p].mass);
-        for (unsigned int d = 0; d < dim; ++d)
-          summary.add(pre + "initial_v" + axes[d], initial_states[p].velocity[d]);
-        for (unsigned int d = 0; d < dim; ++d)
-          summary.add(pre + "final_v" + axes[d], states[p].velocity[d]);
-        summary.add(pre + "final_speed", states[p].velocity.norm());
-        summary.add(pre + "final_kinetic_energy", states[p].kinetic_energy);
-        summary.add(pre + "final_internal_energy", states[p].internal_energy);
-      }
-    if (root)
-      summary.write(simulation.output_directory + "/summary.json");
-
-    pcout << "Done: " << solid->n_steps() << " steps in " << wall << " s wall time ("
-          << 1e9 * Utilities::MPI::max(solid->kernel_seconds(), comm) /
-               (double(solid->n_steps()) * solid->n_cells() /
-                Utilities::MPI::n_mpi_processes(comm))
-          << " ns per element-step in the solid kernel)\n";
-    for (unsigned int p = 0; p < particles.size(); ++p)
-      pcout << "  particle " << p << ": speed " << initial_states[p].velocity.norm()
-            << " -> " << states[p].velocity.norm() << " m/s, kinetic energy "
-            << states[p].kinetic_energy << " J, internal energy "
-            << states[p].internal_energy << " J\n";
-    pcout << "  largest energy balance error " << max_energy_error << " (relative)\n"
-          << "  results in " << simulation.output_directory << "/" << std::endl;
-  }
-
-  template class Scene<2>;
-  template class Scene<3>;
+template class Scene<2>;
+template class Scene<3>;
 } // namespace ricochet

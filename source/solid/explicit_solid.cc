@@ -19,799 +19,830 @@
 
 namespace ricochet
 {
-  using namespace dealii;
+using namespace dealii;
 
-  template <int dim>
-  void
-  ExplicitSolid<dim>::Parameters::declare_parameters(ParameterHandler &prm)
-  {
-    prm.enter_subsection("Solid");
-    prm.declare_entry("Finite element degree",
-                      "1",
-                      Patterns::Integer(1, 2),
-                      "Polynomial degree of the FE_Q elements of all "
-                      "finite-element particles (1 or 2).");
-    prm.declare_entry("Time step safety factor",
-                      "0.8",
-                      Patterns::Double(),
-                      "The time step is this factor times the critical step "
-                      "2/omega_max of central differences, with omega_max the "
-                      "largest element eigenfrequency; in (0, 1].");
-    prm.leave_subsection();
-  }
+template <int dim>
+void
+ExplicitSolid<dim>::Parameters::declare_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Solid");
+  prm.declare_entry ("Finite element degree",
+                     "1",
+                     Patterns::Integer (1, 2),
+                     "Polynomial degree of the FE_Q elements of all "
+                     "finite-element particles (1 or 2).");
+  prm.declare_entry ("Time step safety factor",
+                     "0.8",
+                     Patterns::Double (),
+                     "The time step is this factor times the critical step "
+                     "2/omega_max of central differences, with omega_max the "
+                     "largest element eigenfrequency; in (0, 1].");
+  prm.leave_subsection ();
+}
 
-  template <int dim>
-  void
-  ExplicitSolid<dim>::Parameters::parse_parameters(const ParameterHandler &prm_)
-  {
-    auto &prm = const_cast<ParameterHandler &>(prm_);
-    prm.enter_subsection("Solid");
-    degree        = prm.get_integer("Finite element degree");
-    safety_factor = prm.get_double("Time step safety factor");
-    AssertThrow(safety_factor > 0 && safety_factor <= 1,
-                ExcBadParameter("Solid",
+template <int dim>
+void
+ExplicitSolid<dim>::Parameters::parse_parameters (const ParameterHandler &prm_)
+{
+  auto &prm = const_cast<ParameterHandler &> (prm_);
+  prm.enter_subsection ("Solid");
+  degree        = prm.get_integer ("Finite element degree");
+  safety_factor = prm.get_double ("Time step safety factor");
+  AssertThrow (safety_factor > 0 && safety_factor <= 1,
+               ExcBadParameter ("Solid",
                                 "Time step safety factor",
-                                prm.get("Time step safety factor"),
+                                prm.get ("Time step safety factor"),
                                 "a number in (0, 1]"));
-    prm.leave_subsection();
-  }
+  prm.leave_subsection ();
+}
 
-  template <int dim>
-  ExplicitSolid<dim>::ExplicitSolid(
+template <int dim>
+ExplicitSolid<dim>::ExplicitSolid (
     MPI_Comm                                     comm,
     const Parameters                            &parameters,
     const std::vector<ParticleDescription<dim>> &particles,
     const std::vector<ElasticMaterial>          &materials)
-    : comm(comm)
-    , parameters(parameters)
-    , particles(particles)
-    , materials(materials)
-    , triangulation(comm,
-                    Triangulation<dim>::limit_level_difference_at_vertices)
-    , fe(FE_Q<dim>(parameters.degree), dim)
-    , mapping(parameters.degree)
-    , dof_handler(triangulation)
+    : comm (comm), parameters (parameters), particles (particles),
+      materials (materials),
+      triangulation (comm,
+                     Triangulation<dim>::limit_level_difference_at_vertices),
+      fe (FE_Q<dim> (parameters.degree), dim), mapping (parameters.degree),
+      dof_handler (triangulation)
+{
+  AssertThrow (materials.size () == particles.size (),
+               ExcInputError ("one material per particle expected"));
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::setup ()
+{
+  create_particle_triangulation (particles, triangulation);
+  mapping.initialize (MappingQ<dim> (parameters.degree), triangulation);
+  dof_handler.distribute_dofs (fe);
+  owned_dofs = dof_handler.locally_owned_dofs ();
+
+  IndexSet relevant;
+  DoFTools::extract_locally_relevant_dofs (dof_handler, relevant);
+  constraints.clear ();
+  constraints.reinit (relevant);
+  DoFTools::make_hanging_node_constraints (dof_handler, constraints);
+  constraints.close ();
+
+  // Ghosts: every dof of a locally owned cell, and the masters of the
+  // constrained ones among them.
+  IndexSet ghosts;
+  DoFTools::extract_locally_active_dofs (dof_handler, ghosts);
   {
-    AssertThrow(materials.size() == particles.size(),
-                ExcInputError("one material per particle expected"));
+    std::vector<types::global_dof_index> masters;
+    for (const auto i : ghosts)
+      if (constraints.is_constrained (i))
+        for (const auto &entry : *constraints.get_constraint_entries (i))
+          masters.push_back (entry.first);
+    std::sort (masters.begin (), masters.end ());
+    masters.erase (std::unique (masters.begin (), masters.end ()),
+                   masters.end ());
+    ghosts.add_indices (masters.begin (), masters.end ());
   }
+  u.reinit (owned_dofs, ghosts, comm);
+  v.reinit (u);
+  force.reinit (u);
+  mass.reinit (u);
+  inverse_mass.reinit (u);
 
-  template <int dim>
-  void
-  ExplicitSolid<dim>::setup()
+  setup_constraint_tables ();
+  setup_reference_geometry ();
+  setup_kernel_data ();
+  setup_mass ();
+  setup_node_tables ();
+
+  // Rigid-body initial velocity of every particle, at the owned nodes.
+  for (unsigned int n = 0; n < node_dofs.size (); ++n)
   {
-    create_particle_triangulation(particles, triangulation);
-    mapping.initialize(MappingQ<dim>(parameters.degree), triangulation);
-    dof_handler.distribute_dofs(fe);
-    owned_dofs = dof_handler.locally_owned_dofs();
-
-    IndexSet relevant;
-    DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
-    constraints.clear();
-    constraints.reinit(relevant);
-    DoFTools::make_hanging_node_constraints(dof_handler, constraints);
-    constraints.close();
-
-    // Ghosts: every dof of a locally owned cell, and the masters of the
-    // constrained ones among them.
-    IndexSet ghosts;
-    DoFTools::extract_locally_active_dofs(dof_handler, ghosts);
-    {
-      std::vector<types::global_dof_index> masters;
-      for (const auto i : ghosts)
-        if (constraints.is_constrained(i))
-          for (const auto &entry : *constraints.get_constraint_entries(i))
-            masters.push_back(entry.first);
-      std::sort(masters.begin(), masters.end());
-      masters.erase(std::unique(masters.begin(), masters.end()), masters.end());
-      ghosts.add_indices(masters.begin(), masters.end());
-    }
-    u.reinit(owned_dofs, ghosts, comm);
-    v.reinit(u);
-    force.reinit(u);
-    mass.reinit(u);
-    inverse_mass.reinit(u);
-
-    setup_constraint_tables();
-    setup_reference_geometry();
-    setup_kernel_data();
-    setup_mass();
-    setup_node_tables();
-
-    // Rigid-body initial velocity of every particle, at the owned nodes.
-    for (unsigned int n = 0; n < node_dofs.size(); ++n)
-      {
-        const auto w = particles[node_particle[n]].rigid_velocity(node_position[n]);
-        for (unsigned int d = 0; d < dim; ++d)
-          v.local_element(node_dofs[n][d]) = w[d];
-      }
-    u = 0;
-    stress.assign(elements.stress_size(), 0.);
-    min_det_per_lane.assign(std::size_t(elements.n_batches) *
-                              kernel::simd_width,
-                            1.);
-    force = 0;
-    internal_energy_local.assign(particles.size(), 0.);
-    current_time = 0;
-    step_count   = 0;
-    u.update_ghost_values();
-    v.update_ghost_values();
+    const auto w =
+        particles[node_particle[n]].rigid_velocity (node_position[n]);
+    for (unsigned int d = 0; d < dim; ++d)
+      v.local_element (node_dofs[n][d]) = w[d];
   }
+  u = 0;
+  stress.assign (elements.stress_size (), 0.);
+  min_det_per_lane.assign (
+      std::size_t (elements.n_batches) * kernel::simd_width, 1.);
+  force = 0;
+  internal_energy_local.assign (particles.size (), 0.);
+  current_time = 0;
+  step_count   = 0;
+  u.update_ghost_values ();
+  v.update_ghost_values ();
+}
 
-  template <int dim>
-  void
-  ExplicitSolid<dim>::set_velocity(const Function<dim> &velocity)
-  {
-    v.zero_out_ghost_values();
-    VectorTools::interpolate(mapping, dof_handler, velocity, v);
-    v.update_ghost_values();
-    distribute_constraints(v);
-  }
+template <int dim>
+void
+ExplicitSolid<dim>::set_velocity (const Function<dim> &velocity)
+{
+  v.zero_out_ghost_values ();
+  VectorTools::interpolate (mapping, dof_handler, velocity, v);
+  v.update_ghost_values ();
+  distribute_constraints (v);
+}
 
-  namespace
-  {
-    template <int dim>
-    class Position : public Function<dim>
-    {
-    public:
-      Position()
-        : Function<dim>(dim)
-      {}
-      double
-      value(const Point<dim> &p, const unsigned int component) const override
-      {
-        return p[component];
-      }
-    };
-  } // namespace
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::setup_reference_geometry()
-  {
-    // The reference geometry as a field of the FE space itself: the support
-    // points from the manifolds, with hanging nodes moved to where their
-    // constraints put them. Then the mesh is watertight and every rigid
-    // motion u = (R - I) X lies in the constrained FE space, which is what
-    // makes the discrete update objective on locally refined curved meshes.
-    VectorType position(u);
-    position.zero_out_ghost_values();
-    VectorTools::interpolate(mapping, dof_handler, Position<dim>(), position);
-    position.update_ghost_values();
-    distribute_constraints(position);
-    mapping.initialize(MappingQ<dim>(parameters.degree), dof_handler, position, false);
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::setup_constraint_tables()
-  {
-    const auto &partitioner = *u.get_partitioner();
-    slave_index.clear();
-    master_index.clear();
-    master_weight.clear();
-    master_start.assign(1, 0);
-    for (const auto &line : constraints.get_lines())
-      {
-        if (!partitioner.in_local_range(line.index) &&
-            !partitioner.is_ghost_entry(line.index))
-          continue;
-        slave_index.push_back(partitioner.global_to_local(line.index));
-        for (const auto &entry : line.entries)
-          {
-            AssertThrow(partitioner.in_local_range(entry.first) ||
-                          partitioner.is_ghost_entry(entry.first),
-                        ExcInternalError());
-            master_index.push_back(partitioner.global_to_local(entry.first));
-            master_weight.push_back(entry.second);
-          }
-        master_start.push_back(master_index.size());
-      }
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::distribute_constraints(VectorType &vector) const
-  {
-    double *values = vector.begin();
-    for (unsigned int s = 0; s < slave_index.size(); ++s)
-      {
-        double sum = 0;
-        for (unsigned int j = master_start[s]; j < master_start[s + 1]; ++j)
-          sum += master_weight[j] * values[master_index[j]];
-        values[slave_index[s]] = sum;
-      }
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::condense(VectorType &vector) const
-  {
-    // Linear in the rank's partial sums, so it commutes with compress(add).
-    double *values = vector.begin();
-    for (unsigned int s = 0; s < slave_index.size(); ++s)
-      {
-        const double slave_value = values[slave_index[s]];
-        for (unsigned int j = master_start[s]; j < master_start[s + 1]; ++j)
-          values[master_index[j]] += master_weight[j] * slave_value;
-        values[slave_index[s]] = 0;
-      }
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::setup_kernel_data()
-  {
-    constexpr unsigned int W      = kernel::simd_width;
-    const unsigned int     degree = parameters.degree;
-    const QGauss<dim>      quadrature(degree + 1);
-    const auto            &base = fe.base_element(0);
-
-    elements                = kernel::ElementData();
-    elements.dim            = dim;
-    elements.degree         = degree;
-    elements.nodes_per_cell = base.n_dofs_per_cell();
-    elements.n_q_points     = quadrature.size();
-    elements.n_stress       = jaumann::n_stress_components<dim>;
-    const unsigned int nn   = elements.nodes_per_cell;
-    const unsigned int nq   = elements.n_q_points;
-
-    elements.shape_gradients.resize(nq * nn * dim);
-    for (unsigned int q = 0; q < nq; ++q)
-      for (unsigned int a = 0; a < nn; ++a)
-        {
-          const auto g = base.shape_grad(a, quadrature.point(q));
-          for (unsigned int k = 0; k < dim; ++k)
-            elements.shape_gradients[(q * nn + a) * dim + k] = g[k];
-        }
-
-    batch_cells.clear();
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        batch_cells.push_back(cell);
-    const unsigned int n_cells = batch_cells.size();
-    elements.n_batches         = (n_cells + W - 1) / W;
-    batch_cells.resize(std::size_t(elements.n_batches) * W,
-                       dof_handler.end());
-
-    const unsigned int nb = elements.n_batches;
-    elements.dof_index.resize(std::size_t(nb) * dim * nn * W);
-    elements.inverse_jacobian.resize(std::size_t(nb) * nq * dim * dim * W);
-    elements.jxw.resize(std::size_t(nb) * nq * W);
-    elements.lambda.resize(std::size_t(nb) * W);
-    elements.two_mu.resize(std::size_t(nb) * W);
-    elements.n_lanes.resize(nb);
-
-    FEValues<dim> fe_values(mapping,
-                            fe,
-                            quadrature,
-                            update_inverse_jacobians | update_JxW_values);
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-    const auto                          &partitioner = *u.get_partitioner();
-    for (unsigned int b = 0; b < nb; ++b)
-      {
-        elements.n_lanes[b] = std::min(W, n_cells - b * W);
-        for (unsigned int l = 0; l < W; ++l)
-          {
-            // Padding lanes repeat lane 0 with zero weight.
-            const bool  real = l < elements.n_lanes[b];
-            const auto &cell = batch_cells[std::size_t(b) * W + (real ? l : 0)];
-            fe_values.reinit(cell);
-            cell->get_dof_indices(dofs);
-            for (unsigned int i = 0; i < dofs.size(); ++i)
-              {
-                const auto ci = fe.system_to_component_index(i);
-                elements.dof_index[((std::size_t(b) * dim + ci.first) * nn +
-                                    ci.second) *
-                                     W +
-                                   l] = partitioner.global_to_local(dofs[i]);
-              }
-            for (unsigned int q = 0; q < nq; ++q)
-              {
-                const auto        &jinv = fe_values.inverse_jacobian(q);
-                const std::size_t  qp   = std::size_t(b) * nq + q;
-                for (unsigned int k = 0; k < dim; ++k)
-                  for (unsigned int i = 0; i < dim; ++i)
-                    elements.inverse_jacobian[(qp * dim * dim + k * dim + i) * W + l] =
-                      jinv[k][i];
-                elements.jxw[qp * W + l] = real ? fe_values.JxW(q) : 0.;
-              }
-            const auto &material = materials[cell->material_id()];
-            elements.lambda[std::size_t(b) * W + l] = material.lame_lambda();
-            elements.two_mu[std::size_t(b) * W + l] = 2. * material.shear_modulus();
-          }
-      }
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::setup_mass()
-  {
-    // Lumped mass from the nodal Gauss–Lobatto rule: diagonal and positive
-    // for any FE_Q degree.
-    const QGaussLobatto<dim> quadrature(parameters.degree + 1);
-    FEValues<dim> fe_values(mapping, fe, quadrature, update_values | update_JxW_values);
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-    mass = 0;
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          fe_values.reinit(cell);
-          cell->get_dof_indices(dofs);
-          const double rho = materials[cell->material_id()].density;
-          for (unsigned int i = 0; i < dofs.size(); ++i)
-            {
-              double m = 0;
-              for (unsigned int q = 0; q < quadrature.size(); ++q)
-                m += rho * fe_values.shape_value(i, q) * fe_values.JxW(q);
-              mass[dofs[i]] += m;
-            }
-        }
-    condense(mass);
-    mass.compress(VectorOperation::add);
-    for (unsigned int i = 0; i < mass.locally_owned_size(); ++i)
-      {
-        const bool constrained =
-          constraints.is_constrained(owned_dofs.nth_index_in_set(i));
-        inverse_mass.local_element(i) =
-          constrained ? 0. : 1. / mass.local_element(i);
-        if (constrained)
-          mass.local_element(i) = 0;
-        else
-          AssertThrow(mass.local_element(i) > 0, ExcInternalError());
-      }
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::setup_node_tables()
-  {
-    node_dofs.clear();
-    node_position.clear();
-    node_particle.clear();
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-    std::vector<bool> seen(owned_dofs.n_elements(), false);
-    std::vector<unsigned int> dof_particle(owned_dofs.n_elements(), 0);
-    const auto &partitioner = *u.get_partitioner();
-    const Quadrature<dim> support(fe.base_element(0).get_unit_support_points());
-    FEValues<dim>         fe_values(mapping, fe, support, update_quadrature_points);
-    const unsigned int    nn = support.size();
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          fe_values.reinit(cell);
-          cell->get_dof_indices(dofs);
-          for (unsigned int a = 0; a < nn; ++a)
-            {
-              std::array<unsigned int, dim> node;
-              for (unsigned int i = 0; i < dofs.size(); ++i)
-                {
-                  const auto ci = fe.system_to_component_index(i);
-                  if (ci.second == a)
-                    node[ci.first] = partitioner.global_to_local(dofs[i]);
-                }
-              if (node[0] >= owned_dofs.n_elements() || seen[node[0]])
-                continue;
-              for (unsigned int d = 0; d < dim; ++d)
-                {
-                  seen[node[d]]         = true;
-                  dof_particle[node[d]] = cell->material_id();
-                }
-              node_dofs.push_back(node);
-              node_position.push_back(fe_values.quadrature_point(a));
-              node_particle.push_back(cell->material_id());
-            }
-        }
-    dof_runs.clear();
-    for (unsigned int i = 0; i < dof_particle.size(); ++i)
-      if (dof_runs.empty() || dof_runs.back().particle != dof_particle[i])
-        dof_runs.push_back({i, i + 1, dof_particle[i]});
-      else
-        dof_runs.back().end = i + 1;
-  }
-
-  template <int dim>
-  TimeStepReport<dim>
-  ExplicitSolid<dim>::compute_time_step() const
-  {
-    // Element eigenvalue theorem (Irons & Treharne 1971; Hughes, The Finite
-    // Element Method, sec. 9.1): omega_max of the assembled system is
-    // bounded by the largest eigenfrequency of the unassembled elements.
-    // The h/c estimate picks the candidates; their exact element
-    // eigenproblem K x = omega^2 M x (lumped M) decides.
-    struct Candidate
-    {
-      double                                               tau;
-      typename DoFHandler<dim>::active_cell_iterator       cell;
-    };
-    std::vector<Candidate> candidates;
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        candidates.push_back(
-          {cell->minimum_vertex_distance() /
-             (parameters.degree * materials[cell->material_id()].p_wave_speed()),
-           cell});
-    const unsigned int n_check = std::min<std::size_t>(24, candidates.size());
-    std::partial_sort(candidates.begin(),
-                      candidates.begin() + n_check,
-                      candidates.end(),
-                      [](const Candidate &a, const Candidate &b) { return a.tau < b.tau; });
-
-    FEValues<dim> stiffness_values(mapping, fe, QGauss<dim>(parameters.degree + 1),
-                                   update_gradients | update_JxW_values);
-    FEValues<dim> mass_values(mapping, fe, QGaussLobatto<dim>(parameters.degree + 1),
-                              update_values | update_JxW_values);
-    const unsigned int n = fe.n_dofs_per_cell();
-    FullMatrix<double>  K(n, n);
-    Vector<double>      m(n), x(n), y(n);
-    const FEValuesExtractors::Vector displacement(0);
-
-    double local_omega = 0;
-    typename DoFHandler<dim>::active_cell_iterator limiting;
-    for (unsigned int c = 0; c < n_check; ++c)
-      {
-        const auto &cell     = candidates[c].cell;
-        const auto &material = materials[cell->material_id()];
-        stiffness_values.reinit(cell);
-        mass_values.reinit(cell);
-        K = 0;
-        for (unsigned int q = 0; q < stiffness_values.n_quadrature_points; ++q)
-          for (unsigned int i = 0; i < n; ++i)
-            {
-              const auto ei = stiffness_values[displacement].symmetric_gradient(i, q);
-              for (unsigned int j = 0; j < n; ++j)
-                {
-                  const auto ej = stiffness_values[displacement].symmetric_gradient(j, q);
-                  K(i, j) += (material.lame_lambda() * trace(ei) * trace(ej) +
-                              2. * material.shear_modulus() * scalar_product(ei, ej)) *
-                             stiffness_values.JxW(q);
-                }
-            }
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            m(i) = 0;
-            for (unsigned int q = 0; q < mass_values.n_quadrature_points; ++q)
-              m(i) += material.density * mass_values.shape_value(i, q) * mass_values.JxW(q);
-          }
-        // Power iteration on A = M^{-1/2} K M^{-1/2} from an alternating
-        // start, which is close to the highest mode.
-        for (unsigned int i = 0; i < n; ++i)
-          x(i) = (i % 2 ? 1. : -1.) + 0.01 * i;
-        x /= x.l2_norm();
-        double lambda = 0;
-        for (unsigned int it = 0; it < 1000; ++it)
-          {
-            for (unsigned int i = 0; i < n; ++i)
-              y(i) = x(i) / std::sqrt(m(i));
-            K.vmult(x, y);
-            for (unsigned int i = 0; i < n; ++i)
-              x(i) /= std::sqrt(m(i));
-            const double estimate = x.l2_norm(); // |A z| with |z| = 1
-            x /= estimate;
-            const bool converged = std::abs(estimate - lambda) < 1e-9 * estimate;
-            lambda               = estimate;
-            if (converged)
-              break;
-          }
-        const double omega = std::sqrt(lambda);
-        if (omega > local_omega)
-          {
-            local_omega = omega;
-            limiting    = cell;
-          }
-      }
-
-    // The rank with the largest omega reports the limiting element.
-    struct
-    {
-      double value;
-      int    rank;
-    } in{local_omega, static_cast<int>(Utilities::MPI::this_mpi_process(comm))}, out;
-    MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm);
-
-    TimeStepReport<dim> report;
-    if (in.rank == out.rank && limiting != typename DoFHandler<dim>::active_cell_iterator())
-      {
-        report.particle            = limiting->material_id();
-        report.location            = limiting->center();
-        report.min_vertex_distance = limiting->minimum_vertex_distance();
-        report.wave_speed          = materials[limiting->material_id()].p_wave_speed();
-      }
-    report = Utilities::MPI::broadcast(comm, report, out.rank);
-    report.omega_max     = out.value;
-    report.critical_step = 2. / out.value;
-    report.safety_factor = parameters.safety_factor;
-    return report;
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::step(const double dt)
-  {
-    double *const       uu   = u.begin();
-    double *const       vv   = v.begin();
-    double *const       ff   = force.begin();
-    const double *const invm = inverse_mass.begin();
-
-    // Half kick and drift: v^{n+1/2} = v^n + dt/2 a^n, u^{n+1} = u^n + dt v^{n+1/2}.
-    for (const auto &run : dof_runs)
-      {
-        double power = 0; // f^n . v^{n+1/2}
-        for (unsigned int i = run.begin; i < run.end; ++i)
-          {
-            vv[i] += 0.5 * dt * ff[i] * invm[i];
-            uu[i] += dt * vv[i];
-            power += ff[i] * vv[i];
-          }
-        internal_energy_local[run.particle] -= 0.5 * dt * power;
-      }
-    u.update_ghost_values();
-    v.update_ghost_values();
-    distribute_constraints(u);
-    distribute_constraints(v);
-
-    std::fill(ff, ff + force.locally_owned_size() + force.get_partitioner()->n_ghost_indices(), 0.);
-    const auto   start = std::chrono::steady_clock::now();
-    const double local_min_det =
-      kernel::add_internal_forces(elements, uu, vv, dt, stress.data(), ff);
-    kernel_time +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    condense(force);
-    force.compress(VectorOperation::add);
-
-    // Second half kick, and the work of the new forces over the step.
-    double check = 0;
-    for (const auto &run : dof_runs)
-      {
-        double power = 0; // f^{n+1} . v^{n+1/2}
-        for (unsigned int i = run.begin; i < run.end; ++i)
-          {
-            power += ff[i] * vv[i];
-            vv[i] += 0.5 * dt * ff[i] * invm[i];
-          }
-        internal_energy_local[run.particle] -= 0.5 * dt * power;
-        check += power;
-      }
-    current_time += dt;
-    ++step_count;
-
-    // One collective check per step: an inverted element or a NaN anywhere.
-    const double status = std::isfinite(check) ? local_min_det : -1.;
-    const double global_status =
-      Utilities::MPI::min(std::isnan(status) ? -1. : status, comm);
-    if (!(global_status > 0))
-      report_failure(local_min_det);
-  }
-
-  template <int dim>
-  void
-  ExplicitSolid<dim>::report_failure(const double local_min_det) const
-  {
-    std::ostringstream where;
-    if (!(local_min_det > 0))
-      {
-        // Find the element: recompute det F cell by cell.
-        FEValues<dim> fe_values(mapping, fe, QGauss<dim>(parameters.degree + 1),
-                                update_gradients);
-        const FEValuesExtractors::Vector displacement(0);
-        std::vector<Tensor<2, dim>>      grad(fe_values.n_quadrature_points);
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          if (cell->is_locally_owned())
-            {
-              fe_values.reinit(cell);
-              fe_values[displacement].get_function_gradients(u, grad);
-              for (const auto &g : grad)
-                {
-                  const double det = determinant(unit_symmetric_tensor<dim>() + g);
-                  if (!(det > 0))
-                    {
-                      where << "element " << cell->id() << " of particle "
-                            << cell->material_id() << " at reference position ("
-                            << cell->center() << ") has det F = " << det
-                            << (std::isnan(det) ? " (NaN)" : " (inverted)");
-                      break;
-                    }
-                }
-              if (!where.str().empty())
-                break;
-            }
-        if (where.str().empty())
-          where << "NaN in the nodal forces";
-      }
-    const auto all = Utilities::MPI::all_gather(comm, where.str());
-    std::ostringstream message;
-    message << "the solid lost stability at step " << step_count << ", t = "
-            << current_time << " s: ";
-    bool first = true;
-    for (const auto &w : all)
-      if (!w.empty())
-        {
-          message << (first ? "" : "; ") << w;
-          first = false;
-        }
-    if (first)
-      message << "a value became NaN";
-    message << ". Reduce 'Time step safety factor' (subsection Solid) or the "
-               "impact speed, or refine the mesh.";
-    AssertThrow(false, ExcSolverFailure(message.str()));
-  }
-
-  template <int dim>
-  std::vector<ParticleState<dim>>
-  ExplicitSolid<dim>::particle_states() const
-  {
-    // Per particle: M, sum m x (3), sum m v (3), KE, sum m x cross v (3),
-    // sum m x (x) x (6), internal energy.
-    constexpr unsigned int n_sums = 18;
-    const unsigned int     np     = particles.size();
-    std::vector<double>    sums(n_sums * np, 0.);
-    const double          *uu = u.begin();
-    const double          *vv = v.begin();
-    const double          *mm = mass.begin();
-    for (unsigned int n = 0; n < node_dofs.size(); ++n)
-      {
-        double      *s = &sums[n_sums * node_particle[n]];
-        const double m = mm[node_dofs[n][0]];
-        double       x[3] = {0, 0, 0}, w[3] = {0, 0, 0};
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            x[d] = node_position[n][d] + uu[node_dofs[n][d]];
-            w[d] = vv[node_dofs[n][d]];
-          }
-        s[0] += m;
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            s[1 + d] += m * x[d];
-            s[4 + d] += m * w[d];
-            s[7] += 0.5 * m * w[d] * w[d];
-          }
-        s[8] += m * (x[1] * w[2] - x[2] * w[1]);
-        s[9] += m * (x[2] * w[0] - x[0] * w[2]);
-        s[10] += m * (x[0] * w[1] - x[1] * w[0]);
-        s[11] += m * x[0] * x[0];
-        s[12] += m * x[1] * x[1];
-        s[13] += m * x[2] * x[2];
-        s[14] += m * x[0] * x[1];
-        s[15] += m * x[1] * x[2];
-        s[16] += m * x[0] * x[2];
-      }
-    for (unsigned int p = 0; p < np; ++p)
-      sums[n_sums * p + 17] = internal_energy_local[p];
-    Utilities::MPI::sum(sums, comm, sums);
-
-    std::vector<ParticleState<dim>> states(np);
-    for (unsigned int p = 0; p < np; ++p)
-      {
-        const double *s     = &sums[n_sums * p];
-        auto         &state = states[p];
-        state.mass          = s[0];
-        Tensor<1, 3> xc, vc;
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            xc[d] = s[1 + d] / s[0];
-            vc[d] = s[4 + d] / s[0];
-          }
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            state.centroid[d] = xc[d];
-            state.velocity[d] = vc[d];
-          }
-        state.kinetic_energy  = s[7];
-        state.internal_energy = s[17];
-        for (unsigned int d = 0; d < 3; ++d)
-          state.angular_momentum[d] = s[8 + d];
-        // About the centroid: H_c = H - M xc x vc, I_c = I - M (|xc|^2 1 - xc xc).
-        const Tensor<1, 3> Hc = state.angular_momentum - s[0] * cross_product_3d(xc, vc);
-        SymmetricTensor<2, 3> second; // sum m (x - xc)(x - xc)
-        second[0][0] = s[11] - s[0] * xc[0] * xc[0];
-        second[1][1] = s[12] - s[0] * xc[1] * xc[1];
-        second[2][2] = s[13] - s[0] * xc[2] * xc[2];
-        second[0][1] = s[14] - s[0] * xc[0] * xc[1];
-        second[1][2] = s[15] - s[0] * xc[1] * xc[2];
-        second[0][2] = s[16] - s[0] * xc[0] * xc[2];
-        if (dim == 2)
-          state.angular_velocity[2] = Hc[2] / (second[0][0] + second[1][1]);
-        else
-          {
-            const SymmetricTensor<2, 3> inertia =
-              trace(second) * unit_symmetric_tensor<3>() - second;
-            state.angular_velocity = invert(inertia) * Hc;
-          }
-      }
-    return states;
-  }
-
-  namespace
-  {
-    template <int dim>
-    double
-    von_mises(const double *s, const unsigned int stride)
-    {
-      const double xx = s[0], yy = s[stride], zz = s[2 * stride];
-      const double xy = s[3 * stride];
-      double       shear = xy * xy;
-      if (dim == 3)
-        shear += s[4 * stride] * s[4 * stride] + s[5 * stride] * s[5 * stride];
-      return std::sqrt(0.5 * ((xx - yy) * (xx - yy) + (yy - zz) * (yy - zz) +
-                              (zz - xx) * (zz - xx)) +
-                       3. * shear);
-    }
-  } // namespace
-
-  template <int dim>
+namespace
+{
+template <int dim> class Position : public Function<dim>
+{
+public:
+  Position () : Function<dim> (dim) {}
   double
-  ExplicitSolid<dim>::max_von_mises_stress() const
+  value (const Point<dim> &p, const unsigned int component) const override
   {
-    constexpr unsigned int W  = kernel::simd_width;
-    const unsigned int     ns = elements.n_stress;
-    double                 result = 0;
-    for (unsigned int b = 0; b < elements.n_batches; ++b)
-      for (unsigned int q = 0; q < elements.n_q_points; ++q)
-        for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
-          result = std::max(
-            result,
-            von_mises<dim>(&stress[((std::size_t(b) * elements.n_q_points + q) * ns) * W + l], W));
-    return Utilities::MPI::max(result, comm);
+    return p[component];
   }
+};
+} // namespace
 
-  template <int dim>
-  std::string
-  ExplicitSolid<dim>::write_fields(const std::string &directory,
-                                   const unsigned int index) const
+template <int dim>
+void
+ExplicitSolid<dim>::setup_reference_geometry ()
+{
+  // The reference geometry as a field of the FE space itself: the support
+  // points from the manifolds, with hanging nodes moved to where their
+  // constraints put them. Then the mesh is watertight and every rigid
+  // motion u = (R - I) X lies in the constrained FE space, which is what
+  // makes the discrete update objective on locally refined curved meshes.
+  VectorType position (u);
+  position.zero_out_ghost_values ();
+  VectorTools::interpolate (mapping, dof_handler, Position<dim> (), position);
+  position.update_ghost_values ();
+  distribute_constraints (position);
+  mapping.initialize (
+      MappingQ<dim> (parameters.degree), dof_handler, position, false);
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::setup_constraint_tables ()
+{
+  const auto &partitioner = *u.get_partitioner ();
+  slave_index.clear ();
+  master_index.clear ();
+  master_weight.clear ();
+  master_start.assign (1, 0);
+  for (const auto &line : constraints.get_lines ())
   {
-    constexpr unsigned int W  = kernel::simd_width;
-    const unsigned int     ns = elements.n_stress;
-    const unsigned int     nq = elements.n_q_points;
-    const unsigned int     n_cells = triangulation.n_active_cells();
-    std::vector<Vector<double>> cell_stress(ns, Vector<double>(n_cells));
-    Vector<double>              cell_von_mises(n_cells), cell_particle(n_cells);
-    for (unsigned int b = 0; b < elements.n_batches; ++b)
-      for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
+    if (!partitioner.in_local_range (line.index) &&
+        !partitioner.is_ghost_entry (line.index))
+      continue;
+    slave_index.push_back (partitioner.global_to_local (line.index));
+    for (const auto &entry : line.entries)
+    {
+      AssertThrow (partitioner.in_local_range (entry.first) ||
+                       partitioner.is_ghost_entry (entry.first),
+                   ExcInternalError ());
+      master_index.push_back (partitioner.global_to_local (entry.first));
+      master_weight.push_back (entry.second);
+    }
+    master_start.push_back (master_index.size ());
+  }
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::distribute_constraints (VectorType &vector) const
+{
+  double *values = vector.begin ();
+  for (unsigned int s = 0; s < slave_index.size (); ++s)
+  {
+    double sum = 0;
+    for (unsigned int j = master_start[s]; j < master_start[s + 1]; ++j)
+      sum += master_weight[j] * values[master_index[j]];
+    values[slave_index[s]] = sum;
+  }
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::condense (VectorType &vector) const
+{
+  // Linear in the rank's partial sums, so it commutes with compress(add).
+  double *values = vector.begin ();
+  for (unsigned int s = 0; s < slave_index.size (); ++s)
+  {
+    const double slave_value = values[slave_index[s]];
+    for (unsigned int j = master_start[s]; j < master_start[s + 1]; ++j)
+      values[master_index[j]] += master_weight[j] * slave_value;
+    values[slave_index[s]] = 0;
+  }
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::setup_kernel_data ()
+{
+  constexpr unsigned int W      = kernel::simd_width;
+  const unsigned int     degree = parameters.degree;
+  const QGauss<dim>      quadrature (degree + 1);
+  const auto            &base = fe.base_element (0);
+
+  elements                = kernel::ElementData ();
+  elements.dim            = dim;
+  elements.degree         = degree;
+  elements.nodes_per_cell = base.n_dofs_per_cell ();
+  elements.n_q_points     = quadrature.size ();
+  elements.n_stress       = jaumann::n_stress_components<dim>;
+  const unsigned int nn   = elements.nodes_per_cell;
+  const unsigned int nq   = elements.n_q_points;
+
+  elements.shape_gradients.resize (nq * nn * dim);
+  for (unsigned int q = 0; q < nq; ++q)
+    for (unsigned int a = 0; a < nn; ++a)
+    {
+      const auto g = base.shape_grad (a, quadrature.point (q));
+      for (unsigned int k = 0; k < dim; ++k)
+        elements.shape_gradients[(q * nn + a) * dim + k] = g[k];
+    }
+
+  batch_cells.clear ();
+  for (const auto &cell : dof_handler.active_cell_iterators ())
+    if (cell->is_locally_owned ())
+      batch_cells.push_back (cell);
+  const unsigned int n_cells = batch_cells.size ();
+  elements.n_batches         = (n_cells + W - 1) / W;
+  batch_cells.resize (std::size_t (elements.n_batches) * W, dof_handler.end ());
+
+  const unsigned int nb = elements.n_batches;
+  elements.dof_index.resize (std::size_t (nb) * dim * nn * W);
+  elements.inverse_jacobian.resize (std::size_t (nb) * nq * dim * dim * W);
+  elements.jxw.resize (std::size_t (nb) * nq * W);
+  elements.lambda.resize (std::size_t (nb) * W);
+  elements.two_mu.resize (std::size_t (nb) * W);
+  elements.n_lanes.resize (nb);
+
+  FEValues<dim> fe_values (
+      mapping, fe, quadrature, update_inverse_jacobians | update_JxW_values);
+  std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
+  const auto                          &partitioner = *u.get_partitioner ();
+  for (unsigned int b = 0; b < nb; ++b)
+  {
+    elements.n_lanes[b] = std::min (W, n_cells - b * W);
+    for (unsigned int l = 0; l < W; ++l)
+    {
+      // Padding lanes repeat lane 0 with zero weight.
+      const bool  real = l < elements.n_lanes[b];
+      const auto &cell = batch_cells[std::size_t (b) * W + (real ? l : 0)];
+      fe_values.reinit (cell);
+      cell->get_dof_indices (dofs);
+      for (unsigned int i = 0; i < dofs.size (); ++i)
+      {
+        const auto ci = fe.system_to_component_index (i);
+        elements.dof_index
+            [((std::size_t (b) * dim + ci.first) * nn + ci.second) * W + l] =
+            partitioner.global_to_local (dofs[i]);
+      }
+      for (unsigned int q = 0; q < nq; ++q)
+      {
+        const auto       &jinv = fe_values.inverse_jacobian (q);
+        const std::size_t qp   = std::size_t (b) * nq + q;
+        for (unsigned int k = 0; k < dim; ++k)
+          for (unsigned int i = 0; i < dim; ++i)
+            elements.inverse_jacobian[(qp * dim * dim + k * dim + i) * W + l] =
+                jinv[k][i];
+        elements.jxw[qp * W + l] = real ? fe_values.JxW (q) : 0.;
+      }
+      const auto &material = materials[cell->material_id ()];
+      elements.lambda[std::size_t (b) * W + l] = material.lame_lambda ();
+      elements.two_mu[std::size_t (b) * W + l] = 2. * material.shear_modulus ();
+    }
+  }
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::setup_mass ()
+{
+  // Lumped mass from the nodal Gauss–Lobatto rule: diagonal and positive
+  // for any FE_Q degree.
+  const QGaussLobatto<dim> quadrature (parameters.degree + 1);
+  FEValues<dim>            fe_values (
+      mapping, fe, quadrature, update_values | update_JxW_values);
+  std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
+  mass = 0;
+  for (const auto &cell : dof_handler.active_cell_iterators ())
+    if (cell->is_locally_owned ())
+    {
+      fe_values.reinit (cell);
+      cell->get_dof_indices (dofs);
+      const double rho = materials[cell->material_id ()].density;
+      for (unsigned int i = 0; i < dofs.size (); ++i)
+      {
+        double m = 0;
+        for (unsigned int q = 0; q < quadrature.size (); ++q)
+          m += rho * fe_values.shape_value (i, q) * fe_values.JxW (q);
+        mass[dofs[i]] += m;
+      }
+    }
+  condense (mass);
+  mass.compress (VectorOperation::add);
+  for (unsigned int i = 0; i < mass.locally_owned_size (); ++i)
+  {
+    const bool constrained =
+        constraints.is_constrained (owned_dofs.nth_index_in_set (i));
+    inverse_mass.local_element (i) =
+        constrained ? 0. : 1. / mass.local_element (i);
+    if (constrained)
+      mass.local_element (i) = 0;
+    else
+      AssertThrow (mass.local_element (i) > 0, ExcInternalError ());
+  }
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::setup_node_tables ()
+{
+  node_dofs.clear ();
+  node_position.clear ();
+  node_particle.clear ();
+  std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
+  std::vector<bool>                    seen (owned_dofs.n_elements (), false);
+  std::vector<unsigned int> dof_particle (owned_dofs.n_elements (), 0);
+  const auto               &partitioner = *u.get_partitioner ();
+  const Quadrature<dim>     support (
+      fe.base_element (0).get_unit_support_points ());
+  FEValues<dim>      fe_values (mapping, fe, support, update_quadrature_points);
+  const unsigned int nn = support.size ();
+  for (const auto &cell : dof_handler.active_cell_iterators ())
+    if (cell->is_locally_owned ())
+    {
+      fe_values.reinit (cell);
+      cell->get_dof_indices (dofs);
+      for (unsigned int a = 0; a < nn; ++a)
+      {
+        std::array<unsigned int, dim> node;
+        for (unsigned int i = 0; i < dofs.size (); ++i)
         {
-          const auto        &cell  = batch_cells[std::size_t(b) * W + l];
-          const unsigned int c     = cell->active_cell_index();
-          double             total = 0;
-          for (unsigned int q = 0; q < nq; ++q)
-            {
-              const std::size_t qp  = std::size_t(b) * nq + q;
-              const double      jxw = elements.jxw[qp * W + l];
-              total += jxw;
-              for (unsigned int i = 0; i < ns; ++i)
-                cell_stress[i][c] += jxw * stress[(qp * ns + i) * W + l];
-              cell_von_mises[c] += jxw * von_mises<dim>(&stress[qp * ns * W + l], W);
-            }
-          for (unsigned int i = 0; i < ns; ++i)
-            cell_stress[i][c] /= total;
-          cell_von_mises[c] /= total;
-          cell_particle[c] = cell->material_id();
+          const auto ci = fe.system_to_component_index (i);
+          if (ci.second == a)
+            node[ci.first] = partitioner.global_to_local (dofs[i]);
         }
+        if (node[0] >= owned_dofs.n_elements () || seen[node[0]])
+          continue;
+        for (unsigned int d = 0; d < dim; ++d)
+        {
+          seen[node[d]]         = true;
+          dof_particle[node[d]] = cell->material_id ();
+        }
+        node_dofs.push_back (node);
+        node_position.push_back (fe_values.quadrature_point (a));
+        node_particle.push_back (cell->material_id ());
+      }
+    }
+  dof_runs.clear ();
+  for (unsigned int i = 0; i < dof_particle.size (); ++i)
+    if (dof_runs.empty () || dof_runs.back ().particle != dof_particle[i])
+      dof_runs.push_back ({i, i + 1, dof_particle[i]});
+    else
+      dof_runs.back ().end = i + 1;
+}
 
-    VectorType u_out(u), v_out(v);
-    u_out.update_ghost_values();
-    v_out.update_ghost_values();
-    distribute_constraints(u_out);
-    distribute_constraints(v_out);
+template <int dim>
+TimeStepReport<dim>
+ExplicitSolid<dim>::compute_time_step () const
+{
+  // Element eigenvalue theorem (Irons & Treharne 1971; Hughes, The Finite
+  // Element Method, sec. 9.1): omega_max of the assembled system is
+  // bounded by the largest eigenfrequency of the unassembled elements.
+  // The h/c estimate picks the candidates; their exact element
+  // eigenproblem K x = omega^2 M x (lumped M) decides.
+  struct Candidate
+  {
+    double                                         tau;
+    typename DoFHandler<dim>::active_cell_iterator cell;
+  };
+  std::vector<Candidate> candidates;
+  for (const auto &cell : dof_handler.active_cell_iterators ())
+    if (cell->is_locally_owned ())
+      candidates.push_back (
+          {cell->minimum_vertex_distance () /
+               (parameters.degree *
+                materials[cell->material_id ()].p_wave_speed ()),
+           cell});
+  const unsigned int n_check = std::min<std::size_t> (24, candidates.size ());
+  std::partial_sort (candidates.begin (),
+                     candidates.begin () + n_check,
+                     candidates.end (),
+                     [] (const Candidate &a, const Candidate &b)
+                     { return a.tau < b.tau; });
 
-    DataOut<dim> data_out;
-    data_out.attach_dof_handler(dof_handler);
-    const std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      vector_field(dim, DataComponentInterpretation::component_is_part_of_vector);
-    data_out.add_data_vector(u_out, std::vector<std::string>(dim, "displacement"),
-                             DataOut<dim>::type_dof_data, vector_field);
-    data_out.add_data_vector(v_out, std::vector<std::string>(dim, "velocity"),
-                             DataOut<dim>::type_dof_data, vector_field);
-    const std::vector<std::string> names =
-      dim == 2 ? std::vector<std::string>{"stress_xx", "stress_yy", "stress_zz", "stress_xy"}
-               : std::vector<std::string>{"stress_xx", "stress_yy", "stress_zz",
-                                          "stress_xy", "stress_yz", "stress_xz"};
-    for (unsigned int i = 0; i < ns; ++i)
-      data_out.add_data_vector(cell_stress[i], names[i], DataOut<dim>::type_cell_data);
-    data_out.add_data_vector(cell_von_mises, "von_mises_stress", DataOut<dim>::type_cell_data);
-    data_out.add_data_vector(cell_particle, "particle_id", DataOut<dim>::type_cell_data);
-    data_out.build_patches(mapping, parameters.degree);
-    return data_out.write_vtu_with_pvtu_record(directory + "/", "solid", index, comm, 4);
+  FEValues<dim>                    stiffness_values (mapping,
+                                  fe,
+                                  QGauss<dim> (parameters.degree + 1),
+                                  update_gradients | update_JxW_values);
+  FEValues<dim>                    mass_values (mapping,
+                             fe,
+                             QGaussLobatto<dim> (parameters.degree + 1),
+                             update_values | update_JxW_values);
+  const unsigned int               n = fe.n_dofs_per_cell ();
+  FullMatrix<double>               K (n, n);
+  Vector<double>                   m (n), x (n), y (n);
+  const FEValuesExtractors::Vector displacement (0);
+
+  double                                         local_omega = 0;
+  typename DoFHandler<dim>::active_cell_iterator limiting;
+  for (unsigned int c = 0; c < n_check; ++c)
+  {
+    const auto &cell     = candidates[c].cell;
+    const auto &material = materials[cell->material_id ()];
+    stiffness_values.reinit (cell);
+    mass_values.reinit (cell);
+    K = 0;
+    for (unsigned int q = 0; q < stiffness_values.n_quadrature_points; ++q)
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        const auto ei =
+            stiffness_values[displacement].symmetric_gradient (i, q);
+        for (unsigned int j = 0; j < n; ++j)
+        {
+          const auto ej =
+              stiffness_values[displacement].symmetric_gradient (j, q);
+          K (i, j) +=
+              (material.lame_lambda () * trace (ei) * trace (ej) +
+               2. * material.shear_modulus () * scalar_product (ei, ej)) *
+              stiffness_values.JxW (q);
+        }
+      }
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      m (i) = 0;
+      for (unsigned int q = 0; q < mass_values.n_quadrature_points; ++q)
+        m (i) += material.density * mass_values.shape_value (i, q) *
+                 mass_values.JxW (q);
+    }
+    // Power iteration on A = M^{-1/2} K M^{-1/2} from an alternating
+    // start, which is close to the highest mode.
+    for (unsigned int i = 0; i < n; ++i)
+      x (i) = (i % 2 ? 1. : -1.) + 0.01 * i;
+    x /= x.l2_norm ();
+    double lambda = 0;
+    for (unsigned int it = 0; it < 1000; ++it)
+    {
+      for (unsigned int i = 0; i < n; ++i)
+        y (i) = x (i) / std::sqrt (m (i));
+      K.vmult (x, y);
+      for (unsigned int i = 0; i < n; ++i)
+        x (i) /= std::sqrt (m (i));
+      const double estimate = x.l2_norm (); // |A z| with |z| = 1
+      x /= estimate;
+      const bool converged = std::abs (estimate - lambda) < 1e-9 * estimate;
+      lambda               = estimate;
+      if (converged)
+        break;
+    }
+    const double omega = std::sqrt (lambda);
+    if (omega > local_omega)
+    {
+      local_omega = omega;
+      limiting    = cell;
+    }
   }
 
-  template class ExplicitSolid<2>;
-  template class ExplicitSolid<3>;
+  // The rank with the largest omega reports the limiting element.
+  struct
+  {
+    double value;
+    int    rank;
+  } in{local_omega, static_cast<int> (Utilities::MPI::this_mpi_process (comm))},
+      out;
+  MPI_Allreduce (&in, &out, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm);
+
+  TimeStepReport<dim> report;
+  if (in.rank == out.rank &&
+      limiting != typename DoFHandler<dim>::active_cell_iterator ())
+  {
+    report.particle            = limiting->material_id ();
+    report.location            = limiting->center ();
+    report.min_vertex_distance = limiting->minimum_vertex_distance ();
+    report.wave_speed = materials[limiting->material_id ()].p_wave_speed ();
+  }
+  report               = Utilities::MPI::broadcast (comm, report, out.rank);
+  report.omega_max     = out.value;
+  report.critical_step = 2. / out.value;
+  report.safety_factor = parameters.safety_factor;
+  return report;
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::step (const double dt)
+{
+  double *const       uu   = u.begin ();
+  double *const       vv   = v.begin ();
+  double *const       ff   = force.begin ();
+  const double *const invm = inverse_mass.begin ();
+
+  // Half kick and drift: v^{n+1/2} = v^n + dt/2 a^n, u^{n+1} = u^n + dt
+  // v^{n+1/2}.
+  for (const auto &run : dof_runs)
+  {
+    double power = 0; // f^n . v^{n+1/2}
+    for (unsigned int i = run.begin; i < run.end; ++i)
+    {
+      vv[i] += 0.5 * dt * ff[i] * invm[i];
+      uu[i] += dt * vv[i];
+      power += ff[i] * vv[i];
+    }
+    internal_energy_local[run.particle] -= 0.5 * dt * power;
+  }
+  u.update_ghost_values ();
+  v.update_ghost_values ();
+  distribute_constraints (u);
+  distribute_constraints (v);
+
+  std::fill (ff,
+             ff + force.locally_owned_size () +
+                 force.get_partitioner ()->n_ghost_indices (),
+             0.);
+  const auto   start = std::chrono::steady_clock::now ();
+  const double local_min_det =
+      kernel::add_internal_forces (elements, uu, vv, dt, stress.data (), ff);
+  kernel_time +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
+  condense (force);
+  force.compress (VectorOperation::add);
+
+  // Second half kick, and the work of the new forces over the step.
+  double check = 0;
+  for (const auto &run : dof_runs)
+  {
+    double power = 0; // f^{n+1} . v^{n+1/2}
+    for (unsigned int i = run.begin; i < run.end; ++i)
+    {
+      power += ff[i] * vv[i];
+      vv[i] += 0.5 * dt * ff[i] * invm[i];
+    }
+    internal_energy_local[run.particle] -= 0.5 * dt * power;
+    check += power;
+  }
+  current_time += dt;
+  ++step_count;
+
+  // One collective check per step: an inverted element or a NaN anywhere.
+  const double status = std::isfinite (check) ? local_min_det : -1.;
+  const double global_status =
+      Utilities::MPI::min (std::isnan (status) ? -1. : status, comm);
+  if (!(global_status > 0))
+    report_failure (local_min_det);
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::report_failure (const double local_min_det) const
+{
+  std::ostringstream where;
+  if (!(local_min_det > 0))
+  {
+    // Find the element: recompute det F cell by cell.
+    FEValues<dim> fe_values (
+        mapping, fe, QGauss<dim> (parameters.degree + 1), update_gradients);
+    const FEValuesExtractors::Vector displacement (0);
+    std::vector<Tensor<2, dim>>      grad (fe_values.n_quadrature_points);
+    for (const auto &cell : dof_handler.active_cell_iterators ())
+      if (cell->is_locally_owned ())
+      {
+        fe_values.reinit (cell);
+        fe_values[displacement].get_function_gradients (u, grad);
+        for (const auto &g : grad)
+        {
+          const double det = determinant (unit_symmetric_tensor<dim> () + g);
+          if (!(det > 0))
+          {
+            where << "element " << cell->id () << " of particle "
+                  << cell->material_id () << " at reference position ("
+                  << cell->center () << ") has det F = " << det
+                  << (std::isnan (det) ? " (NaN)" : " (inverted)");
+            break;
+          }
+        }
+        if (!where.str ().empty ())
+          break;
+      }
+    if (where.str ().empty ())
+      where << "NaN in the nodal forces";
+  }
+  const auto         all = Utilities::MPI::all_gather (comm, where.str ());
+  std::ostringstream message;
+  message << "the solid lost stability at step " << step_count
+          << ", t = " << current_time << " s: ";
+  bool first = true;
+  for (const auto &w : all)
+    if (!w.empty ())
+    {
+      message << (first ? "" : "; ") << w;
+      first = false;
+    }
+  if (first)
+    message << "a value became NaN";
+  message << ". Reduce 'Time step safety factor' (subsection Solid) or the "
+             "impact speed, or refine the mesh.";
+  AssertThrow (false, ExcSolverFailure (message.str ()));
+}
+
+template <int dim>
+std::vector<ParticleState<dim>>
+ExplicitSolid<dim>::particle_states () const
+{
+  // Per particle: M, sum m x (3), sum m v (3), KE, sum m x cross v (3),
+  // sum m x (x) x (6), internal energy.
+  constexpr unsigned int n_sums = 18;
+  const unsigned int     np     = particles.size ();
+  std::vector<double>    sums (n_sums * np, 0.);
+  const double          *uu = u.begin ();
+  const double          *vv = v.begin ();
+  const double          *mm = mass.begin ();
+  for (unsigned int n = 0; n < node_dofs.size (); ++n)
+  {
+    double      *s    = &sums[n_sums * node_particle[n]];
+    const double m    = mm[node_dofs[n][0]];
+    double       x[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      x[d] = node_position[n][d] + uu[node_dofs[n][d]];
+      w[d] = vv[node_dofs[n][d]];
+    }
+    s[0] += m;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      s[1 + d] += m * x[d];
+      s[4 + d] += m * w[d];
+      s[7] += 0.5 * m * w[d] * w[d];
+    }
+    s[8] += m * (x[1] * w[2] - x[2] * w[1]);
+    s[9] += m * (x[2] * w[0] - x[0] * w[2]);
+    s[10] += m * (x[0] * w[1] - x[1] * w[0]);
+    s[11] += m * x[0] * x[0];
+    s[12] += m * x[1] * x[1];
+    s[13] += m * x[2] * x[2];
+    s[14] += m * x[0] * x[1];
+    s[15] += m * x[1] * x[2];
+    s[16] += m * x[0] * x[2];
+  }
+  for (unsigned int p = 0; p < np; ++p)
+    sums[n_sums * p + 17] = internal_energy_local[p];
+  Utilities::MPI::sum (sums, comm, sums);
+
+  std::vector<ParticleState<dim>> states (np);
+  for (unsigned int p = 0; p < np; ++p)
+  {
+    const double *s     = &sums[n_sums * p];
+    auto         &state = states[p];
+    state.mass          = s[0];
+    Tensor<1, 3> xc, vc;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      xc[d] = s[1 + d] / s[0];
+      vc[d] = s[4 + d] / s[0];
+    }
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      state.centroid[d] = xc[d];
+      state.velocity[d] = vc[d];
+    }
+    state.kinetic_energy  = s[7];
+    state.internal_energy = s[17];
+    for (unsigned int d = 0; d < 3; ++d)
+      state.angular_momentum[d] = s[8 + d];
+    // About the centroid: H_c = H - M xc x vc, I_c = I - M (|xc|^2 1 - xc xc).
+    const Tensor<1, 3> Hc =
+        state.angular_momentum - s[0] * cross_product_3d (xc, vc);
+    SymmetricTensor<2, 3> second; // sum m (x - xc)(x - xc)
+    second[0][0] = s[11] - s[0] * xc[0] * xc[0];
+    second[1][1] = s[12] - s[0] * xc[1] * xc[1];
+    second[2][2] = s[13] - s[0] * xc[2] * xc[2];
+    second[0][1] = s[14] - s[0] * xc[0] * xc[1];
+    second[1][2] = s[15] - s[0] * xc[1] * xc[2];
+    second[0][2] = s[16] - s[0] * xc[0] * xc[2];
+    if (dim == 2)
+      state.angular_velocity[2] = Hc[2] / (second[0][0] + second[1][1]);
+    else
+    {
+      const SymmetricTensor<2, 3> inertia =
+          trace (second) * unit_symmetric_tensor<3> () - second;
+      state.angular_velocity = invert (inertia) * Hc;
+    }
+  }
+  return states;
+}
+
+namespace
+{
+template <int dim>
+double
+von_mises (const double *s, const unsigned int stride)
+{
+  const double xx = s[0], yy = s[stride], zz = s[2 * stride];
+  const double xy    = s[3 * stride];
+  double       shear = xy * xy;
+  if (dim == 3)
+    shear += s[4 * stride] * s[4 * stride] + s[5 * stride] * s[5 * stride];
+  return std::sqrt (0.5 * ((xx - yy) * (xx - yy) + (yy - zz) * (yy - zz) +
+                           (zz - xx) * (zz - xx)) +
+                    3. * shear);
+}
+} // namespace
+
+template <int dim>
+double
+ExplicitSolid<dim>::max_von_mises_stress () const
+{
+  constexpr unsigned int W      = kernel::simd_width;
+  const unsigned int     ns     = elements.n_stress;
+  double                 result = 0;
+  for (unsigned int b = 0; b < elements.n_batches; ++b)
+    for (unsigned int q = 0; q < elements.n_q_points; ++q)
+      for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
+        result = std::max (
+            result,
+            von_mises<dim> (
+                &stress[((std::size_t (b) * elements.n_q_points + q) * ns) * W +
+                        l],
+                W));
+  return Utilities::MPI::max (result, comm);
+}
+
+template <int dim>
+std::string
+ExplicitSolid<dim>::write_fields (const std::string &directory,
+                                  const unsigned int index) const
+{
+  constexpr unsigned int      W       = kernel::simd_width;
+  const unsigned int          ns      = elements.n_stress;
+  const unsigned int          nq      = elements.n_q_points;
+  const unsigned int          n_cells = triangulation.n_active_cells ();
+  std::vector<Vector<double>> cell_stress (ns, Vector<double> (n_cells));
+  Vector<double>              cell_von_mises (n_cells), cell_particle (n_cells);
+  for (unsigned int b = 0; b < elements.n_batches; ++b)
+    for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
+    {
+      const auto        &cell  = batch_cells[std::size_t (b) * W + l];
+      const unsigned int c     = cell->active_cell_index ();
+      double             total = 0;
+      for (unsigned int q = 0; q < nq; ++q)
+      {
+        const std::size_t qp  = std::size_t (b) * nq + q;
+        const double      jxw = elements.jxw[qp * W + l];
+        total += jxw;
+        for (unsigned int i = 0; i < ns; ++i)
+          cell_stress[i][c] += jxw * stress[(qp * ns + i) * W + l];
+        cell_von_mises[c] += jxw * von_mises<dim> (&stress[qp * ns * W + l], W);
+      }
+      for (unsigned int i = 0; i < ns; ++i)
+        cell_stress[i][c] /= total;
+      cell_von_mises[c] /= total;
+      cell_particle[c] = cell->material_id ();
+    }
+
+  VectorType u_out (u), v_out (v);
+  u_out.update_ghost_values ();
+  v_out.update_ghost_values ();
+  distribute_constraints (u_out);
+  distribute_constraints (v_out);
+
+  DataOut<dim> data_out;
+  data_out.attach_dof_handler (dof_handler);
+  const std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      vector_field (dim,
+                    DataComponentInterpretation::component_is_part_of_vector);
+  data_out.add_data_vector (u_out,
+                            std::vector<std::string> (dim, "displacement"),
+                            DataOut<dim>::type_dof_data,
+                            vector_field);
+  data_out.add_data_vector (v_out,
+                            std::vector<std::string> (dim, "velocity"),
+                            DataOut<dim>::type_dof_data,
+                            vector_field);
+  const std::vector<std::string> names =
+      dim == 2 ? std::vector<std::string>{"stress_xx",
+                                          "stress_yy",
+                                          "stress_zz",
+                                          "stress_xy"}
+               : std::vector<std::string>{"stress_xx",
+                                          "stress_yy",
+                                          "stress_zz",
+                                          "stress_xy",
+                                          "stress_yz",
+                                          "stress_xz"};
+  for (unsigned int i = 0; i < ns; ++i)
+    data_out.add_data_vector (
+        cell_stress[i], names[i], DataOut<dim>::type_cell_data);
+  data_out.add_data_vector (
+      cell_von_mises, "von_mises_stress", DataOut<dim>::type_cell_data);
+  data_out.add_data_vector (
+      cell_particle, "particle_id", DataOut<dim>::type_cell_data);
+  data_out.build_patches (mapping, parameters.degree);
+  return data_out.write_vtu_with_pvtu_record (
+      directory + "/", "solid", index, comm, 4);
+}
+
+template class ExplicitSolid<2>;
+template class ExplicitSolid<3>;
 } // namespace ricochet

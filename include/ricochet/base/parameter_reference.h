@@ -7,13 +7,14 @@
 
 namespace ricochet
 {
-  /**
-   * Prints every declared entry in .prm form: the documentation, then the
-   * default and the allowed values as comments, then `set Entry = default`.
-   * The output is a valid parameter file (doc/parameters.md is made from it).
-   */
-  void
-  print_parameter_reference(const dealii::ParameterHandler &prm, std::ostream &out);
+/**
+ * Prints every declared entry in .prm form: the documentation, then the
+ * default and the allowed values as comments, then `set Entry = default`.
+ * The output is a valid parameter file (doc/parameters.md is made from it).
+ */
+void
+print_parameter_reference (const dealii::ParameterHandler &prm,
+                           std::ostream                   &out);
 } // namespace ricochet
 
 #endif

@@ -6,31 +6,31 @@
 
 namespace ricochet
 {
-  /**
-   * Prints a progress line (step, t, dt, percent done, estimated time left)
-   * at most every `interval` seconds of wall time. Only the stream given is
-   * written, so pass a null stream on ranks other than 0.
-   */
-  class ProgressReporter
-  {
-  public:
-    ProgressReporter(std::ostream &out, double interval_seconds);
+/**
+ * Prints a progress line (step, t, dt, percent done, estimated time left)
+ * at most every `interval` seconds of wall time. Only the stream given is
+ * written, so pass a null stream on ranks other than 0.
+ */
+class ProgressReporter
+{
+public:
+  ProgressReporter (std::ostream &out, double interval_seconds);
 
-    /// Call once per step; prints only when the interval has passed.
-    void
-    update(unsigned long step, double time, double dt, double end_time);
+  /// Call once per step; prints only when the interval has passed.
+  void
+  update (unsigned long step, double time, double dt, double end_time);
 
-    /// Wall time since construction in seconds.
-    double
-    elapsed() const;
+  /// Wall time since construction in seconds.
+  double
+  elapsed () const;
 
-  private:
-    using Clock = std::chrono::steady_clock;
-    std::ostream     &out;
-    double            interval;
-    Clock::time_point start;
-    Clock::time_point last;
-  };
+private:
+  using Clock = std::chrono::steady_clock;
+  std::ostream     &out;
+  double            interval;
+  Clock::time_point start;
+  Clock::time_point last;
+};
 } // namespace ricochet
 
 #endif

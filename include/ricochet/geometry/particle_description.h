@@ -9,44 +9,43 @@
 
 namespace ricochet
 {
-  /**
-   * What the .prm says about one particle: its shape and mesh, where it is,
-   * how it moves at t = 0 and which material it is made of.
-   */
-  template <int dim>
-  struct ParticleDescription
+/**
+ * What the .prm says about one particle: its shape and mesh, where it is,
+ * how it moves at t = 0 and which material it is made of.
+ */
+template <int dim> struct ParticleDescription
+{
+  enum class Shape
   {
-    enum class Shape
-    {
-      ball,     ///< disk in 2D, sphere in 3D
-      mesh_file ///< a Gmsh .msh file in the particle's own frame
-    };
-
-    Shape                  shape  = Shape::ball;
-    double                 radius = 1e-3;
-    std::string            mesh_file;
-    dealii::Point<dim>     center;
-    dealii::Tensor<1, dim> velocity;
-    /// Angular velocity; in 2D only the z component is used.
-    dealii::Tensor<1, 3> angular_velocity;
-    std::string          material;
-    unsigned int         global_refinement       = 2;
-    unsigned int         local_refinement_levels = 0;
-    dealii::Tensor<1, dim> local_refinement_direction;
-    double                 local_refinement_radius = 0.3;
-
-    static void
-    declare_parameters(dealii::ParameterHandler &prm);
-
-    /// Reads the current subsection; `where` names it in error messages.
-    void
-    parse_parameters(const dealii::ParameterHandler &prm,
-                     const std::string              &where);
-
-    /// Rigid-body velocity v0 + omega x (x - center) at a point.
-    dealii::Tensor<1, dim>
-    rigid_velocity(const dealii::Point<dim> &x) const;
+    ball,     ///< disk in 2D, sphere in 3D
+    mesh_file ///< a Gmsh .msh file in the particle's own frame
   };
+
+  Shape                  shape  = Shape::ball;
+  double                 radius = 1e-3;
+  std::string            mesh_file;
+  dealii::Point<dim>     center;
+  dealii::Tensor<1, dim> velocity;
+  /// Angular velocity; in 2D only the z component is used.
+  dealii::Tensor<1, 3>   angular_velocity;
+  std::string            material;
+  unsigned int           global_refinement       = 2;
+  unsigned int           local_refinement_levels = 0;
+  dealii::Tensor<1, dim> local_refinement_direction;
+  double                 local_refinement_radius = 0.3;
+
+  static void
+  declare_parameters (dealii::ParameterHandler &prm);
+
+  /// Reads the current subsection; `where` names it in error messages.
+  void
+  parse_parameters (const dealii::ParameterHandler &prm,
+                    const std::string              &where);
+
+  /// Rigid-body velocity v0 + omega x (x - center) at a point.
+  dealii::Tensor<1, dim>
+  rigid_velocity (const dealii::Point<dim> &x) const;
+};
 } // namespace ricochet
 
 #endif

@@ -7,42 +7,42 @@
 
 namespace ricochet
 {
-  /**
-   * Isotropic linear (hypo)elastic material data: density, Young's modulus
-   * and Poisson's ratio, with the derived Lamé constants and wave speeds.
-   */
-  struct ElasticMaterial
+/**
+ * Isotropic linear (hypo)elastic material data: density, Young's modulus
+ * and Poisson's ratio, with the derived Lamé constants and wave speeds.
+ */
+struct ElasticMaterial
+{
+  std::string name;
+  double      density        = 7850.;
+  double      youngs_modulus = 200e9;
+  double      poissons_ratio = 0.3;
+
+  static void
+  declare_parameters (dealii::ParameterHandler &prm);
+
+  /// Reads the entries of the current subsection; `where` names it.
+  void
+  parse_parameters (const dealii::ParameterHandler &prm,
+                    const std::string              &where);
+
+  double
+  lame_lambda () const
   {
-    std::string name;
-    double      density         = 7850.;
-    double      youngs_modulus  = 200e9;
-    double      poissons_ratio  = 0.3;
+    return youngs_modulus * poissons_ratio /
+           ((1. + poissons_ratio) * (1. - 2. * poissons_ratio));
+  }
 
-    static void
-    declare_parameters(dealii::ParameterHandler &prm);
+  double
+  shear_modulus () const
+  {
+    return youngs_modulus / (2. * (1. + poissons_ratio));
+  }
 
-    /// Reads the entries of the current subsection; `where` names it.
-    void
-    parse_parameters(const dealii::ParameterHandler &prm,
-                     const std::string              &where);
-
-    double
-    lame_lambda() const
-    {
-      return youngs_modulus * poissons_ratio /
-             ((1. + poissons_ratio) * (1. - 2. * poissons_ratio));
-    }
-
-    double
-    shear_modulus() const
-    {
-      return youngs_modulus / (2. * (1. + poissons_ratio));
-    }
-
-    /// Dilatational (P) wave speed sqrt((lambda + 2 mu) / rho).
-    double
-    p_wave_speed() const;
-  };
+  /// Dilatational (P) wave speed sqrt((lambda + 2 mu) / rho).
+  double
+  p_wave_speed () const;
+};
 } // namespace ricochet
 
 #endif

@@ -8,47 +8,47 @@
 
 namespace ricochet
 {
-  /**
-   * The parts of a parameter file that decide which entries exist: the
-   * dimension, the number of particles and the material names. Read in a
-   * first, tolerant pass; the second pass then declares exactly these
-   * subsections and parses the file strictly.
-   */
-  struct InputLayout
-  {
-    unsigned int             dimension   = 3;
-    unsigned int             n_particles = 1;
-    std::vector<std::string> material_names{"steel"};
-  };
+/**
+ * The parts of a parameter file that decide which entries exist: the
+ * dimension, the number of particles and the material names. Read in a
+ * first, tolerant pass; the second pass then declares exactly these
+ * subsections and parses the file strictly.
+ */
+struct InputLayout
+{
+  unsigned int             dimension   = 3;
+  unsigned int             n_particles = 1;
+  std::vector<std::string> material_names{"steel"};
+};
 
-  /// First pass: reads only the layout entries, ignores everything else.
-  InputLayout
-  read_input_layout(const std::string &filename);
+/// First pass: reads only the layout entries, ignores everything else.
+InputLayout
+read_input_layout (const std::string &filename);
 
-  /// Declares every entry of a study with this layout.
+/// Declares every entry of a study with this layout.
+void
+declare_parameters (dealii::ParameterHandler &prm, const InputLayout &layout);
+
+/// Second pass: parses the file strictly (unknown entries and wrong types
+/// are errors).
+void
+parse_input_file (dealii::ParameterHandler &prm, const std::string &filename);
+
+/// Simulation-wide controls (subsection Simulation).
+struct SimulationParameters
+{
+  unsigned int dimension             = 3;
+  double       end_time              = 1e-6;
+  std::string  output_directory      = "output";
+  unsigned int field_output_interval = 0;
+  unsigned int time_series_interval  = 10;
+  double       progress_interval     = 5.;
+
+  static void
+  declare_parameters (dealii::ParameterHandler &prm);
   void
-  declare_parameters(dealii::ParameterHandler &prm, const InputLayout &layout);
-
-  /// Second pass: parses the file strictly (unknown entries and wrong types
-  /// are errors).
-  void
-  parse_input_file(dealii::ParameterHandler &prm, const std::string &filename);
-
-  /// Simulation-wide controls (subsection Simulation).
-  struct SimulationParameters
-  {
-    unsigned int dimension = 3;
-    double       end_time  = 1e-6;
-    std::string  output_directory = "output";
-    unsigned int field_output_interval      = 0;
-    unsigned int time_series_interval       = 10;
-    double       progress_interval          = 5.;
-
-    static void
-    declare_parameters(dealii::ParameterHandler &prm);
-    void
-    parse_parameters(dealii::ParameterHandler &prm);
-  };
+  parse_parameters (dealii::ParameterHandler &prm);
+};
 } // namespace ricochet
 
 #endif

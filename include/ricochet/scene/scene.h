@@ -14,43 +14,45 @@
 
 namespace ricochet
 {
-  /**
-   * One study: reads and validates the whole parameter file in the
-   * constructor (no work is done on bad input), builds the modules the scene
-   * needs and runs the time loop in run().
-   */
-  template <int dim>
-  class Scene
+/**
+ * One study: reads and validates the whole parameter file in the
+ * constructor (no work is done on bad input), builds the modules the scene
+ * needs and runs the time loop in run().
+ */
+template <int dim> class Scene
+{
+public:
+  Scene (MPI_Comm                  comm,
+         dealii::ParameterHandler &prm,
+         const InputLayout        &layout);
+
+  /// Runs the study; writes summary.json, timeseries.csv and fields.
+  void
+  run ();
+
+  /// Access for tests that drive a scene directly.
+  ExplicitSolid<dim> &
+  solid_model ()
   {
-  public:
-    Scene(MPI_Comm comm, dealii::ParameterHandler &prm, const InputLayout &layout);
+    return *solid;
+  }
 
-    /// Runs the study; writes summary.json, timeseries.csv and fields.
-    void
-    run();
+private:
+  std::vector<std::string>
+  time_series_columns () const;
+  std::vector<double>
+  time_series_row (const std::vector<ParticleState<dim>> &states,
+                   double                                 dt) const;
 
-    /// Access for tests that drive a scene directly.
-    ExplicitSolid<dim> &
-    solid_model()
-    {
-      return *solid;
-    }
-
-  private:
-    std::vector<std::string>
-    time_series_columns() const;
-    std::vector<double>
-    time_series_row(const std::vector<ParticleState<dim>> &states, double dt) const;
-
-    MPI_Comm                              comm;
-    dealii::ConditionalOStream            pcout;
-    SimulationParameters                  simulation;
-    typename ExplicitSolid<dim>::Parameters solid_parameters;
-    std::vector<ParticleDescription<dim>> particles;
-    std::vector<ElasticMaterial>          particle_materials;
-    std::unique_ptr<ExplicitSolid<dim>>   solid;
-    double                                initial_energy = 0;
-  };
+  MPI_Comm                                comm;
+  dealii::ConditionalOStream              pcout;
+  SimulationParameters                    simulation;
+  typename ExplicitSolid<dim>::Parameters solid_parameters;
+  std::vector<ParticleDescription<dim>>   particles;
+  std::vector<ElasticMaterial>            particle_materials;
+  std::unique_ptr<ExplicitSolid<dim>>     solid;
+  double                                  initial_energy = 0;
+};
 } // namespace ricochet
 
 #endif

@@ -22,255 +22,253 @@
 
 namespace ricochet
 {
-  /// Rigid-body summary of one particle at one instant (SI units).
-  template <int dim>
-  struct ParticleState
-  {
-    double                 mass = 0;
-    dealii::Point<dim>     centroid;
-    dealii::Tensor<1, dim> velocity;
-    /// Angular velocity I^{-1} H about the centroid (2D: z only).
-    dealii::Tensor<1, 3> angular_velocity;
-    /// Angular momentum about the origin (2D: z only).
-    dealii::Tensor<1, 3> angular_momentum;
-    double               kinetic_energy  = 0;
-    double               internal_energy = 0;
-  };
+/// Rigid-body summary of one particle at one instant (SI units).
+template <int dim> struct ParticleState
+{
+  double                 mass = 0;
+  dealii::Point<dim>     centroid;
+  dealii::Tensor<1, dim> velocity;
+  /// Angular velocity I^{-1} H about the centroid (2D: z only).
+  dealii::Tensor<1, 3> angular_velocity;
+  /// Angular momentum about the origin (2D: z only).
+  dealii::Tensor<1, 3> angular_momentum;
+  double               kinetic_energy  = 0;
+  double               internal_energy = 0;
+};
 
-  /// What limits the explicit time step, for the start-up report.
-  template <int dim>
-  struct TimeStepReport
-  {
-    double             critical_step = 0; ///< 2 / omega_max
-    double             omega_max     = 0; ///< largest element eigenfrequency
-    double             safety_factor = 0;
-    unsigned int       particle      = 0; ///< particle of the limiting element
-    dealii::Point<dim> location;         ///< its center
-    double             min_vertex_distance = 0;
-    double             wave_speed          = 0;
+/// What limits the explicit time step, for the start-up report.
+template <int dim> struct TimeStepReport
+{
+  double             critical_step = 0; ///< 2 / omega_max
+  double             omega_max     = 0; ///< largest element eigenfrequency
+  double             safety_factor = 0;
+  unsigned int       particle      = 0; ///< particle of the limiting element
+  dealii::Point<dim> location;          ///< its center
+  double             min_vertex_distance = 0;
+  double             wave_speed          = 0;
 
-    double
-    step() const
-    {
-      return safety_factor * critical_step;
-    }
+  double
+  step () const
+  {
+    return safety_factor * critical_step;
+  }
+};
+
+/**
+ * All finite-element particles of a scene, moved by explicit dynamics.
+ *
+ * Total Lagrangian on the reference mesh; the Cauchy stress is updated with
+ * the Jaumann rate (Hughes–Winget) from L = dF/dt F^{-1}; nodal forces come
+ * from P = J sigma F^{-T}. Velocity Verlet (central difference) with a
+ * lumped mass from Gauss–Lobatto quadrature. All particles are pieces of one
+ * distributed triangulation; cell material id = particle id.
+ */
+template <int dim> class ExplicitSolid
+{
+public:
+  struct Parameters
+  {
+    unsigned int degree        = 1;
+    double       safety_factor = 0.8;
+
+    static void
+    declare_parameters (dealii::ParameterHandler &prm);
+    void
+    parse_parameters (const dealii::ParameterHandler &prm);
   };
 
   /**
-   * All finite-element particles of a scene, moved by explicit dynamics.
-   *
-   * Total Lagrangian on the reference mesh; the Cauchy stress is updated with
-   * the Jaumann rate (Hughes–Winget) from L = dF/dt F^{-1}; nodal forces come
-   * from P = J sigma F^{-T}. Velocity Verlet (central difference) with a
-   * lumped mass from Gauss–Lobatto quadrature. All particles are pieces of one
-   * distributed triangulation; cell material id = particle id.
+   * @param materials one entry per particle (the particle's material).
    */
-  template <int dim>
-  class ExplicitSolid
+  ExplicitSolid (MPI_Comm                                     comm,
+                 const Parameters                            &parameters,
+                 const std::vector<ParticleDescription<dim>> &particles,
+                 const std::vector<ElasticMaterial>          &materials);
+
+  /// Mesh, dofs, lumped mass, flat kernel data; velocities from the
+  /// particles' rigid motion.
+  void
+  setup ();
+
+  /// Overwrites the velocity with a field (for tests and special studies).
+  void
+  set_velocity (const dealii::Function<dim> &velocity);
+
+  /// The stable step from the largest element eigenfrequency.
+  TimeStepReport<dim>
+  compute_time_step () const;
+
+  /// One velocity-Verlet step of size dt. Throws ExcSolverFailure when an
+  /// element inverts or a value becomes NaN.
+  void
+  step (double dt);
+
+  /// Per-particle rigid-body state and energies (collective).
+  std::vector<ParticleState<dim>>
+  particle_states () const;
+
+  /// Writes VTU/PVTU of displacement, velocity, stress, von Mises stress and
+  /// particle id; returns the name of the .pvtu record (collective).
+  std::string
+  write_fields (const std::string &directory, unsigned int index) const;
+
+  /// Largest von Mises stress over all quadrature points (collective).
+  double
+  max_von_mises_stress () const;
+
+  double
+  time () const
   {
-  public:
-    struct Parameters
-    {
-      unsigned int degree        = 1;
-      double       safety_factor = 0.8;
+    return current_time;
+  }
 
-      static void
-      declare_parameters(dealii::ParameterHandler &prm);
-      void
-      parse_parameters(const dealii::ParameterHandler &prm);
-    };
+  unsigned long
+  n_steps () const
+  {
+    return step_count;
+  }
 
-    /**
-     * @param materials one entry per particle (the particle's material).
-     */
-    ExplicitSolid(MPI_Comm                                     comm,
-                  const Parameters                            &parameters,
-                  const std::vector<ParticleDescription<dim>> &particles,
-                  const std::vector<ElasticMaterial>          &materials);
+  dealii::types::global_cell_index
+  n_cells () const
+  {
+    return triangulation.n_global_active_cells ();
+  }
 
-    /// Mesh, dofs, lumped mass, flat kernel data; velocities from the
-    /// particles' rigid motion.
-    void
-    setup();
+  dealii::types::global_dof_index
+  n_dofs () const
+  {
+    return dof_handler.n_dofs ();
+  }
 
-    /// Overwrites the velocity with a field (for tests and special studies).
-    void
-    set_velocity(const dealii::Function<dim> &velocity);
+  unsigned int
+  n_particles () const
+  {
+    return particles.size ();
+  }
 
-    /// The stable step from the largest element eigenfrequency.
-    TimeStepReport<dim>
-    compute_time_step() const;
+  const dealii::parallel::distributed::Triangulation<dim> &
+  get_triangulation () const
+  {
+    return triangulation;
+  }
 
-    /// One velocity-Verlet step of size dt. Throws ExcSolverFailure when an
-    /// element inverts or a value becomes NaN.
-    void
-    step(double dt);
+  const dealii::DoFHandler<dim> &
+  get_dof_handler () const
+  {
+    return dof_handler;
+  }
 
-    /// Per-particle rigid-body state and energies (collective).
-    std::vector<ParticleState<dim>>
-    particle_states() const;
+  const dealii::Mapping<dim> &
+  get_mapping () const
+  {
+    return mapping;
+  }
 
-    /// Writes VTU/PVTU of displacement, velocity, stress, von Mises stress and
-    /// particle id; returns the name of the .pvtu record (collective).
-    std::string
-    write_fields(const std::string &directory, unsigned int index) const;
+  const dealii::LinearAlgebra::distributed::Vector<double> &
+  displacement () const
+  {
+    return u;
+  }
 
-    /// Largest von Mises stress over all quadrature points (collective).
-    double
-    max_von_mises_stress() const;
+  const dealii::LinearAlgebra::distributed::Vector<double> &
+  velocity () const
+  {
+    return v;
+  }
 
-    double
-    time() const
-    {
-      return current_time;
-    }
+  /// The flat element data the kernel runs on (for tests and benchmarks).
+  const kernel::ElementData &
+  element_data () const
+  {
+    return elements;
+  }
 
-    unsigned long
-    n_steps() const
-    {
-      return step_count;
-    }
+  /// Cells behind each kernel lane (end() for padding lanes).
+  const std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator> &
+  lane_cells () const
+  {
+    return batch_cells;
+  }
 
-    dealii::types::global_cell_index
-    n_cells() const
-    {
-      return triangulation.n_global_active_cells();
-    }
+  /// Stress at quadrature points, layout [batch][q][component][lane].
+  const std::vector<double> &
+  quadrature_stress () const
+  {
+    return stress;
+  }
 
-    dealii::types::global_dof_index
-    n_dofs() const
-    {
-      return dof_handler.n_dofs();
-    }
+  /// Cost split of the last steps, for the benchmark.
+  double
+  kernel_seconds () const
+  {
+    return kernel_time;
+  }
 
-    unsigned int
-    n_particles() const
-    {
-      return particles.size();
-    }
+private:
+  using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
 
-    const dealii::parallel::distributed::Triangulation<dim> &
-    get_triangulation() const
-    {
-      return triangulation;
-    }
+  void
+  setup_constraint_tables ();
+  void
+  setup_reference_geometry ();
+  void
+  setup_kernel_data ();
+  void
+  setup_mass ();
+  void
+  setup_node_tables ();
+  void
+  distribute_constraints (VectorType &vector) const;
+  void
+  condense (VectorType &vector) const;
+  void
+  report_failure (double min_det) const;
 
-    const dealii::DoFHandler<dim> &
-    get_dof_handler() const
-    {
-      return dof_handler;
-    }
+  MPI_Comm                                          comm;
+  Parameters                                        parameters;
+  std::vector<ParticleDescription<dim>>             particles;
+  std::vector<ElasticMaterial>                      materials;
+  dealii::parallel::distributed::Triangulation<dim> triangulation;
+  dealii::FESystem<dim>                             fe;
+  // Reference geometry of degree p from the manifolds, cached once.
+  dealii::MappingQCache<dim>        mapping;
+  dealii::DoFHandler<dim>           dof_handler;
+  dealii::IndexSet                  owned_dofs;
+  dealii::AffineConstraints<double> constraints;
 
-    const dealii::Mapping<dim> &
-    get_mapping() const
-    {
-      return mapping;
-    }
+  VectorType u, v, force, mass, inverse_mass;
 
-    const dealii::LinearAlgebra::distributed::Vector<double> &
-    displacement() const
-    {
-      return u;
-    }
+  // Hanging-node constraints on local storage: slave[i] =
+  // sum_j weight[j] * value[master[j]], j in [master_start[i],
+  // master_start[i+1]).
+  std::vector<unsigned int> slave_index, master_start, master_index;
+  std::vector<double>       master_weight;
 
-    const dealii::LinearAlgebra::distributed::Vector<double> &
-    velocity() const
-    {
-      return v;
-    }
+  kernel::ElementData elements;
+  std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator>
+                      batch_cells;
+  std::vector<double> stress;
+  std::vector<double> min_det_per_lane;
 
-    /// The flat element data the kernel runs on (for tests and benchmarks).
-    const kernel::ElementData &
-    element_data() const
-    {
-      return elements;
-    }
+  // Owned nodes: local index of each component, reference position, particle.
+  std::vector<std::array<unsigned int, dim>> node_dofs;
+  std::vector<dealii::Point<dim>>            node_position;
+  std::vector<unsigned int>                  node_particle;
 
-    /// Cells behind each kernel lane (end() for padding lanes).
-    const std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator> &
-    lane_cells() const
-    {
-      return batch_cells;
-    }
-
-    /// Stress at quadrature points, layout [batch][q][component][lane].
-    const std::vector<double> &
-    quadrature_stress() const
-    {
-      return stress;
-    }
-
-    /// Cost split of the last steps, for the benchmark.
-    double
-    kernel_seconds() const
-    {
-      return kernel_time;
-    }
-
-  private:
-    using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
-
-    void
-    setup_constraint_tables();
-    void
-    setup_reference_geometry();
-    void
-    setup_kernel_data();
-    void
-    setup_mass();
-    void
-    setup_node_tables();
-    void
-    distribute_constraints(VectorType &vector) const;
-    void
-    condense(VectorType &vector) const;
-    void
-    report_failure(double min_det) const;
-
-    MPI_Comm                                      comm;
-    Parameters                                    parameters;
-    std::vector<ParticleDescription<dim>>         particles;
-    std::vector<ElasticMaterial>                  materials;
-    dealii::parallel::distributed::Triangulation<dim> triangulation;
-    dealii::FESystem<dim>                         fe;
-    // Reference geometry of degree p from the manifolds, cached once.
-    dealii::MappingQCache<dim>                    mapping;
-    dealii::DoFHandler<dim>                       dof_handler;
-    dealii::IndexSet                              owned_dofs;
-    dealii::AffineConstraints<double>             constraints;
-
-    VectorType u, v, force, mass, inverse_mass;
-
-    // Hanging-node constraints on local storage: slave[i] =
-    // sum_j weight[j] * value[master[j]], j in [master_start[i],
-    // master_start[i+1]).
-    std::vector<unsigned int> slave_index, master_start, master_index;
-    std::vector<double>       master_weight;
-
-    kernel::ElementData                                                elements;
-    std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator> batch_cells;
-    std::vector<double> stress;
-    std::vector<double> min_det_per_lane;
-
-    // Owned nodes: local index of each component, reference position, particle.
-    std::vector<std::array<unsigned int, dim>> node_dofs;
-    std::vector<dealii::Point<dim>>            node_position;
-    std::vector<unsigned int>                  node_particle;
-
-    // Owned local dof ranges [begin, end) belonging to one particle.
-    struct DofRun
-    {
-      unsigned int begin, end, particle;
-    };
-    std::vector<DofRun> dof_runs;
-
-    // Work of the internal forces, accumulated on this rank per particle.
-    std::vector<double> internal_energy_local;
-
-    double        current_time = 0;
-    unsigned long step_count   = 0;
-    double        kernel_time  = 0;
+  // Owned local dof ranges [begin, end) belonging to one particle.
+  struct DofRun
+  {
+    unsigned int begin, end, particle;
   };
+  std::vector<DofRun> dof_runs;
+
+  // Work of the internal forces, accumulated on this rank per particle.
+  std::vector<double> internal_energy_local;
+
+  double        current_time = 0;
+  unsigned long step_count   = 0;
+  double        kernel_time  = 0;
+};
 } // namespace ricochet
 
 #endif

@@ -5,72 +5,72 @@
 
 namespace ricochet
 {
-  /**
-   * The solid's hot loop: internal forces and the objective stress update of
-   * all locally owned cells, over flat structure-of-arrays data prepared once
-   * from deal.II's mesh and dofs (total Lagrangian: the reference geometry
-   * never changes). Cells are processed in batches of `simd_width` lanes so
-   * that the compiler vectorises across cells. This header is deal.II-free
-   * because its source is compiled with -O3 -march=native.
-   */
-  namespace kernel
+/**
+ * The solid's hot loop: internal forces and the objective stress update of
+ * all locally owned cells, over flat structure-of-arrays data prepared once
+ * from deal.II's mesh and dofs (total Lagrangian: the reference geometry
+ * never changes). Cells are processed in batches of `simd_width` lanes so
+ * that the compiler vectorises across cells. This header is deal.II-free
+ * because its source is compiled with -O3 -march=native.
+ */
+namespace kernel
+{
+/// Lanes per batch. Fixed (not taken from the compiler flags) so the data
+/// layout is the same in every translation unit.
+constexpr unsigned int simd_width = 8;
+
+struct ElementData
+{
+  unsigned int dim            = 0;
+  unsigned int degree         = 0;
+  unsigned int nodes_per_cell = 0; ///< (degree+1)^dim
+  unsigned int n_q_points     = 0; ///< (degree+1)^dim Gauss points
+  unsigned int n_batches      = 0;
+  unsigned int n_stress       = 0; ///< 4 (2D plane strain) or 6 (3D)
+
+  /// [batch][component][node][lane]: index into the local (owned + ghost)
+  /// storage of the displacement, velocity and force vectors.
+  std::vector<unsigned int> dof_index;
+  /// [batch][q][k*dim+i][lane]: inverse reference Jacobian dxi_k/dX_i.
+  std::vector<double> inverse_jacobian;
+  /// [batch][q][lane]: quadrature weight times reference Jacobian det.
+  std::vector<double> jxw;
+  /// [batch][lane]: Lamé lambda and 2 mu of the cell's material.
+  std::vector<double> lambda;
+  std::vector<double> two_mu;
+  /// [batch]: number of lanes that hold a real cell.
+  std::vector<unsigned int> n_lanes;
+  /// [q][node][k]: reference shape-function gradients dN/dxi_k.
+  std::vector<double> shape_gradients;
+
+  std::size_t
+  stress_size () const
   {
-    /// Lanes per batch. Fixed (not taken from the compiler flags) so the data
-    /// layout is the same in every translation unit.
-    constexpr unsigned int simd_width = 8;
+    return std::size_t (n_batches) * n_q_points * n_stress * simd_width;
+  }
+};
 
-    struct ElementData
-    {
-      unsigned int dim             = 0;
-      unsigned int degree          = 0;
-      unsigned int nodes_per_cell  = 0; ///< (degree+1)^dim
-      unsigned int n_q_points      = 0; ///< (degree+1)^dim Gauss points
-      unsigned int n_batches       = 0;
-      unsigned int n_stress        = 0; ///< 4 (2D plane strain) or 6 (3D)
-
-      /// [batch][component][node][lane]: index into the local (owned + ghost)
-      /// storage of the displacement, velocity and force vectors.
-      std::vector<unsigned int> dof_index;
-      /// [batch][q][k*dim+i][lane]: inverse reference Jacobian dxi_k/dX_i.
-      std::vector<double> inverse_jacobian;
-      /// [batch][q][lane]: quadrature weight times reference Jacobian det.
-      std::vector<double> jxw;
-      /// [batch][lane]: Lamé lambda and 2 mu of the cell's material.
-      std::vector<double> lambda;
-      std::vector<double> two_mu;
-      /// [batch]: number of lanes that hold a real cell.
-      std::vector<unsigned int> n_lanes;
-      /// [q][node][k]: reference shape-function gradients dN/dxi_k.
-      std::vector<double> shape_gradients;
-
-      std::size_t
-      stress_size() const
-      {
-        return std::size_t(n_batches) * n_q_points * n_stress * simd_width;
-      }
-    };
-
-    /**
-     * For every cell: F = I + Grad u at t_{n+1}, L = dF/dt F^{-1} at the
-     * midpoint t_{n+1/2}, Hughes–Winget update of the Cauchy stress at every
-     * quadrature point, then adds the nodal forces -int P : Grad N dV with
-     * P = J sigma F^{-T} to `force`.
-     *
-     * @param u     displacement at t_{n+1} (local storage, ghosts current)
-     * @param v     velocity at t_{n+1/2}
-     * @param dt    t_{n+1} - t_n
-     * @param stress Cauchy stress at quadrature points, updated in place
-     * @param force  nodal forces, added to (not zeroed here)
-     * @return the smallest det F over all quadrature points (inversion check)
-     */
-    double
-    add_internal_forces(const ElementData &data,
-                        const double      *u,
-                        const double      *v,
-                        double             dt,
-                        double            *stress,
-                        double            *force);
-  } // namespace kernel
+/**
+ * For every cell: F = I + Grad u at t_{n+1}, L = dF/dt F^{-1} at the
+ * midpoint t_{n+1/2}, Hughes–Winget update of the Cauchy stress at every
+ * quadrature point, then adds the nodal forces -int P : Grad N dV with
+ * P = J sigma F^{-T} to `force`.
+ *
+ * @param u     displacement at t_{n+1} (local storage, ghosts current)
+ * @param v     velocity at t_{n+1/2}
+ * @param dt    t_{n+1} - t_n
+ * @param stress Cauchy stress at quadrature points, updated in place
+ * @param force  nodal forces, added to (not zeroed here)
+ * @return the smallest det F over all quadrature points (inversion check)
+ */
+double
+add_internal_forces (const ElementData &data,
+                     const double      *u,
+                     const double      *v,
+                     double             dt,
+                     double            *stress,
+                     double            *force);
+} // namespace kernel
 } // namespace ricochet
 
 #endif
