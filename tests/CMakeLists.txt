@@ -53,3 +53,7 @@ add_test(NAME mpi_two_ranks_same_timeseries
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/two_spheres_mpi.prm 2)
 set_tests_properties(mpi_two_ranks_same_timeseries PROPERTIES PROCESSORS 2)
+
+ricochet_cxx_test(gmsh_particle)
+target_compile_definitions(test_gmsh_particle PRIVATE
+                           RICOCHET_TEST_INPUTS="${TEST_DIR}/inputs")
