@@ -107,11 +107,14 @@ add_internal_forces_impl (const ElementData &data,
       for (int a = 0; a < nn; ++a)
       {
         const unsigned int *id = idx + (c * nn + a) * W;
+        double              tu[W], tv[W];
         for (unsigned int l = 0; l < W; ++l)
         {
-          ue[c][a][l] = u[id[l]];
-          ve[c][a][l] = v[id[l]];
+          tu[l] = u[id[l]];
+          tv[l] = v[id[l]];
         }
+        ue[c][a] = load (tu);
+        ve[c][a] = load (tv);
         fe[c][a] = Batch{};
       }
     const Batch lambda = load (&data.lambda[std::size_t (b) * W]);
@@ -216,8 +219,10 @@ add_internal_forces_impl (const ElementData &data,
       for (int a = 0; a < nn; ++a)
       {
         const unsigned int *id = idx + (c * nn + a) * W;
+        double              tf[W];
+        store (tf, fe[c][a]);
         for (unsigned int l = 0; l < n_lanes; ++l)
-          force[id[l]] += fe[c][a][l];
+          force[id[l]] += tf[l];
       }
   }
 
