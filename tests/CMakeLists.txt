@@ -57,3 +57,5 @@ set_tests_properties(mpi_two_ranks_same_timeseries PROPERTIES PROCESSORS 2)
 ricochet_cxx_test(gmsh_particle)
 target_compile_definitions(test_gmsh_particle PRIVATE
                            RICOCHET_TEST_INPUTS="${TEST_DIR}/inputs")
+ricochet_error_test(dimension "s/set Dimension = 2/set Dimension = 4/"
+                    "Simulation.*line 3.*value 4.*Dimension.*2...3")

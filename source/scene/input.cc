@@ -52,7 +52,7 @@ read_input_layout (const std::string &filename)
   }
   ParameterHandler prm;
   declare_layout_entries (prm);
-  prm.parse_input (filename, "", true);
+  parse_input_file (prm, filename, true);
   InputLayout layout;
   prm.enter_subsection ("Simulation");
   layout.dimension = prm.get_integer ("Dimension");
@@ -123,11 +123,13 @@ subsection_at_line (const std::string &filename, const unsigned int line_number)
 } // namespace
 
 void
-parse_input_file (ParameterHandler &prm, const std::string &filename)
+parse_input_file (ParameterHandler  &prm,
+                  const std::string &filename,
+                  const bool         skip_undefined)
 {
   try
   {
-    prm.parse_input (filename, "", false);
+    prm.parse_input (filename, "", skip_undefined);
   }
   catch (const ExceptionBase &e)
   {

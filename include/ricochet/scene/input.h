@@ -29,10 +29,13 @@ read_input_layout (const std::string &filename);
 void
 declare_parameters (dealii::ParameterHandler &prm, const InputLayout &layout);
 
-/// Second pass: parses the file strictly (unknown entries and wrong types
-/// are errors).
+/// Parses the file; unknown entries are errors unless skip_undefined (the
+/// first pass). Wrong types are always errors. Messages name the subsection
+/// and line.
 void
-parse_input_file (dealii::ParameterHandler &prm, const std::string &filename);
+parse_input_file (dealii::ParameterHandler &prm,
+                  const std::string        &filename,
+                  bool                      skip_undefined = false);
 
 /// Simulation-wide controls (subsection Simulation).
 struct SimulationParameters
