@@ -12,12 +12,6 @@ ProgressReporter::ProgressReporter (std::ostream &out,
 {
 }
 
-double
-ProgressReporter::elapsed () const
-{
-  return std::chrono::duration<double> (Clock::now () - start).count ();
-}
-
 void
 ProgressReporter::update (const unsigned long step,
                           const double        time,

@@ -8,6 +8,7 @@
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/tria.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -163,8 +164,8 @@ template <int dim>
 void
 Scene<dim>::run ()
 {
-  ProgressReporter progress (pcout.get_stream (), simulation.progress_interval);
-  const bool       root = Utilities::MPI::this_mpi_process (comm) == 0;
+  const auto wall_start = std::chrono::steady_clock::now ();
+  const bool root       = Utilities::MPI::this_mpi_process (comm) == 0;
   if (root)
     std::filesystem::create_directories (simulation.output_directory);
   MPI_Barrier (comm);
@@ -222,6 +223,11 @@ Scene<dim>::run ()
     }
   };
 
+  // Progress lines from rank 0 only (a stream without buffer drops output);
+  // the estimate of the time left starts with the time loop.
+  std::ostream     no_output (nullptr);
+  ProgressReporter progress (root ? std::cout : no_output,
+                             simulation.progress_interval);
   write_row (0.);
   if (simulation.field_output_interval > 0)
     write_fields ();
@@ -239,8 +245,10 @@ Scene<dim>::run ()
         solid->n_steps (), solid->time (), step_dt, simulation.end_time);
   }
 
-  const double wall = progress.elapsed ();
-  Summary      summary;
+  const double wall = std::chrono::duration<double> (
+                          std::chrono::steady_clock::now () - wall_start)
+                          .count ();
+  Summary summary;
   summary.add ("dimension", double (dim));
   summary.add ("n_particles", double (particles.size ()));
   summary.add ("n_cells", double (solid->n_cells ()));

@@ -20,10 +20,6 @@ public:
   void
   update (unsigned long step, double time, double dt, double end_time);
 
-  /// Wall time since construction in seconds.
-  double
-  elapsed () const;
-
 private:
   using Clock = std::chrono::steady_clock;
   std::ostream     &out;
