@@ -42,9 +42,8 @@ ExplicitSolid<dim>::Parameters::declare_parameters (ParameterHandler &prm)
 
 template <int dim>
 void
-ExplicitSolid<dim>::Parameters::parse_parameters (const ParameterHandler &prm_)
+ExplicitSolid<dim>::Parameters::parse_parameters (ParameterHandler &prm)
 {
-  auto &prm = const_cast<ParameterHandler &> (prm_);
   prm.enter_subsection ("Solid");
   degree        = prm.get_integer ("Finite element degree");
   safety_factor = prm.get_double ("Time step safety factor");

@@ -74,7 +74,7 @@ public:
     static void
     declare_parameters (dealii::ParameterHandler &prm);
     void
-    parse_parameters (const dealii::ParameterHandler &prm);
+    parse_parameters (dealii::ParameterHandler &prm);
   };
 
   /**
