@@ -29,7 +29,7 @@ shear (const double gamma_end, const unsigned int n, double (&out)[3])
     jaumann::update_elastic<double, dim> (s, L, dt, lambda, 2 * G);
   out[0] = s[0];
   out[1] = s[1];
-  out[2] = (dim == 3 ? s[3] : s[3]);
+  out[2] = s[3]; // xy is component 3 in 2D and 3D
 }
 } // namespace
 

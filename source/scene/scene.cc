@@ -123,6 +123,19 @@ Scene<dim>::time_series_columns () const
 }
 
 template <int dim>
+double
+Scene<dim>::energy_balance_error (
+    const std::vector<ParticleState<dim>> &states) const
+{
+  // Relative to the initial energy; absolute when that is zero.
+  double energy = 0;
+  for (const auto &s : states)
+    energy += s.kinetic_energy + s.internal_energy;
+  return initial_energy > 0 ? (energy - initial_energy) / initial_energy
+                            : energy;
+}
+
+template <int dim>
 std::vector<double>
 Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
                              const double                           dt) const
@@ -149,9 +162,7 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
   row.push_back (ke);
   row.push_back (ie);
   row.push_back (ke + ie);
-  row.push_back (initial_energy > 0
-                     ? (ke + ie - initial_energy) / initial_energy
-                     : ke + ie);
+  row.push_back (energy_balance_error (states));
   for (unsigned int d = 0; d < dim; ++d)
     row.push_back (momentum[d]);
   for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
@@ -205,9 +216,8 @@ Scene<dim>::run ()
     states         = solid->particle_states ();
     const auto row = time_series_row (states, step_dt);
     series.write_row (row);
-    const double error =
-        std::abs (row[row.size () - 2 - (dim == 2 ? 1 : 3) - dim]);
-    max_energy_error = std::max (max_energy_error, error);
+    max_energy_error =
+        std::max (max_energy_error, std::abs (energy_balance_error (states)));
   };
   std::vector<std::pair<double, std::string>> pvd;
   unsigned int                                field_index  = 0;

@@ -43,6 +43,9 @@ private:
   std::vector<double>
   time_series_row (const std::vector<ParticleState<dim>> &states,
                    double                                 dt) const;
+  /// (kinetic + internal - initial) / initial energy of all particles.
+  double
+  energy_balance_error (const std::vector<ParticleState<dim>> &states) const;
 
   MPI_Comm                                comm;
   dealii::ConditionalOStream              pcout;
