@@ -44,8 +44,10 @@ main (int argc, char *argv[])
     }
     else if (arg == "--print-parameters")
     {
-      ParameterHandler prm;
-      ricochet::declare_parameters (prm, ricochet::InputLayout ());
+      ParameterHandler      prm;
+      ricochet::InputLayout layout; // one particle, one material, one wall
+      layout.n_walls = 1;
+      ricochet::declare_parameters (prm, layout);
       if (root)
         ricochet::print_parameter_reference (prm, std::cout);
       return 0;

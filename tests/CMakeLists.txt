@@ -59,3 +59,23 @@ target_compile_definitions(test_gmsh_particle PRIVATE
                            RICOCHET_TEST_INPUTS="${TEST_DIR}/inputs")
 ricochet_error_test(dimension "s/set Dimension = 2/set Dimension = 4/"
                     "Simulation.*line 3.*value 4.*Dimension.*2...3")
+
+# Contact with rigid walls (issue 3, first part).
+set(PRM_DIR ${CMAKE_SOURCE_DIR}/parameter_files)
+add_test(NAME wall_hertz_sphere
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/hertz-sphere-wall.prm 2 ${TEST_DIR}/check_hertz_wall.py)
+add_test(NAME wall_oblique_friction
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/oblique-impact.prm 2 ${TEST_DIR}/check_oblique_wall.py)
+set_tests_properties(wall_hertz_sphere wall_oblique_friction PROPERTIES PROCESSORS 2)
+add_test(NAME mpi_two_ranks_wall_contact
+         COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/oblique-impact.prm 2)
+set_tests_properties(mpi_two_ranks_wall_contact PROPERTIES PROCESSORS 2)
+ricochet_error_test(friction_order
+  "$ a subsection Contact\\n  set Static friction = 0.1\\n  set Dynamic friction = 0.2\\nend"
+  "Contact.*Dynamic friction.*0.2.*<= Static friction")
+ricochet_error_test(particle_inside_wall
+  "$ a subsection Contact\\n  set Number of walls = 1\\n  subsection Wall 0\\n    set Point = 0, 0\\n    set Normal = 1, 0\\n  end\\nend"
+  "particle 0 starts inside wall 0")

@@ -11,6 +11,8 @@ mkdir -p "$dir/one" "$dir/many"
 (cd "$dir/one" && mpirun -np 1 "$exe" "$prm" > log 2>&1) || { cat "$dir/one/log"; exit 1; }
 (cd "$dir/many" && mpirun -np "$np" "$exe" "$prm" > log 2>&1) || { cat "$dir/many/log"; exit 1; }
 cat "$dir/many/log"
-rows=$(wc -l < "$dir/one/output/timeseries.csv")
+one=$(find "$dir/one" -name timeseries.csv | head -1)
+many=$(find "$dir/many" -name timeseries.csv | head -1)
+rows=$(wc -l < "$one")
 [ "$rows" -gt 5 ] || { echo "FAIL: only $rows rows in the time series"; exit 1; }
-/usr/bin/python3 "$top/tests/compare_csv.py" "$dir/one/output/timeseries.csv" "$dir/many/output/timeseries.csv" 1e-9
+/usr/bin/python3 "$top/tests/compare_csv.py" "$one" "$many" 1e-9

@@ -135,9 +135,12 @@ create_particle_triangulation (
       if (!cell->is_locally_owned ())
         continue;
       const auto &p = particles[cell->material_id ()];
+      // Cells that reach into the ball of the given radius about the
+      // contact point (center distance less than radius + half diameter).
       if (level < p.local_refinement_levels &&
           cell->center ().distance (targets[cell->material_id ()]) <
-              p.local_refinement_radius * extents[cell->material_id ()])
+              p.local_refinement_radius * extents[cell->material_id ()] +
+                  0.5 * cell->diameter ())
         cell->set_refine_flag ();
     }
     triangulation.execute_coarsening_and_refinement ();

@@ -38,6 +38,13 @@ declare_layout_entries (ParameterHandler &prm)
                      "Comma-separated material names; each is described in "
                      "a subsection of that name.");
   prm.leave_subsection ();
+  prm.enter_subsection ("Contact");
+  prm.declare_entry ("Number of walls",
+                     "0",
+                     Patterns::Integer (0),
+                     "Number of rigid planar walls; each is described in a "
+                     "subsection 'Wall i', i = 0, 1, ...");
+  prm.leave_subsection ();
 }
 } // namespace
 
@@ -62,6 +69,9 @@ read_input_layout (const std::string &filename)
   prm.leave_subsection ();
   prm.enter_subsection ("Materials");
   layout.material_names = Utilities::split_string_list (prm.get ("Names"));
+  prm.leave_subsection ();
+  prm.enter_subsection ("Contact");
+  layout.n_walls = prm.get_integer ("Number of walls");
   prm.leave_subsection ();
   for (unsigned int i = 0; i < layout.material_names.size (); ++i)
     for (unsigned int j = i + 1; j < layout.material_names.size (); ++j)
@@ -93,6 +103,15 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   {
     prm.enter_subsection (name);
     ElasticMaterial::declare_parameters (prm);
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+  ContactParameters::declare_parameters (prm);
+  prm.enter_subsection ("Contact");
+  for (unsigned int w = 0; w < layout.n_walls; ++w)
+  {
+    prm.enter_subsection ("Wall " + std::to_string (w));
+    RigidWall<3>::declare_parameters (prm);
     prm.leave_subsection ();
   }
   prm.leave_subsection ();

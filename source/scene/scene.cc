@@ -1,6 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/progress.h>
 #include <ricochet/geometry/particle_mesh.h>
+#include <ricochet/postprocess/contact_statistics.h>
 #include <ricochet/scene/scene.h>
 
 #include <deal.II/base/data_out_base.h>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 namespace ricochet
 {
@@ -89,6 +91,30 @@ Scene<dim>::Scene (MPI_Comm           comm,
   for (const auto &p : particles)
     radii.push_back (bounding_radius (p));
   check_no_initial_overlap (particles, radii);
+
+  contact_parameters.parse_parameters (prm);
+  prm.enter_subsection ("Contact");
+  for (unsigned int w = 0; w < layout.n_walls; ++w)
+  {
+    const std::string where = "Contact/Wall " + std::to_string (w);
+    prm.enter_subsection ("Wall " + std::to_string (w));
+    RigidWall<dim> wall;
+    wall.parse_parameters (prm, where);
+    walls.push_back (wall);
+    prm.leave_subsection ();
+    // No particle may start inside a wall.
+    for (unsigned int p = 0; p < particles.size (); ++p)
+    {
+      const double distance = (particles[p].center - wall.point) * wall.normal;
+      std::ostringstream message;
+      message << "particle " << p << " starts inside wall " << w
+              << ": its center is " << distance
+              << " m from the plane, less than its radius " << radii[p]
+              << " m (subsection " << where << ", entries Point and Normal)";
+      AssertThrow (distance >= radii[p], ExcInputError (message.str ()));
+    }
+  }
+  prm.leave_subsection ();
 }
 
 template <int dim>
@@ -108,6 +134,7 @@ Scene<dim>::time_series_columns () const
       columns.push_back (pre + "w" + axes[d]);
     columns.push_back (pre + "kinetic_energy");
     columns.push_back (pre + "internal_energy");
+    columns.push_back (pre + "contact_energy");
   }
   for (const auto name : {"total_kinetic_energy",
                           "total_internal_energy",
@@ -119,6 +146,12 @@ Scene<dim>::time_series_columns () const
   for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
     columns.push_back (std::string ("angular_momentum_") + axes[d]);
   columns.push_back ("max_von_mises_stress");
+  for (unsigned int w = 0; w < walls.size (); ++w)
+    for (unsigned int p = 0; p < particles.size (); ++p)
+      columns.push_back ("wall" + std::to_string (w) + "_p" +
+                         std::to_string (p) + "_normal_force");
+  if (!walls.empty ())
+    columns.push_back ("max_penetration");
   return columns;
 }
 
@@ -130,7 +163,7 @@ Scene<dim>::energy_balance_error (
   // Relative to the initial energy; absolute when that is zero.
   double energy = 0;
   for (const auto &s : states)
-    energy += s.kinetic_energy + s.internal_energy;
+    energy += s.kinetic_energy + s.internal_energy + s.contact_energy;
   return initial_energy > 0 ? (energy - initial_energy) / initial_energy
                             : energy;
 }
@@ -154,6 +187,7 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
       row.push_back (s.angular_velocity[d]);
     row.push_back (s.kinetic_energy);
     row.push_back (s.internal_energy);
+    row.push_back (s.contact_energy);
     ke += s.kinetic_energy;
     ie += s.internal_energy;
     momentum += s.mass * s.velocity;
@@ -168,6 +202,14 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
   for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
     row.push_back (angular[d]);
   row.push_back (solid->max_von_mises_stress ());
+  if (!walls.empty ())
+  {
+    const auto forces = solid->wall_forces ();
+    for (unsigned int w = 0; w < walls.size (); ++w)
+      for (unsigned int p = 0; p < particles.size (); ++p)
+        row.push_back (forces[p * walls.size () + w] * walls[w].normal);
+    row.push_back (solid->max_penetration ());
+  }
   return row;
 }
 
@@ -183,6 +225,8 @@ Scene<dim>::run ()
 
   solid = std::make_unique<ExplicitSolid<dim>> (
       comm, solid_parameters, particles, particle_materials);
+  if (!walls.empty ())
+    solid->set_walls (contact_parameters, walls);
   solid->setup ();
   const auto   report = solid->compute_time_step ();
   const double dt     = report.step ();
@@ -197,8 +241,18 @@ Scene<dim>::run ()
         << "  limited by the element wave transit in particle "
         << report.particle << " at (" << report.location
         << "): smallest vertex distance " << report.min_vertex_distance
-        << " m, P-wave speed " << report.wave_speed << " m/s\n"
-        << "  " << std::ceil (simulation.end_time / dt)
+        << " m, P-wave speed " << report.wave_speed << " m/s\n";
+  if (report.omega_penalty > 0)
+  {
+    pcout << "  contact penalty: omega_penalty = " << report.omega_penalty
+          << " rad/s beside omega_elements = " << report.omega_elements
+          << " rad/s; the step is " << report.omega_elements / report.omega_max
+          << " of what the elements alone allow\n";
+    if (report.omega_penalty > 2 * report.omega_elements)
+      pcout << "  WARNING: the penalty factor (subsection Contact) makes the "
+               "time step more than 2x smaller than the elements need\n";
+  }
+  pcout << "  " << std::ceil (simulation.end_time / dt)
         << " steps to t = " << simulation.end_time << " s" << std::endl;
 
   auto states    = solid->particle_states ();
@@ -238,6 +292,16 @@ Scene<dim>::run ()
   std::ostream     no_output (nullptr);
   ProgressReporter progress (root ? std::cout : no_output,
                              simulation.progress_interval);
+  // Pairs particle-wall, [particle * n_walls + wall], normal = wall normal.
+  std::unique_ptr<ContactStatistics<dim>> statistics;
+  if (!walls.empty ())
+  {
+    std::vector<Tensor<1, dim>> normals;
+    for (unsigned int p = 0; p < particles.size (); ++p)
+      for (const auto &wall : walls)
+        normals.push_back (wall.normal);
+    statistics = std::make_unique<ContactStatistics<dim>> (normals);
+  }
   write_row (0.);
   if (simulation.field_output_interval > 0)
     write_fields ();
@@ -245,6 +309,11 @@ Scene<dim>::run ()
   {
     const double step_dt = std::min (dt, simulation.end_time - solid->time ());
     solid->step (step_dt);
+    if (statistics)
+      statistics->update (solid->time (),
+                          step_dt,
+                          solid->wall_forces (),
+                          solid->wall_contact_areas ());
     const bool last = solid->time () >= simulation.end_time * (1. - 1e-12);
     if (solid->n_steps () % simulation.time_series_interval == 0 || last)
       write_row (step_dt);
@@ -286,7 +355,39 @@ Scene<dim>::run ()
     summary.add (pre + "final_speed", states[p].velocity.norm ());
     summary.add (pre + "final_kinetic_energy", states[p].kinetic_energy);
     summary.add (pre + "final_internal_energy", states[p].internal_energy);
+    summary.add (pre + "final_contact_energy", states[p].contact_energy);
+    summary.add (pre + "friction_work", states[p].friction_work);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      summary.add (pre + "inertia_" + axes[d] + axes[d],
+                   states[p].inertia[d][d]);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      summary.add (pre + "final_w" + axes[d], states[p].angular_velocity[d]);
+    summary.add (pre + "rebound_ratio",
+                 states[p].velocity.norm () /
+                     initial_states[p].velocity.norm ());
   }
+  // Particle-wall pairs. Velocities before and after are the initial and
+  // final ones, which holds for a free-flight scene with one collision.
+  for (unsigned int p = 0; statistics && p < particles.size (); ++p)
+    for (unsigned int w = 0; w < walls.size (); ++w)
+    {
+      const auto       &pair = statistics->pairs ()[p * walls.size () + w];
+      const std::string pre =
+          "wall" + std::to_string (w) + "_p" + std::to_string (p) + "_";
+      summary.add (pre + "contact_start", pair.start);
+      summary.add (pre + "contact_end", pair.end);
+      summary.add (pre + "contact_duration", pair.duration ());
+      summary.add (pre + "peak_normal_force", pair.peak_force);
+      for (unsigned int d = 0; d < dim; ++d)
+        summary.add (pre + "peak_force_direction_" + axes[d],
+                     pair.peak_direction[d]);
+      for (unsigned int d = 0; d < dim; ++d)
+        summary.add (pre + "impulse_" + axes[d], pair.impulse[d]);
+      summary.add (pre + "max_contact_area", pair.max_area);
+      const double vn0 = initial_states[p].velocity * walls[w].normal;
+      const double vn1 = states[p].velocity * walls[w].normal;
+      summary.add (pre + "normal_rebound_ratio", vn0 != 0 ? -vn1 / vn0 : 0.);
+    }
   if (root)
     summary.write (simulation.output_directory + "/summary.json");
 

@@ -114,6 +114,8 @@ ExplicitSolid<dim>::setup ()
   setup_kernel_data ();
   setup_mass ();
   setup_node_tables ();
+  if (!walls.empty ())
+    setup_surface_points ();
 
   // Rigid-body initial velocity of every particle, at the owned nodes.
   for (unsigned int n = 0; n < node_dofs.size (); ++n)
@@ -168,7 +170,8 @@ ExplicitSolid<dim>::setup_reference_geometry ()
   // constraints put them. Then the mesh is watertight and every rigid
   // motion u = (R - I) X lies in the constrained FE space, which is what
   // makes the discrete update objective on locally refined curved meshes.
-  VectorType position (u);
+  reference_position.reinit (u);
+  VectorType &position = reference_position;
   position.zero_out_ghost_values ();
   VectorTools::interpolate (mapping, dof_handler, Position<dim> (), position);
   position.update_ghost_values ();
@@ -522,9 +525,21 @@ ExplicitSolid<dim>::compute_time_step () const
     report.min_vertex_distance = limiting->minimum_vertex_distance ();
     report.wave_speed = materials[limiting->material_id ()].p_wave_speed ();
   }
-  report               = Utilities::MPI::broadcast (comm, report, out.rank);
-  report.omega_max     = out.value;
-  report.critical_step = 2. / out.value;
+  report = Utilities::MPI::broadcast (comm, report, out.rank);
+  // Penalty springs of the surface nodes: omega_a^2 = K_a / m_a. The bound
+  // omega^2 <= omega_elements^2 + omega_penalty^2 holds for the sum of the
+  // two stiffnesses (Weyl); the penalty is counted as if always in contact.
+  double omega_penalty_squared = 0;
+  if (contact)
+    for (unsigned int i = 0; i < penalty_stiffness.locally_owned_size (); ++i)
+      omega_penalty_squared = std::max (omega_penalty_squared,
+                                        penalty_stiffness.local_element (i) *
+                                            inverse_mass.local_element (i));
+  omega_penalty_squared = Utilities::MPI::max (omega_penalty_squared, comm);
+  report.omega_elements = out.value;
+  report.omega_penalty  = std::sqrt (omega_penalty_squared);
+  report.omega_max = std::sqrt (out.value * out.value + omega_penalty_squared);
+  report.critical_step = 2. / report.omega_max;
   report.safety_factor = parameters.safety_factor;
   return report;
 }
@@ -566,6 +581,9 @@ ExplicitSolid<dim>::step (const double dt)
   kernel_time +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
+  if (contact)
+    contact->add_forces (
+        reference_position.begin (), uu, vv, current_time + dt, dt, ff);
   condense (force);
   force.compress (VectorOperation::add);
 
@@ -652,7 +670,7 @@ ExplicitSolid<dim>::particle_states () const
 {
   // Per particle: M, sum m x (3), sum m v (3), KE, sum m x cross v (3),
   // sum m x (x) x (6), internal energy.
-  constexpr unsigned int n_sums = 18;
+  constexpr unsigned int n_sums = 20;
   const unsigned int     np     = particles.size ();
   std::vector<double>    sums (n_sums * np, 0.);
   const double          *uu = u.begin ();
@@ -686,7 +704,14 @@ ExplicitSolid<dim>::particle_states () const
     s[16] += m * x[0] * x[2];
   }
   for (unsigned int p = 0; p < np; ++p)
+  {
     sums[n_sums * p + 17] = internal_energy_local[p];
+    if (contact)
+    {
+      sums[n_sums * p + 18] = contact->absorbed_work ()[p];
+      sums[n_sums * p + 19] = contact->stored_energy ()[p];
+    }
+  }
   Utilities::MPI::sum (sums, comm, sums);
 
   std::vector<ParticleState<dim>> states (np);
@@ -706,20 +731,25 @@ ExplicitSolid<dim>::particle_states () const
       state.centroid[d] = xc[d];
       state.velocity[d] = vc[d];
     }
-    state.kinetic_energy  = s[7];
-    state.internal_energy = s[17];
+    state.kinetic_energy = s[7];
+    // The solid accumulates the work of all forces; contact's share is
+    // taken out of the strain energy.
+    state.internal_energy = s[17] - s[18];
+    state.contact_energy  = s[18];
+    state.friction_work   = s[18] - s[19];
     for (unsigned int d = 0; d < 3; ++d)
       state.angular_momentum[d] = s[8 + d];
     // About the centroid: H_c = H - M xc x vc, I_c = I - M (|xc|^2 1 - xc xc).
     const Tensor<1, 3> Hc =
         state.angular_momentum - s[0] * cross_product_3d (xc, vc);
     SymmetricTensor<2, 3> second; // sum m (x - xc)(x - xc)
-    second[0][0] = s[11] - s[0] * xc[0] * xc[0];
-    second[1][1] = s[12] - s[0] * xc[1] * xc[1];
-    second[2][2] = s[13] - s[0] * xc[2] * xc[2];
-    second[0][1] = s[14] - s[0] * xc[0] * xc[1];
-    second[1][2] = s[15] - s[0] * xc[1] * xc[2];
-    second[0][2] = s[16] - s[0] * xc[0] * xc[2];
+    second[0][0]  = s[11] - s[0] * xc[0] * xc[0];
+    second[1][1]  = s[12] - s[0] * xc[1] * xc[1];
+    second[2][2]  = s[13] - s[0] * xc[2] * xc[2];
+    second[0][1]  = s[14] - s[0] * xc[0] * xc[1];
+    second[1][2]  = s[15] - s[0] * xc[1] * xc[2];
+    second[0][2]  = s[16] - s[0] * xc[0] * xc[2];
+    state.inertia = trace (second) * unit_symmetric_tensor<3> () - second;
     if (dim == 2)
       state.angular_velocity[2] = Hc[2] / (second[0][0] + second[1][1]);
     else
@@ -840,6 +870,118 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
   data_out.build_patches (mapping, parameters.degree);
   return data_out.write_vtu_with_pvtu_record (
       directory + "/", "solid", index, comm, 4);
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::set_walls (const ContactParameters           &parameters_,
+                               const std::vector<RigidWall<dim>> &walls_)
+{
+  contact_parameters = parameters_;
+  walls              = walls_;
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::setup_surface_points ()
+{
+  // Gauss points of every boundary face of the owned cells, with the shape
+  // values of the face's nodes and the reference area weights.
+  const unsigned int    degree = parameters.degree;
+  const QGauss<dim - 1> quadrature (degree + 1);
+  FEFaceValues<dim>     face_values (
+      mapping, fe, quadrature, update_values | update_JxW_values);
+  const auto        &base        = fe.base_element (0);
+  const unsigned int nn          = base.n_dofs_per_face ();
+  const auto        &partitioner = *u.get_partitioner ();
+
+  SurfacePoints points;
+  points.dim            = dim;
+  points.nodes_per_face = nn;
+  std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
+  penalty_stiffness.reinit (u);
+  penalty_stiffness = 0;
+  for (const auto &cell : dof_handler.active_cell_iterators ())
+    if (cell->is_locally_owned ())
+      for (const auto f : cell->face_indices ())
+        if (cell->face (f)->at_boundary ())
+        {
+          face_values.reinit (cell, f);
+          cell->get_dof_indices (dofs);
+          const auto  &material = materials[cell->material_id ()];
+          const double e_star =
+              material.youngs_modulus /
+              (1. - material.poissons_ratio * material.poissons_ratio);
+          double area = 0;
+          for (unsigned int q = 0; q < quadrature.size (); ++q)
+            area += face_values.JxW (q);
+          const double h = dim == 3 ? std::sqrt (area) : area;
+          const double k = contact_parameters.penalty_factor * e_star / h;
+          for (unsigned int q = 0; q < quadrature.size (); ++q)
+          {
+            for (unsigned int a = 0; a < nn; ++a)
+            {
+              const unsigned int node = base.face_to_cell_index (a, f);
+              const double       N    = face_values.shape_value (
+                  fe.component_to_system_index (0, node), q);
+              points.shape.push_back (N);
+              for (unsigned int d = 0; d < dim; ++d)
+              {
+                const unsigned int local = partitioner.global_to_local (
+                    dofs[fe.component_to_system_index (d, node)]);
+                points.dof_index.push_back (local);
+                // Lumped penalty stiffness (always positive: N >= 0 at the
+                // Gauss points for Q1; |N| bounds it for Q2).
+                penalty_stiffness.local_element (local) +=
+                    k * std::abs (N) * face_values.JxW (q);
+              }
+            }
+            points.weight.push_back (face_values.JxW (q));
+            points.stiffness.push_back (k);
+            points.particle.push_back (cell->material_id ());
+          }
+        }
+  condense (penalty_stiffness);
+  penalty_stiffness.compress (VectorOperation::add);
+  contact = std::make_unique<WallContact<dim>> (
+      contact_parameters, walls, particles.size ());
+  contact->initialize (std::move (points));
+}
+
+template <int dim>
+std::vector<Tensor<1, dim>>
+ExplicitSolid<dim>::wall_forces () const
+{
+  if (!contact)
+    return {};
+  std::vector<double> flat;
+  for (const auto &f : contact->wall_forces ())
+    for (unsigned int d = 0; d < dim; ++d)
+      flat.push_back (f[d]);
+  Utilities::MPI::sum (flat, comm, flat);
+  std::vector<Tensor<1, dim>> result (flat.size () / dim);
+  for (unsigned int i = 0; i < result.size (); ++i)
+    for (unsigned int d = 0; d < dim; ++d)
+      result[i][d] = flat[i * dim + d];
+  return result;
+}
+
+template <int dim>
+std::vector<double>
+ExplicitSolid<dim>::wall_contact_areas () const
+{
+  if (!contact)
+    return {};
+  std::vector<double> areas = contact->contact_areas ();
+  Utilities::MPI::sum (areas, comm, areas);
+  return areas;
+}
+
+template <int dim>
+double
+ExplicitSolid<dim>::max_penetration () const
+{
+  return Utilities::MPI::max (contact ? contact->max_penetration () : 0., comm);
 }
 
 template class ExplicitSolid<2>;

@@ -19,6 +19,7 @@ struct InputLayout
   unsigned int             dimension   = 3;
   unsigned int             n_particles = 1;
   std::vector<std::string> material_names{"steel"};
+  unsigned int             n_walls = 0;
 };
 
 /// First pass: reads only the layout entries, ignores everything else.

@@ -43,7 +43,7 @@ private:
   std::vector<double>
   time_series_row (const std::vector<ParticleState<dim>> &states,
                    double                                 dt) const;
-  /// (kinetic + internal - initial) / initial energy of all particles.
+  /// (kinetic + internal + contact - initial) / initial energy.
   double
   energy_balance_error (const std::vector<ParticleState<dim>> &states) const;
 
@@ -53,6 +53,8 @@ private:
   typename ExplicitSolid<dim>::Parameters solid_parameters;
   std::vector<ParticleDescription<dim>>   particles;
   std::vector<ElasticMaterial>            particle_materials;
+  ContactParameters                       contact_parameters;
+  std::vector<RigidWall<dim>>             walls;
   std::unique_ptr<ExplicitSolid<dim>>     solid;
   double                                  initial_energy = 0;
 };

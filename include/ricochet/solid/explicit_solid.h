@@ -4,6 +4,7 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
@@ -11,11 +12,13 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
+#include <ricochet/contact/wall_contact.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/material/elastic_material.h>
 #include <ricochet/solid/internal_force_kernel.h>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,10 +33,16 @@ template <int dim> struct ParticleState
   dealii::Tensor<1, dim> velocity;
   /// Angular velocity I^{-1} H about the centroid (2D: z only).
   dealii::Tensor<1, 3> angular_velocity;
+  /// Moment of inertia about the centroid, of the lumped FE mass.
+  dealii::SymmetricTensor<2, 3> inertia;
   /// Angular momentum about the origin (2D: z only).
   dealii::Tensor<1, 3> angular_momentum;
-  double               kinetic_energy  = 0;
-  double               internal_energy = 0;
+  double               kinetic_energy = 0;
+  /// Strain energy: work of the internal forces.
+  double internal_energy = 0;
+  /// Work taken out by contact: penalty energy plus friction work.
+  double contact_energy = 0;
+  double friction_work  = 0;
 };
 
 /// What limits the explicit time step, for the start-up report.
@@ -46,6 +55,10 @@ template <int dim> struct TimeStepReport
   dealii::Point<dim> location;          ///< its center
   double             min_vertex_distance = 0;
   double             wave_speed          = 0;
+  /// Largest frequency of a surface node on its contact penalty spring
+  /// (0 without contact); omega_max^2 = omega_elements^2 + omega_penalty^2.
+  double omega_penalty  = 0;
+  double omega_elements = 0;
 
   double
   step () const
@@ -84,6 +97,30 @@ public:
                  const Parameters                            &parameters,
                  const std::vector<ParticleDescription<dim>> &particles,
                  const std::vector<ElasticMaterial>          &materials);
+
+  /// Adds rigid walls (call before setup()).
+  void
+  set_walls (const ContactParameters           &parameters,
+             const std::vector<RigidWall<dim>> &walls);
+
+  /// Force of each wall on each particle at the last step,
+  /// [particle * n_walls + wall] (collective).
+  std::vector<dealii::Tensor<1, dim>>
+  wall_forces () const;
+
+  /// Contact area of each particle-wall pair at the last step (collective).
+  std::vector<double>
+  wall_contact_areas () const;
+
+  /// Deepest penetration into any wall at the last step (collective).
+  double
+  max_penetration () const;
+
+  unsigned int
+  n_walls () const
+  {
+    return contact ? contact->n_walls () : 0;
+  }
 
   /// Mesh, dofs, lumped mass, flat kernel data; velocities from the
   /// particles' rigid motion.
@@ -218,6 +255,8 @@ private:
   void
   setup_node_tables ();
   void
+  setup_surface_points ();
+  void
   distribute_constraints (VectorType &vector) const;
   void
   condense (VectorType &vector) const;
@@ -237,6 +276,14 @@ private:
   dealii::AffineConstraints<double> constraints;
 
   VectorType u, v, force, mass, inverse_mass;
+  /// Reference support-point positions, laid out like u.
+  VectorType reference_position;
+  /// Lumped penalty stiffness of the surface nodes, laid out like u.
+  VectorType penalty_stiffness;
+
+  ContactParameters                 contact_parameters;
+  std::vector<RigidWall<dim>>       walls;
+  std::unique_ptr<WallContact<dim>> contact;
 
   // Hanging-node constraints on local storage: slave[i] =
   // sum_j weight[j] * value[master[j]], j in [master_start[i],

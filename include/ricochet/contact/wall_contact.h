@@ -1,0 +1,173 @@
+#ifndef ricochet_contact_wall_contact_h
+#define ricochet_contact_wall_contact_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <string>
+#include <vector>
+
+namespace ricochet
+{
+/// The penalty law and Coulomb friction shared by all contact pairs.
+struct ContactParameters
+{
+  /// k = factor * E* / h: normal penalty stiffness per unit area.
+  double penalty_factor = 20.;
+  /// Tangential (stick) penalty as a fraction of the normal one.
+  double tangential_penalty_ratio = 1.;
+  double static_friction          = 0.;
+  double dynamic_friction         = 0.;
+
+  static void
+  declare_parameters (dealii::ParameterHandler &prm);
+  /// Reads subsection Contact.
+  void
+  parse_parameters (dealii::ParameterHandler &prm);
+};
+
+/// A rigid plane: particles stay on the side the normal points to.
+template <int dim> struct RigidWall
+{
+  dealii::Point<dim>     point;
+  dealii::Tensor<1, dim> normal;
+  dealii::Tensor<1, dim> velocity;
+
+  static void
+  declare_parameters (dealii::ParameterHandler &prm);
+  void
+  parse_parameters (dealii::ParameterHandler &prm, const std::string &where);
+};
+
+/**
+ * Quadrature points on the particles' boundary faces, as flat arrays: the
+ * solid builds them once from its mesh (total Lagrangian: shape values and
+ * reference area weights never change).
+ */
+struct SurfacePoints
+{
+  unsigned int dim            = 0;
+  unsigned int nodes_per_face = 0;
+  /// [point][node][component]: local index of the node's dof.
+  std::vector<unsigned int> dof_index;
+  /// [point][node]: face shape value at the point.
+  std::vector<double> shape;
+  /// [point]: reference area weight (quadrature weight x reference area).
+  std::vector<double> weight;
+  /// [point]: normal penalty stiffness per unit area [Pa/m].
+  std::vector<double> stiffness;
+  /// [point]: particle id.
+  std::vector<unsigned int> particle;
+
+  unsigned int
+  size () const
+  {
+    return weight.size ();
+  }
+};
+
+/**
+ * Penalty contact of particle surfaces with rigid planar walls, with Coulomb
+ * friction (static and dynamic coefficients, regularised stick by a
+ * tangential penalty). At every surface quadrature point the gap to each
+ * wall is g = (x - p(t)) . n; the normal traction is k max(0, -g) n. The
+ * tangential traction is updated incrementally from the tangential relative
+ * displacement k_t dt v_t and limited to mu p (slip).
+ *
+ * Works on the solid's local storage (owned + ghost dofs), so it runs on
+ * every rank on its own surface points without communication.
+ */
+template <int dim> class WallContact
+{
+public:
+  WallContact (const ContactParameters           &parameters,
+               const std::vector<RigidWall<dim>> &walls,
+               unsigned int                       n_particles);
+
+  void
+  initialize (SurfacePoints &&points);
+
+  /**
+   * Adds the contact forces at t_{n+1} to `force`. Positions are
+   * X + u (t_{n+1}), velocities v_{n+1/2}; `time` is t_{n+1}. Accumulates,
+   * per particle, the work the walls take out of the particle (trapezoidal,
+   * consistent with the solid's energy bookkeeping) and, per particle and
+   * wall, the normal and tangential force.
+   */
+  void
+  add_forces (const double *reference_position,
+              const double *u,
+              const double *v,
+              double        time,
+              double        dt,
+              double       *force);
+
+  unsigned int
+  n_walls () const
+  {
+    return walls.size ();
+  }
+
+  /// Per particle: work taken out by the walls on this rank (penalty energy
+  /// plus friction dissipation).
+  const std::vector<double> &
+  absorbed_work () const
+  {
+    return work;
+  }
+
+  /// Per particle: energy stored in the penalty springs in the last call
+  /// (this rank). absorbed_work - stored_energy is the friction work.
+  const std::vector<double> &
+  stored_energy () const
+  {
+    return stored;
+  }
+
+  /// [particle * n_walls + wall][component]: force of the wall on the
+  /// particle in the last call, on this rank.
+  const std::vector<dealii::Tensor<1, dim>> &
+  wall_forces () const
+  {
+    return forces;
+  }
+
+  /// Contact area per particle-wall pair in the last call, on this rank.
+  const std::vector<double> &
+  contact_areas () const
+  {
+    return areas;
+  }
+
+  /// Largest penetration depth over all points in the last call (this rank).
+  double
+  max_penetration () const
+  {
+    return deepest;
+  }
+
+  const SurfacePoints &
+  surface () const
+  {
+    return points;
+  }
+
+private:
+  ContactParameters           parameters;
+  std::vector<RigidWall<dim>> walls;
+  unsigned int                n_particles;
+  SurfacePoints               points;
+  // [point][wall]: tangential traction and whether the point slides.
+  std::vector<dealii::Tensor<1, dim>> tangential;
+  std::vector<unsigned char>          sliding;
+  // [point][wall]: total traction of the previous call (for the work).
+  std::vector<dealii::Tensor<1, dim>> previous_traction;
+  std::vector<double>                 work, stored;
+  std::vector<dealii::Tensor<1, dim>> forces;
+  std::vector<double>                 areas;
+  double                              deepest = 0;
+};
+} // namespace ricochet
+
+#endif

@@ -1,0 +1,59 @@
+#ifndef ricochet_postprocess_contact_statistics_h
+#define ricochet_postprocess_contact_statistics_h
+
+#include <deal.II/base/tensor.h>
+
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * Collision statistics of contact pairs from their force history, updated
+ * every step: start and end of contact, duration, peak normal force and its
+ * direction, impulse, largest contact area. The contact lasts from the
+ * first to the last step with a non-zero force (brief separations while a
+ * coarse surface settles count as contact; a scene with several separate
+ * collisions of the same pair reports their envelope).
+ */
+template <int dim> class ContactStatistics
+{
+public:
+  struct Pair
+  {
+    dealii::Tensor<1, dim> normal; ///< reference direction of the normal force
+    bool                   in_contact = false;
+    double                 start = -1, end = -1;
+    double                 peak_force = 0;
+    dealii::Tensor<1, dim> peak_direction;
+    dealii::Tensor<1, dim> impulse;
+    double                 max_area = 0;
+
+    double
+    duration () const
+    {
+      return (start >= 0 && end >= 0) ? end - start : 0.;
+    }
+  };
+
+  explicit ContactStatistics (
+      const std::vector<dealii::Tensor<1, dim>> &normals);
+
+  /// Forces of the step that ended at `time` (size dt).
+  void
+  update (double                                     time,
+          double                                     dt,
+          const std::vector<dealii::Tensor<1, dim>> &forces,
+          const std::vector<double>                 &areas);
+
+  const std::vector<Pair> &
+  pairs () const
+  {
+    return all;
+  }
+
+private:
+  std::vector<Pair> all;
+};
+} // namespace ricochet
+
+#endif

@@ -1,0 +1,215 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/base/parameters.h>
+#include <ricochet/contact/wall_contact.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ricochet
+{
+using namespace dealii;
+
+void
+ContactParameters::declare_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Contact");
+  prm.declare_entry ("Penalty factor",
+                     "20",
+                     Patterns::Double (),
+                     "Dimensionless normal penalty: k = factor * E* / h per "
+                     "unit area, with E* = E/(1-nu^2) of the particle and h "
+                     "the local face size; > 0. The default keeps the "
+                     "penetration at the peak force below 2 % of the contact "
+                     "radius in the Hertz tests (doc/validation.md); larger "
+                     "values shorten the stable time step.");
+  prm.declare_entry ("Tangential penalty ratio",
+                     "1",
+                     Patterns::Double (),
+                     "Stick (tangential) penalty as a fraction of the normal "
+                     "penalty; > 0.");
+  prm.declare_entry ("Static friction",
+                     "0",
+                     Patterns::Double (),
+                     "Coulomb static friction coefficient, >= 0.");
+  prm.declare_entry ("Dynamic friction",
+                     "0",
+                     Patterns::Double (),
+                     "Coulomb dynamic friction coefficient, >= 0 and not "
+                     "above the static one.");
+  prm.leave_subsection ();
+}
+
+void
+ContactParameters::parse_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Contact");
+  penalty_factor = parameters::get_positive (prm, "Contact", "Penalty factor");
+  tangential_penalty_ratio =
+      parameters::get_positive (prm, "Contact", "Tangential penalty ratio");
+  static_friction  = prm.get_double ("Static friction");
+  dynamic_friction = prm.get_double ("Dynamic friction");
+  parameters::require (static_friction >= 0,
+                       "Contact",
+                       "Static friction",
+                       prm.get ("Static friction"),
+                       "a number >= 0");
+  parameters::require (dynamic_friction >= 0 &&
+                           dynamic_friction <= static_friction,
+                       "Contact",
+                       "Dynamic friction",
+                       prm.get ("Dynamic friction"),
+                       "a number >= 0 and <= Static friction");
+  prm.leave_subsection ();
+}
+
+template <int dim>
+void
+RigidWall<dim>::declare_parameters (ParameterHandler &prm)
+{
+  prm.declare_entry ("Point",
+                     "0, 0, 0",
+                     parameters::vector_pattern (),
+                     "A point of the plane at t = 0 [m].");
+  prm.declare_entry ("Normal",
+                     "1, 0, 0",
+                     parameters::vector_pattern (),
+                     "Normal of the plane, pointing to the side where the "
+                     "particles are (normalised when read).");
+  prm.declare_entry ("Velocity",
+                     "0, 0, 0",
+                     parameters::vector_pattern (),
+                     "Prescribed velocity of the plane [m/s].");
+}
+
+template <int dim>
+void
+RigidWall<dim>::parse_parameters (ParameterHandler  &prm,
+                                  const std::string &where)
+{
+  point    = Point<dim> (parameters::get_vector<dim> (prm, where, "Point"));
+  normal   = parameters::get_vector<dim> (prm, where, "Normal");
+  velocity = parameters::get_vector<dim> (prm, where, "Velocity");
+  parameters::require (normal.norm () > 0,
+                       where,
+                       "Normal",
+                       prm.get ("Normal"),
+                       "a non-zero vector");
+  normal /= normal.norm ();
+}
+
+template <int dim>
+WallContact<dim>::WallContact (const ContactParameters           &parameters,
+                               const std::vector<RigidWall<dim>> &walls,
+                               const unsigned int                 n_particles)
+    : parameters (parameters), walls (walls), n_particles (n_particles),
+      work (n_particles, 0.), stored (n_particles, 0.),
+      forces (n_particles * walls.size ()),
+      areas (n_particles * walls.size (), 0.)
+{
+}
+
+template <int dim>
+void
+WallContact<dim>::initialize (SurfacePoints &&surface)
+{
+  points              = std::move (surface);
+  const std::size_t n = std::size_t (points.size ()) * walls.size ();
+  tangential.assign (n, Tensor<1, dim> ());
+  previous_traction.assign (n, Tensor<1, dim> ());
+  sliding.assign (n, 0);
+}
+
+template <int dim>
+void
+WallContact<dim>::add_forces (const double *reference_position,
+                              const double *u,
+                              const double *v,
+                              const double  time,
+                              const double  dt,
+                              double       *force)
+{
+  const unsigned int nw = walls.size ();
+  const unsigned int nn = points.nodes_per_face;
+  std::fill (forces.begin (), forces.end (), Tensor<1, dim> ());
+  std::fill (areas.begin (), areas.end (), 0.);
+  std::fill (stored.begin (), stored.end (), 0.);
+  deepest = 0;
+
+  for (unsigned int q = 0; q < points.size (); ++q)
+  {
+    const unsigned int *id = &points.dof_index[std::size_t (q) * nn * dim];
+    const double       *N  = &points.shape[std::size_t (q) * nn];
+    Point<dim>          x;
+    Tensor<1, dim>      vq;
+    for (unsigned int a = 0; a < nn; ++a)
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        const unsigned int i = id[a * dim + d];
+        x[d] += N[a] * (reference_position[i] + u[i]);
+        vq[d] += N[a] * v[i];
+      }
+    const double       w = points.weight[q];
+    const double       k = points.stiffness[q];
+    const unsigned int p = points.particle[q];
+
+    Tensor<1, dim> traction;
+    for (unsigned int wi = 0; wi < nw; ++wi)
+    {
+      const auto       &wall = walls[wi];
+      const std::size_t s    = std::size_t (q) * nw + wi;
+      const double      gap =
+          (x - (wall.point + time * wall.velocity)) * wall.normal;
+      Tensor<1, dim> t;
+      if (gap < 0)
+      {
+        const double pressure = -k * gap;
+        // Incremental stick traction from the tangential relative motion.
+        const double   kt       = parameters.tangential_penalty_ratio * k;
+        Tensor<1, dim> relative = vq - wall.velocity;
+        relative -= (relative * wall.normal) * wall.normal;
+        // The traction on the particle opposes its sliding.
+        const Tensor<1, dim> trial = tangential[s] - kt * dt * relative;
+        const double         size  = trial.norm ();
+        const double         limit = (sliding[s] ? parameters.dynamic_friction
+                                                 : parameters.static_friction) *
+                             pressure;
+        if (size > limit)
+        {
+          tangential[s] = parameters.dynamic_friction * pressure / size * trial;
+          sliding[s]    = 1;
+        }
+        else
+        {
+          tangential[s] = trial;
+          sliding[s]    = 0;
+        }
+        t = pressure * wall.normal + tangential[s];
+        stored[p] +=
+            0.5 * w * (-pressure * gap + tangential[s].norm_square () / kt);
+        areas[p * nw + wi] += w;
+        deepest = std::max (deepest, -gap);
+      }
+      else
+      {
+        tangential[s] = Tensor<1, dim> ();
+        sliding[s]    = 0;
+      }
+      // Work taken out of the particle over the step (trapezoidal rule).
+      work[p] -= 0.5 * dt * w * ((t + previous_traction[s]) * vq);
+      previous_traction[s] = t;
+      forces[p * nw + wi] += w * t;
+      traction += t;
+    }
+    if (traction.norm_square () == 0)
+      continue;
+    for (unsigned int a = 0; a < nn; ++a)
+      for (unsigned int d = 0; d < dim; ++d)
+        force[id[a * dim + d]] += N[a] * w * traction[d];
+  }
+}
+
+template struct RigidWall<2>;
+template struct RigidWall<3>;
+template class WallContact<2>;
+template class WallContact<3>;
+} // namespace ricochet

@@ -1,0 +1,50 @@
+#include <ricochet/postprocess/contact_statistics.h>
+
+namespace ricochet
+{
+template <int dim>
+ContactStatistics<dim>::ContactStatistics (
+    const std::vector<dealii::Tensor<1, dim>> &normals)
+    : all (normals.size ())
+{
+  for (unsigned int i = 0; i < normals.size (); ++i)
+    all[i].normal = normals[i];
+}
+
+template <int dim>
+void
+ContactStatistics<dim>::update (
+    const double                               time,
+    const double                               dt,
+    const std::vector<dealii::Tensor<1, dim>> &forces,
+    const std::vector<double>                 &areas)
+{
+  for (unsigned int i = 0; i < all.size (); ++i)
+  {
+    auto        &pair = all[i];
+    const double size = forces[i].norm ();
+    if (size == 0)
+    {
+      pair.in_contact = false;
+      continue;
+    }
+    // The force is evaluated at t_{n+1} = time; contact began (ends) about
+    // half a step before (after) the first (last) step with a force.
+    if (pair.start < 0)
+      pair.start = time - 0.5 * dt;
+    pair.end        = time + 0.5 * dt;
+    pair.in_contact = true;
+    pair.impulse += dt * forces[i];
+    const double normal_force = forces[i] * pair.normal;
+    if (normal_force > pair.peak_force)
+    {
+      pair.peak_force     = normal_force;
+      pair.peak_direction = forces[i] / size;
+    }
+    pair.max_area = std::max (pair.max_area, areas[i]);
+  }
+}
+
+template class ContactStatistics<2>;
+template class ContactStatistics<3>;
+} // namespace ricochet
