@@ -57,7 +57,7 @@ ParticleDescription<dim>::declare_parameters (dealii::ParameterHandler &prm)
   prm.declare_entry ("Local refinement radius",
                      "0.3",
                      Double (),
-                     "Cells whose center lies within this distance of the "
+                     "Cells that reach within this distance of the "
                      "contact point are refined, as a fraction of the particle "
                      "size, > 0.");
 }
