@@ -1,5 +1,6 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
+#include <ricochet/contact/penalty_law.h>
 #include <ricochet/contact/wall_contact.h>
 
 #include <algorithm>
@@ -162,30 +163,17 @@ WallContact<dim>::add_forces (const double *reference_position,
       Tensor<1, dim> t;
       if (gap < 0)
       {
-        const double pressure = -k * gap;
-        // Incremental stick traction from the tangential relative motion.
-        const double   kt       = parameters.tangential_penalty_ratio * k;
-        Tensor<1, dim> relative = vq - wall.velocity;
-        relative -= (relative * wall.normal) * wall.normal;
-        // The traction on the particle opposes its sliding.
-        const Tensor<1, dim> trial = tangential[s] - kt * dt * relative;
-        const double         size  = trial.norm ();
-        const double         limit = (sliding[s] ? parameters.dynamic_friction
-                                                 : parameters.static_friction) *
-                             pressure;
-        if (size > limit)
-        {
-          tangential[s] = parameters.dynamic_friction * pressure / size * trial;
-          sliding[s]    = 1;
-        }
-        else
-        {
-          tangential[s] = trial;
-          sliding[s]    = 0;
-        }
-        t = pressure * wall.normal + tangential[s];
-        stored[p] +=
-            0.5 * w * (-pressure * gap + tangential[s].norm_square () / kt);
+        double point_energy = 0;
+        t = penalty_traction<dim> (parameters,
+                                   k,
+                                   gap,
+                                   wall.normal,
+                                   vq - wall.velocity,
+                                   dt,
+                                   tangential[s],
+                                   sliding[s],
+                                   point_energy);
+        stored[p] += w * point_energy;
         areas[p * nw + wi] += w;
         deepest = std::max (deepest, -gap);
       }

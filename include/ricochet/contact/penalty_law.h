@@ -1,0 +1,55 @@
+#ifndef ricochet_contact_penalty_law_h
+#define ricochet_contact_penalty_law_h
+
+#include <deal.II/base/tensor.h>
+
+#include <ricochet/contact/wall_contact.h>
+
+namespace ricochet
+{
+/**
+ * Traction at one contact point from the penalty law with Coulomb friction:
+ * normal part k (-gap) n; tangential part updated incrementally from the
+ * tangential relative velocity with the stick penalty k_t and limited to
+ * mu_s p while sticking, mu_d p once sliding. `tangential` and `sliding` are
+ * the point's state; `stored` gets the energy held by the two springs.
+ */
+template <int dim>
+inline dealii::Tensor<1, dim>
+penalty_traction (const ContactParameters      &parameters,
+                  const double                  k,
+                  const double                  gap,
+                  const dealii::Tensor<1, dim> &normal,
+                  const dealii::Tensor<1, dim> &relative_velocity,
+                  const double                  dt,
+                  dealii::Tensor<1, dim>       &tangential,
+                  unsigned char                &sliding,
+                  double                       &stored)
+{
+  const double           pressure = -k * gap;
+  const double           kt       = parameters.tangential_penalty_ratio * k;
+  dealii::Tensor<1, dim> slip     = relative_velocity;
+  slip -= (slip * normal) * normal;
+  // Keep the stored traction tangential as the normal turns.
+  tangential -= (tangential * normal) * normal;
+  // The traction on the point opposes its sliding.
+  const dealii::Tensor<1, dim> trial = tangential - kt * dt * slip;
+  const double                 size  = trial.norm ();
+  const double limit = (sliding ? parameters.dynamic_friction : parameters.static_friction) *
+                       pressure;
+  if (size > limit)
+  {
+    tangential = parameters.dynamic_friction * pressure / size * trial;
+    sliding    = 1;
+  }
+  else
+  {
+    tangential = trial;
+    sliding    = 0;
+  }
+  stored = 0.5 * (-pressure * gap + tangential.norm_square () / kt);
+  return pressure * normal + tangential;
+}
+} // namespace ricochet
+
+#endif
