@@ -79,3 +79,13 @@ ricochet_error_test(friction_order
 ricochet_error_test(particle_inside_wall
   "$ a subsection Contact\\n  set Number of walls = 1\\n  subsection Wall 0\\n    set Point = 0, 0\\n    set Normal = 1, 0\\n  end\\nend"
   "particle 0 starts inside wall 0")
+
+# Contact between particles (issue 3, second part).
+add_test(NAME particle_contact_head_on
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/head_on_coarse.prm 2 ${TEST_DIR}/check_head_on.py)
+add_test(NAME mpi_two_ranks_particle_contact
+         COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/head_on_coarse.prm 2)
+set_tests_properties(particle_contact_head_on mpi_two_ranks_particle_contact
+                     PROPERTIES PROCESSORS 2)

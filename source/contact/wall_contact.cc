@@ -28,6 +28,11 @@ ContactParameters::declare_parameters (ParameterHandler &prm)
                      Patterns::Double (),
                      "Stick (tangential) penalty as a fraction of the normal "
                      "penalty; > 0.");
+  prm.declare_entry ("Particle contact",
+                     "true",
+                     Patterns::Bool (),
+                     "Penalty contact between the surfaces of different "
+                     "particles (element to element, with the same law).");
   prm.declare_entry ("Static friction",
                      "0",
                      Patterns::Double (),
@@ -47,6 +52,7 @@ ContactParameters::parse_parameters (ParameterHandler &prm)
   penalty_factor = parameters::get_positive (prm, "Contact", "Penalty factor");
   tangential_penalty_ratio =
       parameters::get_positive (prm, "Contact", "Tangential penalty ratio");
+  particle_contact = prm.get_bool ("Particle contact");
   static_friction  = prm.get_double ("Static friction");
   dynamic_friction = prm.get_double ("Dynamic friction");
   parameters::require (static_friction >= 0,
@@ -164,7 +170,7 @@ WallContact<dim>::add_forces (const double *reference_position,
       if (gap < 0)
       {
         double point_energy = 0;
-        t = penalty_traction<dim> (parameters,
+        t                   = penalty_traction<dim> (parameters,
                                    k,
                                    gap,
                                    wall.normal,

@@ -150,7 +150,13 @@ Scene<dim>::time_series_columns () const
     for (unsigned int p = 0; p < particles.size (); ++p)
       columns.push_back ("wall" + std::to_string (w) + "_p" +
                          std::to_string (p) + "_normal_force");
-  if (!walls.empty ())
+  if (contact_parameters.particle_contact && particles.size () > 1)
+    for (unsigned int p = 0; p < particles.size (); ++p)
+      for (unsigned int q = p + 1; q < particles.size (); ++q)
+        columns.push_back ("pair" + std::to_string (p) + "_" +
+                           std::to_string (q) + "_force");
+  if (!walls.empty () ||
+      (contact_parameters.particle_contact && particles.size () > 1))
     columns.push_back ("max_penetration");
   return columns;
 }
@@ -208,8 +214,19 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
     for (unsigned int w = 0; w < walls.size (); ++w)
       for (unsigned int p = 0; p < particles.size (); ++p)
         row.push_back (forces[p * walls.size () + w] * walls[w].normal);
-    row.push_back (solid->max_penetration ());
   }
+  const bool pairs =
+      contact_parameters.particle_contact && particles.size () > 1;
+  if (pairs)
+  {
+    const unsigned int np     = particles.size ();
+    const auto         forces = solid->particle_pair_forces ();
+    for (unsigned int p = 0; p < np; ++p)
+      for (unsigned int q = p + 1; q < np; ++q)
+        row.push_back (forces[p * np + q].norm ());
+  }
+  if (!walls.empty () || pairs)
+    row.push_back (solid->max_penetration ());
   return row;
 }
 
@@ -227,6 +244,8 @@ Scene<dim>::run ()
       comm, solid_parameters, particles, particle_materials);
   if (!walls.empty ())
     solid->set_walls (contact_parameters, walls);
+  if (contact_parameters.particle_contact && particles.size () > 1)
+    solid->set_particle_contact (contact_parameters);
   solid->setup ();
   const auto   report = solid->compute_time_step ();
   const double dt     = report.step ();
@@ -302,6 +321,23 @@ Scene<dim>::run ()
         normals.push_back (wall.normal);
     statistics = std::make_unique<ContactStatistics<dim>> (normals);
   }
+  // Particle pairs p < q, [p * n + q]; normal = from q's center to p's at t =
+  // 0.
+  const unsigned int                      np = particles.size ();
+  std::unique_ptr<ContactStatistics<dim>> pair_statistics;
+  std::vector<Tensor<1, dim>>             pair_force_on_p;
+  if (contact_parameters.particle_contact && np > 1)
+  {
+    std::vector<Tensor<1, dim>> normals (np * np);
+    for (unsigned int p = 0; p < np; ++p)
+      for (unsigned int q = 0; q < np; ++q)
+        if (p != q)
+        {
+          normals[p * np + q] = particles[p].center - particles[q].center;
+          normals[p * np + q] /= normals[p * np + q].norm ();
+        }
+    pair_statistics = std::make_unique<ContactStatistics<dim>> (normals);
+  }
   write_row (0.);
   if (simulation.field_output_interval > 0)
     write_fields ();
@@ -309,6 +345,11 @@ Scene<dim>::run ()
   {
     const double step_dt = std::min (dt, simulation.end_time - solid->time ());
     solid->step (step_dt);
+    if (pair_statistics)
+      pair_statistics->update (solid->time (),
+                               step_dt,
+                               solid->particle_pair_forces (),
+                               solid->particle_pair_areas ());
     if (statistics)
       statistics->update (solid->time (),
                           step_dt,
@@ -366,6 +407,29 @@ Scene<dim>::run ()
                  states[p].velocity.norm () /
                      initial_states[p].velocity.norm ());
   }
+  // Particle pairs: as for walls, before/after are initial/final velocities.
+  for (unsigned int p = 0; pair_statistics && p < np; ++p)
+    for (unsigned int q = p + 1; q < np; ++q)
+    {
+      const auto       &pair = pair_statistics->pairs ()[p * np + q];
+      const std::string pre =
+          "pair" + std::to_string (p) + "_" + std::to_string (q) + "_";
+      summary.add (pre + "contact_start", pair.start);
+      summary.add (pre + "contact_end", pair.end);
+      summary.add (pre + "contact_duration", pair.duration ());
+      summary.add (pre + "peak_normal_force", pair.peak_force);
+      for (unsigned int d = 0; d < dim; ++d)
+        summary.add (pre + "peak_force_direction_" + axes[d],
+                     pair.peak_direction[d]);
+      for (unsigned int d = 0; d < dim; ++d)
+        summary.add (pre + "impulse_" + axes[d], pair.impulse[d]);
+      summary.add (pre + "max_contact_area", pair.max_area);
+      const auto   n = pair.normal;
+      const double vn0 =
+          (initial_states[p].velocity - initial_states[q].velocity) * n;
+      const double vn1 = (states[p].velocity - states[q].velocity) * n;
+      summary.add (pre + "normal_rebound_ratio", vn0 != 0 ? -vn1 / vn0 : 0.);
+    }
   // Particle-wall pairs. Velocities before and after are the initial and
   // final ones, which holds for a free-flight scene with one collision.
   for (unsigned int p = 0; statistics && p < particles.size (); ++p)

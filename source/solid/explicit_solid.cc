@@ -114,7 +114,7 @@ ExplicitSolid<dim>::setup ()
   setup_kernel_data ();
   setup_mass ();
   setup_node_tables ();
-  if (!walls.empty ())
+  if (!walls.empty () || particle_contact_enabled)
     setup_surface_points ();
 
   // Rigid-body initial velocity of every particle, at the owned nodes.
@@ -530,7 +530,7 @@ ExplicitSolid<dim>::compute_time_step () const
   // omega^2 <= omega_elements^2 + omega_penalty^2 holds for the sum of the
   // two stiffnesses (Weyl); the penalty is counted as if always in contact.
   double omega_penalty_squared = 0;
-  if (contact)
+  if (contact || particle_contact)
     for (unsigned int i = 0; i < penalty_stiffness.locally_owned_size (); ++i)
       omega_penalty_squared = std::max (omega_penalty_squared,
                                         penalty_stiffness.local_element (i) *
@@ -584,6 +584,8 @@ ExplicitSolid<dim>::step (const double dt)
   if (contact)
     contact->add_forces (
         reference_position.begin (), uu, vv, current_time + dt, dt, ff);
+  if (particle_contact)
+    particle_contact->add_forces (reference_position.begin (), uu, vv, dt, ff);
   condense (force);
   force.compress (VectorOperation::add);
 
@@ -710,6 +712,11 @@ ExplicitSolid<dim>::particle_states () const
     {
       sums[n_sums * p + 18] = contact->absorbed_work ()[p];
       sums[n_sums * p + 19] = contact->stored_energy ()[p];
+    }
+    if (particle_contact)
+    {
+      sums[n_sums * p + 18] += particle_contact->absorbed_work ()[p];
+      sums[n_sums * p + 19] += particle_contact->stored_energy ()[p];
     }
   }
   Utilities::MPI::sum (sums, comm, sums);
@@ -898,6 +905,13 @@ ExplicitSolid<dim>::setup_surface_points ()
   SurfacePoints points;
   points.dim            = dim;
   points.nodes_per_face = nn;
+  SurfaceFaces faces;
+  faces.nodes_per_face = nn;
+  const FE_Q<dim - 1>                  face_fe (degree);
+  FEFaceValues<dim>                    normals (mapping,
+                             fe,
+                             quadrature,
+                             update_normal_vectors | update_quadrature_points);
   std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
   penalty_stiffness.reinit (u);
   penalty_stiffness = 0;
@@ -917,6 +931,39 @@ ExplicitSolid<dim>::setup_surface_points ()
             area += face_values.JxW (q);
           const double h = dim == 3 ? std::sqrt (area) : area;
           const double k = contact_parameters.penalty_factor * e_star / h;
+          // The face's own parametrisation (FE_Q<dim-1> over its nodes):
+          // check it reproduces the face, and orient its normal outward.
+          normals.reinit (cell, f);
+          Tensor<1, dim> d[2];
+          for (unsigned int a = 0; a < nn; ++a)
+          {
+            const unsigned int node = base.face_to_cell_index (a, f);
+            const auto grad = face_fe.shape_grad (a, quadrature.point (0));
+            Point<dim> Xa;
+            for (unsigned int c = 0; c < dim; ++c)
+            {
+              const unsigned int local = partitioner.global_to_local (
+                  dofs[fe.component_to_system_index (c, node)]);
+              faces.dof_index.push_back (local);
+              Xa[c] = reference_position.local_element (local);
+            }
+            for (unsigned int i = 0; i < dim - 1; ++i)
+              d[i] += grad[i] * Xa;
+          }
+          Tensor<1, dim> n;
+          if (dim == 2)
+          {
+            n[0] = d[0][1];
+            n[1] = -d[0][0];
+          }
+          else
+            n = cross_product_3d (d[0], d[1]);
+          faces.particle.push_back (cell->material_id ());
+          faces.stiffness.push_back (k);
+          faces.orientation.push_back (n * normals.normal_vector (0) > 0 ? 1.
+                                                                         : -1.);
+          faces.max_size =
+              std::max (faces.max_size, cell->face (f)->diameter ());
           for (unsigned int q = 0; q < quadrature.size (); ++q)
           {
             for (unsigned int a = 0; a < nn; ++a)
@@ -943,9 +990,57 @@ ExplicitSolid<dim>::setup_surface_points ()
         }
   condense (penalty_stiffness);
   penalty_stiffness.compress (VectorOperation::add);
-  contact = std::make_unique<WallContact<dim>> (
-      contact_parameters, walls, particles.size ());
-  contact->initialize (std::move (points));
+  faces.max_size = Utilities::MPI::max (faces.max_size, comm);
+  surface_points = std::move (points);
+  if (!walls.empty ())
+  {
+    contact = std::make_unique<WallContact<dim>> (
+        contact_parameters, walls, particles.size ());
+    contact->initialize (SurfacePoints (surface_points));
+  }
+  if (particle_contact_enabled && particles.size () > 1)
+  {
+    particle_contact = std::make_unique<ParticleContact<dim>> (
+        contact_parameters, particles.size (), parameters.degree, comm);
+    particle_contact->initialize (surface_points, std::move (faces));
+  }
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::set_particle_contact (const ContactParameters &parameters_)
+{
+  contact_parameters       = parameters_;
+  particle_contact_enabled = true;
+}
+
+template <int dim>
+std::vector<Tensor<1, dim>>
+ExplicitSolid<dim>::particle_pair_forces () const
+{
+  if (!particle_contact)
+    return {};
+  std::vector<double> flat;
+  for (const auto &f : particle_contact->pair_forces ())
+    for (unsigned int d = 0; d < dim; ++d)
+      flat.push_back (f[d]);
+  Utilities::MPI::sum (flat, comm, flat);
+  std::vector<Tensor<1, dim>> result (flat.size () / dim);
+  for (unsigned int i = 0; i < result.size (); ++i)
+    for (unsigned int d = 0; d < dim; ++d)
+      result[i][d] = flat[i * dim + d];
+  return result;
+}
+
+template <int dim>
+std::vector<double>
+ExplicitSolid<dim>::particle_pair_areas () const
+{
+  if (!particle_contact)
+    return {};
+  std::vector<double> areas = particle_contact->pair_areas ();
+  Utilities::MPI::sum (areas, comm, areas);
+  return areas;
 }
 
 template <int dim>
@@ -981,7 +1076,10 @@ template <int dim>
 double
 ExplicitSolid<dim>::max_penetration () const
 {
-  return Utilities::MPI::max (contact ? contact->max_penetration () : 0., comm);
+  return Utilities::MPI::max (
+      std::max (contact ? contact->max_penetration () : 0.,
+                particle_contact ? particle_contact->max_penetration () : 0.),
+      comm);
 }
 
 template class ExplicitSolid<2>;

@@ -35,8 +35,9 @@ penalty_traction (const ContactParameters      &parameters,
   // The traction on the point opposes its sliding.
   const dealii::Tensor<1, dim> trial = tangential - kt * dt * slip;
   const double                 size  = trial.norm ();
-  const double limit = (sliding ? parameters.dynamic_friction : parameters.static_friction) *
-                       pressure;
+  const double                 limit =
+      (sliding ? parameters.dynamic_friction : parameters.static_friction) *
+      pressure;
   if (size > limit)
   {
     tangential = parameters.dynamic_friction * pressure / size * trial;

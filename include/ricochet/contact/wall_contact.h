@@ -18,7 +18,9 @@ struct ContactParameters
   /// Tangential (stick) penalty as a fraction of the normal one.
   double tangential_penalty_ratio = 1.;
   double static_friction          = 0.;
-  double dynamic_friction         = 0.;
+  /// Contact between the particles' surfaces (walls are separate).
+  bool   particle_contact = true;
+  double dynamic_friction = 0.;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);

@@ -12,6 +12,7 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
+#include <ricochet/contact/particle_contact.h>
 #include <ricochet/contact/wall_contact.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/material/elastic_material.h>
@@ -102,6 +103,19 @@ public:
   void
   set_walls (const ContactParameters           &parameters,
              const std::vector<RigidWall<dim>> &walls);
+
+  /// Enables penalty contact between the particles (call before setup()).
+  void
+  set_particle_contact (const ContactParameters &parameters);
+
+  /// Force of particle q on particle p at the last step,
+  /// [p * n_particles + q] (collective).
+  std::vector<dealii::Tensor<1, dim>>
+  particle_pair_forces () const;
+
+  /// Contact area of each particle pair at the last step (collective).
+  std::vector<double>
+  particle_pair_areas () const;
 
   /// Force of each wall on each particle at the last step,
   /// [particle * n_walls + wall] (collective).
@@ -281,9 +295,12 @@ private:
   /// Lumped penalty stiffness of the surface nodes, laid out like u.
   VectorType penalty_stiffness;
 
-  ContactParameters                 contact_parameters;
-  std::vector<RigidWall<dim>>       walls;
-  std::unique_ptr<WallContact<dim>> contact;
+  ContactParameters                     contact_parameters;
+  std::vector<RigidWall<dim>>           walls;
+  std::unique_ptr<WallContact<dim>>     contact;
+  bool                                  particle_contact_enabled = false;
+  std::unique_ptr<ParticleContact<dim>> particle_contact;
+  SurfacePoints                         surface_points;
 
   // Hanging-node constraints on local storage: slave[i] =
   // sum_j weight[j] * value[master[j]], j in [master_start[i],

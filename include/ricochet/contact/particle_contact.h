@@ -1,0 +1,147 @@
+#ifndef ricochet_contact_particle_contact_h
+#define ricochet_contact_particle_contact_h
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/fe/fe_q.h>
+
+#include <ricochet/contact/wall_contact.h>
+
+#include <vector>
+
+namespace ricochet
+{
+/// The boundary faces of the particles on this rank, as flat arrays.
+struct SurfaceFaces
+{
+  unsigned int nodes_per_face = 0;
+  /// [face][node][component]: local index of the node's dof.
+  std::vector<unsigned int> dof_index;
+  /// [face]: particle id, penalty stiffness per unit area, and the sign
+  /// that turns the parametric normal d1 x d2 into the outward normal.
+  std::vector<unsigned int> particle;
+  std::vector<double>       stiffness;
+  std::vector<double>       orientation;
+  /// Largest face diameter over all ranks (search margin).
+  double max_size = 0;
+
+  unsigned int
+  size () const
+  {
+    return particle.size ();
+  }
+};
+
+/**
+ * Element-to-element penalty contact between the surfaces of different
+ * particles. Every surface quadrature point of particle p near particle q
+ * is projected onto the closest face of q (closest-point projection onto the
+ * actual face, bilinear or biquadratic, by Gauss–Newton); with the gap
+ * g = (x - y) . n_q < 0 the traction of the penalty law (penalty_law.h) acts
+ * on the point and its reaction on the face's nodes at the projection, so
+ * linear and angular momentum are conserved exactly. Both surfaces are
+ * tested (two passes) with half the stiffness each.
+ *
+ * Parallel: per-particle bounding boxes are reduced every step; where two
+ * particles' boxes overlap, the faces in the overlap are gathered on every
+ * rank (positions and velocities), searched through an R-tree, and the
+ * reactions on faces of other ranks are summed back. Nothing is exchanged
+ * while no boxes overlap.
+ */
+template <int dim> class ParticleContact
+{
+public:
+  ParticleContact (const ContactParameters &parameters,
+                   unsigned int             n_particles,
+                   unsigned int             degree,
+                   MPI_Comm                 comm);
+
+  void
+  initialize (const SurfacePoints &points, SurfaceFaces &&faces);
+
+  /// Adds the contact forces at t_{n+1} (positions X + u, velocities
+  /// v_{n+1/2}) to `force` and accumulates the contact work per particle.
+  void
+  add_forces (const double *reference_position,
+              const double *u,
+              const double *v,
+              double        dt,
+              double       *force);
+
+  /// Per particle: work taken out by particle contact (this rank).
+  const std::vector<double> &
+  absorbed_work () const
+  {
+    return work;
+  }
+
+  /// Per particle: energy in the penalty springs of its points (this rank).
+  const std::vector<double> &
+  stored_energy () const
+  {
+    return stored;
+  }
+
+  /// [p * n_particles + q]: force of q on p in the last call (this rank).
+  const std::vector<dealii::Tensor<1, dim>> &
+  pair_forces () const
+  {
+    return forces;
+  }
+
+  /// [p * n_particles + q]: contact area (mean of both surfaces, this rank).
+  const std::vector<double> &
+  pair_areas () const
+  {
+    return areas;
+  }
+
+  double
+  max_penetration () const
+  {
+    return deepest;
+  }
+
+private:
+  struct Projection
+  {
+    double                 distance2 = 0;
+    double                 xi[2]     = {0, 0};
+    dealii::Point<dim>     y;
+    dealii::Tensor<1, dim> normal;
+  };
+
+  /// Closest point of shared face `f` to x.
+  Projection
+  project (unsigned int f, const dealii::Point<dim> &x) const;
+
+  ContactParameters     parameters;
+  unsigned int          n_particles;
+  MPI_Comm              comm;
+  dealii::FE_Q<dim - 1> face_fe;
+  const SurfacePoints  *points = nullptr;
+  SurfaceFaces          faces;
+
+  // Per point: tangential traction, sliding flag, last traction, partner.
+  std::vector<dealii::Tensor<1, dim>> tangential, previous;
+  std::vector<unsigned char>          sliding;
+
+  // Work arrays, kept between calls.
+  std::vector<double>       boxes;  // [particle][2 dim] (-min, max)
+  std::vector<double>       send;   // packed local faces near contact
+  std::vector<double>       shared; // packed faces of all ranks
+  std::vector<double>       reaction;
+  std::vector<int>          counts, offsets;
+  std::vector<unsigned int> shared_faces_of_rank;
+  std::vector<std::pair<unsigned int, unsigned int>> pairs;
+  std::vector<dealii::BoundingBox<dim>>              overlap;
+
+  std::vector<double>                 work, stored, areas;
+  std::vector<dealii::Tensor<1, dim>> forces;
+  double                              deepest     = 0;
+  unsigned int                        record_size = 0;
+};
+} // namespace ricochet
+
+#endif

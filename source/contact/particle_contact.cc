@@ -1,0 +1,371 @@
+#include <ricochet/contact/particle_contact.h>
+#include <ricochet/contact/penalty_law.h>
+
+#include <deal.II/numerics/rtree.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ricochet
+{
+using namespace dealii;
+
+namespace
+{
+// Packed face record: particle, owner rank, local face, orientation,
+// stiffness, then node positions and node velocities.
+constexpr unsigned int header_size = 5;
+} // namespace
+
+template <int dim>
+ParticleContact<dim>::ParticleContact (const ContactParameters &parameters,
+                                       const unsigned int       n_particles,
+                                       const unsigned int       degree,
+                                       MPI_Comm                 comm)
+    : parameters (parameters), n_particles (n_particles), comm (comm),
+      face_fe (degree), work (n_particles, 0.), stored (n_particles, 0.),
+      areas (n_particles * n_particles, 0.), forces (n_particles * n_particles)
+{
+}
+
+template <int dim>
+void
+ParticleContact<dim>::initialize (const SurfacePoints &surface,
+                                  SurfaceFaces       &&surface_faces)
+{
+  points = &surface;
+  faces  = std::move (surface_faces);
+  tangential.assign (surface.size (), Tensor<1, dim> ());
+  previous.assign (surface.size (), Tensor<1, dim> ());
+  sliding.assign (surface.size (), 0);
+  record_size = header_size + 2 * faces.nodes_per_face * dim;
+  counts.resize (Utilities::MPI::n_mpi_processes (comm));
+  offsets.resize (counts.size ());
+}
+
+template <int dim>
+typename ParticleContact<dim>::Projection
+ParticleContact<dim>::project (const unsigned int f, const Point<dim> &x) const
+{
+  const double      *record = &shared[std::size_t (f) * record_size];
+  const double      *y_a    = record + header_size;
+  const unsigned int nn     = faces.nodes_per_face;
+  Projection         result;
+  Point<dim - 1>     xi;
+  for (unsigned int i = 0; i < dim - 1; ++i)
+    xi[i] = 0.5;
+  Tensor<1, dim> d[2];
+  for (unsigned int it = 0; it < 12; ++it)
+  {
+    // Gauss–Newton on |y(xi) - x|^2 over the unit face, clamped to it.
+    result.y = Point<dim> ();
+    d[0] = d[1] = Tensor<1, dim> ();
+    for (unsigned int a = 0; a < nn; ++a)
+    {
+      const double phi  = face_fe.shape_value (a, xi);
+      const auto   grad = face_fe.shape_grad (a, xi);
+      for (unsigned int c = 0; c < dim; ++c)
+      {
+        result.y[c] += phi * y_a[a * dim + c];
+        for (unsigned int i = 0; i < dim - 1; ++i)
+          d[i][c] += grad[i] * y_a[a * dim + c];
+      }
+    }
+    if (it == 11)
+      break;
+    const Tensor<1, dim> r = result.y - x;
+    if (dim == 2)
+    {
+      xi[0] -= (r * d[0]) / (d[0] * d[0]);
+      xi[0] = std::clamp (xi[0], 0., 1.);
+    }
+    else
+    {
+      const double h00 = d[0] * d[0], h01 = d[0] * d[1], h11 = d[1] * d[1];
+      const double g0 = r * d[0], g1 = r * d[1];
+      const double det = h00 * h11 - h01 * h01;
+      xi[0] -= (h11 * g0 - h01 * g1) / det;
+      xi[1] -= (h00 * g1 - h01 * g0) / det;
+      xi[0] = std::clamp (xi[0], 0., 1.);
+      xi[1] = std::clamp (xi[1], 0., 1.);
+    }
+  }
+  if (dim == 2)
+  {
+    result.normal[0] = d[0][1];
+    result.normal[1] = -d[0][0];
+  }
+  else
+  {
+    Tensor<1, 3> a, b;
+    for (unsigned int c = 0; c < dim; ++c)
+    {
+      a[c] = d[0][c];
+      b[c] = d[1][dim > 1 ? c : 0];
+    }
+    const auto n = cross_product_3d (a, b);
+    for (unsigned int c = 0; c < dim; ++c)
+      result.normal[c] = n[c];
+  }
+  result.normal *= record[3] / result.normal.norm ();
+  for (unsigned int i = 0; i < dim - 1; ++i)
+    result.xi[i] = xi[i];
+  result.distance2 = (result.y - x).norm_square ();
+  return result;
+}
+
+template <int dim>
+void
+ParticleContact<dim>::add_forces (const double *X,
+                                  const double *u,
+                                  const double *v,
+                                  const double  dt,
+                                  double       *force)
+{
+  const unsigned int np   = n_particles;
+  const unsigned int nn   = faces.nodes_per_face;
+  const unsigned int rank = Utilities::MPI::this_mpi_process (comm);
+  std::fill (forces.begin (), forces.end (), Tensor<1, dim> ());
+  std::fill (areas.begin (), areas.end (), 0.);
+  std::fill (stored.begin (), stored.end (), 0.);
+  deepest = 0;
+
+  // 1. Bounding boxes of the particles' surfaces (stored as -min, max so
+  // that one MPI max reduces both).
+  boxes.assign (np * 2 * dim, -std::numeric_limits<double>::max ());
+  for (unsigned int f = 0; f < faces.size (); ++f)
+  {
+    double *box = &boxes[faces.particle[f] * 2 * dim];
+    for (unsigned int a = 0; a < nn; ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+      {
+        const unsigned int i = faces.dof_index[(f * nn + a) * dim + c];
+        const double       x = X[i] + u[i];
+        box[c]               = std::max (box[c], -x);
+        box[dim + c]         = std::max (box[dim + c], x);
+      }
+  }
+  Utilities::MPI::max (boxes, comm, boxes);
+
+  // 2. Pairs whose boxes, widened by the largest face, overlap.
+  const double margin = faces.max_size;
+  pairs.clear ();
+  overlap.clear ();
+  for (unsigned int p = 0; p < np; ++p)
+    for (unsigned int q = p + 1; q < np; ++q)
+    {
+      Point<dim> low, high;
+      bool       separate = false;
+      for (unsigned int c = 0; c < dim; ++c)
+      {
+        low[c] = std::max (-boxes[p * 2 * dim + c], -boxes[q * 2 * dim + c]) -
+                 margin;
+        high[c] = std::min (boxes[p * 2 * dim + dim + c],
+                            boxes[q * 2 * dim + dim + c]) +
+                  margin;
+        separate = separate || low[c] > high[c];
+      }
+      if (!separate)
+      {
+        pairs.emplace_back (p, q);
+        overlap.emplace_back (std::make_pair (low, high));
+      }
+    }
+
+  // 3. Faces inside an overlap region are shared with every rank.
+  send.clear ();
+  for (unsigned int f = 0; f < faces.size (); ++f)
+  {
+    const unsigned int p = faces.particle[f];
+    Point<dim>         centre;
+    for (unsigned int a = 0; a < nn; ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+      {
+        const unsigned int i = faces.dof_index[(f * nn + a) * dim + c];
+        centre[c] += (X[i] + u[i]) / nn;
+      }
+    bool near = false;
+    for (unsigned int k = 0; k < pairs.size () && !near; ++k)
+      near = (pairs[k].first == p || pairs[k].second == p) &&
+             overlap[k].point_inside (centre);
+    if (!near)
+      continue;
+    send.push_back (p);
+    send.push_back (rank);
+    send.push_back (f);
+    send.push_back (faces.orientation[f]);
+    send.push_back (faces.stiffness[f]);
+    for (unsigned int a = 0; a < nn; ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+        send.push_back (X[faces.dof_index[(f * nn + a) * dim + c]] +
+                        u[faces.dof_index[(f * nn + a) * dim + c]]);
+    for (unsigned int a = 0; a < nn; ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+        send.push_back (v[faces.dof_index[(f * nn + a) * dim + c]]);
+  }
+  const int my_count = send.size ();
+  MPI_Allgather (&my_count, 1, MPI_INT, counts.data (), 1, MPI_INT, comm);
+  int total = 0;
+  for (unsigned int r = 0; r < counts.size (); ++r)
+  {
+    offsets[r] = total;
+    total += counts[r];
+  }
+  shared.resize (total);
+  MPI_Allgatherv (send.data (),
+                  my_count,
+                  MPI_DOUBLE,
+                  shared.data (),
+                  counts.data (),
+                  offsets.data (),
+                  MPI_DOUBLE,
+                  comm);
+  const unsigned int n_shared = total / record_size;
+  reaction.assign (std::size_t (n_shared) * nn * dim, 0.);
+
+  // 4. R-tree of the shared faces' bounding boxes (widened by the margin).
+  std::vector<std::pair<BoundingBox<dim>, unsigned int>> leaves;
+  if (n_shared > 0)
+    for (unsigned int f = 0; f < n_shared; ++f)
+    {
+      const double *y = &shared[std::size_t (f) * record_size + header_size];
+      Point<dim>    low, high;
+      for (unsigned int c = 0; c < dim; ++c)
+        low[c] = high[c] = y[c];
+      for (unsigned int a = 1; a < nn; ++a)
+        for (unsigned int c = 0; c < dim; ++c)
+        {
+          low[c]  = std::min (low[c], y[a * dim + c]);
+          high[c] = std::max (high[c], y[a * dim + c]);
+        }
+      // Widened by half the face's own size: catches points over the face
+      // and points that have penetrated it.
+      BoundingBox<dim> box (std::make_pair (low, high));
+      box.extend (0.5 * low.distance (high));
+      leaves.emplace_back (box, f);
+    }
+  const auto tree = pack_rtree (leaves);
+
+  // 5. Every local surface point near a pair: closest face of the partner.
+  std::vector<std::pair<BoundingBox<dim>, unsigned int>> hits;
+  const unsigned int npf = points->nodes_per_face;
+  for (unsigned int q = 0; q < points->size (); ++q)
+  {
+    const unsigned int  p  = points->particle[q];
+    const unsigned int *id = &points->dof_index[std::size_t (q) * npf * dim];
+    const double       *N  = &points->shape[std::size_t (q) * npf];
+    Point<dim>          x;
+    Tensor<1, dim>      vq;
+    for (unsigned int a = 0; a < npf; ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+      {
+        x[c] += N[a] * (X[id[a * dim + c]] + u[id[a * dim + c]]);
+        vq[c] += N[a] * v[id[a * dim + c]];
+      }
+    const double w = points->weight[q];
+
+    int        best = -1;
+    Projection closest;
+    if (n_shared > 0 && !pairs.empty ())
+    {
+      hits.clear ();
+      tree.query (boost::geometry::index::intersects (x),
+                  std::back_inserter (hits));
+      for (const auto &hit : hits)
+      {
+        const unsigned int f     = hit.second;
+        const unsigned int other = shared[std::size_t (f) * record_size];
+        if (other == p)
+          continue;
+        const auto projection = project (f, x);
+        if (best < 0 || projection.distance2 < closest.distance2)
+        {
+          best    = f;
+          closest = projection;
+        }
+      }
+    }
+    Tensor<1, dim> t;
+    unsigned int   other       = p;
+    double        *face_record = nullptr;
+    if (best >= 0)
+    {
+      face_record      = &shared[std::size_t (best) * record_size];
+      other            = face_record[0];
+      const double gap = (x - closest.y) * closest.normal;
+      if (gap < 0 && closest.distance2 < margin * margin)
+      {
+        // Velocity of the face at the projection.
+        Tensor<1, dim> vf;
+        Point<dim - 1> xi;
+        for (unsigned int i = 0; i < dim - 1; ++i)
+          xi[i] = closest.xi[i];
+        const double *vel = face_record + header_size + nn * dim;
+        for (unsigned int a = 0; a < nn; ++a)
+          for (unsigned int c = 0; c < dim; ++c)
+            vf[c] += face_fe.shape_value (a, xi) * vel[a * dim + c];
+        // Two passes (each surface against the other): half the stiffness.
+        const double k      = 0.25 * (points->stiffness[q] + face_record[4]);
+        double       energy = 0;
+        t                   = penalty_traction<dim> (parameters,
+                                   k,
+                                   gap,
+                                   closest.normal,
+                                   vq - vf,
+                                   dt,
+                                   tangential[q],
+                                   sliding[q],
+                                   energy);
+        stored[p] += w * energy;
+        areas[p * np + other] += 0.5 * w;
+        areas[other * np + p] += 0.5 * w;
+        deepest = std::max (deepest, -gap);
+        // Reaction on the face's nodes at the projection; work on both.
+        double *r = &reaction[std::size_t (best) * nn * dim];
+        for (unsigned int a = 0; a < nn; ++a)
+        {
+          const double phi = face_fe.shape_value (a, xi);
+          for (unsigned int c = 0; c < dim; ++c)
+            r[a * dim + c] -= phi * w * t[c];
+        }
+        work[other] += 0.5 * dt * w * ((t + previous[q]) * vf);
+      }
+    }
+    if (t.norm_square () == 0)
+    {
+      tangential[q] = Tensor<1, dim> ();
+      sliding[q]    = 0;
+    }
+    // Work taken out of the point's particle (trapezoidal rule).
+    work[p] -= 0.5 * dt * w * ((t + previous[q]) * vq);
+    previous[q] = t;
+    if (t.norm_square () == 0)
+      continue;
+    forces[p * np + other] += w * t;
+    forces[other * np + p] -= w * t;
+    for (unsigned int a = 0; a < npf; ++a)
+      for (unsigned int c = 0; c < dim; ++c)
+        force[id[a * dim + c]] += N[a] * w * t[c];
+  }
+
+  // 6. Reactions back to the ranks that own the faces.
+  if (n_shared > 0)
+  {
+    Utilities::MPI::sum (reaction, comm, reaction);
+    for (unsigned int f = 0; f < n_shared; ++f)
+    {
+      const double *record = &shared[std::size_t (f) * record_size];
+      if (static_cast<unsigned int> (record[1]) != rank)
+        continue;
+      const unsigned int local = record[2];
+      for (unsigned int a = 0; a < nn; ++a)
+        for (unsigned int c = 0; c < dim; ++c)
+          force[faces.dof_index[(local * nn + a) * dim + c]] +=
+              reaction[(std::size_t (f) * nn + a) * dim + c];
+    }
+  }
+}
+
+template class ParticleContact<2>;
+template class ParticleContact<3>;
+} // namespace ricochet
