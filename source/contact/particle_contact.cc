@@ -23,9 +23,65 @@ ParticleContact<dim>::ParticleContact (const ContactParameters &parameters,
                                        const unsigned int       degree,
                                        MPI_Comm                 comm)
     : parameters (parameters), n_particles (n_particles), comm (comm),
-      face_fe (degree), work (n_particles, 0.), stored (n_particles, 0.),
+      degree (degree), work (n_particles, 0.), stored (n_particles, 0.),
       areas (n_particles * n_particles, 0.), forces (n_particles * n_particles)
 {
+  AssertThrow (degree == 1 || degree == 2,
+               ExcMessage ("face degree 1 or 2 expected"));
+  const FE_Q<dim - 1> face_fe (degree);
+  for (const auto &p : face_fe.get_unit_support_points ())
+  {
+    std::array<unsigned int, 2> ij{{0, 0}};
+    for (unsigned int d = 0; d < dim - 1; ++d)
+      ij[d] = static_cast<unsigned int> (std::lround (p[d] * degree));
+    lexicographic.push_back (ij);
+  }
+}
+
+template <int dim>
+void
+ParticleContact<dim>::face_shape (const double *xi,
+                                  double       *phi,
+                                  double (*grad)[2]) const
+{
+  // 1D Lagrange polynomials on the equidistant (= Gauss–Lobatto for
+  // degree <= 2) points of FE_Q, and their derivatives.
+  double L[2][3] = {}, dL[2][3] = {};
+  for (unsigned int d = 0; d < dim - 1; ++d)
+  {
+    const double x = xi[d];
+    if (degree == 1)
+    {
+      L[d][0]  = 1 - x;
+      L[d][1]  = x;
+      dL[d][0] = -1;
+      dL[d][1] = 1;
+    }
+    else
+    {
+      L[d][0]  = 2 * (x - 0.5) * (x - 1);
+      L[d][1]  = -4 * x * (x - 1);
+      L[d][2]  = 2 * x * (x - 0.5);
+      dL[d][0] = 4 * x - 3;
+      dL[d][1] = -8 * x + 4;
+      dL[d][2] = 4 * x - 1;
+    }
+  }
+  for (unsigned int a = 0; a < lexicographic.size (); ++a)
+  {
+    const unsigned int i = lexicographic[a][0], j = lexicographic[a][1];
+    if (dim == 2)
+    {
+      phi[a]     = L[0][i];
+      grad[a][0] = dL[0][i];
+    }
+    else
+    {
+      phi[a]     = L[0][i] * L[1][j];
+      grad[a][0] = dL[0][i] * L[1][j];
+      grad[a][1] = L[0][i] * dL[1][j];
+    }
+  }
 }
 
 template <int dim>
@@ -55,25 +111,25 @@ ParticleContact<dim>::project (const unsigned int f, const Point<dim> &x) const
   for (unsigned int i = 0; i < dim - 1; ++i)
     xi[i] = 0.5;
   Tensor<1, dim> d[2];
+  double         phi[9], grad[9][2];
+  bool           converged = false;
   for (unsigned int it = 0; it < 12; ++it)
   {
     // Gauss–Newton on |y(xi) - x|^2 over the unit face, clamped to it.
     result.y = Point<dim> ();
     d[0] = d[1] = Tensor<1, dim> ();
+    face_shape (&xi[0], phi, grad);
     for (unsigned int a = 0; a < nn; ++a)
-    {
-      const double phi  = face_fe.shape_value (a, xi);
-      const auto   grad = face_fe.shape_grad (a, xi);
       for (unsigned int c = 0; c < dim; ++c)
       {
-        result.y[c] += phi * y_a[a * dim + c];
+        result.y[c] += phi[a] * y_a[a * dim + c];
         for (unsigned int i = 0; i < dim - 1; ++i)
-          d[i][c] += grad[i] * y_a[a * dim + c];
+          d[i][c] += grad[a][i] * y_a[a * dim + c];
       }
-    }
-    if (it == 11)
+    if (it == 11 || converged)
       break;
-    const Tensor<1, dim> r = result.y - x;
+    const Point<dim - 1> old_xi = xi;
+    const Tensor<1, dim> r      = result.y - x;
     if (dim == 2)
     {
       xi[0] -= (r * d[0]) / (d[0] * d[0]);
@@ -89,6 +145,8 @@ ParticleContact<dim>::project (const unsigned int f, const Point<dim> &x) const
       xi[0] = std::clamp (xi[0], 0., 1.);
       xi[1] = std::clamp (xi[1], 0., 1.);
     }
+    // One more evaluation at the final xi, then stop.
+    converged = (xi - old_xi).norm_square () < 1e-24;
   }
   if (dim == 2)
   {
@@ -264,9 +322,18 @@ ParticleContact<dim>::add_forces (const double *X,
       }
     const double w = points->weight[q];
 
+    // Only points inside the overlap box of a pair of their particle can
+    // touch; the others only finish the work of a contact that just ended.
+    bool candidate = false;
+    for (unsigned int k = 0; k < pairs.size () && !candidate; ++k)
+      candidate = (pairs[k].first == p || pairs[k].second == p) &&
+                  overlap[k].point_inside (x);
+    if (!candidate && previous[q].norm_square () == 0)
+      continue;
+
     int        best = -1;
     Projection closest;
-    if (n_shared > 0 && !pairs.empty ())
+    if (candidate && n_shared > 0)
     {
       hits.clear ();
       tree.query (boost::geometry::index::intersects (x),
@@ -301,9 +368,11 @@ ParticleContact<dim>::add_forces (const double *X,
         for (unsigned int i = 0; i < dim - 1; ++i)
           xi[i] = closest.xi[i];
         const double *vel = face_record + header_size + nn * dim;
+        double        phi[9], grad[9][2];
+        face_shape (&xi[0], phi, grad);
         for (unsigned int a = 0; a < nn; ++a)
           for (unsigned int c = 0; c < dim; ++c)
-            vf[c] += face_fe.shape_value (a, xi) * vel[a * dim + c];
+            vf[c] += phi[a] * vel[a * dim + c];
         // Two passes (each surface against the other): half the stiffness.
         const double k      = 0.25 * (points->stiffness[q] + face_record[4]);
         double       energy = 0;
@@ -323,11 +392,8 @@ ParticleContact<dim>::add_forces (const double *X,
         // Reaction on the face's nodes at the projection; work on both.
         double *r = &reaction[std::size_t (best) * nn * dim];
         for (unsigned int a = 0; a < nn; ++a)
-        {
-          const double phi = face_fe.shape_value (a, xi);
           for (unsigned int c = 0; c < dim; ++c)
-            r[a * dim + c] -= phi * w * t[c];
-        }
+            r[a * dim + c] -= phi[a] * w * t[c];
         work[other] += 0.5 * dt * w * ((t + previous[q]) * vf);
       }
     }

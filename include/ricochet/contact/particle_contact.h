@@ -8,6 +8,7 @@
 
 #include <ricochet/contact/wall_contact.h>
 
+#include <array>
 #include <vector>
 
 namespace ricochet
@@ -112,16 +113,23 @@ private:
     dealii::Tensor<1, dim> normal;
   };
 
+  /// Values and gradients of the face's shape functions at xi (nodes in
+  /// FE_Q<dim-1> order), from 1D Lagrange polynomials: no virtual calls.
+  void
+  face_shape (const double *xi, double *phi, double (*grad)[2]) const;
+
   /// Closest point of shared face `f` to x.
   Projection
   project (unsigned int f, const dealii::Point<dim> &x) const;
 
-  ContactParameters     parameters;
-  unsigned int          n_particles;
-  MPI_Comm              comm;
-  dealii::FE_Q<dim - 1> face_fe;
-  const SurfacePoints  *points = nullptr;
-  SurfaceFaces          faces;
+  ContactParameters parameters;
+  unsigned int      n_particles;
+  MPI_Comm          comm;
+  unsigned int      degree;
+  /// [node]: lexicographic position (i, j) of each face node.
+  std::vector<std::array<unsigned int, 2>> lexicographic;
+  const SurfacePoints                     *points = nullptr;
+  SurfaceFaces                             faces;
 
   // Per point: tangential traction, sliding flag, last traction, partner.
   std::vector<dealii::Tensor<1, dim>> tangential, previous;
