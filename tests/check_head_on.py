@@ -7,7 +7,11 @@ applied to the other surface), the collision is symmetric, the energy
 balance closes within 1 %, and the elastic rebound ratio lies in [0.9, 1]
 (measured 0.9517 on this coarse mesh: vibration keeps about 9 % of the energy)."""
 import json
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import run_checks  # noqa: E402
 
 s = json.load(open(sys.argv[1] + "/summary.json"))
 m0, m1 = s["p0_mass"], s["p1_mass"]
@@ -21,9 +25,4 @@ checks = [
     ("peak force direction x (force on 0 points -x)", s["pair0_1_peak_force_direction_x"], -1.0, 1e-6),
     ("contact ended: duration > 0 [us]", 1e6 * s["pair0_1_contact_duration"], 1.5, 1.0),
 ]
-failed = 0
-for name, measured, reference, tolerance in checks:
-    ok = abs(measured - reference) <= tolerance
-    failed += not ok
-    print(f"{'PASS' if ok else 'FAIL'} {name}: measured {measured:.6g}, reference {reference}, tolerance {tolerance}")
-sys.exit(1 if failed else 0)
+run_checks(checks)

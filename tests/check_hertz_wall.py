@@ -10,7 +10,11 @@ Measured: F/F_H = 1.0246, t_c/t_H = 0.981 (8288 cells); one more level of
 refinement gives 1.0254 and 0.982, so the mesh is converged."""
 import json
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import run_checks  # noqa: E402
 
 out = sys.argv[1]
 s = json.load(open(out + "/summary.json"))
@@ -35,10 +39,5 @@ checks = [
     ("max |energy balance error| (<= 1 %)", s["energy_balance_error_max"], 0.0, 0.01),
     ("max penetration / Hertz contact radius (<= 2 %)", penetration / a, 0.0, 0.02),
 ]
-failed = 0
 print(f"Hertz: delta_max/R = {delta / R:.4f}, F_max = {force:.2f} N, t_c = {duration:.4e} s, a = {a:.3e} m")
-for name, measured, reference, tolerance in checks:
-    ok = abs(measured - reference) <= tolerance
-    failed += not ok
-    print(f"{'PASS' if ok else 'FAIL'} {name}: measured {measured:.5g}, reference {reference}, tolerance {tolerance}")
-sys.exit(1 if failed else 0)
+run_checks(checks)

@@ -11,7 +11,11 @@ The last differs from the one before by the lumped-mass inertia of the
 coarse sphere (I = 1.037 x 2/5 m R^2 at 2212 cells). Momentum normal to the
 plane of motion stays zero, friction work is positive, energy balances."""
 import json
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import run_checks  # noqa: E402
 
 s = json.load(open(sys.argv[1] + "/summary.json"))
 mu, vn, vt, R = 0.1, 10.0, 20.0, 1e-3
@@ -28,10 +32,5 @@ checks = [
     ("friction work > 0 [mJ]", 1e3 * s["p0_friction_work"], 1.0, 1.0),
     ("max |energy balance error|", s["energy_balance_error_max"], 0.0, 0.01),
 ]
-failed = 0
 print(f"e = {e:.5f}, dv_t = {dvt:.5f} m/s, spin = {w:.2f} rad/s")
-for name, measured, reference, tolerance in checks:
-    ok = abs(measured - reference) <= tolerance
-    failed += not ok
-    print(f"{'PASS' if ok else 'FAIL'} {name}: measured {measured:.5g}, reference {reference}, tolerance {tolerance}")
-sys.exit(1 if failed else 0)
+run_checks(checks)

@@ -407,51 +407,43 @@ Scene<dim>::run ()
                  states[p].velocity.norm () /
                      initial_states[p].velocity.norm ());
   }
-  // Particle pairs: as for walls, before/after are initial/final velocities.
+  // Collision statistics of a pair; the relative normal velocity before and
+  // after is taken from the initial and final states, which holds for a
+  // free-flight scene with one collision per pair.
+  auto add_pair = [&] (const std::string                           &pre,
+                       const typename ContactStatistics<dim>::Pair &pair,
+                       const double                                 vn_before,
+                       const double                                 vn_after)
+  {
+    summary.add (pre + "contact_start", pair.start);
+    summary.add (pre + "contact_end", pair.end);
+    summary.add (pre + "contact_duration", pair.duration ());
+    summary.add (pre + "peak_normal_force", pair.peak_force);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "peak_force_direction_" + axes[d],
+                   pair.peak_direction[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "impulse_" + axes[d], pair.impulse[d]);
+    summary.add (pre + "max_contact_area", pair.max_area);
+    summary.add (pre + "normal_rebound_ratio",
+                 vn_before != 0 ? -vn_after / vn_before : 0.);
+  };
   for (unsigned int p = 0; pair_statistics && p < np; ++p)
     for (unsigned int q = p + 1; q < np; ++q)
     {
-      const auto       &pair = pair_statistics->pairs ()[p * np + q];
-      const std::string pre =
-          "pair" + std::to_string (p) + "_" + std::to_string (q) + "_";
-      summary.add (pre + "contact_start", pair.start);
-      summary.add (pre + "contact_end", pair.end);
-      summary.add (pre + "contact_duration", pair.duration ());
-      summary.add (pre + "peak_normal_force", pair.peak_force);
-      for (unsigned int d = 0; d < dim; ++d)
-        summary.add (pre + "peak_force_direction_" + axes[d],
-                     pair.peak_direction[d]);
-      for (unsigned int d = 0; d < dim; ++d)
-        summary.add (pre + "impulse_" + axes[d], pair.impulse[d]);
-      summary.add (pre + "max_contact_area", pair.max_area);
-      const auto   n = pair.normal;
-      const double vn0 =
-          (initial_states[p].velocity - initial_states[q].velocity) * n;
-      const double vn1 = (states[p].velocity - states[q].velocity) * n;
-      summary.add (pre + "normal_rebound_ratio", vn0 != 0 ? -vn1 / vn0 : 0.);
+      const auto &pair = pair_statistics->pairs ()[p * np + q];
+      add_pair ("pair" + std::to_string (p) + "_" + std::to_string (q) + "_",
+                pair,
+                (initial_states[p].velocity - initial_states[q].velocity) *
+                    pair.normal,
+                (states[p].velocity - states[q].velocity) * pair.normal);
     }
-  // Particle-wall pairs. Velocities before and after are the initial and
-  // final ones, which holds for a free-flight scene with one collision.
   for (unsigned int p = 0; statistics && p < particles.size (); ++p)
     for (unsigned int w = 0; w < walls.size (); ++w)
-    {
-      const auto       &pair = statistics->pairs ()[p * walls.size () + w];
-      const std::string pre =
-          "wall" + std::to_string (w) + "_p" + std::to_string (p) + "_";
-      summary.add (pre + "contact_start", pair.start);
-      summary.add (pre + "contact_end", pair.end);
-      summary.add (pre + "contact_duration", pair.duration ());
-      summary.add (pre + "peak_normal_force", pair.peak_force);
-      for (unsigned int d = 0; d < dim; ++d)
-        summary.add (pre + "peak_force_direction_" + axes[d],
-                     pair.peak_direction[d]);
-      for (unsigned int d = 0; d < dim; ++d)
-        summary.add (pre + "impulse_" + axes[d], pair.impulse[d]);
-      summary.add (pre + "max_contact_area", pair.max_area);
-      const double vn0 = initial_states[p].velocity * walls[w].normal;
-      const double vn1 = states[p].velocity * walls[w].normal;
-      summary.add (pre + "normal_rebound_ratio", vn0 != 0 ? -vn1 / vn0 : 0.);
-    }
+      add_pair ("wall" + std::to_string (w) + "_p" + std::to_string (p) + "_",
+                statistics->pairs ()[p * walls.size () + w],
+                initial_states[p].velocity * walls[w].normal,
+                states[p].velocity * walls[w].normal);
   if (root)
     summary.write (simulation.output_directory + "/summary.json");
 

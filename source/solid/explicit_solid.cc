@@ -1014,62 +1014,65 @@ ExplicitSolid<dim>::set_particle_contact (const ContactParameters &parameters_)
   particle_contact_enabled = true;
 }
 
+namespace
+{
+// Sum of per-rank force vectors over all ranks (collective).
 template <int dim>
 std::vector<Tensor<1, dim>>
-ExplicitSolid<dim>::particle_pair_forces () const
+sum_over_ranks (const std::vector<Tensor<1, dim>> &local, MPI_Comm comm)
 {
-  if (!particle_contact)
-    return {};
   std::vector<double> flat;
-  for (const auto &f : particle_contact->pair_forces ())
+  for (const auto &f : local)
     for (unsigned int d = 0; d < dim; ++d)
       flat.push_back (f[d]);
   Utilities::MPI::sum (flat, comm, flat);
-  std::vector<Tensor<1, dim>> result (flat.size () / dim);
+  std::vector<Tensor<1, dim>> result (local.size ());
   for (unsigned int i = 0; i < result.size (); ++i)
     for (unsigned int d = 0; d < dim; ++d)
       result[i][d] = flat[i * dim + d];
   return result;
+}
+
+std::vector<double>
+sum_over_ranks (std::vector<double> values, MPI_Comm comm)
+{
+  Utilities::MPI::sum (values, comm, values);
+  return values;
+}
+} // namespace
+
+template <int dim>
+std::vector<Tensor<1, dim>>
+ExplicitSolid<dim>::particle_pair_forces () const
+{
+  return particle_contact
+             ? sum_over_ranks (particle_contact->pair_forces (), comm)
+             : std::vector<Tensor<1, dim>> ();
 }
 
 template <int dim>
 std::vector<double>
 ExplicitSolid<dim>::particle_pair_areas () const
 {
-  if (!particle_contact)
-    return {};
-  std::vector<double> areas = particle_contact->pair_areas ();
-  Utilities::MPI::sum (areas, comm, areas);
-  return areas;
+  return particle_contact
+             ? sum_over_ranks (particle_contact->pair_areas (), comm)
+             : std::vector<double> ();
 }
 
 template <int dim>
 std::vector<Tensor<1, dim>>
 ExplicitSolid<dim>::wall_forces () const
 {
-  if (!contact)
-    return {};
-  std::vector<double> flat;
-  for (const auto &f : contact->wall_forces ())
-    for (unsigned int d = 0; d < dim; ++d)
-      flat.push_back (f[d]);
-  Utilities::MPI::sum (flat, comm, flat);
-  std::vector<Tensor<1, dim>> result (flat.size () / dim);
-  for (unsigned int i = 0; i < result.size (); ++i)
-    for (unsigned int d = 0; d < dim; ++d)
-      result[i][d] = flat[i * dim + d];
-  return result;
+  return contact ? sum_over_ranks (contact->wall_forces (), comm)
+                 : std::vector<Tensor<1, dim>> ();
 }
 
 template <int dim>
 std::vector<double>
 ExplicitSolid<dim>::wall_contact_areas () const
 {
-  if (!contact)
-    return {};
-  std::vector<double> areas = contact->contact_areas ();
-  Utilities::MPI::sum (areas, comm, areas);
-  return areas;
+  return contact ? sum_over_ranks (contact->contact_areas (), comm)
+                 : std::vector<double> ();
 }
 
 template <int dim>
