@@ -5,7 +5,7 @@ Two identical elastic spheres head-on at 50 m/s each, element-to-element
 penalty contact: total momentum stays zero to round-off (reactions are
 applied to the other surface), the collision is symmetric, the energy
 balance closes within 1 %, and the elastic rebound ratio lies in [0.9, 1]
-(measured 0.9517 on this coarse mesh: vibration keeps about 9 % of the energy)."""
+(measured 0.9504 on this coarse mesh: vibration keeps about 9 % of the energy)."""
 import json
 import os
 import sys

@@ -536,6 +536,11 @@ ExplicitSolid<dim>::compute_time_step () const
                                         penalty_stiffness.local_element (i) *
                                             inverse_mass.local_element (i));
   omega_penalty_squared = Utilities::MPI::max (omega_penalty_squared, comm);
+  // Between two particles the penalty spring joins two moving nodes:
+  // omega^2 = k (1/m_a + 1/m_b) <= 2 max_a K_a/m_a. (Without this factor the
+  // two-sphere study at 23k cells went unstable: energy error 8 %.)
+  if (particle_contact)
+    omega_penalty_squared *= 2;
   report.omega_elements = out.value;
   report.omega_penalty  = std::sqrt (omega_penalty_squared);
   report.omega_max = std::sqrt (out.value * out.value + omega_penalty_squared);
