@@ -89,3 +89,13 @@ add_test(NAME mpi_two_ranks_particle_contact
                  ${TEST_DIR}/inputs/head_on_coarse.prm 2)
 set_tests_properties(particle_contact_head_on mpi_two_ranks_particle_contact
                      PROPERTIES PROCESSORS 2)
+
+# Regression of elastic rebound ratios, peak forces and contact durations at
+# 50, 100 and 150 m/s per particle (numdiff, relative 1e-6).
+foreach(d 2d 3d)
+  add_test(NAME rebound_regression_elastic_${d}
+           COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
+                   ${TEST_DIR}/inputs/rebound_${d}.prm
+                   ${TEST_DIR}/references/rebound_elastic_${d}.txt 2)
+  set_tests_properties(rebound_regression_elastic_${d} PROPERTIES PROCESSORS 2)
+endforeach()

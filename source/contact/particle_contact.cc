@@ -360,7 +360,13 @@ ParticleContact<dim>::add_forces (const double *X,
       face_record      = &shared[std::size_t (best) * record_size];
       other            = face_record[0];
       const double gap = (x - closest.y) * closest.normal;
-      if (gap < 0 && closest.distance2 < margin * margin)
+      // A penetrated point lies on the normal through its closest point
+      // (|x - y| = |gap|). A point merely behind the plane of a face whose
+      // projection was clamped to the face's edge is not inside the body:
+      // accepting it gave spurious forces once bodies separated by less
+      // than a face size.
+      if (gap < 0 && closest.distance2 < margin * margin &&
+          closest.distance2 <= (1 + 1e-3) * gap * gap)
       {
         // Velocity of the face at the projection.
         Tensor<1, dim> vf;

@@ -427,6 +427,11 @@ Scene<dim>::run ()
     summary.add (pre + "max_contact_area", pair.max_area);
     summary.add (pre + "normal_rebound_ratio",
                  vn_before != 0 ? -vn_after / vn_before : 0.);
+    summary.add (pre + "in_contact_at_end", pair.in_contact ? 1. : 0.);
+    if (pair.in_contact)
+      pcout << "WARNING: contact pair " << pre
+            << " still touches at the end time: its rebound ratios are not "
+               "final values (increase Simulation/End time)\n";
   };
   for (unsigned int p = 0; pair_statistics && p < np; ++p)
     for (unsigned int q = p + 1; q < np; ++q)
