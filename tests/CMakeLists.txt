@@ -99,3 +99,33 @@ foreach(d 2d 3d)
                    ${TEST_DIR}/references/rebound_elastic_${d}.txt 2)
   set_tests_properties(rebound_regression_elastic_${d} PROPERTIES PROCESSORS 2)
 endforeach()
+
+# Coulomb friction of a block dragged over a wall: mu_d N while sliding,
+# no sliding below mu_s N (parameter_files/sliding-block.prm).
+add_test(NAME wall_block_slides
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/sliding-block.prm 1 ${TEST_DIR}/check_sliding_block.py
+                 "" slide)
+add_test(NAME wall_block_sticks
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/sliding-block.prm 1 ${TEST_DIR}/check_sliding_block.py
+                 "s/set Velocity = 3, -1/set Velocity = 0.3, -1/" stick)
+
+# Contact patch test: uniform interface pressure between stacked blocks
+# (parameter_files/contact-patch.prm), matching and non-matching meshes.
+add_test(NAME contact_patch_matching
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/contact-patch.prm 1 ${TEST_DIR}/check_patch.py
+                 "s/Box subdivisions = 2, 1/Box subdivisions = 3, 1/" 0.01)
+add_test(NAME contact_patch_nonmatching
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/contact-patch.prm 2 ${TEST_DIR}/check_patch.py
+                 "" 0.02)
+set_tests_properties(contact_patch_nonmatching PROPERTIES PROCESSORS 2)
+ricochet_error_test(box_half_width "0,/set Shape = disk/s//set Shape = box\\n    set Half widths = 1e-3, -1e-3/"
+                    "Particle 0.*Half widths.*-1e-3.*2 numbers > 0")
+ricochet_error_test(box_subdivisions "0,/set Shape = disk/s//set Shape = box\\n    set Box subdivisions = 2, 2, 2/"
+                    "Particle 0.*Box subdivisions.*2, 2, 2.*2 integers")
+ricochet_error_test(wall_friction
+  "$ a subsection Contact\\n  set Number of walls = 1\\n  subsection Wall 0\\n    set Point = 0, -2e-3\\n    set Normal = 0, 1\\n    set Static friction = slippery\\n  end\\nend"
+  "Contact/Wall 0.*Static friction.*slippery.*inherit' or a number >= 0")

@@ -187,6 +187,7 @@ ParticleContact<dim>::add_forces (const double *X,
   std::fill (areas.begin (), areas.end (), 0.);
   std::fill (stored.begin (), stored.end (), 0.);
   deepest = 0;
+  active.clear ();
 
   // 1. Bounding boxes of the particles' surfaces (stored as -min, max so
   // that one MPI max reduces both).
@@ -395,6 +396,7 @@ ParticleContact<dim>::add_forces (const double *X,
         areas[p * np + other] += 0.5 * w;
         areas[other * np + p] += 0.5 * w;
         deepest = std::max (deepest, -gap);
+        record_contact_point (active, p, other, x, gap, t, closest.normal, 2.);
         // Reaction on the face's nodes at the projection; work on both.
         double *r = &reaction[std::size_t (best) * nn * dim];
         for (unsigned int a = 0; a < nn; ++a)

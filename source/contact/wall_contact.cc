@@ -86,7 +86,48 @@ RigidWall<dim>::declare_parameters (ParameterHandler &prm)
                      "0, 0, 0",
                      parameters::vector_pattern (),
                      "Prescribed velocity of the plane [m/s].");
+  prm.declare_entry ("Static friction",
+                     "inherit",
+                     Patterns::Anything (),
+                     "Coulomb static friction of this wall, >= 0, or "
+                     "'inherit' for Contact/Static friction.");
+  prm.declare_entry ("Dynamic friction",
+                     "inherit",
+                     Patterns::Anything (),
+                     "Coulomb dynamic friction of this wall, >= 0 and not "
+                     "above its static one, or 'inherit' for "
+                     "Contact/Dynamic friction.");
 }
+
+namespace
+{
+// A friction coefficient that may be 'inherit' (then `inherited`).
+double
+get_friction (const ParameterHandler &prm,
+              const std::string      &where,
+              const std::string      &entry,
+              const double            inherited)
+{
+  const std::string text = prm.get (entry);
+  if (text == "inherit")
+    return inherited;
+  double value = -1;
+  try
+  {
+    std::size_t end = 0;
+    value           = std::stod (text, &end);
+    if (text.find_first_not_of (" \t", end) != std::string::npos)
+      value = -1;
+  }
+  catch (...)
+  {
+    value = -1;
+  }
+  parameters::require (
+      value >= 0, where, entry, text, "'inherit' or a number >= 0");
+  return value;
+}
+} // namespace
 
 template <int dim>
 void
@@ -105,12 +146,31 @@ RigidWall<dim>::parse_parameters (ParameterHandler  &prm,
 }
 
 template <int dim>
+void
+RigidWall<dim>::parse_friction (ParameterHandler        &prm,
+                                const std::string       &where,
+                                const ContactParameters &contact)
+{
+  friction = contact;
+  friction.static_friction =
+      get_friction (prm, where, "Static friction", contact.static_friction);
+  friction.dynamic_friction =
+      get_friction (prm, where, "Dynamic friction", contact.dynamic_friction);
+  parameters::require (friction.dynamic_friction <= friction.static_friction,
+                       where,
+                       "Dynamic friction",
+                       prm.get ("Dynamic friction"),
+                       "a number >= 0 and <= the wall's static friction (" +
+                           std::to_string (friction.static_friction) + ")");
+}
+
+template <int dim>
 WallContact<dim>::WallContact (const ContactParameters           &parameters,
                                const std::vector<RigidWall<dim>> &walls,
                                const unsigned int                 n_particles)
     : parameters (parameters), walls (walls), n_particles (n_particles),
       work (n_particles, 0.), stored (n_particles, 0.),
-      forces (n_particles * walls.size ()),
+      moving_wall_work (n_particles, 0.), forces (n_particles * walls.size ()),
       areas (n_particles * walls.size (), 0.)
 {
 }
@@ -141,6 +201,7 @@ WallContact<dim>::add_forces (const double *reference_position,
   std::fill (areas.begin (), areas.end (), 0.);
   std::fill (stored.begin (), stored.end (), 0.);
   deepest = 0;
+  active.clear ();
 
   for (unsigned int q = 0; q < points.size (); ++q)
   {
@@ -170,7 +231,7 @@ WallContact<dim>::add_forces (const double *reference_position,
       if (gap < 0)
       {
         double point_energy = 0;
-        t                   = penalty_traction<dim> (parameters,
+        t                   = penalty_traction<dim> (wall.friction,
                                    k,
                                    gap,
                                    wall.normal,
@@ -182,6 +243,8 @@ WallContact<dim>::add_forces (const double *reference_position,
         stored[p] += w * point_energy;
         areas[p * nw + wi] += w;
         deepest = std::max (deepest, -gap);
+        record_contact_point (
+            active, p, n_particles + wi, x, gap, t, wall.normal, 1.);
       }
       else
       {
@@ -190,6 +253,8 @@ WallContact<dim>::add_forces (const double *reference_position,
       }
       // Work taken out of the particle over the step (trapezoidal rule).
       work[p] -= 0.5 * dt * w * ((t + previous_traction[s]) * vq);
+      moving_wall_work[p] +=
+          0.5 * dt * w * ((t + previous_traction[s]) * wall.velocity);
       previous_traction[s] = t;
       forces[p * nw + wi] += w * t;
       traction += t;

@@ -4,7 +4,9 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 
 namespace ricochet
 {
@@ -15,9 +17,20 @@ ParticleDescription<dim>::declare_parameters (dealii::ParameterHandler &prm)
   using namespace dealii::Patterns;
   prm.declare_entry ("Shape",
                      "sphere",
-                     Selection ("sphere|disk|mesh file"),
-                     "sphere (3D) or disk (2D) of the given radius, or a Gmsh "
+                     Selection ("sphere|disk|box|mesh file"),
+                     "sphere (3D) or disk (2D) of the given radius, an "
+                     "axis-aligned box of the given half widths, or a Gmsh "
                      ".msh file whose coordinates are relative to the center.");
+  prm.declare_entry ("Half widths",
+                     dim == 2 ? "1e-3, 1e-3" : "1e-3, 1e-3, 1e-3",
+                     parameters::vector_pattern (),
+                     "Half widths [m] of a box along x, y (and z), each > 0.");
+  prm.declare_entry ("Box subdivisions",
+                     "",
+                     List (Integer (1, 4096), 0, 3),
+                     "Coarse cells of a box along x, y (and z) before "
+                     "refinement; empty: cells as close to cubes as the half "
+                     "widths allow.");
   prm.declare_entry (
       "Radius", "1e-3", Double (), "Radius [m] of a sphere or disk, > 0.");
   prm.declare_entry (
@@ -78,6 +91,34 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
                                   "Mesh file",
                                   mesh_file,
                                   "the path of a readable Gmsh .msh file"));
+  }
+  else if (shape_name == "box")
+  {
+    shape           = Shape::box;
+    half_widths     = parameters::get_vector<dim> (prm, where, "Half widths");
+    double smallest = std::numeric_limits<double>::max ();
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      parameters::require (half_widths[d] > 0,
+                           where,
+                           "Half widths",
+                           prm.get ("Half widths"),
+                           std::to_string (dim) + " numbers > 0");
+      smallest = std::min (smallest, half_widths[d]);
+    }
+    const auto given = dealii::Utilities::string_to_int (
+        dealii::Utilities::split_string_list (prm.get ("Box subdivisions")));
+    parameters::require (given.empty () || given.size () == dim,
+                         where,
+                         "Box subdivisions",
+                         prm.get ("Box subdivisions"),
+                         "empty or " + std::to_string (dim) + " integers >= 1");
+    box_subdivisions.resize (dim);
+    for (unsigned int d = 0; d < dim; ++d)
+      box_subdivisions[d] =
+          given.empty ()
+              ? std::max (1L, std::lround (half_widths[d] / smallest))
+              : given[d];
   }
   else
   {

@@ -7,6 +7,7 @@
 #include <deal.II/grid/manifold_lib.h>
 
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -32,6 +33,15 @@ create_coarse_particle (const ParticleDescription<dim> &particle,
     coarse.set_all_manifold_ids (interior_manifold_id);
     coarse.set_all_manifold_ids_on_boundary (id);
   }
+  else if (particle.shape == ParticleDescription<dim>::Shape::box)
+  {
+    dealii::GridGenerator::subdivided_hyper_rectangle (
+        coarse,
+        particle.box_subdivisions,
+        particle.center - particle.half_widths,
+        particle.center + particle.half_widths);
+    coarse.set_all_manifold_ids (dealii::numbers::flat_manifold_id);
+  }
   else
   {
     dealii::GridIn<dim> grid_in;
@@ -47,6 +57,37 @@ create_coarse_particle (const ParticleDescription<dim> &particle,
   for (const auto &cell : coarse.active_cell_iterators ())
     cell->set_material_id (id);
 }
+// The coarse vertices of a box or mesh particle in global coordinates.
+template <int dim>
+std::vector<dealii::Point<dim>>
+coarse_vertices (const ParticleDescription<dim> &particle)
+{
+  dealii::Triangulation<dim> coarse;
+  create_coarse_particle (particle, 0, coarse);
+  return coarse.get_vertices ();
+}
+
+// Axis-aligned bounding box [low, high] of a particle at t = 0.
+template <int dim>
+std::pair<dealii::Point<dim>, dealii::Point<dim>>
+initial_bounding_box (const ParticleDescription<dim> &particle)
+{
+  dealii::Point<dim> low = particle.center, high = particle.center;
+  if (particle.shape == ParticleDescription<dim>::Shape::ball)
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      low[d] -= particle.radius;
+      high[d] += particle.radius;
+    }
+  else
+    for (const auto &v : coarse_vertices (particle))
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        low[d]  = std::min (low[d], v[d]);
+        high[d] = std::max (high[d], v[d]);
+      }
+  return {low, high};
+}
 } // namespace
 
 template <int dim>
@@ -58,23 +99,45 @@ create_particle_triangulation (
   AssertThrow (!particles.empty (), ExcInputError ("no particles to mesh"));
   std::vector<dealii::Triangulation<dim>>         pieces (particles.size ());
   std::vector<const dealii::Triangulation<dim> *> pointers;
-  double smallest_size = std::numeric_limits<double>::max ();
   for (unsigned int p = 0; p < particles.size (); ++p)
   {
     create_coarse_particle (particles[p], p, pieces[p]);
     pointers.push_back (&pieces[p]);
-    smallest_size = std::min (
-        smallest_size, dealii::GridTools::minimal_cell_diameter (pieces[p]));
   }
 
-  dealii::Triangulation<dim> merged;
-  if (pieces.size () == 1)
-    merged.copy_triangulation (pieces[0]);
-  else
-    // Tiny tolerance: vertices of different particles must never merge.
-    dealii::GridGenerator::merge_triangulations (
-        pointers, merged, 1e-12 * smallest_size, true);
-  triangulation.copy_triangulation (merged);
+  // Concatenate the coarse meshes without merging any vertices: particles
+  // that touch at t = 0 (stacked blocks) must stay separate bodies, which
+  // GridGenerator::merge_triangulations would glue together.
+  std::vector<dealii::Point<dim>>    vertices;
+  std::vector<dealii::CellData<dim>> cells;
+  dealii::SubCellData                faces;
+  for (const auto *piece : pointers)
+  {
+    auto [piece_vertices, piece_cells, piece_faces] =
+        dealii::GridTools::get_coarse_mesh_description (*piece);
+    const unsigned int offset = vertices.size ();
+    vertices.insert (
+        vertices.end (), piece_vertices.begin (), piece_vertices.end ());
+    for (auto &cell : piece_cells)
+    {
+      for (auto &v : cell.vertices)
+        v += offset;
+      cells.push_back (cell);
+    }
+    for (auto &line : piece_faces.boundary_lines)
+    {
+      for (auto &v : line.vertices)
+        v += offset;
+      faces.boundary_lines.push_back (line);
+    }
+    for (auto &quad : piece_faces.boundary_quads)
+    {
+      for (auto &v : quad.vertices)
+        v += offset;
+      faces.boundary_quads.push_back (quad);
+    }
+  }
+  triangulation.create_triangulation (vertices, cells, faces);
 
   bool any_ball = false;
   for (unsigned int p = 0; p < particles.size (); ++p)
@@ -150,25 +213,54 @@ create_particle_triangulation (
 template <int dim>
 void
 check_no_initial_overlap (
-    const std::vector<ParticleDescription<dim>> &particles,
-    const std::vector<double>                   &bounding_radii)
+    const std::vector<ParticleDescription<dim>> &particles)
 {
+  using Shape = typename ParticleDescription<dim>::Shape;
+  std::vector<std::pair<dealii::Point<dim>, dealii::Point<dim>>> boxes;
+  for (const auto &p : particles)
+    boxes.push_back (initial_bounding_box (p));
   for (unsigned int i = 0; i < particles.size (); ++i)
     for (unsigned int j = i + 1; j < particles.size (); ++j)
     {
-      const double distance =
-          particles[i].center.distance (particles[j].center);
-      const double reach = bounding_radii[i] + bounding_radii[j];
-      if (distance < reach)
+      std::ostringstream message;
+      message << "particles " << i << " and " << j << " overlap at t = 0: ";
+      if (particles[i].shape == Shape::ball &&
+          particles[j].shape == Shape::ball)
       {
-        std::ostringstream message;
-        message << "particles " << i << " and " << j
-                << " overlap at t = 0: their centers are " << distance
+        const double distance =
+            particles[i].center.distance (particles[j].center);
+        const double reach = particles[i].radius + particles[j].radius;
+        message << "their centers are " << distance
                 << " m apart, less than the sum of their radii " << reach
-                << " m. Move them apart (subsection Particles, entry Center).";
-        AssertThrow (false, ExcInputError (message.str ()));
+                << " m.";
+        AssertThrow (distance >= reach, ExcInputError (message.str ()));
+      }
+      else
+      {
+        bool apart = false;
+        for (unsigned int d = 0; d < dim; ++d)
+          apart = apart || boxes[i].second[d] <= boxes[j].first[d] ||
+                  boxes[j].second[d] <= boxes[i].first[d];
+        message << "their bounding boxes [" << boxes[i].first << "; "
+                << boxes[i].second << "] and [" << boxes[j].first << "; "
+                << boxes[j].second << "] intersect.";
+        AssertThrow (apart, ExcInputError (message.str ()));
       }
     }
+}
+
+template <int dim>
+double
+distance_above_plane (const ParticleDescription<dim> &particle,
+                      const dealii::Point<dim>       &point,
+                      const dealii::Tensor<1, dim>   &normal)
+{
+  if (particle.shape == ParticleDescription<dim>::Shape::ball)
+    return (particle.center - point) * normal - particle.radius;
+  double lowest = std::numeric_limits<double>::max ();
+  for (const auto &v : coarse_vertices (particle))
+    lowest = std::min (lowest, (v - point) * normal);
+  return lowest;
 }
 
 template void
@@ -180,9 +272,15 @@ create_particle_triangulation<3> (
     const std::vector<ParticleDescription<3>> &,
     dealii::parallel::distributed::Triangulation<3> &);
 template void
-check_no_initial_overlap<2> (const std::vector<ParticleDescription<2>> &,
-                             const std::vector<double> &);
+check_no_initial_overlap<2> (const std::vector<ParticleDescription<2>> &);
 template void
-check_no_initial_overlap<3> (const std::vector<ParticleDescription<3>> &,
-                             const std::vector<double> &);
+check_no_initial_overlap<3> (const std::vector<ParticleDescription<3>> &);
+template double
+distance_above_plane<2> (const ParticleDescription<2> &,
+                         const dealii::Point<2> &,
+                         const dealii::Tensor<1, 2> &);
+template double
+distance_above_plane<3> (const ParticleDescription<3> &,
+                         const dealii::Point<3> &,
+                         const dealii::Tensor<1, 3> &);
 } // namespace ricochet

@@ -94,7 +94,10 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   for (unsigned int p = 0; p < layout.n_particles; ++p)
   {
     prm.enter_subsection ("Particle " + std::to_string (p));
-    ParticleDescription<3>::declare_parameters (prm);
+    if (layout.dimension == 2)
+      ParticleDescription<2>::declare_parameters (prm);
+    else
+      ParticleDescription<3>::declare_parameters (prm);
     prm.leave_subsection ();
   }
   prm.leave_subsection ();

@@ -20,27 +20,6 @@ namespace ricochet
 {
 using namespace dealii;
 
-namespace
-{
-// Radius of the sphere about the center that holds a particle.
-template <int dim>
-double
-bounding_radius (const ParticleDescription<dim> &particle)
-{
-  if (particle.shape == ParticleDescription<dim>::Shape::ball)
-    return particle.radius;
-  Triangulation<dim> tria;
-  GridIn<dim>        grid_in;
-  grid_in.attach_triangulation (tria);
-  std::ifstream file (particle.mesh_file);
-  grid_in.read_msh (file);
-  double r = 0;
-  for (const auto &v : tria.get_vertices ())
-    r = std::max (r, v.norm ());
-  return r;
-}
-} // namespace
-
 template <int dim>
 Scene<dim>::Scene (MPI_Comm           comm,
                    ParameterHandler  &prm,
@@ -87,10 +66,7 @@ Scene<dim>::Scene (MPI_Comm           comm,
   }
   prm.leave_subsection ();
 
-  std::vector<double> radii;
-  for (const auto &p : particles)
-    radii.push_back (bounding_radius (p));
-  check_no_initial_overlap (particles, radii);
+  check_no_initial_overlap (particles);
 
   contact_parameters.parse_parameters (prm);
   prm.enter_subsection ("Contact");
@@ -100,18 +76,20 @@ Scene<dim>::Scene (MPI_Comm           comm,
     prm.enter_subsection ("Wall " + std::to_string (w));
     RigidWall<dim> wall;
     wall.parse_parameters (prm, where);
+    wall.parse_friction (prm, where, contact_parameters);
     walls.push_back (wall);
     prm.leave_subsection ();
     // No particle may start inside a wall.
     for (unsigned int p = 0; p < particles.size (); ++p)
     {
-      const double distance = (particles[p].center - wall.point) * wall.normal;
+      const double distance =
+          distance_above_plane (particles[p], wall.point, wall.normal);
       std::ostringstream message;
       message << "particle " << p << " starts inside wall " << w
-              << ": its center is " << distance
-              << " m from the plane, less than its radius " << radii[p]
-              << " m (subsection " << where << ", entries Point and Normal)";
-      AssertThrow (distance >= radii[p], ExcInputError (message.str ()));
+              << ": its lowest point is " << -distance
+              << " m behind the plane (subsection " << where
+              << ", entries Point and Normal)";
+      AssertThrow (distance >= 0, ExcInputError (message.str ()));
     }
   }
   prm.leave_subsection ();
@@ -139,6 +117,7 @@ Scene<dim>::time_series_columns () const
   for (const auto name : {"total_kinetic_energy",
                           "total_internal_energy",
                           "total_energy",
+                          "total_damping_work",
                           "energy_balance_error"})
     columns.push_back (name);
   for (unsigned int d = 0; d < dim; ++d)
@@ -148,8 +127,9 @@ Scene<dim>::time_series_columns () const
   columns.push_back ("max_von_mises_stress");
   for (unsigned int w = 0; w < walls.size (); ++w)
     for (unsigned int p = 0; p < particles.size (); ++p)
-      columns.push_back ("wall" + std::to_string (w) + "_p" +
-                         std::to_string (p) + "_normal_force");
+      for (const auto part : {"_normal_force", "_tangential_force"})
+        columns.push_back ("wall" + std::to_string (w) + "_p" +
+                           std::to_string (p) + part);
   if (contact_parameters.particle_contact && particles.size () > 1)
     for (unsigned int p = 0; p < particles.size (); ++p)
       for (unsigned int q = p + 1; q < particles.size (); ++q)
@@ -169,7 +149,8 @@ Scene<dim>::energy_balance_error (
   // Relative to the initial energy; absolute when that is zero.
   double energy = 0;
   for (const auto &s : states)
-    energy += s.kinetic_energy + s.internal_energy + s.contact_energy;
+    energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
+              s.damping_work;
   return initial_energy > 0 ? (energy - initial_energy) / initial_energy
                             : energy;
 }
@@ -202,6 +183,10 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
   row.push_back (ke);
   row.push_back (ie);
   row.push_back (ke + ie);
+  double damping = 0;
+  for (const auto &s : states)
+    damping += s.damping_work;
+  row.push_back (damping);
   row.push_back (energy_balance_error (states));
   for (unsigned int d = 0; d < dim; ++d)
     row.push_back (momentum[d]);
@@ -213,7 +198,12 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
     const auto forces = solid->wall_forces ();
     for (unsigned int w = 0; w < walls.size (); ++w)
       for (unsigned int p = 0; p < particles.size (); ++p)
-        row.push_back (forces[p * walls.size () + w] * walls[w].normal);
+      {
+        const auto  &f      = forces[p * walls.size () + w];
+        const double normal = f * walls[w].normal;
+        row.push_back (normal);
+        row.push_back ((f - normal * walls[w].normal).norm ());
+      }
   }
   const bool pairs =
       contact_parameters.particle_contact && particles.size () > 1;
@@ -296,6 +286,11 @@ Scene<dim>::run ()
   unsigned int                                field_index  = 0;
   auto                                        write_fields = [&] ()
   {
+    if (!walls.empty () ||
+        (contact_parameters.particle_contact && particles.size () > 1))
+      solid->write_contact_points (
+          simulation.output_directory + "/contact-points-" +
+          Utilities::int_to_string (field_index, 4) + ".csv");
     pvd.emplace_back (
         solid->time (),
         solid->write_fields (simulation.output_directory, field_index++));
@@ -398,6 +393,8 @@ Scene<dim>::run ()
     summary.add (pre + "final_internal_energy", states[p].internal_energy);
     summary.add (pre + "final_contact_energy", states[p].contact_energy);
     summary.add (pre + "friction_work", states[p].friction_work);
+    summary.add (pre + "wall_work", states[p].wall_work);
+    summary.add (pre + "damping_work", states[p].damping_work);
     for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
       summary.add (pre + "inertia_" + axes[d] + axes[d],
                    states[p].inertia[d][d]);

@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iomanip>
 #include <sstream>
 
 namespace ricochet
@@ -37,6 +39,14 @@ ExplicitSolid<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "The time step is this factor times the critical step "
                      "2/omega_max of central differences, with omega_max the "
                      "largest element eigenfrequency; in (0, 1].");
+  prm.declare_entry ("Mass damping",
+                     "0",
+                     Patterns::Double (),
+                     "Mass-proportional damping alpha [1/s], >= 0: a force "
+                     "-alpha m v on every node. For quasi-static loading "
+                     "(dynamic relaxation); it also slows rigid-body motion, "
+                     "so keep 0 in collision studies. The dissipated work "
+                     "enters the energy balance.");
   prm.leave_subsection ();
 }
 
@@ -52,6 +62,11 @@ ExplicitSolid<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                                 "Time step safety factor",
                                 prm.get ("Time step safety factor"),
                                 "a number in (0, 1]"));
+  mass_damping = prm.get_double ("Mass damping");
+  AssertThrow (
+      mass_damping >= 0,
+      ExcBadParameter (
+          "Solid", "Mass damping", prm.get ("Mass damping"), "a number >= 0"));
   prm.leave_subsection ();
 }
 
@@ -131,6 +146,7 @@ ExplicitSolid<dim>::setup ()
       std::size_t (elements.n_batches) * kernel::simd_width, 1.);
   force = 0;
   internal_energy_local.assign (particles.size (), 0.);
+  damping_work_local.assign (particles.size (), 0.);
   current_time = 0;
   step_count   = 0;
   u.update_ghost_values ();
@@ -558,14 +574,29 @@ ExplicitSolid<dim>::step (const double dt)
   double *const       ff   = force.begin ();
   const double *const invm = inverse_mass.begin ();
 
-  // Half kick and drift: v^{n+1/2} = v^n + dt/2 a^n, u^{n+1} = u^n + dt
-  // v^{n+1/2}.
+  // Half kick and drift: v^{n+1/2} = v^n + dt/2 (a^n - alpha v^n),
+  // u^{n+1} = u^n + dt v^{n+1/2}.
+  const double  beta = 0.5 * dt * parameters.mass_damping;
+  const double *mm   = mass.begin ();
   for (const auto &run : dof_runs)
   {
     double power = 0; // f^n . v^{n+1/2}
+    if (beta > 0)
+    {
+      double damping = 0; // alpha m v^n . v^{n+1/2}
+      for (unsigned int i = run.begin; i < run.end; ++i)
+      {
+        const double old_v = vv[i];
+        vv[i] += 0.5 * dt * ff[i] * invm[i] - beta * old_v;
+        damping += mm[i] * old_v * vv[i];
+      }
+      damping_work_local[run.particle] += beta * damping;
+    }
+    else
+      for (unsigned int i = run.begin; i < run.end; ++i)
+        vv[i] += 0.5 * dt * ff[i] * invm[i];
     for (unsigned int i = run.begin; i < run.end; ++i)
     {
-      vv[i] += 0.5 * dt * ff[i] * invm[i];
       uu[i] += dt * vv[i];
       power += ff[i] * vv[i];
     }
@@ -603,6 +634,19 @@ ExplicitSolid<dim>::step (const double dt)
     {
       power += ff[i] * vv[i];
       vv[i] += 0.5 * dt * ff[i] * invm[i];
+    }
+    if (beta > 0)
+    {
+      // Damping implicit in v^{n+1}: (1 + beta) v^{n+1} = v^{n+1/2} + dt/2
+      // a^{n+1}, unconditionally stable.
+      double damping = 0; // alpha m v^{n+1} . v^{n+1/2}
+      for (unsigned int i = run.begin; i < run.end; ++i)
+      {
+        const double half = vv[i] - 0.5 * dt * ff[i] * invm[i];
+        vv[i] /= 1 + beta;
+        damping += mm[i] * vv[i] * half;
+      }
+      damping_work_local[run.particle] += beta * damping;
     }
     internal_energy_local[run.particle] -= 0.5 * dt * power;
     check += power;
@@ -676,8 +720,9 @@ std::vector<ParticleState<dim>>
 ExplicitSolid<dim>::particle_states () const
 {
   // Per particle: M, sum m x (3), sum m v (3), KE, sum m x cross v (3),
-  // sum m x (x) x (6), internal energy.
-  constexpr unsigned int n_sums = 20;
+  // sum m x (x) x (6), internal energy, contact work, contact stored
+  // energy, damping work, work of moving walls.
+  constexpr unsigned int n_sums = 22;
   const unsigned int     np     = particles.size ();
   std::vector<double>    sums (n_sums * np, 0.);
   const double          *uu = u.begin ();
@@ -713,10 +758,12 @@ ExplicitSolid<dim>::particle_states () const
   for (unsigned int p = 0; p < np; ++p)
   {
     sums[n_sums * p + 17] = internal_energy_local[p];
+    sums[n_sums * p + 20] = damping_work_local[p];
     if (contact)
     {
       sums[n_sums * p + 18] = contact->absorbed_work ()[p];
       sums[n_sums * p + 19] = contact->stored_energy ()[p];
+      sums[n_sums * p + 21] = contact->wall_work ()[p];
     }
     if (particle_contact)
     {
@@ -748,7 +795,9 @@ ExplicitSolid<dim>::particle_states () const
     // taken out of the strain energy.
     state.internal_energy = s[17] - s[18];
     state.contact_energy  = s[18];
-    state.friction_work   = s[18] - s[19];
+    state.friction_work   = s[18] + s[21] - s[19];
+    state.wall_work       = s[21];
+    state.damping_work    = s[20];
     for (unsigned int d = 0; d < 3; ++d)
       state.angular_momentum[d] = s[8 + d];
     // About the centroid: H_c = H - M xc x vc, I_c = I - M (|xc|^2 1 - xc xc).
@@ -1078,6 +1127,39 @@ ExplicitSolid<dim>::wall_contact_areas () const
 {
   return contact ? sum_over_ranks (contact->contact_areas (), comm)
                  : std::vector<double> ();
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::write_contact_points (const std::string &file_name) const
+{
+  std::vector<double> local;
+  if (contact)
+    local = contact->active_points ();
+  if (particle_contact)
+    local.insert (local.end (),
+                  particle_contact->active_points ().begin (),
+                  particle_contact->active_points ().end ());
+  const auto all = Utilities::MPI::gather (comm, local, 0);
+  if (Utilities::MPI::this_mpi_process (comm) != 0)
+    return;
+  std::ofstream out (file_name);
+  AssertThrow (out.good (),
+               ExcInputError ("cannot write the file <" + file_name + ">"));
+  const char *axes[3] = {"x", "y", "z"};
+  out << "body,other";
+  for (unsigned int d = 0; d < dim; ++d)
+    out << "," << axes[d];
+  out << ",gap,pressure,tangential_traction\n";
+  out << std::setprecision (12);
+  const unsigned int size = contact_point_record_size (dim);
+  for (const auto &records : all)
+    for (std::size_t r = 0; r + size <= records.size (); r += size)
+    {
+      for (unsigned int c = 0; c < size; ++c)
+        out << (c > 0 ? "," : "") << records[r + c];
+      out << "\n";
+    }
 }
 
 template <int dim>

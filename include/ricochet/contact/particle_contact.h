@@ -104,6 +104,14 @@ public:
     return deepest;
   }
 
+  /// Active contact points of the last call on this rank (see
+  /// contact_point_record_size).
+  const std::vector<double> &
+  active_points () const
+  {
+    return active;
+  }
+
 private:
   struct Projection
   {
@@ -147,7 +155,8 @@ private:
 
   std::vector<double>                 work, stored, areas;
   std::vector<dealii::Tensor<1, dim>> forces;
-  double                              deepest     = 0;
+  double                              deepest = 0;
+  std::vector<double>                 active;
   unsigned int                        record_size = 0;
 };
 } // namespace ricochet

@@ -1,9 +1,12 @@
 #ifndef ricochet_contact_penalty_law_h
 #define ricochet_contact_penalty_law_h
 
+#include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
 #include <ricochet/contact/wall_contact.h>
+
+#include <vector>
 
 namespace ricochet
 {
@@ -50,6 +53,28 @@ penalty_traction (const ContactParameters      &parameters,
   }
   stored = 0.5 * (-pressure * gap + tangential.norm_square () / kt);
   return pressure * normal + tangential;
+}
+
+/// Appends one contact-point record (see contact_point_record_size).
+template <int dim>
+inline void
+record_contact_point (std::vector<double>          &records,
+                      const unsigned int            body,
+                      const unsigned int            other,
+                      const dealii::Point<dim>     &x,
+                      const double                  gap,
+                      const dealii::Tensor<1, dim> &traction,
+                      const dealii::Tensor<1, dim> &normal,
+                      const double                  passes)
+{
+  const double pressure = traction * normal;
+  records.push_back (body);
+  records.push_back (other);
+  for (unsigned int d = 0; d < dim; ++d)
+    records.push_back (x[d]);
+  records.push_back (gap);
+  records.push_back (passes * pressure);
+  records.push_back (passes * (traction - pressure * normal).norm ());
 }
 } // namespace ricochet
 

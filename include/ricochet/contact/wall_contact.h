@@ -29,17 +29,38 @@ struct ContactParameters
   parse_parameters (dealii::ParameterHandler &prm);
 };
 
+/**
+ * The active contact points of the last step as flat records of
+ * `contact_point_record_size (dim)` numbers: body (particle id), other body
+ * (a particle id, or n_particles + wall index), position (dim), gap,
+ * normal pressure and tangential traction magnitude [Pa]. For particle
+ * pairs the pressure counts both passes (twice the point's own pass).
+ */
+inline unsigned int
+contact_point_record_size (const unsigned int dim)
+{
+  return 5 + dim;
+}
+
 /// A rigid plane: particles stay on the side the normal points to.
 template <int dim> struct RigidWall
 {
   dealii::Point<dim>     point;
   dealii::Tensor<1, dim> normal;
   dealii::Tensor<1, dim> velocity;
+  /// The penalty law of this wall: Contact's, with the wall's own friction
+  /// coefficients where the .prm gives them.
+  ContactParameters friction;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
   void
   parse_parameters (dealii::ParameterHandler &prm, const std::string &where);
+  /// Reads the wall's Static/Dynamic friction ('inherit' = from `contact`).
+  void
+  parse_friction (dealii::ParameterHandler &prm,
+                  const std::string        &where,
+                  const ContactParameters  &contact);
 };
 
 /**
@@ -119,8 +140,17 @@ public:
     return work;
   }
 
+  /// Per particle: work done on the particle by moving walls through the
+  /// contact tractions (this rank); zero for fixed walls.
+  const std::vector<double> &
+  wall_work () const
+  {
+    return moving_wall_work;
+  }
+
   /// Per particle: energy stored in the penalty springs in the last call
-  /// (this rank). absorbed_work - stored_energy is the friction work.
+  /// (this rank). absorbed_work + wall_work - stored_energy is the friction
+  /// work (the interface takes -t . (v_particle - v_wall)).
   const std::vector<double> &
   stored_energy () const
   {
@@ -155,6 +185,14 @@ public:
     return points;
   }
 
+  /// Active contact points of the last call on this rank (see
+  /// contact_point_record_size).
+  const std::vector<double> &
+  active_points () const
+  {
+    return active;
+  }
+
 private:
   ContactParameters           parameters;
   std::vector<RigidWall<dim>> walls;
@@ -165,10 +203,11 @@ private:
   std::vector<unsigned char>          sliding;
   // [point][wall]: total traction of the previous call (for the work).
   std::vector<dealii::Tensor<1, dim>> previous_traction;
-  std::vector<double>                 work, stored;
+  std::vector<double>                 work, stored, moving_wall_work;
   std::vector<dealii::Tensor<1, dim>> forces;
   std::vector<double>                 areas;
   double                              deepest = 0;
+  std::vector<double>                 active;
 };
 } // namespace ricochet
 

@@ -6,6 +6,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <string>
+#include <vector>
 
 namespace ricochet
 {
@@ -18,14 +19,17 @@ template <int dim> struct ParticleDescription
   enum class Shape
   {
     ball,     ///< disk in 2D, sphere in 3D
+    box,      ///< axis-aligned rectangle (2D) or brick (3D)
     mesh_file ///< a Gmsh .msh file in the particle's own frame
   };
 
-  Shape                  shape  = Shape::ball;
-  double                 radius = 1e-3;
-  std::string            mesh_file;
-  dealii::Point<dim>     center;
-  dealii::Tensor<1, dim> velocity;
+  Shape                     shape  = Shape::ball;
+  double                    radius = 1e-3;
+  std::string               mesh_file;
+  dealii::Tensor<1, dim>    half_widths;      ///< of a box
+  std::vector<unsigned int> box_subdivisions; ///< coarse cells of a box
+  dealii::Point<dim>        center;
+  dealii::Tensor<1, dim>    velocity;
   /// Angular velocity; in 2D only the z component is used.
   dealii::Tensor<1, 3>   angular_velocity;
   std::string            material;

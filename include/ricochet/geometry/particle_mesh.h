@@ -24,15 +24,28 @@ create_particle_triangulation (
     dealii::parallel::distributed::Triangulation<dim> &triangulation);
 
 /**
- * Fails with ExcInputError when two particles overlap at t = 0. Balls are
- * compared exactly; a particle read from a mesh file is represented by the
- * bounding sphere of its vertices about its center.
+ * Fails with ExcInputError when two particles overlap at t = 0. Two balls
+ * are compared exactly; otherwise the axis-aligned bounding boxes of the
+ * particles (of a ball: center +- radius; of a box or mesh: its vertices)
+ * must not overlap.
  */
 template <int dim>
 void
 check_no_initial_overlap (
-    const std::vector<ParticleDescription<dim>> &particles,
-    const std::vector<double>                   &bounding_radii);
+    const std::vector<ParticleDescription<dim>> &particles);
+
+/**
+ * Signed distance of the particle's lowest point from the plane through
+ * `point` with unit `normal`, measured along the normal (negative: part of
+ * the particle is behind the plane). Exact for balls and for the vertices
+ * of boxes and meshes.
+ */
+template <int dim>
+double
+distance_above_plane (const ParticleDescription<dim> &particle,
+                      const dealii::Point<dim>       &point,
+                      const dealii::Tensor<1, dim>   &normal);
+
 } // namespace ricochet
 
 #endif

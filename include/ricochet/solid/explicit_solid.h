@@ -41,9 +41,15 @@ template <int dim> struct ParticleState
   double               kinetic_energy = 0;
   /// Strain energy: work of the internal forces.
   double internal_energy = 0;
-  /// Work taken out by contact: penalty energy plus friction work.
+  /// Work taken out by contact: penalty energy plus friction work, minus
+  /// the work moving walls put in.
   double contact_energy = 0;
-  double friction_work  = 0;
+  /// Work dissipated by friction (walls and particle pairs).
+  double friction_work = 0;
+  /// Work done on the particle by moving walls.
+  double wall_work = 0;
+  /// Work dissipated by mass damping (Solid/Mass damping).
+  double damping_work = 0;
 };
 
 /// What limits the explicit time step, for the start-up report.
@@ -84,6 +90,8 @@ public:
   {
     unsigned int degree        = 1;
     double       safety_factor = 0.8;
+    /// Mass-proportional damping alpha [1/s]: force -alpha m v per node.
+    double mass_damping = 0;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -162,6 +170,12 @@ public:
   /// particle id; returns the name of the .pvtu record (collective).
   std::string
   write_fields (const std::string &directory, unsigned int index) const;
+
+  /// Writes the active contact points of the last step (walls and
+  /// particle pairs) to a CSV file on rank 0 (collective); see
+  /// contact_point_record_size for the columns.
+  void
+  write_contact_points (const std::string &file_name) const;
 
   /// Largest von Mises stress over all quadrature points (collective).
   double
@@ -328,6 +342,8 @@ private:
 
   // Work of the internal forces, accumulated on this rank per particle.
   std::vector<double> internal_energy_local;
+  /// Per particle: work dissipated by mass damping (this rank).
+  std::vector<double> damping_work_local;
 
   double        current_time = 0;
   unsigned long step_count   = 0;
