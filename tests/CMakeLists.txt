@@ -129,3 +129,17 @@ ricochet_error_test(box_subdivisions "0,/set Shape = disk/s//set Shape = box\\n 
 ricochet_error_test(wall_friction
   "$ a subsection Contact\\n  set Number of walls = 1\\n  subsection Wall 0\\n    set Point = 0, -2e-3\\n    set Normal = 0, 1\\n    set Static friction = slippery\\n  end\\nend"
   "Contact/Wall 0.*Static friction.*slippery.*inherit' or a number >= 0")
+
+# Hertz for two elastic spheres (parameter_files/hertz-elastic-spheres.prm):
+# 11k cells in the default set (about 140 s on 2 cores), one level finer
+# with the label long (about 10 min on 2 cores).
+add_test(NAME particle_hertz_spheres
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/hertz-elastic-spheres.prm 2 ${TEST_DIR}/check_hertz_spheres.py)
+add_test(NAME particle_hertz_spheres_fine
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/hertz-elastic-spheres.prm 2 ${TEST_DIR}/check_hertz_spheres.py
+                 "s/Local refinement levels = 5/Local refinement levels = 6/; s/Local refinement radius = 0.1/Local refinement radius = 0.07/")
+set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
+                     PROPERTIES PROCESSORS 2)
+set_tests_properties(particle_hertz_spheres_fine PROPERTIES LABELS long)

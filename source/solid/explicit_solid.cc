@@ -617,11 +617,16 @@ ExplicitSolid<dim>::step (const double dt)
   kernel_time +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
+  const auto contact_start = std::chrono::steady_clock::now ();
   if (contact)
     contact->add_forces (
         reference_position.begin (), uu, vv, current_time + dt, dt, ff);
   if (particle_contact)
     particle_contact->add_forces (reference_position.begin (), uu, vv, dt, ff);
+  if (contact || particle_contact)
+    contact_time += std::chrono::duration<double> (
+                        std::chrono::steady_clock::now () - contact_start)
+                        .count ();
   condense (force);
   force.compress (VectorOperation::add);
 
@@ -1160,6 +1165,18 @@ ExplicitSolid<dim>::write_contact_points (const std::string &file_name) const
         out << (c > 0 ? "," : "") << records[r + c];
       out << "\n";
     }
+}
+
+template <int dim>
+unsigned int
+ExplicitSolid<dim>::n_boundary_faces () const
+{
+  unsigned int local = 0;
+  for (const auto &cell : dof_handler.active_cell_iterators ())
+    if (cell->is_locally_owned ())
+      for (const auto f : cell->face_indices ())
+        local += cell->at_boundary (f);
+  return Utilities::MPI::sum (local, comm);
 }
 
 template <int dim>

@@ -269,6 +269,17 @@ public:
     return kernel_time;
   }
 
+  /// Time spent in contact search and forces (walls and particle pairs).
+  double
+  contact_seconds () const
+  {
+    return contact_time;
+  }
+
+  /// Number of boundary faces of all particles (collective).
+  unsigned int
+  n_boundary_faces () const;
+
 private:
   using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
 
@@ -348,6 +359,7 @@ private:
   double        current_time = 0;
   unsigned long step_count   = 0;
   double        kernel_time  = 0;
+  double        contact_time = 0;
 };
 } // namespace ricochet
 
