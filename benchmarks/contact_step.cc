@@ -40,7 +40,7 @@ main (int argc, char *argv[])
   }
   ExplicitSolid<3>::Parameters parameters;
   ExplicitSolid<3>             solid (
-      MPI_COMM_WORLD, parameters, particles, std::vector<ElasticMaterial> (2));
+      MPI_COMM_WORLD, parameters, particles, std::vector<SolidMaterial> (2));
   ContactParameters contact_parameters;
   solid.set_particle_contact (contact_parameters);
   solid.setup ();

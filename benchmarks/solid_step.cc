@@ -32,7 +32,7 @@ run (const unsigned int degree,
   ExplicitSolid<dim> solid (MPI_COMM_WORLD,
                             parameters,
                             particles,
-                            std::vector<ElasticMaterial> (n_particles));
+                            std::vector<SolidMaterial> (n_particles));
   solid.setup ();
   const double dt = solid.compute_time_step ().step ();
   solid.step (dt); // warm up

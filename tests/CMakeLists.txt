@@ -15,6 +15,7 @@ ricochet_cxx_test(jaumann_simple_shear)
 ricochet_cxx_test(kernel_consistency)
 ricochet_cxx_test(spinning_particle)
 ricochet_cxx_test(free_vibration)
+ricochet_cxx_test(j2_material_point)
 
 # Bad input: a clear message naming subsection, entry, value and what is
 # allowed, a non-zero exit code, and no work done.
@@ -91,12 +92,19 @@ set_tests_properties(particle_contact_head_on mpi_two_ranks_particle_contact
                      PROPERTIES PROCESSORS 2)
 
 # Regression of elastic rebound ratios, peak forces and contact durations at
-# 50, 100 and 150 m/s per particle (numdiff, relative 1e-6).
+# 50, 100 and 150 m/s per particle (numdiff). 3D: relative 1e-6. 2D: 5e-3,
+# because the coarse 2D line contact amplifies round-off (1 and 2 ranks
+# differ by up to 2e-3 in contact duration, 1e-5 in rebound ratio).
 foreach(d 2d 3d)
+  if(d STREQUAL "2d")
+    set(tolerance 5e-3)
+  else()
+    set(tolerance 1e-6)
+  endif()
   add_test(NAME rebound_regression_elastic_${d}
            COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
                    ${TEST_DIR}/inputs/rebound_${d}.prm
-                   ${TEST_DIR}/references/rebound_elastic_${d}.txt 2)
+                   ${TEST_DIR}/references/rebound_elastic_${d}.txt 2 ${tolerance})
   set_tests_properties(rebound_regression_elastic_${d} PROPERTIES PROCESSORS 2)
 endforeach()
 

@@ -59,10 +59,10 @@ vibrate (const unsigned int degree,
          const unsigned int refinement,
          const unsigned int drift_steps)
 {
-  const double          b = 1e-3;
-  const ElasticMaterial steel;
-  const double          l = steel.lame_lambda (), mu = steel.shear_modulus ();
-  const double          x =
+  const double        b = 1e-3;
+  const SolidMaterial steel;
+  const double        l = steel.lame_lambda (), mu = steel.shear_modulus ();
+  const double        x =
       dim == 2 ? bisect (
                      [&] (double x)
                      {
@@ -71,7 +71,7 @@ vibrate (const unsigned int degree,
                      },
                      0.5,
                      2.404)
-                        : bisect (
+                      : bisect (
                      [&] (double x)
                      {
                        return (l + 2 * mu) * x * x * std::sin (x) -

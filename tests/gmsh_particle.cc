@@ -25,7 +25,7 @@ main (int argc, char *argv[])
     particles[0].velocity[0]         = 30;
     particles[0].angular_velocity[2] = 2e4;
     particles[1].center              = Point<2> (2e-3, 0);
-    ElasticMaterial                       steel;
+    SolidMaterial                         steel;
     typename ExplicitSolid<2>::Parameters parameters;
     parameters.degree = degree;
     ExplicitSolid<2> solid (

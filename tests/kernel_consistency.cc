@@ -45,7 +45,7 @@ check (const unsigned int degree)
   particles[1].global_refinement             = 1;
   particles[0].local_refinement_levels       = 1;
   particles[0].local_refinement_direction[0] = 1;
-  ElasticMaterial steel, other;
+  SolidMaterial steel, other;
   other.youngs_modulus = 70e9;
   other.poissons_ratio = 0.33;
   other.density        = 2700;
@@ -71,8 +71,14 @@ check (const unsigned int degree)
   std::vector<double> stress (data.stress_size (), 0.);
   f = 0;
   f.zero_out_ghost_values ();
-  kernel::add_internal_forces (
-      data, u.begin (), v.begin (), dt, stress.data (), f.begin ());
+  kernel::add_internal_forces (data,
+                               u.begin (),
+                               v.begin (),
+                               dt,
+                               stress.data (),
+                               nullptr,
+                               nullptr,
+                               f.begin ());
 
   // The same with deal.II tensors.
   const FEValuesExtractors::Vector disp (0);
@@ -84,7 +90,7 @@ check (const unsigned int degree)
   std::vector<Tensor<2, dim>>      grad_u (fe_values.n_quadrature_points),
       grad_v (fe_values.n_quadrature_points);
   std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
-  const ElasticMaterial               *materials[2] = {&steel, &other};
+  const SolidMaterial                 *materials[2] = {&steel, &other};
   g                                                 = 0;
   g.zero_out_ghost_values ();
   for (const auto &cell : solid.get_dof_handler ().active_cell_iterators ())

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# rebound_regression.sh RICOCHET TEMPLATE REFERENCE NP [update]
+# rebound_regression.sh RICOCHET TEMPLATE REFERENCE NP [TOLERANCE|update]
 # Runs the head-on collision TEMPLATE (a .prm with the placeholder SPEED) at
 # 50, 100 and 150 m/s per particle on NP ranks, writes a table of the
 # collision results and compares it with REFERENCE by numdiff: every number
-# within a relative 1e-6 (round-off differences between compilers and rank
-# counts are ~1e-12; any change of the physics moves these by far more).
-# With "update" it rewrites REFERENCE instead (after a deliberate change).
+# within the relative TOLERANCE (default 1e-6: in 3D, round-off differences
+# between rank counts stay ~1e-12, and any change of the physics moves these
+# numbers by far more). With "update" it rewrites REFERENCE instead (after a
+# deliberate change).
 set -u
-exe=$1; template=$2; reference=$3; np=$4; mode=${5:-check}
+exe=$1; template=$2; reference=$3; np=$4; mode=${5:-1e-6}
 top=$(cd "$(dirname "$0")/.." && pwd)
 source "$top/scripts/mpi-env"
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
@@ -30,5 +31,5 @@ PY
 done
 cat "$table"
 if [ "$mode" = update ]; then cp "$table" "$reference"; echo "updated $reference"; exit 0; fi
-numdiff -q -r 1e-6 "$table" "$reference" && echo "PASS: all within a relative 1e-6 of $reference" ||
-  { numdiff -r 1e-6 "$table" "$reference"; echo "FAIL: differs from $reference"; exit 1; }
+numdiff -q -r "$mode" "$table" "$reference" && echo "PASS: all within a relative $mode of $reference" ||
+  { numdiff -r "$mode" "$table" "$reference"; echo "FAIL: differs from $reference"; exit 1; }

@@ -62,8 +62,8 @@ spin (const unsigned int refinement, const unsigned int local_levels)
   particles[0].angular_velocity[2]           = omega;
   if (dim == 3)
     particles[0].angular_velocity[0] = 0.3 * omega; // tilted axis
-  const ElasticMaterial steel;
-  ExplicitSolid<dim>    solid (MPI_COMM_WORLD,
+  const SolidMaterial steel;
+  ExplicitSolid<dim>  solid (MPI_COMM_WORLD,
                             typename ExplicitSolid<dim>::Parameters (),
                             particles,
                             {steel});

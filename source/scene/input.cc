@@ -1,7 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/geometry/particle_description.h>
-#include <ricochet/material/elastic_material.h>
+#include <ricochet/material/solid_material.h>
 #include <ricochet/scene/input.h>
 #include <ricochet/solid/explicit_solid.h>
 
@@ -105,7 +105,7 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   for (const auto &name : layout.material_names)
   {
     prm.enter_subsection (name);
-    ElasticMaterial::declare_parameters (prm);
+    SolidMaterial::declare_parameters (prm);
     prm.leave_subsection ();
   }
   prm.leave_subsection ();

@@ -31,12 +31,12 @@ Scene<dim>::Scene (MPI_Comm           comm,
   AssertThrow (simulation.dimension == dim, ExcInternalError ());
   solid_parameters.parse_parameters (prm);
 
-  std::map<std::string, ElasticMaterial> materials;
+  std::map<std::string, SolidMaterial> materials;
   prm.enter_subsection ("Materials");
   for (const auto &name : layout.material_names)
   {
     prm.enter_subsection (name);
-    ElasticMaterial material;
+    SolidMaterial material;
     material.name = name;
     material.parse_parameters (prm, "Materials/" + name);
     materials[name] = material;
@@ -113,6 +113,7 @@ Scene<dim>::time_series_columns () const
     columns.push_back (pre + "kinetic_energy");
     columns.push_back (pre + "internal_energy");
     columns.push_back (pre + "contact_energy");
+    columns.push_back (pre + "plastic_work");
   }
   for (const auto name : {"total_kinetic_energy",
                           "total_internal_energy",
@@ -175,6 +176,7 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
     row.push_back (s.kinetic_energy);
     row.push_back (s.internal_energy);
     row.push_back (s.contact_energy);
+    row.push_back (s.plastic_work);
     ke += s.kinetic_energy;
     ie += s.internal_energy;
     momentum += s.mass * s.velocity;
@@ -274,6 +276,7 @@ Scene<dim>::run ()
                            time_series_columns (),
                            root);
   double           max_energy_error = 0;
+  bool             unstable         = false;
   auto             write_row        = [&] (const double step_dt)
   {
     states         = solid->particle_states ();
@@ -281,6 +284,22 @@ Scene<dim>::run ()
     series.write_row (row);
     max_energy_error =
         std::max (max_energy_error, std::abs (energy_balance_error (states)));
+    // Stored strain energy (internal work minus plastic work) cannot be
+    // negative. It goes negative when the explicit scheme is unstable
+    // (typically contact chatter once large compression has shortened the
+    // critical step below the step computed from the undeformed mesh); the
+    // energy balance itself still closes then, so this is the detector.
+    for (unsigned int p = 0; p < states.size () && !unstable; ++p)
+      if (states[p].internal_energy - states[p].plastic_work <
+          -1e-3 * initial_energy)
+      {
+        unstable = true;
+        pcout << "WARNING: particle " << p << " has negative strain energy ("
+              << states[p].internal_energy - states[p].plastic_work
+              << " J) at t = " << solid->time ()
+              << " s: the solution is unstable, results are not "
+                 "trustworthy. Reduce Solid/Time step safety factor.\n";
+      }
   };
   std::vector<std::pair<double, std::string>> pvd;
   unsigned int                                field_index  = 0;
@@ -379,6 +398,7 @@ Scene<dim>::run ()
                Utilities::MPI::max (solid->kernel_seconds (), comm));
   summary.add ("initial_energy", initial_energy);
   summary.add ("energy_balance_error_max", max_energy_error);
+  summary.add ("instability_detected", unstable ? 1. : 0.);
   const char *axes[3] = {"x", "y", "z"};
   for (unsigned int p = 0; p < particles.size (); ++p)
   {
@@ -395,6 +415,9 @@ Scene<dim>::run ()
     summary.add (pre + "friction_work", states[p].friction_work);
     summary.add (pre + "wall_work", states[p].wall_work);
     summary.add (pre + "damping_work", states[p].damping_work);
+    summary.add (pre + "plastic_work", states[p].plastic_work);
+    summary.add (pre + "max_equivalent_plastic_strain",
+                 states[p].max_plastic_strain);
     for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
       summary.add (pre + "inertia_" + axes[d] + axes[d],
                    states[p].inertia[d][d]);
@@ -459,7 +482,8 @@ Scene<dim>::run ()
     pcout << "  particle " << p << ": speed "
           << initial_states[p].velocity.norm () << " -> "
           << states[p].velocity.norm () << " m/s, kinetic energy "
-          << states[p].kinetic_energy << " J, internal energy "
+          << states[p].kinetic_energy << " J, plastic work "
+          << states[p].plastic_work << " J, internal energy "
           << states[p].internal_energy << " J\n";
   pcout << "  largest energy balance error " << max_energy_error
         << " (relative)\n"

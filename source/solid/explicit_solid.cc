@@ -47,6 +47,14 @@ ExplicitSolid<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "(dynamic relaxation); it also slows rigid-body motion, "
                      "so keep 0 in collision studies. The dissipated work "
                      "enters the energy balance.");
+  prm.declare_entry ("Mean dilatation",
+                     "auto",
+                     Patterns::Selection ("auto|on|off"),
+                     "Replace the volumetric strain rate at the quadrature "
+                     "points by its cell average (mean dilatation / B-bar), "
+                     "against volumetric locking of Q1 elements in "
+                     "isochoric plastic flow. auto: on for Q1 cells of J2 "
+                     "plasticity materials, off otherwise.");
   prm.leave_subsection ();
 }
 
@@ -62,7 +70,11 @@ ExplicitSolid<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                                 "Time step safety factor",
                                 prm.get ("Time step safety factor"),
                                 "a number in (0, 1]"));
-  mass_damping = prm.get_double ("Mass damping");
+  const std::string md = prm.get ("Mean dilatation");
+  mean_dilatation      = md == "on"    ? MeanDilatation::on
+                         : md == "off" ? MeanDilatation::off
+                                       : MeanDilatation::automatic;
+  mass_damping         = prm.get_double ("Mass damping");
   AssertThrow (
       mass_damping >= 0,
       ExcBadParameter (
@@ -75,7 +87,7 @@ ExplicitSolid<dim>::ExplicitSolid (
     MPI_Comm                                     comm,
     const Parameters                            &parameters,
     const std::vector<ParticleDescription<dim>> &particles,
-    const std::vector<ElasticMaterial>          &materials)
+    const std::vector<SolidMaterial>            &materials)
     : comm (comm), parameters (parameters), particles (particles),
       materials (materials),
       triangulation (comm,
@@ -142,6 +154,13 @@ ExplicitSolid<dim>::setup ()
   }
   u = 0;
   stress.assign (elements.stress_size (), 0.);
+  bool any_plastic = false;
+  for (const auto &m : materials)
+    any_plastic = any_plastic || m.plastic;
+  plastic_strain.assign (any_plastic ? elements.point_state_size () : 0, 0.);
+  plastic_work.assign (
+      any_plastic ? std::size_t (elements.n_batches) * kernel::simd_width : 0,
+      0.);
   min_det_per_lane.assign (
       std::size_t (elements.n_batches) * kernel::simd_width, 1.);
   force = 0;
@@ -294,6 +313,13 @@ ExplicitSolid<dim>::setup_kernel_data ()
   elements.lambda.resize (std::size_t (nb) * W);
   elements.two_mu.resize (std::size_t (nb) * W);
   elements.n_lanes.resize (nb);
+  elements.flow_curve.assign (std::size_t (nb) * W, -1);
+  elements.mean_dilatation.assign (std::size_t (nb) * W, 0.);
+  elements.batch_plastic.assign (nb, 0);
+  elements.batch_mean_dilatation.assign (nb, 0);
+  // One flow curve per particle of a J2 material (index = particle id).
+  for (const auto &m : materials)
+    elements.flow_curves.push_back (m.plasticity.flow_curve);
 
   FEValues<dim> fe_values (
       mapping, fe, quadrature, update_inverse_jacobians | update_JxW_values);
@@ -329,6 +355,20 @@ ExplicitSolid<dim>::setup_kernel_data ()
       const auto &material = materials[cell->material_id ()];
       elements.lambda[std::size_t (b) * W + l] = material.lame_lambda ();
       elements.two_mu[std::size_t (b) * W + l] = 2. * material.shear_modulus ();
+      using MD      = typename Parameters::MeanDilatation;
+      const bool md = parameters.mean_dilatation == MD::on ||
+                      (parameters.mean_dilatation == MD::automatic &&
+                       material.plastic && degree == 1);
+      if (real && material.plastic)
+      {
+        elements.flow_curve[std::size_t (b) * W + l] = cell->material_id ();
+        elements.batch_plastic[b]                    = 1;
+      }
+      if (real && md)
+      {
+        elements.mean_dilatation[std::size_t (b) * W + l] = 1.;
+        elements.batch_mean_dilatation[b]                 = 1;
+      }
     }
   }
 }
@@ -613,7 +653,14 @@ ExplicitSolid<dim>::step (const double dt)
              0.);
   const auto   start = std::chrono::steady_clock::now ();
   const double local_min_det =
-      kernel::add_internal_forces (elements, uu, vv, dt, stress.data (), ff);
+      kernel::add_internal_forces (elements,
+                                   uu,
+                                   vv,
+                                   dt,
+                                   stress.data (),
+                                   plastic_strain.data (),
+                                   plastic_work.data (),
+                                   ff);
   kernel_time +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
@@ -726,8 +773,8 @@ ExplicitSolid<dim>::particle_states () const
 {
   // Per particle: M, sum m x (3), sum m v (3), KE, sum m x cross v (3),
   // sum m x (x) x (6), internal energy, contact work, contact stored
-  // energy, damping work, work of moving walls.
-  constexpr unsigned int n_sums = 22;
+  // energy, damping work, work of moving walls, plastic work.
+  constexpr unsigned int n_sums = 23;
   const unsigned int     np     = particles.size ();
   std::vector<double>    sums (n_sums * np, 0.);
   const double          *uu = u.begin ();
@@ -776,6 +823,23 @@ ExplicitSolid<dim>::particle_states () const
       sums[n_sums * p + 19] += particle_contact->stored_energy ()[p];
     }
   }
+  // Plastic work and the largest equivalent plastic strain per particle.
+  std::vector<double>    max_strain (np, 0.);
+  constexpr unsigned int W  = kernel::simd_width;
+  const unsigned int     nq = elements.n_q_points;
+  if (!plastic_work.empty ())
+    for (unsigned int b = 0; b < elements.n_batches; ++b)
+      for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
+      {
+        const unsigned int p =
+            batch_cells[std::size_t (b) * W + l]->material_id ();
+        sums[n_sums * p + 22] += plastic_work[std::size_t (b) * W + l];
+        for (unsigned int q = 0; q < nq; ++q)
+          max_strain[p] =
+              std::max (max_strain[p],
+                        plastic_strain[(std::size_t (b) * nq + q) * W + l]);
+      }
+  Utilities::MPI::max (max_strain, comm, max_strain);
   Utilities::MPI::sum (sums, comm, sums);
 
   std::vector<ParticleState<dim>> states (np);
@@ -798,11 +862,13 @@ ExplicitSolid<dim>::particle_states () const
     state.kinetic_energy = s[7];
     // The solid accumulates the work of all forces; contact's share is
     // taken out of the strain energy.
-    state.internal_energy = s[17] - s[18];
-    state.contact_energy  = s[18];
-    state.friction_work   = s[18] + s[21] - s[19];
-    state.wall_work       = s[21];
-    state.damping_work    = s[20];
+    state.internal_energy    = s[17] - s[18];
+    state.contact_energy     = s[18];
+    state.friction_work      = s[18] + s[21] - s[19];
+    state.wall_work          = s[21];
+    state.plastic_work       = s[22];
+    state.max_plastic_strain = max_strain[p];
+    state.damping_work       = s[20];
     for (unsigned int d = 0; d < 3; ++d)
       state.angular_momentum[d] = s[8 + d];
     // About the centroid: H_c = H - M xc x vc, I_c = I - M (|xc|^2 1 - xc xc).
@@ -875,6 +941,7 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
   const unsigned int          n_cells = triangulation.n_active_cells ();
   std::vector<Vector<double>> cell_stress (ns, Vector<double> (n_cells));
   Vector<double>              cell_von_mises (n_cells), cell_particle (n_cells);
+  Vector<double>              cell_plastic_strain (n_cells);
   for (unsigned int b = 0; b < elements.n_batches; ++b)
     for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
     {
@@ -889,7 +956,10 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
         for (unsigned int i = 0; i < ns; ++i)
           cell_stress[i][c] += jxw * stress[(qp * ns + i) * W + l];
         cell_von_mises[c] += jxw * von_mises<dim> (&stress[qp * ns * W + l], W);
+        if (!plastic_strain.empty ())
+          cell_plastic_strain[c] += jxw * plastic_strain[qp * W + l];
       }
+      cell_plastic_strain[c] /= total;
       for (unsigned int i = 0; i < ns; ++i)
         cell_stress[i][c] /= total;
       cell_von_mises[c] /= total;
@@ -933,6 +1003,9 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
       cell_von_mises, "von_mises_stress", DataOut<dim>::type_cell_data);
   data_out.add_data_vector (
       cell_particle, "particle_id", DataOut<dim>::type_cell_data);
+  data_out.add_data_vector (cell_plastic_strain,
+                            "equivalent_plastic_strain",
+                            DataOut<dim>::type_cell_data);
   data_out.build_patches (mapping, parameters.degree);
   return data_out.write_vtu_with_pvtu_record (
       directory + "/", "solid", index, comm, 4);

@@ -1,4 +1,5 @@
 // Compiled with RICOCHET_KERNEL_FLAGS (-O3 -march=native): see CMakeLists.txt.
+#include <ricochet/material/flow_curve.h>
 #include <ricochet/material/jaumann_update.h>
 #include <ricochet/solid/internal_force_kernel.h>
 
@@ -83,6 +84,251 @@ full_stress (const Batch (&s)[6], Batch (&S)[3][3])
   S[0][2] = S[2][0] = s[5];
 }
 
+// One batch of W cells; Average (mean dilatation) and Plastic (radial
+// return) are compile-time so that the elastic path carries no trace of
+// them.
+template <int dim, int nn, int nq, bool Average, bool Plastic>
+inline void
+batch_forces (const ElementData &data,
+              const unsigned int b,
+              const double      *u,
+              const double      *v,
+              const Batch       &dt,
+              const Batch       &half_dt,
+              double            *stress,
+              double            *plastic_strain,
+              double            *plastic_work,
+              double            *force,
+              Batch             &min_det)
+{
+  constexpr int       ns    = jaumann::n_stress_components<dim>;
+  constexpr int       ndof  = dim * nn;
+  const double       *grads = data.shape_gradients.data ();
+  const unsigned int *idx   = &data.dof_index[std::size_t (b) * ndof * W];
+  Batch               ue[dim][nn], ve[dim][nn], fe[dim][nn];
+  for (int c = 0; c < dim; ++c)
+    for (int a = 0; a < nn; ++a)
+    {
+      const unsigned int *id = idx + (c * nn + a) * W;
+      double              tu[W], tv[W];
+      for (unsigned int l = 0; l < W; ++l)
+      {
+        tu[l] = u[id[l]];
+        tv[l] = v[id[l]];
+      }
+      ue[c][a] = load (tu);
+      ve[c][a] = load (tv);
+      fe[c][a] = Batch{};
+    }
+  const Batch    lambda  = load (&data.lambda[std::size_t (b) * W]);
+  const Batch    two_mu  = load (&data.two_mu[std::size_t (b) * W]);
+  constexpr bool plastic = Plastic;
+  constexpr bool average = Average;
+
+  // Kinematics at quadrature point q: F = I + Grad u (t_{n+1}),
+  // Fdot = Grad v (t_{n+1/2}), L = Fdot F_h^{-1} with the midpoint
+  // F_h = F - dt/2 Fdot. Returns det F_h.
+  auto kinematics =
+      [&] (const int q, Batch (&F)[dim][dim], Batch (&L)[dim][dim])
+  {
+    const double *g = grads + q * nn * dim;
+    // Reference gradients G = sum_a x_a (x) dN_a/dxi.
+    Batch Gu[dim][dim] = {}, Gv[dim][dim] = {};
+    for (int a = 0; a < nn; ++a)
+      for (int k = 0; k < dim; ++k)
+      {
+        const double gk = g[a * dim + k];
+        for (int c = 0; c < dim; ++c)
+        {
+          Gu[c][k] += ue[c][a] * gk;
+          Gv[c][k] += ve[c][a] * gk;
+        }
+      }
+    const std::size_t qp   = std::size_t (b) * nq + q;
+    const double     *jinv = &data.inverse_jacobian[qp * dim * dim * W];
+    Batch             K[dim][dim];
+    for (int k = 0; k < dim; ++k)
+      for (int i = 0; i < dim; ++i)
+        K[k][i] = load (jinv + (k * dim + i) * W);
+
+    Batch Fd[dim][dim], Fh[dim][dim];
+    for (int c = 0; c < dim; ++c)
+      for (int i = 0; i < dim; ++i)
+      {
+        Batch h = Batch{}, hd = Batch{};
+        for (int k = 0; k < dim; ++k)
+        {
+          h += Gu[c][k] * K[k][i];
+          hd += Gv[c][k] * K[k][i];
+        }
+        F[c][i]  = h + (c == i ? 1.0 : 0.0);
+        Fd[c][i] = hd;
+        Fh[c][i] = F[c][i] - half_dt * hd;
+      }
+
+    // L = Fdot cof(F_h)^T / det F_h.
+    Batch       Ch[dim][dim];
+    const Batch det_h     = cofactor (Fh, Ch);
+    const Batch inv_det_h = 1.0 / det_h;
+    for (int c = 0; c < dim; ++c)
+      for (int j = 0; j < dim; ++j)
+      {
+        Batch sum = Batch{};
+        for (int i = 0; i < dim; ++i)
+          sum += Fd[c][i] * Ch[j][i];
+        L[c][j] = sum * inv_det_h;
+      }
+    return det_h;
+  };
+
+  // Stress update at q (with the volumetric correction bulk_dt (mean
+  // trace - tr L) where mean dilatation is on), radial return of plastic
+  // lanes, and the nodal forces of q.
+  auto stress_and_forces = [&] (const int q,
+                                const Batch (&F)[dim][dim],
+                                const Batch (&L)[dim][dim],
+                                const Batch &bulk_dt,
+                                const Batch &mean_trace)
+  {
+    const double     *g    = grads + q * nn * dim;
+    const std::size_t qp   = std::size_t (b) * nq + q;
+    const double     *jinv = &data.inverse_jacobian[qp * dim * dim * W];
+
+    double *sp = stress + qp * ns * W;
+    Batch   s[ns];
+    for (int i = 0; i < ns; ++i)
+      s[i] = load (sp + i * W);
+    jaumann::update_elastic<Batch, dim> (s, L, dt, lambda, two_mu);
+    if (average)
+    {
+      // The volumetric increment with the cell-average rate; isotropic,
+      // so it commutes with the rotation of the update.
+      Batch trace = Batch{};
+      for (int c = 0; c < dim; ++c)
+        trace += L[c][c];
+      const Batch correction = bulk_dt * (mean_trace - trace);
+      for (int i = 0; i < 3; ++i)
+        s[i] += correction;
+    }
+
+    // P = J sigma F^{-T} = sigma cof(F); T = jxw P K^T.
+    Batch       C[dim][dim], S[dim][dim];
+    const Batch det = cofactor (F, C);
+    min_det         = det < min_det ? det : min_det;
+    const Batch jxw = load (&data.jxw[qp * W]);
+
+    if (plastic)
+    {
+      // Radial return lane by lane, only in plastic lanes (general flow
+      // curves do not vectorise).
+      double sv[ns][W], jv[W];
+      for (int i = 0; i < ns; ++i)
+        store (sv[i], s[i]);
+      store (jv, jxw * det);
+      const double *mu2 = &data.two_mu[std::size_t (b) * W];
+      for (unsigned int l = 0; l < data.n_lanes[b]; ++l)
+      {
+        const int curve = data.flow_curve[std::size_t (b) * W + l];
+        if (curve < 0)
+          continue;
+        double sigma[ns];
+        for (int i = 0; i < ns; ++i)
+          sigma[i] = sv[i][l];
+        const double work = j2::radial_return<ns> (sigma,
+                                                   plastic_strain[qp * W + l],
+                                                   0.5 * mu2[l],
+                                                   data.flow_curves[curve]);
+        if (work > 0)
+        {
+          for (int i = 0; i < ns; ++i)
+            sv[i][l] = sigma[i];
+          plastic_work[std::size_t (b) * W + l] += work * jv[l];
+        }
+      }
+      for (int i = 0; i < ns; ++i)
+        s[i] = load (sv[i]);
+    }
+    for (int i = 0; i < ns; ++i)
+      store (sp + i * W, s[i]);
+
+    Batch K[dim][dim];
+    for (int k = 0; k < dim; ++k)
+      for (int i = 0; i < dim; ++i)
+        K[k][i] = load (jinv + (k * dim + i) * W);
+    full_stress (s, S);
+    Batch T[dim][dim];
+    for (int c = 0; c < dim; ++c)
+    {
+      Batch P[dim];
+      for (int i = 0; i < dim; ++i)
+      {
+        Batch sum = Batch{};
+        for (int j = 0; j < dim; ++j)
+          sum += S[c][j] * C[j][i];
+        P[i] = sum * jxw;
+      }
+      for (int k = 0; k < dim; ++k)
+      {
+        Batch sum = Batch{};
+        for (int i = 0; i < dim; ++i)
+          sum += P[i] * K[k][i];
+        T[c][k] = sum;
+      }
+    }
+    for (int a = 0; a < nn; ++a)
+      for (int k = 0; k < dim; ++k)
+      {
+        const double gk = g[a * dim + k];
+        for (int c = 0; c < dim; ++c)
+          fe[c][a] -= T[c][k] * gk;
+      }
+  };
+
+  if (!average)
+    // One pass (the common, fastest path).
+    for (int q = 0; q < nq; ++q)
+    {
+      Batch F[dim][dim], L[dim][dim];
+      kinematics (q, F, L);
+      stress_and_forces (q, F, L, Batch{}, Batch{});
+    }
+  else
+  {
+    // Two passes: the cell average of tr L over the midpoint volume
+    // first (mean dilatation), then the stresses.
+    Batch F[nq][dim][dim], L[nq][dim][dim];
+    Batch volume = Batch{}, dilatation = Batch{};
+    for (int q = 0; q < nq; ++q)
+    {
+      const Batch det_h = kinematics (q, F[q], L[q]);
+      Batch       trace = Batch{};
+      for (int c = 0; c < dim; ++c)
+        trace += L[q][c][c];
+      const Batch w = load (&data.jxw[(std::size_t (b) * nq + q) * W]) * det_h;
+      volume += w;
+      dilatation += w * trace;
+    }
+    // Padding lanes have zero volume.
+    const Batch mean_trace =
+        dilatation / (volume == 0 ? Batch{} + 1.0 : volume);
+    const Batch bulk_dt = (lambda + two_mu * (1.0 / 3.0)) * dt *
+                          load (&data.mean_dilatation[std::size_t (b) * W]);
+    for (int q = 0; q < nq; ++q)
+      stress_and_forces (q, F[q], L[q], bulk_dt, mean_trace);
+  }
+
+  const unsigned int n_lanes = data.n_lanes[b];
+  for (int c = 0; c < dim; ++c)
+    for (int a = 0; a < nn; ++a)
+    {
+      const unsigned int *id = idx + (c * nn + a) * W;
+      double              tf[W];
+      store (tf, fe[c][a]);
+      for (unsigned int l = 0; l < n_lanes; ++l)
+        force[id[l]] += tf[l];
+    }
+}
+
 template <int dim, int nn, int nq>
 double
 add_internal_forces_impl (const ElementData &data,
@@ -90,140 +336,71 @@ add_internal_forces_impl (const ElementData &data,
                           const double      *v,
                           const double       dt_scalar,
                           double            *stress,
+                          double            *plastic_strain,
+                          double            *plastic_work,
                           double            *force)
 {
-  constexpr int ns      = jaumann::n_stress_components<dim>;
-  constexpr int ndof    = dim * nn;
-  const Batch   dt      = splat (dt_scalar);
-  const Batch   half_dt = splat (0.5 * dt_scalar);
-  Batch         min_det = splat (std::numeric_limits<double>::max ());
-  const double *grads   = data.shape_gradients.data ();
-
+  const Batch dt      = splat (dt_scalar);
+  const Batch half_dt = splat (0.5 * dt_scalar);
+  Batch       min_det = splat (std::numeric_limits<double>::max ());
   for (unsigned int b = 0; b < data.n_batches; ++b)
   {
-    const unsigned int *idx = &data.dof_index[std::size_t (b) * ndof * W];
-    Batch               ue[dim][nn], ve[dim][nn], fe[dim][nn];
-    for (int c = 0; c < dim; ++c)
-      for (int a = 0; a < nn; ++a)
-      {
-        const unsigned int *id = idx + (c * nn + a) * W;
-        double              tu[W], tv[W];
-        for (unsigned int l = 0; l < W; ++l)
-        {
-          tu[l] = u[id[l]];
-          tv[l] = v[id[l]];
-        }
-        ue[c][a] = load (tu);
-        ve[c][a] = load (tv);
-        fe[c][a] = Batch{};
-      }
-    const Batch lambda = load (&data.lambda[std::size_t (b) * W]);
-    const Batch two_mu = load (&data.two_mu[std::size_t (b) * W]);
-
-    for (int q = 0; q < nq; ++q)
+    const int variant =
+        2 * data.batch_mean_dilatation[b] + data.batch_plastic[b];
+    switch (variant)
     {
-      const double *g = grads + q * nn * dim;
-      // Reference gradients G = sum_a x_a (x) dN_a/dxi.
-      Batch Gu[dim][dim] = {}, Gv[dim][dim] = {};
-      for (int a = 0; a < nn; ++a)
-        for (int k = 0; k < dim; ++k)
-        {
-          const double gk = g[a * dim + k];
-          for (int c = 0; c < dim; ++c)
-          {
-            Gu[c][k] += ue[c][a] * gk;
-            Gv[c][k] += ve[c][a] * gk;
-          }
-        }
-      const std::size_t qp   = std::size_t (b) * nq + q;
-      const double     *jinv = &data.inverse_jacobian[qp * dim * dim * W];
-      Batch             K[dim][dim];
-      for (int k = 0; k < dim; ++k)
-        for (int i = 0; i < dim; ++i)
-          K[k][i] = load (jinv + (k * dim + i) * W);
-
-      // F = I + Grad u (t_{n+1}), Fdot = Grad v (t_{n+1/2}) and
-      // the midpoint F_h = F - dt/2 Fdot.
-      Batch F[dim][dim], Fd[dim][dim], Fh[dim][dim];
-      for (int c = 0; c < dim; ++c)
-        for (int i = 0; i < dim; ++i)
-        {
-          Batch h = Batch{}, hd = Batch{};
-          for (int k = 0; k < dim; ++k)
-          {
-            h += Gu[c][k] * K[k][i];
-            hd += Gv[c][k] * K[k][i];
-          }
-          F[c][i]  = h + (c == i ? 1.0 : 0.0);
-          Fd[c][i] = hd;
-          Fh[c][i] = F[c][i] - half_dt * hd;
-        }
-
-      // L = Fdot F_h^{-1} = Fdot cof(F_h)^T / det F_h.
-      Batch       Ch[dim][dim];
-      const Batch inv_det_h = 1.0 / cofactor (Fh, Ch);
-      Batch       L[dim][dim];
-      for (int c = 0; c < dim; ++c)
-        for (int j = 0; j < dim; ++j)
-        {
-          Batch sum = Batch{};
-          for (int i = 0; i < dim; ++i)
-            sum += Fd[c][i] * Ch[j][i];
-          L[c][j] = sum * inv_det_h;
-        }
-
-      double *sp = stress + qp * ns * W;
-      Batch   s[ns];
-      for (int i = 0; i < ns; ++i)
-        s[i] = load (sp + i * W);
-      jaumann::update_elastic<Batch, dim> (s, L, dt, lambda, two_mu);
-      for (int i = 0; i < ns; ++i)
-        store (sp + i * W, s[i]);
-
-      // P = J sigma F^{-T} = sigma cof(F); T = jxw P K^T.
-      Batch       C[dim][dim], S[dim][dim];
-      const Batch det = cofactor (F, C);
-      min_det         = det < min_det ? det : min_det;
-      full_stress (s, S);
-      const Batch jxw = load (&data.jxw[qp * W]);
-      Batch       T[dim][dim];
-      for (int c = 0; c < dim; ++c)
-      {
-        Batch P[dim];
-        for (int i = 0; i < dim; ++i)
-        {
-          Batch sum = Batch{};
-          for (int j = 0; j < dim; ++j)
-            sum += S[c][j] * C[j][i];
-          P[i] = sum * jxw;
-        }
-        for (int k = 0; k < dim; ++k)
-        {
-          Batch sum = Batch{};
-          for (int i = 0; i < dim; ++i)
-            sum += P[i] * K[k][i];
-          T[c][k] = sum;
-        }
-      }
-      for (int a = 0; a < nn; ++a)
-        for (int k = 0; k < dim; ++k)
-        {
-          const double gk = g[a * dim + k];
-          for (int c = 0; c < dim; ++c)
-            fe[c][a] -= T[c][k] * gk;
-        }
+    case 0:
+      batch_forces<dim, nn, nq, false, false> (data,
+                                               b,
+                                               u,
+                                               v,
+                                               dt,
+                                               half_dt,
+                                               stress,
+                                               plastic_strain,
+                                               plastic_work,
+                                               force,
+                                               min_det);
+      break;
+    case 1:
+      batch_forces<dim, nn, nq, false, true> (data,
+                                              b,
+                                              u,
+                                              v,
+                                              dt,
+                                              half_dt,
+                                              stress,
+                                              plastic_strain,
+                                              plastic_work,
+                                              force,
+                                              min_det);
+      break;
+    case 2:
+      batch_forces<dim, nn, nq, true, false> (data,
+                                              b,
+                                              u,
+                                              v,
+                                              dt,
+                                              half_dt,
+                                              stress,
+                                              plastic_strain,
+                                              plastic_work,
+                                              force,
+                                              min_det);
+      break;
+    default:
+      batch_forces<dim, nn, nq, true, true> (data,
+                                             b,
+                                             u,
+                                             v,
+                                             dt,
+                                             half_dt,
+                                             stress,
+                                             plastic_strain,
+                                             plastic_work,
+                                             force,
+                                             min_det);
     }
-
-    const unsigned int n_lanes = data.n_lanes[b];
-    for (int c = 0; c < dim; ++c)
-      for (int a = 0; a < nn; ++a)
-      {
-        const unsigned int *id = idx + (c * nn + a) * W;
-        double              tf[W];
-        store (tf, fe[c][a]);
-        for (unsigned int l = 0; l < n_lanes; ++l)
-          force[id[l]] += tf[l];
-      }
   }
 
   double result = std::numeric_limits<double>::max ();
@@ -239,19 +416,25 @@ add_internal_forces (const ElementData &data,
                      const double      *v,
                      const double       dt,
                      double            *stress,
+                     double            *plastic_strain,
+                     double            *plastic_work,
                      double            *force)
 {
   const unsigned int key = 10 * data.dim + data.degree;
   switch (key)
   {
   case 21:
-    return add_internal_forces_impl<2, 4, 4> (data, u, v, dt, stress, force);
+    return add_internal_forces_impl<2, 4, 4> (
+        data, u, v, dt, stress, plastic_strain, plastic_work, force);
   case 22:
-    return add_internal_forces_impl<2, 9, 9> (data, u, v, dt, stress, force);
+    return add_internal_forces_impl<2, 9, 9> (
+        data, u, v, dt, stress, plastic_strain, plastic_work, force);
   case 31:
-    return add_internal_forces_impl<3, 8, 8> (data, u, v, dt, stress, force);
+    return add_internal_forces_impl<3, 8, 8> (
+        data, u, v, dt, stress, plastic_strain, plastic_work, force);
   case 32:
-    return add_internal_forces_impl<3, 27, 27> (data, u, v, dt, stress, force);
+    return add_internal_forces_impl<3, 27, 27> (
+        data, u, v, dt, stress, plastic_strain, plastic_work, force);
   default:
     throw std::invalid_argument (
         "add_internal_forces: dimension 2 or 3 and degree 1 or 2 expected");

@@ -52,7 +52,7 @@ private:
   SimulationParameters                    simulation;
   typename ExplicitSolid<dim>::Parameters solid_parameters;
   std::vector<ParticleDescription<dim>>   particles;
-  std::vector<ElasticMaterial>            particle_materials;
+  std::vector<SolidMaterial>              particle_materials;
   ContactParameters                       contact_parameters;
   std::vector<RigidWall<dim>>             walls;
   std::unique_ptr<ExplicitSolid<dim>>     solid;

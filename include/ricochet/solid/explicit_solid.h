@@ -15,7 +15,7 @@
 #include <ricochet/contact/particle_contact.h>
 #include <ricochet/contact/wall_contact.h>
 #include <ricochet/geometry/particle_description.h>
-#include <ricochet/material/elastic_material.h>
+#include <ricochet/material/solid_material.h>
 #include <ricochet/solid/internal_force_kernel.h>
 
 #include <array>
@@ -46,6 +46,10 @@ template <int dim> struct ParticleState
   double contact_energy = 0;
   /// Work dissipated by friction (walls and particle pairs).
   double friction_work = 0;
+  /// Plastic work (part of internal_energy) and the largest equivalent
+  /// plastic strain at a quadrature point.
+  double plastic_work       = 0;
+  double max_plastic_strain = 0;
   /// Work done on the particle by moving walls.
   double wall_work = 0;
   /// Work dissipated by mass damping (Solid/Mass damping).
@@ -92,6 +96,14 @@ public:
     double       safety_factor = 0.8;
     /// Mass-proportional damping alpha [1/s]: force -alpha m v per node.
     double mass_damping = 0;
+    /// Volumetric locking treatment: mean dilatation where on.
+    enum class MeanDilatation
+    {
+      automatic, ///< on for Q1 cells of J2-plastic materials
+      on,
+      off
+    };
+    MeanDilatation mean_dilatation = MeanDilatation::automatic;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -105,7 +117,7 @@ public:
   ExplicitSolid (MPI_Comm                                     comm,
                  const Parameters                            &parameters,
                  const std::vector<ParticleDescription<dim>> &particles,
-                 const std::vector<ElasticMaterial>          &materials);
+                 const std::vector<SolidMaterial>            &materials);
 
   /// Adds rigid walls (call before setup()).
   void
@@ -262,6 +274,14 @@ public:
     return stress;
   }
 
+  /// Equivalent plastic strain at the quadrature points, [batch][q][lane]
+  /// (empty when no material is plastic).
+  const std::vector<double> &
+  quadrature_plastic_strain () const
+  {
+    return plastic_strain;
+  }
+
   /// Cost split of the last steps, for the benchmark.
   double
   kernel_seconds () const
@@ -305,7 +325,7 @@ private:
   MPI_Comm                                          comm;
   Parameters                                        parameters;
   std::vector<ParticleDescription<dim>>             particles;
-  std::vector<ElasticMaterial>                      materials;
+  std::vector<SolidMaterial>                        materials;
   dealii::parallel::distributed::Triangulation<dim> triangulation;
   dealii::FESystem<dim>                             fe;
   // Reference geometry of degree p from the manifolds, cached once.
@@ -337,6 +357,10 @@ private:
   std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator>
                       batch_cells;
   std::vector<double> stress;
+  /// [batch][q][lane]: equivalent plastic strain (empty when all elastic).
+  std::vector<double> plastic_strain;
+  /// [batch][lane]: plastic work of each cell.
+  std::vector<double> plastic_work;
   std::vector<double> min_det_per_lane;
 
   // Owned nodes: local index of each component, reference position, particle.

@@ -1,6 +1,8 @@
 #ifndef ricochet_solid_internal_force_kernel_h
 #define ricochet_solid_internal_force_kernel_h
 
+#include <ricochet/material/flow_curve.h>
+
 #include <vector>
 
 namespace ricochet
@@ -40,6 +42,15 @@ struct ElementData
   std::vector<double> two_mu;
   /// [batch]: number of lanes that hold a real cell.
   std::vector<unsigned int> n_lanes;
+  /// [batch][lane]: index into flow_curves of a J2-plastic cell, -1 for an
+  /// elastic one.
+  std::vector<int>       flow_curve;
+  std::vector<FlowCurve> flow_curves;
+  /// [batch][lane]: 1 where the volumetric strain rate is replaced by its
+  /// cell average (mean dilatation, against volumetric locking), else 0.
+  std::vector<double> mean_dilatation;
+  /// [batch]: any plastic lane / any mean-dilatation lane.
+  std::vector<unsigned char> batch_plastic, batch_mean_dilatation;
   /// [q][node][k]: reference shape-function gradients dN/dxi_k.
   std::vector<double> shape_gradients;
 
@@ -48,18 +59,30 @@ struct ElementData
   {
     return std::size_t (n_batches) * n_q_points * n_stress * simd_width;
   }
+
+  /// Size of the per-quadrature-point scalar state ([batch][q][lane]).
+  std::size_t
+  point_state_size () const
+  {
+    return std::size_t (n_batches) * n_q_points * simd_width;
+  }
 };
 
 /**
  * For every cell: F = I + Grad u at t_{n+1}, L = dF/dt F^{-1} at the
  * midpoint t_{n+1/2}, Hughes–Winget update of the Cauchy stress at every
- * quadrature point, then adds the nodal forces -int P : Grad N dV with
- * P = J sigma F^{-T} to `force`.
+ * quadrature point (with the cell-averaged volumetric rate where
+ * mean_dilatation is set, then the radial return of plastic cells), then
+ * adds the nodal forces -int P : Grad N dV with P = J sigma F^{-T} to
+ * `force`.
  *
  * @param u     displacement at t_{n+1} (local storage, ghosts current)
  * @param v     velocity at t_{n+1/2}
  * @param dt    t_{n+1} - t_n
  * @param stress Cauchy stress at quadrature points, updated in place
+ * @param plastic_strain equivalent plastic strain [batch][q][lane], updated
+ *              (may be null when no cell is plastic)
+ * @param plastic_work plastic work per cell [batch][lane], added to
  * @param force  nodal forces, added to (not zeroed here)
  * @return the smallest det F over all quadrature points (inversion check)
  */
@@ -69,6 +92,8 @@ add_internal_forces (const ElementData &data,
                      const double      *v,
                      double             dt,
                      double            *stress,
+                     double            *plastic_strain,
+                     double            *plastic_work,
                      double            *force);
 } // namespace kernel
 } // namespace ricochet

@@ -1,20 +1,23 @@
 #include <ricochet/base/parameters.h>
-#include <ricochet/material/elastic_material.h>
+#include <ricochet/material/solid_material.h>
 
 #include <cmath>
 
 namespace ricochet
 {
 void
-ElasticMaterial::declare_parameters (dealii::ParameterHandler &prm)
+SolidMaterial::declare_parameters (dealii::ParameterHandler &prm)
 {
   using dealii::Patterns::Double;
   using dealii::Patterns::Selection;
   prm.declare_entry ("Model",
                      "elastic",
-                     Selection ("elastic"),
+                     Selection ("elastic|J2 plasticity"),
                      "Constitutive model. elastic: isotropic hypoelastic "
-                     "with the Jaumann stress rate.");
+                     "with the Jaumann stress rate. J2 plasticity: the same "
+                     "elastic response with a von Mises yield surface, "
+                     "radial return and isotropic hardening (entries Yield "
+                     "stress, Hardening law, ...).");
   prm.declare_entry (
       "Density", "7850", Double (), "Mass density [kg/m^3], > 0.");
   prm.declare_entry (
@@ -23,20 +26,24 @@ ElasticMaterial::declare_parameters (dealii::ParameterHandler &prm)
                      "0.3",
                      Double (),
                      "Poisson's ratio nu, in the open interval (-1, 0.5).");
+  J2Plasticity::declare_parameters (prm);
 }
 
 void
-ElasticMaterial::parse_parameters (const dealii::ParameterHandler &prm,
+SolidMaterial::parse_parameters (const dealii::ParameterHandler &prm,
                                    const std::string              &where)
 {
   density        = parameters::get_positive (prm, where, "Density");
   youngs_modulus = parameters::get_positive (prm, where, "Young's modulus");
   poissons_ratio = parameters::get_in_open_interval (
       prm, where, "Poisson's ratio", -1., 0.5);
+  plastic = prm.get ("Model") == "J2 plasticity";
+  if (plastic)
+    plasticity.parse_parameters (prm, where);
 }
 
 double
-ElasticMaterial::p_wave_speed () const
+SolidMaterial::p_wave_speed () const
 {
   return std::sqrt ((lame_lambda () + 2. * shear_modulus ()) / density);
 }

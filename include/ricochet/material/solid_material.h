@@ -1,22 +1,28 @@
-#ifndef ricochet_material_elastic_material_h
-#define ricochet_material_elastic_material_h
+#ifndef ricochet_material_solid_material_h
+#define ricochet_material_solid_material_h
 
 #include <deal.II/base/parameter_handler.h>
+
+#include <ricochet/material/j2_plasticity.h>
 
 #include <string>
 
 namespace ricochet
 {
 /**
- * Isotropic linear (hypo)elastic material data: density, Young's modulus
- * and Poisson's ratio, with the derived Lamé constants and wave speeds.
+ * A particle's material: isotropic (hypo)elastic data — density, Young's
+ * modulus and Poisson's ratio, with the derived Lamé constants and wave
+ * speeds — and, for Model = J2 plasticity, the von Mises flow curve.
  */
-struct ElasticMaterial
+struct SolidMaterial
 {
   std::string name;
   double      density        = 7850.;
   double      youngs_modulus = 200e9;
   double      poissons_ratio = 0.3;
+  /// Model = J2 plasticity (else elastic).
+  bool         plastic = false;
+  J2Plasticity plasticity;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
