@@ -151,3 +151,21 @@ add_test(NAME particle_hertz_spheres_fine
 set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
                      PROPERTIES PROCESSORS 2)
 set_tests_properties(particle_hertz_spheres_fine PROPERTIES LABELS long)
+add_test(NAME rebound_regression_j2_3d
+         COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/rebound_3d_j2.prm
+                 ${TEST_DIR}/references/rebound_j2_3d.txt 2 1e-6)
+set_tests_properties(rebound_regression_j2_3d PROPERTIES PROCESSORS 2)
+
+# J2 plasticity (issue 5): material point, volumetric locking, collisions.
+add_test(NAME j2_volumetric_locking
+         COMMAND ${TEST_DIR}/check_locking.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/plastic-upsetting.prm)
+add_test(NAME default_study_findings
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/default.prm 2 ${TEST_DIR}/check_default_study.py)
+set_tests_properties(default_study_findings PROPERTIES PROCESSORS 2)
+add_test(NAME j2_extreme_impact_500
+         COMMAND ${TEST_DIR}/check_extreme_impact.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/rebound_3d_j2.prm)
+set_tests_properties(j2_extreme_impact_500 PROPERTIES PROCESSORS 2)

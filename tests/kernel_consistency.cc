@@ -76,8 +76,7 @@ check (const unsigned int degree)
                                v.begin (),
                                dt,
                                stress.data (),
-                               nullptr,
-                               nullptr,
+                               kernel::PlasticState (),
                                f.begin ());
 
   // The same with deal.II tensors.

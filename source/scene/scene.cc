@@ -239,8 +239,8 @@ Scene<dim>::run ()
   if (contact_parameters.particle_contact && particles.size () > 1)
     solid->set_particle_contact (contact_parameters);
   solid->setup ();
-  const auto   report = solid->compute_time_step ();
-  const double dt     = report.step ();
+  const auto report = solid->compute_time_step ();
+  double     dt     = report.step ();
 
   pcout << "Ricochet: " << dim << "D, " << particles.size () << " particle(s), "
         << solid->n_cells () << " cells, " << solid->n_dofs () << " dofs, Q"
@@ -275,31 +275,43 @@ Scene<dim>::run ()
   TimeSeriesWriter series (simulation.output_directory + "/timeseries.csv",
                            time_series_columns (),
                            root);
-  double           max_energy_error = 0;
-  bool             unstable         = false;
-  auto             write_row        = [&] (const double step_dt)
+  double           max_energy_error   = 0;
+  bool             unstable           = false;
+  double           max_energy_created = 0;
+  std::string      instability_message;
+  auto             write_row = [&] (const double step_dt)
   {
     states         = solid->particle_states ();
     const auto row = time_series_row (states, step_dt);
     series.write_row (row);
     max_energy_error =
         std::max (max_energy_error, std::abs (energy_balance_error (states)));
-    // Stored strain energy (internal work minus plastic work) cannot be
-    // negative. It goes negative when the explicit scheme is unstable
-    // (typically contact chatter once large compression has shortened the
-    // critical step below the step computed from the undeformed mesh); the
-    // energy balance itself still closes then, so this is the detector.
-    for (unsigned int p = 0; p < states.size () && !unstable; ++p)
-      if (states[p].internal_energy - states[p].plastic_work <
-          -1e-3 * initial_energy)
-      {
-        unstable = true;
-        pcout << "WARNING: particle " << p << " has negative strain energy ("
-              << states[p].internal_energy - states[p].plastic_work
-              << " J) at t = " << solid->time ()
-              << " s: the solution is unstable, results are not "
-                 "trustworthy. Reduce Solid/Time step safety factor.\n";
-      }
+    // Energy created by the scheme: the mechanical energy as a state
+    // function (kinetic + elastic strain energy of the current stresses +
+    // penalty springs) plus what was dissipated (plastic, friction,
+    // damping) minus what moving walls put in, against the initial energy.
+    // The work-integral energy balance closes even when the scheme is
+    // unstable; this does not. More than 5 % created is an instability
+    // (typically contact chatter or cells crushed below the stable step).
+    double created = -initial_energy;
+    for (const auto &st : states)
+      created += st.kinetic_energy + st.strain_energy + st.contact_stored +
+                 st.plastic_work + st.friction_work + st.damping_work -
+                 st.wall_work;
+    max_energy_created = std::max (max_energy_created, created);
+    if (!unstable && initial_energy > 0 && created > 0.05 * initial_energy)
+    {
+      unstable = true;
+      std::ostringstream message;
+      message << "the solution became unstable at step " << solid->n_steps ()
+              << ", t = " << solid->time () << " s: the scheme created "
+              << created / initial_energy
+              << " of the initial energy (kinetic + strain + penalty + "
+                 "dissipated energy exceeds what was there). Reduce 'Time "
+                 "step safety factor' (subsection Solid), e.g. to 0.4, and "
+                 "keep 'Time step update interval' above 0.";
+      instability_message = message.str ();
+    }
   };
   std::vector<std::pair<double, std::string>> pvd;
   unsigned int                                field_index  = 0;
@@ -352,13 +364,61 @@ Scene<dim>::run ()
         }
     pair_statistics = std::make_unique<ContactStatistics<dim>> (normals);
   }
+  // On failure every rank arrives here together (the checks are
+  // collective). Keep what the user needs to see where and why: one
+  // time-series row and the fields of the failed state (the field output
+  // before it is the last good state) and failure.txt with the message.
+  auto write_failure = [&] (const std::string &message, const double step_dt)
+  {
+    pcout << "FAILURE: writing the failed state to "
+          << simulation.output_directory << "/ (fields " << field_index
+          << ", failure.txt)" << std::endl;
+    write_row (step_dt);
+    write_fields ();
+    if (root)
+    {
+      std::ofstream out (simulation.output_directory + "/failure.txt");
+      out << "time " << solid->time () << "\nlast good field output "
+          << int (field_index) - 2 << "\n"
+          << message << std::endl;
+    }
+  };
+
   write_row (0.);
   if (simulation.field_output_interval > 0)
     write_fields ();
+  const double initial_dt = dt;
+  double       min_dt = dt, reported_dt = dt;
   while (solid->time () < simulation.end_time * (1. - 1e-12))
   {
+    // Follow the deformed mesh: compressed cells shorten the critical step.
+    const unsigned int update = solid_parameters.time_step_update_interval;
+    if (update > 0 && solid->n_steps () > 0 && solid->n_steps () % update == 0)
+    {
+      // Hysteresis: keep the initial step until the deformed mesh needs at
+      // least 5 % less (so that mildly deformed studies keep one step).
+      const double candidate =
+          solid_parameters.safety_factor * solid->current_critical_step ();
+      dt     = candidate < 0.95 * initial_dt ? candidate : initial_dt;
+      min_dt = std::min (min_dt, dt);
+      if (std::abs (dt - reported_dt) > 0.1 * reported_dt)
+      {
+        pcout << "  step " << solid->n_steps () << ", t = " << solid->time ()
+              << " s: time step " << dt << " s (" << dt / initial_dt
+              << " of the initial one; deformed cells)" << std::endl;
+        reported_dt = dt;
+      }
+    }
     const double step_dt = std::min (dt, simulation.end_time - solid->time ());
-    solid->step (step_dt);
+    try
+    {
+      solid->step (step_dt);
+    }
+    catch (const ExcSolverFailure &failure)
+    {
+      write_failure (failure.what (), step_dt);
+      throw;
+    }
     if (pair_statistics)
       pair_statistics->update (solid->time (),
                                step_dt,
@@ -372,6 +432,11 @@ Scene<dim>::run ()
     const bool last = solid->time () >= simulation.end_time * (1. - 1e-12);
     if (solid->n_steps () % simulation.time_series_interval == 0 || last)
       write_row (step_dt);
+    if (unstable)
+    {
+      write_failure (instability_message, step_dt);
+      AssertThrow (false, ExcSolverFailure (instability_message));
+    }
     if (simulation.field_output_interval > 0 &&
         (solid->n_steps () % simulation.field_output_interval == 0 || last))
       write_fields ();
@@ -392,6 +457,7 @@ Scene<dim>::run ()
   summary.add ("end_time", solid->time ());
   summary.add ("time_step", dt);
   summary.add ("critical_time_step", report.critical_step);
+  summary.add ("min_time_step", min_dt);
   summary.add ("n_steps", double (solid->n_steps ()));
   summary.add ("wall_time", wall);
   summary.add ("solid_kernel_time",
@@ -399,11 +465,16 @@ Scene<dim>::run ()
   summary.add ("initial_energy", initial_energy);
   summary.add ("energy_balance_error_max", max_energy_error);
   summary.add ("instability_detected", unstable ? 1. : 0.);
+  summary.add ("max_energy_created",
+               initial_energy > 0 ? max_energy_created / initial_energy : 0.);
   const char *axes[3] = {"x", "y", "z"};
+  const auto  extents = solid->particle_extents ();
   for (unsigned int p = 0; p < particles.size (); ++p)
   {
     const std::string pre = "p" + std::to_string (p) + "_";
     summary.add (pre + "mass", states[p].mass);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "final_extent_" + axes[d], extents[p][d]);
     for (unsigned int d = 0; d < dim; ++d)
       summary.add (pre + "initial_v" + axes[d], initial_states[p].velocity[d]);
     for (unsigned int d = 0; d < dim; ++d)
@@ -448,7 +519,7 @@ Scene<dim>::run ()
     summary.add (pre + "normal_rebound_ratio",
                  vn_before != 0 ? -vn_after / vn_before : 0.);
     summary.add (pre + "in_contact_at_end", pair.in_contact ? 1. : 0.);
-    if (pair.in_contact)
+    if (pair.in_contact && vn_before != 0)
       pcout << "WARNING: contact pair " << pre
             << " still touches at the end time: its rebound ratios are not "
                "final values (increase Simulation/End time)\n";
@@ -485,6 +556,27 @@ Scene<dim>::run ()
           << states[p].kinetic_energy << " J, plastic work "
           << states[p].plastic_work << " J, internal energy "
           << states[p].internal_energy << " J\n";
+  // The collisions: every particle pair that touched.
+  for (unsigned int p = 0; pair_statistics && p < np; ++p)
+    for (unsigned int q = p + 1; q < np; ++q)
+    {
+      const auto &pair = pair_statistics->pairs ()[p * np + q];
+      if (pair.start < 0)
+        continue;
+      const double before =
+          (initial_states[p].velocity - initial_states[q].velocity) *
+          pair.normal;
+      const double after =
+          (states[p].velocity - states[q].velocity) * pair.normal;
+      pcout << "  collision of particles " << p << " and " << q << " ("
+            << particle_materials[p].name << ", " << particle_materials[q].name
+            << "): rebound ratio " << (before != 0 ? -after / before : 0.)
+            << ", peak force " << pair.peak_force << " N, contact "
+            << 1e6 * pair.duration () << " us, largest plastic strain "
+            << std::max (states[p].max_plastic_strain,
+                         states[q].max_plastic_strain)
+            << (pair.in_contact ? " (still in contact)" : "") << "\n";
+    }
   pcout << "  largest energy balance error " << max_energy_error
         << " (relative)\n"
         << "  results in " << simulation.output_directory << "/" << std::endl;

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace ricochet
@@ -47,6 +48,13 @@ ExplicitSolid<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "(dynamic relaxation); it also slows rigid-body motion, "
                      "so keep 0 in collision studies. The dissipated work "
                      "enters the energy balance.");
+  prm.declare_entry ("Time step update interval",
+                     "10",
+                     Patterns::Integer (0),
+                     "Every this many steps the time step is recomputed for "
+                     "the deformed mesh (cells compressed in a contact zone "
+                     "shorten the critical step); it never exceeds the step "
+                     "of the undeformed mesh. 0: keep the initial step.");
   prm.declare_entry ("Mean dilatation",
                      "auto",
                      Patterns::Selection ("auto|on|off"),
@@ -70,11 +78,12 @@ ExplicitSolid<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                                 "Time step safety factor",
                                 prm.get ("Time step safety factor"),
                                 "a number in (0, 1]"));
-  const std::string md = prm.get ("Mean dilatation");
-  mean_dilatation      = md == "on"    ? MeanDilatation::on
-                         : md == "off" ? MeanDilatation::off
-                                       : MeanDilatation::automatic;
-  mass_damping         = prm.get_double ("Mass damping");
+  const std::string md      = prm.get ("Mean dilatation");
+  mean_dilatation           = md == "on"    ? MeanDilatation::on
+                              : md == "off" ? MeanDilatation::off
+                                            : MeanDilatation::automatic;
+  mass_damping              = prm.get_double ("Mass damping");
+  time_step_update_interval = prm.get_integer ("Time step update interval");
   AssertThrow (
       mass_damping >= 0,
       ExcBadParameter (
@@ -158,6 +167,21 @@ ExplicitSolid<dim>::setup ()
   for (const auto &m : materials)
     any_plastic = any_plastic || m.plastic;
   plastic_strain.assign (any_plastic ? elements.point_state_size () : 0, 0.);
+  flow_stress.assign (plastic_strain.size (),
+                      std::numeric_limits<double>::infinity ());
+  if (any_plastic)
+    for (unsigned int b = 0; b < elements.n_batches; ++b)
+      for (unsigned int l = 0; l < kernel::simd_width; ++l)
+      {
+        const int curve =
+            elements.flow_curve[std::size_t (b) * kernel::simd_width + l];
+        if (curve >= 0)
+          for (unsigned int q = 0; q < elements.n_q_points; ++q)
+            flow_stress[(std::size_t (b) * elements.n_q_points + q) *
+                            kernel::simd_width +
+                        l] =
+                elements.flow_curves[curve].initial_yield_stress ();
+      }
   plastic_work.assign (
       any_plastic ? std::size_t (elements.n_batches) * kernel::simd_width : 0,
       0.);
@@ -602,7 +626,93 @@ ExplicitSolid<dim>::compute_time_step () const
   report.omega_max = std::sqrt (out.value * out.value + omega_penalty_squared);
   report.critical_step = 2. / report.omega_max;
   report.safety_factor = parameters.safety_factor;
+  omega_per_wave_rate  = report.omega_elements / largest_wave_rate ();
+  omega_penalty_square = omega_penalty_squared;
   return report;
+}
+
+template <int dim>
+double
+ExplicitSolid<dim>::largest_wave_rate () const
+{
+  constexpr unsigned int W    = kernel::simd_width;
+  constexpr unsigned int nv   = GeometryInfo<dim>::vertices_per_cell;
+  const unsigned int     nn   = elements.nodes_per_cell;
+  const double          *X    = reference_position.begin ();
+  const double          *uu   = u.begin ();
+  double                 rate = 0;
+  for (unsigned int b = 0; b < elements.n_batches; ++b)
+    for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
+    {
+      // FE_Q numbers the vertex nodes first.
+      double x[nv][dim];
+      for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int a = 0; a < nv; ++a)
+        {
+          const unsigned int i =
+              elements
+                  .dof_index[((std::size_t (b) * dim + c) * nn + a) * W + l];
+          x[a][c] = X[i] + uu[i];
+        }
+      // Gradient of the vertex (trilinear) shape functions at the cell
+      // centre on the current cell: sum_a |grad N_a|^2 grows like 1/h^2
+      // for the smallest height h, also when the cell is sheared flat
+      // (Flanagan & Belytschko 1984 use the same measure for the stable
+      // step of hexahedra).
+      double J[dim][dim] = {}, g[nv][dim];
+      for (unsigned int a = 0; a < nv; ++a)
+        for (unsigned int k = 0; k < dim; ++k)
+        {
+          g[a][k] = ((a >> k) & 1 ? 1. : -1.) * (dim == 2 ? 0.5 : 0.25);
+          for (unsigned int c = 0; c < dim; ++c)
+            J[c][k] += x[a][c] * g[a][k];
+        }
+      double inverse[dim][dim];
+      if (dim == 2)
+      {
+        const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+        inverse[0][0]    = J[1][1] / det;
+        inverse[1][1]    = J[0][0] / det;
+        inverse[0][1]    = -J[0][1] / det;
+        inverse[1][0]    = -J[1][0] / det;
+      }
+      else
+      {
+        const auto m   = [&] (int i, int j) { return J[i % 3][j % 3]; };
+        double     det = 0;
+        for (int j = 0; j < 3; ++j)
+          det += J[0][j] *
+                 (m (1, j + 1) * m (2, j + 2) - m (1, j + 2) * m (2, j + 1));
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            inverse[j][i] = (m (i + 1, j + 1) * m (i + 2, j + 2) -
+                             m (i + 1, j + 2) * m (i + 2, j + 1)) /
+                            det;
+      }
+      double sum = 0; // sum_a |J^{-T} g_a|^2
+      for (unsigned int a = 0; a < nv; ++a)
+        for (unsigned int i = 0; i < dim; ++i)
+        {
+          double d = 0;
+          for (unsigned int k = 0; k < dim; ++k)
+            d += inverse[k][i] * g[a][k];
+          sum += d * d;
+        }
+      const auto &material =
+          materials[batch_cells[std::size_t (b) * W + l]->material_id ()];
+      rate = std::max (
+          rate, parameters.degree * material.p_wave_speed () * std::sqrt (sum));
+    }
+  return Utilities::MPI::max (rate, comm);
+}
+
+template <int dim>
+double
+ExplicitSolid<dim>::current_critical_step () const
+{
+  const double omega_elements = omega_per_wave_rate * largest_wave_rate ();
+  return 2. /
+         std::sqrt (omega_elements * omega_elements + omega_penalty_square);
 }
 
 template <int dim>
@@ -651,16 +761,16 @@ ExplicitSolid<dim>::step (const double dt)
              ff + force.locally_owned_size () +
                  force.get_partitioner ()->n_ghost_indices (),
              0.);
-  const auto   start = std::chrono::steady_clock::now ();
-  const double local_min_det =
-      kernel::add_internal_forces (elements,
-                                   uu,
-                                   vv,
-                                   dt,
-                                   stress.data (),
-                                   plastic_strain.data (),
-                                   plastic_work.data (),
-                                   ff);
+  const auto   start         = std::chrono::steady_clock::now ();
+  const double local_min_det = kernel::add_internal_forces (
+      elements,
+      uu,
+      vv,
+      dt,
+      stress.data (),
+      kernel::PlasticState{
+          plastic_strain.data (), flow_stress.data (), plastic_work.data ()},
+      ff);
   kernel_time +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
@@ -773,8 +883,9 @@ ExplicitSolid<dim>::particle_states () const
 {
   // Per particle: M, sum m x (3), sum m v (3), KE, sum m x cross v (3),
   // sum m x (x) x (6), internal energy, contact work, contact stored
-  // energy, damping work, work of moving walls, plastic work.
-  constexpr unsigned int n_sums = 23;
+  // energy, damping work, work of moving walls, plastic work, elastic
+  // strain energy of the current stress.
+  constexpr unsigned int n_sums = 24;
   const unsigned int     np     = particles.size ();
   std::vector<double>    sums (n_sums * np, 0.);
   const double          *uu = u.begin ();
@@ -839,6 +950,35 @@ ExplicitSolid<dim>::particle_states () const
               std::max (max_strain[p],
                         plastic_strain[(std::size_t (b) * nq + q) * W + l]);
       }
+  // Elastic strain energy as a function of the current stress (the
+  // complementary energy s:s/(4G) + p^2/(2K) per unit volume, reference
+  // volumes): a state function, unlike the work integrals, so that energy
+  // created by an instability shows (Scene checks it).
+  {
+    const unsigned int ns = elements.n_stress;
+    for (unsigned int b = 0; b < elements.n_batches; ++b)
+      for (unsigned int l = 0; l < elements.n_lanes[b]; ++l)
+      {
+        const unsigned int p =
+            batch_cells[std::size_t (b) * W + l]->material_id ();
+        const double two_mu = elements.two_mu[std::size_t (b) * W + l];
+        const double K = elements.lambda[std::size_t (b) * W + l] + two_mu / 3;
+        for (unsigned int q = 0; q < nq; ++q)
+        {
+          const std::size_t qp   = std::size_t (b) * nq + q;
+          const double     *sq   = &stress[qp * ns * W + l];
+          const double      mean = (sq[0] + sq[W] + sq[2 * W]) / 3;
+          double            ss   = 0;
+          for (unsigned int i = 0; i < ns; ++i)
+          {
+            const double d = sq[i * W] - (i < 3 ? mean : 0.);
+            ss += (i < 3 ? 1. : 2.) * d * d;
+          }
+          sums[n_sums * p + 23] += elements.jxw[qp * W + l] *
+                                   (ss / (2 * two_mu) + mean * mean / (2 * K));
+        }
+      }
+  }
   Utilities::MPI::max (max_strain, comm, max_strain);
   Utilities::MPI::sum (sums, comm, sums);
 
@@ -867,6 +1007,8 @@ ExplicitSolid<dim>::particle_states () const
     state.friction_work      = s[18] + s[21] - s[19];
     state.wall_work          = s[21];
     state.plastic_work       = s[22];
+    state.strain_energy      = s[23];
+    state.contact_stored     = s[19];
     state.max_plastic_strain = max_strain[p];
     state.damping_work       = s[20];
     for (unsigned int d = 0; d < 3; ++d)
@@ -1238,6 +1380,31 @@ ExplicitSolid<dim>::write_contact_points (const std::string &file_name) const
         out << (c > 0 ? "," : "") << records[r + c];
       out << "\n";
     }
+}
+
+template <int dim>
+std::vector<Tensor<1, dim>>
+ExplicitSolid<dim>::particle_extents () const
+{
+  const unsigned int  np = particles.size ();
+  std::vector<double> high (np * dim, -std::numeric_limits<double>::max ());
+  std::vector<double> low_negated = high;
+  const double       *uu          = u.begin ();
+  for (unsigned int n = 0; n < node_dofs.size (); ++n)
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const double       x = node_position[n][d] + uu[node_dofs[n][d]];
+      const unsigned int i = node_particle[n] * dim + d;
+      high[i]              = std::max (high[i], x);
+      low_negated[i]       = std::max (low_negated[i], -x);
+    }
+  Utilities::MPI::max (high, comm, high);
+  Utilities::MPI::max (low_negated, comm, low_negated);
+  std::vector<Tensor<1, dim>> extents (np);
+  for (unsigned int p = 0; p < np; ++p)
+    for (unsigned int d = 0; d < dim; ++d)
+      extents[p][d] = high[p * dim + d] + low_negated[p * dim + d];
+  return extents;
 }
 
 template <int dim>

@@ -89,17 +89,16 @@ full_stress (const Batch (&s)[6], Batch (&S)[3][3])
 // them.
 template <int dim, int nn, int nq, bool Average, bool Plastic>
 inline void
-batch_forces (const ElementData &data,
-              const unsigned int b,
-              const double      *u,
-              const double      *v,
-              const Batch       &dt,
-              const Batch       &half_dt,
-              double            *stress,
-              double            *plastic_strain,
-              double            *plastic_work,
-              double            *force,
-              Batch             &min_det)
+batch_forces (const ElementData  &data,
+              const unsigned int  b,
+              const double       *u,
+              const double       *v,
+              const Batch        &dt,
+              const Batch        &half_dt,
+              double             *stress,
+              const PlasticState &plastic_state,
+              double             *force,
+              Batch              &min_det)
 {
   constexpr int       ns    = jaumann::n_stress_components<dim>;
   constexpr int       ndof  = dim * nn;
@@ -219,34 +218,51 @@ batch_forces (const ElementData &data,
 
     if (plastic)
     {
-      // Radial return lane by lane, only in plastic lanes (general flow
-      // curves do not vectorise).
-      double sv[ns][W], jv[W];
+      // Trial von Mises stress of all lanes at once; the radial return
+      // (lane by lane: general flow curves do not vectorise) only where it
+      // exceeds the current flow stress (+inf in elastic lanes).
+      const Batch mean = (s[0] + s[1] + s[2]) * (1.0 / 3.0);
+      Batch       ss   = Batch{};
       for (int i = 0; i < ns; ++i)
-        store (sv[i], s[i]);
-      store (jv, jxw * det);
-      const double *mu2 = &data.two_mu[std::size_t (b) * W];
-      for (unsigned int l = 0; l < data.n_lanes[b]; ++l)
       {
-        const int curve = data.flow_curve[std::size_t (b) * W + l];
-        if (curve < 0)
-          continue;
-        double sigma[ns];
-        for (int i = 0; i < ns; ++i)
-          sigma[i] = sv[i][l];
-        const double work = j2::radial_return<ns> (sigma,
-                                                   plastic_strain[qp * W + l],
-                                                   0.5 * mu2[l],
-                                                   data.flow_curves[curve]);
-        if (work > 0)
-        {
-          for (int i = 0; i < ns; ++i)
-            sv[i][l] = sigma[i];
-          plastic_work[std::size_t (b) * W + l] += work * jv[l];
-        }
+        const Batch d = i < 3 ? s[i] - mean : s[i];
+        ss += (i < 3 ? 1.0 : 2.0) * d * d;
       }
-      for (int i = 0; i < ns; ++i)
-        s[i] = load (sv[i]);
+      double     *yield = plastic_state.flow_stress + qp * W;
+      const Batch limit = load (yield);
+      const auto  over  = 1.5 * ss > limit * limit;
+      bool        any   = false;
+      for (unsigned int l = 0; l < W; ++l)
+        any = any || over[l];
+      if (any)
+      {
+        double sv[ns][W], jv[W];
+        for (int i = 0; i < ns; ++i)
+          store (sv[i], s[i]);
+        store (jv, jxw * det);
+        const double *mu2 = &data.two_mu[std::size_t (b) * W];
+        for (unsigned int l = 0; l < data.n_lanes[b]; ++l)
+        {
+          const int curve = data.flow_curve[std::size_t (b) * W + l];
+          if (!over[l] || curve < 0)
+            continue;
+          double sigma[ns];
+          for (int i = 0; i < ns; ++i)
+            sigma[i] = sv[i][l];
+          double      &strain = plastic_state.strain[qp * W + l];
+          const double work   = j2::radial_return<ns> (
+              sigma, strain, 0.5 * mu2[l], data.flow_curves[curve]);
+          if (work > 0)
+          {
+            for (int i = 0; i < ns; ++i)
+              sv[i][l] = sigma[i];
+            plastic_state.work[std::size_t (b) * W + l] += work * jv[l];
+            yield[l] = data.flow_curves[curve].flow_stress (strain);
+          }
+        }
+        for (int i = 0; i < ns; ++i)
+          s[i] = load (sv[i]);
+      }
     }
     for (int i = 0; i < ns; ++i)
       store (sp + i * W, s[i]);
@@ -331,14 +347,13 @@ batch_forces (const ElementData &data,
 
 template <int dim, int nn, int nq>
 double
-add_internal_forces_impl (const ElementData &data,
-                          const double      *u,
-                          const double      *v,
-                          const double       dt_scalar,
-                          double            *stress,
-                          double            *plastic_strain,
-                          double            *plastic_work,
-                          double            *force)
+add_internal_forces_impl (const ElementData  &data,
+                          const double       *u,
+                          const double       *v,
+                          const double        dt_scalar,
+                          double             *stress,
+                          const PlasticState &plastic_state,
+                          double             *force)
 {
   const Batch dt      = splat (dt_scalar);
   const Batch half_dt = splat (0.5 * dt_scalar);
@@ -350,56 +365,20 @@ add_internal_forces_impl (const ElementData &data,
     switch (variant)
     {
     case 0:
-      batch_forces<dim, nn, nq, false, false> (data,
-                                               b,
-                                               u,
-                                               v,
-                                               dt,
-                                               half_dt,
-                                               stress,
-                                               plastic_strain,
-                                               plastic_work,
-                                               force,
-                                               min_det);
+      batch_forces<dim, nn, nq, false, false> (
+          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
       break;
     case 1:
-      batch_forces<dim, nn, nq, false, true> (data,
-                                              b,
-                                              u,
-                                              v,
-                                              dt,
-                                              half_dt,
-                                              stress,
-                                              plastic_strain,
-                                              plastic_work,
-                                              force,
-                                              min_det);
+      batch_forces<dim, nn, nq, false, true> (
+          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
       break;
     case 2:
-      batch_forces<dim, nn, nq, true, false> (data,
-                                              b,
-                                              u,
-                                              v,
-                                              dt,
-                                              half_dt,
-                                              stress,
-                                              plastic_strain,
-                                              plastic_work,
-                                              force,
-                                              min_det);
+      batch_forces<dim, nn, nq, true, false> (
+          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
       break;
     default:
-      batch_forces<dim, nn, nq, true, true> (data,
-                                             b,
-                                             u,
-                                             v,
-                                             dt,
-                                             half_dt,
-                                             stress,
-                                             plastic_strain,
-                                             plastic_work,
-                                             force,
-                                             min_det);
+      batch_forces<dim, nn, nq, true, true> (
+          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
     }
   }
 
@@ -411,30 +390,29 @@ add_internal_forces_impl (const ElementData &data,
 } // namespace
 
 double
-add_internal_forces (const ElementData &data,
-                     const double      *u,
-                     const double      *v,
-                     const double       dt,
-                     double            *stress,
-                     double            *plastic_strain,
-                     double            *plastic_work,
-                     double            *force)
+add_internal_forces (const ElementData  &data,
+                     const double       *u,
+                     const double       *v,
+                     const double        dt,
+                     double             *stress,
+                     const PlasticState &plastic_state,
+                     double             *force)
 {
   const unsigned int key = 10 * data.dim + data.degree;
   switch (key)
   {
   case 21:
     return add_internal_forces_impl<2, 4, 4> (
-        data, u, v, dt, stress, plastic_strain, plastic_work, force);
+        data, u, v, dt, stress, plastic_state, force);
   case 22:
     return add_internal_forces_impl<2, 9, 9> (
-        data, u, v, dt, stress, plastic_strain, plastic_work, force);
+        data, u, v, dt, stress, plastic_state, force);
   case 31:
     return add_internal_forces_impl<3, 8, 8> (
-        data, u, v, dt, stress, plastic_strain, plastic_work, force);
+        data, u, v, dt, stress, plastic_state, force);
   case 32:
     return add_internal_forces_impl<3, 27, 27> (
-        data, u, v, dt, stress, plastic_strain, plastic_work, force);
+        data, u, v, dt, stress, plastic_state, force);
   default:
     throw std::invalid_argument (
         "add_internal_forces: dimension 2 or 3 and degree 1 or 2 expected");

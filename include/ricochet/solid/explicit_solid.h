@@ -50,6 +50,10 @@ template <int dim> struct ParticleState
   /// plastic strain at a quadrature point.
   double plastic_work       = 0;
   double max_plastic_strain = 0;
+  /// Elastic strain energy of the current stress field (state function).
+  double strain_energy = 0;
+  /// Energy held in the contact penalty springs now.
+  double contact_stored = 0;
   /// Work done on the particle by moving walls.
   double wall_work = 0;
   /// Work dissipated by mass damping (Solid/Mass damping).
@@ -104,6 +108,9 @@ public:
       off
     };
     MeanDilatation mean_dilatation = MeanDilatation::automatic;
+    /// Steps between updates of the time step to the deformed mesh (0:
+    /// never, the step of the undeformed mesh throughout).
+    unsigned int time_step_update_interval = 10;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -168,6 +175,17 @@ public:
   /// The stable step from the largest element eigenfrequency.
   TimeStepReport<dim>
   compute_time_step () const;
+
+  /**
+   * The critical step 2/omega_max of the current, deformed mesh (collective;
+   * call compute_time_step first). The element part scales the exact
+   * element eigenfrequency found by compute_time_step with the largest
+   * p-wave rate degree c / h over all cells, h the smallest current vertex
+   * distance: a cell compressed to half its size halves the step. The
+   * penalty part is unchanged (its stiffness uses reference areas).
+   */
+  double
+  current_critical_step () const;
 
   /// One velocity-Verlet step of size dt. Throws ExcSolverFailure when an
   /// element inverts or a value becomes NaN.
@@ -300,6 +318,12 @@ public:
   unsigned int
   n_boundary_faces () const;
 
+  /// Per particle: extent (max - min) of its current node positions along
+  /// each axis, [particle][axis] (collective). After a head-on collision
+  /// along x, 2R - extent_x is the permanent flattening.
+  std::vector<dealii::Tensor<1, dim>>
+  particle_extents () const;
+
 private:
   using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
 
@@ -357,8 +381,9 @@ private:
   std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator>
                       batch_cells;
   std::vector<double> stress;
-  /// [batch][q][lane]: equivalent plastic strain (empty when all elastic).
-  std::vector<double> plastic_strain;
+  /// [batch][q][lane]: equivalent plastic strain and flow stress (empty
+  /// when all elastic).
+  std::vector<double> plastic_strain, flow_stress;
   /// [batch][lane]: plastic work of each cell.
   std::vector<double> plastic_work;
   std::vector<double> min_det_per_lane;
@@ -383,7 +408,15 @@ private:
   double        current_time = 0;
   unsigned long step_count   = 0;
   double        kernel_time  = 0;
-  double        contact_time = 0;
+  /// From compute_time_step: omega of the elements per unit of the largest
+  /// p-wave rate degree c / h, and the penalty part of omega^2.
+  mutable double omega_per_wave_rate  = 0;
+  mutable double omega_penalty_square = 0;
+  /// Largest degree c / h over the locally owned cells, h the smallest
+  /// vertex distance at the current displacement.
+  double
+         largest_wave_rate () const;
+  double contact_time = 0;
 };
 } // namespace ricochet
 

@@ -68,6 +68,20 @@ struct ElementData
   }
 };
 
+/// Plastic state of the cells of J2 materials (null pointers when no cell is
+/// plastic).
+struct PlasticState
+{
+  /// [batch][q][lane]: equivalent plastic strain.
+  double *strain = nullptr;
+  /// [batch][q][lane]: flow stress sigma_y(strain); +infinity in elastic
+  /// cells, so a batch whose trial stresses all stay below it skips the
+  /// (scalar) return mapping.
+  double *flow_stress = nullptr;
+  /// [batch][lane]: plastic work of each cell, added to.
+  double *work = nullptr;
+};
+
 /**
  * For every cell: F = I + Grad u at t_{n+1}, L = dF/dt F^{-1} at the
  * midpoint t_{n+1/2}, Hughes–Winget update of the Cauchy stress at every
@@ -80,21 +94,18 @@ struct ElementData
  * @param v     velocity at t_{n+1/2}
  * @param dt    t_{n+1} - t_n
  * @param stress Cauchy stress at quadrature points, updated in place
- * @param plastic_strain equivalent plastic strain [batch][q][lane], updated
- *              (may be null when no cell is plastic)
- * @param plastic_work plastic work per cell [batch][lane], added to
+ * @param plastic plastic strain, flow stress and work, updated
  * @param force  nodal forces, added to (not zeroed here)
  * @return the smallest det F over all quadrature points (inversion check)
  */
 double
-add_internal_forces (const ElementData &data,
-                     const double      *u,
-                     const double      *v,
-                     double             dt,
-                     double            *stress,
-                     double            *plastic_strain,
-                     double            *plastic_work,
-                     double            *force);
+add_internal_forces (const ElementData  &data,
+                     const double       *u,
+                     const double       *v,
+                     double              dt,
+                     double             *stress,
+                     const PlasticState &plastic,
+                     double             *force);
 } // namespace kernel
 } // namespace ricochet
 

@@ -1,0 +1,29 @@
+#!/usr/bin/python3
+"""check_default_study.py OUTPUT_DIR  (parameter_files/default.prm)
+
+The default study shows the reference study's findings (shared/seeds/000_):
+elastic spheres (pair 0-1) rebound at >= 0.9 of their speed; elastic-plastic
+ones (pair 2-3) at 0.16-0.5, with a peak force under half the elastic one
+and a longer contact; momentum is conserved and the energy balance closes.
+Measured: 0.9992 / 0.2192, 7.12 kN / 3.00 kN, 1.94 / 2.62 us."""
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import run_checks  # noqa: E402
+
+s = json.load(open(sys.argv[1] + "/summary.json"))
+elastic, plastic = "pair0_1_", "pair2_3_"
+momentum = sum(s[f"p{p}_mass"] * s[f"p{p}_final_vx"] for p in range(4))
+checks = [
+    ("elastic rebound ratio (>= 0.9)", min(s[elastic + "normal_rebound_ratio"], 0.9), 0.9, 0.0),
+    ("elastic-plastic rebound ratio in [0.16, 0.5]", s[plastic + "normal_rebound_ratio"], 0.33, 0.17),
+    ("peak force elastic-plastic / elastic (< 0.5)", s[plastic + "peak_normal_force"] / s[elastic + "peak_normal_force"], 0.25, 0.25),
+    ("contact duration elastic-plastic / elastic (> 1)", s[plastic + "contact_duration"] / s[elastic + "contact_duration"], 1.5, 0.5),
+    ("pairs 0-1 and 2-3 never touch (contact start)", s["pair0_2_contact_start"], -1, 0),
+    ("total momentum / (m v)", abs(momentum) / (s["p0_mass"] * 100), 0.0, 1e-12),
+    ("max |energy balance error|", s["energy_balance_error_max"], 0.0, 1e-3),
+    ("no instability detected", s["instability_detected"], 0, 0),
+]
+run_checks(checks)

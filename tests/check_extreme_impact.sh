@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# check_extreme_impact.sh RICOCHET TEMPLATE
+# Stability at the extremes (issue 5): the coarse elastic-plastic head-on
+# collision (tests/inputs/rebound_3d_j2.prm) at 500 m/s per particle.
+#  1. Default settings (the time step follows the crushed cells of the
+#     contact zone down to 0.72 of the initial one): completes; energy
+#     balance error below 1e-3 (measured 6.1e-4), momentum conserved, no
+#     instability flagged, rebound ratio below the 150 m/s value (measured
+#     0.0775; 0.0774 with half the step: converged).
+#  2. Time step update interval = 0 (the step of the undeformed mesh
+#     throughout): unstable, the scheme creates 12.5 % of the initial energy
+#     by t = 1.9 us. The run must stop with a non-zero exit code and a
+#     message that says what happened, when and what to change, after
+#     writing the failed state (failure.txt, timeseries.csv, solid_*.vtu).
+set -u
+exe=$1; template=$2
+top=$(cd "$(dirname "$0")/.." && pwd)
+source "$top/scripts/mpi-env"
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+mkdir -p "$dir/stable" "$dir/unstable"
+sed -e "s/SPEED/500/g" "$template" > "$dir/stable/study.prm"
+sed -e "s/SPEED/500/g; s/  set Time step safety factor = 0.8/  set Time step safety factor = 0.8\n  set Time step update interval = 0/" "$template" > "$dir/unstable/study.prm"
+(cd "$dir/stable" && mpirun -np 2 "$exe" study.prm > log 2>&1) || { cat "$dir/stable/log"; echo "FAIL: the stable run failed"; exit 1; }
+grep -v "^  step" "$dir/stable/log" | tail -4
+/usr/bin/python3 - "$dir/stable/output/summary.json" <<'PY' || exit 1
+import json, sys
+s = json.load(open(sys.argv[1]))
+m = s["p0_mass"] * s["p0_final_vx"] + s["p1_mass"] * s["p1_final_vx"]
+checks = [("energy balance error (< 1e-3)", s["energy_balance_error_max"] < 1e-3, s["energy_balance_error_max"]),
+          ("no instability flagged", s["instability_detected"] == 0, s["instability_detected"]),
+          ("momentum / (m v) < 1e-12", abs(m) / (s["p0_mass"] * 500) < 1e-12, abs(m) / (s["p0_mass"] * 500)),
+          ("rebound ratio < 0.1647 (the 150 m/s value)", s["pair0_1_normal_rebound_ratio"] < 0.1647, s["pair0_1_normal_rebound_ratio"])]
+bad = 0
+for name, ok, value in checks:
+    print(("PASS " if ok else "FAIL ") + f"{name}: measured {value:.4g}")
+    bad += not ok
+sys.exit(bad)
+PY
+(cd "$dir/unstable" && mpirun -np 2 "$exe" study.prm > log 2>&1) && { echo "FAIL: the unstable run did not stop"; exit 1; }
+grep -q "became unstable at step .*created.*Reduce 'Time step safety factor'.*Time step update interval" "$dir/unstable/log" ||
+  { cat "$dir/unstable/log"; echo "FAIL: no clear message"; exit 1; }
+for f in failure.txt timeseries.csv solid_0000.pvtu; do
+  [ -s "$dir/unstable/output/$f" ] || { echo "FAIL: $f of the failed state missing"; exit 1; }
+done
+grep "became unstable" "$dir/unstable/log"
+echo "PASS: the unstable run stopped with exit code != 0, the message and the failed state"
