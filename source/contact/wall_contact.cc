@@ -165,12 +165,11 @@ RigidWall<dim>::parse_friction (ParameterHandler        &prm,
 }
 
 template <int dim>
-WallContact<dim>::WallContact (const ContactParameters           &parameters,
-                               const std::vector<RigidWall<dim>> &walls,
+WallContact<dim>::WallContact (const std::vector<RigidWall<dim>> &walls,
                                const unsigned int                 n_particles)
-    : parameters (parameters), walls (walls), n_particles (n_particles),
-      work (n_particles, 0.), stored (n_particles, 0.),
-      moving_wall_work (n_particles, 0.), forces (n_particles * walls.size ()),
+    : walls (walls), n_particles (n_particles), work (n_particles, 0.),
+      stored (n_particles, 0.), moving_wall_work (n_particles, 0.),
+      forces (n_particles * walls.size ()),
       areas (n_particles * walls.size (), 0.)
 {
 }

@@ -31,7 +31,7 @@ SolidMaterial::declare_parameters (dealii::ParameterHandler &prm)
 
 void
 SolidMaterial::parse_parameters (const dealii::ParameterHandler &prm,
-                                   const std::string              &where)
+                                 const std::string              &where)
 {
   density        = parameters::get_positive (prm, where, "Density");
   youngs_modulus = parameters::get_positive (prm, where, "Young's modulus");

@@ -1268,8 +1268,7 @@ ExplicitSolid<dim>::setup_surface_points ()
   surface_points = std::move (points);
   if (!walls.empty ())
   {
-    contact = std::make_unique<WallContact<dim>> (
-        contact_parameters, walls, particles.size ());
+    contact = std::make_unique<WallContact<dim>> (walls, particles.size ());
     contact->initialize (SurfacePoints (surface_points));
   }
   if (particle_contact_enabled && particles.size () > 1)

@@ -104,8 +104,8 @@ struct SurfacePoints
 template <int dim> class WallContact
 {
 public:
-  WallContact (const ContactParameters           &parameters,
-               const std::vector<RigidWall<dim>> &walls,
+  /// Each wall carries its own penalty law and friction (RigidWall::friction).
+  WallContact (const std::vector<RigidWall<dim>> &walls,
                unsigned int                       n_particles);
 
   void
@@ -194,7 +194,6 @@ public:
   }
 
 private:
-  ContactParameters           parameters;
   std::vector<RigidWall<dim>> walls;
   unsigned int                n_particles;
   SurfacePoints               points;
