@@ -48,6 +48,18 @@ ricochet_error_test(unknown_material "0,/    set Radius = 1e-3/s//    set Radius
                     "Particle 0.*Material.*unobtainium.*steel")
 ricochet_error_test(shape_dimension "0,/set Shape = disk/s//set Shape = sphere/"
                     "Shape.*sphere.*2D")
+ricochet_error_test(axisymmetric_off_axis
+                    "s/set Dimension = 2/set Dimension = 2\\n  set Two-dimensional model = axisymmetric/;s/set Center = -1.1e-3, 0/set Center = -1.1e-3, 1e-4/"
+                    "Particle 0.*Center.*on the axis .y = 0. in an axisymmetric scene")
+ricochet_error_test(axisymmetric_velocity
+                    "s/set Dimension = 2/set Dimension = 2\\n  set Two-dimensional model = axisymmetric/;s/set Velocity = -10, 0/set Velocity = -10, 1/"
+                    "Particle 1.*Velocity.*along the axis")
+ricochet_error_test(axisymmetric_3d
+                    "s/set Dimension = 2/set Dimension = 3\\n  set Two-dimensional model = axisymmetric/"
+                    "Simulation.*Two-dimensional model.*axisymmetric.*unless Dimension = 2")
+ricochet_error_test(refinement_grading
+                    "0,/set Global refinement = 1/s//set Global refinement = 1\\n    set Local refinement grading = 1.5/"
+                    "Particle 0.*Local refinement grading.*1.5.*in .0, 1.")
 
 # Parallel: the same time series on 1 and 2 ranks.
 add_test(NAME mpi_two_ranks_same_timeseries
@@ -70,6 +82,23 @@ add_test(NAME wall_oblique_friction
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/oblique-impact.prm 2 ${TEST_DIR}/check_oblique_wall.py)
 set_tests_properties(wall_hertz_sphere wall_oblique_friction PROPERTIES PROCESSORS 2)
+# The same sphere as a body of revolution (Two-dimensional model =
+# axisymmetric), against the same Hertz solution and tolerances.
+add_test(NAME axisymmetric_hertz_wall
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/axisymmetric-hertz-wall.prm 1 ${TEST_DIR}/check_hertz_wall.py)
+# Axisymmetric against 3D for the same collision: rebound ratio, filtered
+# peak force and contact duration within 2 %. Elastic (the Hertz sphere) and
+# elastic-perfectly plastic (100 V_y; parameter_files/plastic-sphere-wall.prm).
+add_test(NAME axisymmetric_vs_3d_elastic
+         COMMAND ${TEST_DIR}/check_axisymmetric_vs_3d.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/hertz-sphere-wall.prm wall0_p0 0.02)
+add_test(NAME axisymmetric_vs_3d_plastic
+         COMMAND ${TEST_DIR}/check_axisymmetric_vs_3d.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/plastic-sphere-wall.prm wall0_p0 0.02
+                 "s/grading = 0.7/grading = 1/")
+set_tests_properties(axisymmetric_vs_3d_elastic axisymmetric_vs_3d_plastic
+                     PROPERTIES PROCESSORS 2)
 add_test(NAME mpi_two_ranks_wall_contact
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/oblique-impact.prm 2)
@@ -151,6 +180,40 @@ add_test(NAME particle_hertz_spheres_fine
 set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
                      PROPERTIES PROCESSORS 2)
 set_tests_properties(particle_hertz_spheres_fine PROPERTIES LABELS long)
+# Axisymmetric: relative 5e-3 for the same reason as 2D (1 and 2 ranks differ
+# by up to 1e-3 in rebound ratio, 0.4 % in contact duration).
+foreach(model elastic j2)
+  if(model STREQUAL "elastic")
+    set(input rebound_axisymmetric)
+  else()
+    set(input rebound_axisymmetric_j2)
+  endif()
+  add_test(NAME rebound_regression_${model}_axisymmetric
+           COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
+                   ${TEST_DIR}/inputs/${input}.prm
+                   ${TEST_DIR}/references/${input}.txt 2 5e-3)
+  set_tests_properties(rebound_regression_${model}_axisymmetric
+                       PROPERTIES PROCESSORS 2)
+endforeach()
+# Elastic-perfectly plastic sphere on a rigid wall against Thornton (1997)
+# (scripts/thornton-study, axisymmetric, meshes graded to resolution N =
+# contact radius / smallest cell). Just above the yield velocity: the two
+# meshes within 1 % and Thornton within 5 % (measured 0.02 % and 0.8 %). At
+# 100 and 1000 V_y: the two meshes within 1 % (measured 0.39 %, 0.08 %) and
+# the N = 32 result within 1 % of the converged reference (N = 64,
+# tests/references/thornton_wall.txt; measured 0.10 %, 0.23 %).
+add_test(NAME thornton_near_yield
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
+                 --exe ${RICOCHET_EXE} --out thornton-near-yield --np 2
+                 --ratios 1.25 --resolutions 8,16
+                 --check-converged 0.01 --check-thornton-below 1.5 0.05)
+add_test(NAME thornton_high_speed
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
+                 --exe ${RICOCHET_EXE} --out thornton-high-speed --np 2
+                 --ratios 100,1000 --resolutions 16,32 --check-converged 0.01
+                 --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
+set_tests_properties(thornton_near_yield thornton_high_speed
+                     PROPERTIES PROCESSORS 2)
 add_test(NAME rebound_regression_j2_3d
          COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm

@@ -19,7 +19,9 @@ momentum = sum(s[f"p{p}_mass"] * s[f"p{p}_final_vx"] for p in range(4))
 checks = [
     ("elastic rebound ratio (>= 0.9)", min(s[elastic + "normal_rebound_ratio"], 0.9), 0.9, 0.0),
     ("elastic-plastic rebound ratio in [0.16, 0.5]", s[plastic + "normal_rebound_ratio"], 0.33, 0.17),
-    ("peak force elastic-plastic / elastic (< 0.5)", s[plastic + "peak_normal_force"] / s[elastic + "peak_normal_force"], 0.25, 0.25),
+    ("filtered peak force elastic-plastic / elastic (< 0.5)",
+     s[plastic + "peak_normal_force_filtered"] / s[elastic + "peak_normal_force_filtered"], 0.25, 0.25),
+    ("sampled peak force elastic-plastic / elastic (< 0.5)", s[plastic + "peak_normal_force"] / s[elastic + "peak_normal_force"], 0.25, 0.25),
     ("contact duration elastic-plastic / elastic (> 1)", s[plastic + "contact_duration"] / s[elastic + "contact_duration"], 1.5, 0.5),
     ("pairs 0-1 and 2-3 never touch (contact start)", s["pair0_2_contact_start"], -1, 0),
     ("total momentum / (m v)", abs(momentum) / (s["p0_mass"] * 100), 0.0, 1e-12),

@@ -12,6 +12,13 @@
 #     by t = 1.9 us. The run must stop with a non-zero exit code and a
 #     message that says what happened, when and what to change, after
 #     writing the failed state (failure.txt, timeseries.csv, solid_*.vtu).
+#  3. Poisson's ratio 0.49 (nearly incompressible; mean dilatation): completes,
+#     energy balance error below 1e-3 (measured 4.8e-4), rebound 0.072.
+#  4. No hardening (elastic-perfectly plastic): an element of the contact
+#     zone inverts at t = 0.83 us; the run stops naming the element, its
+#     particle, reference position, det F and the time.
+#  5. Very high hardening (H = 200 GPa = E): the scheme creates 6 % of the
+#     initial energy by t = 1.06 us; the run stops with the message.
 set -u
 exe=$1; template=$2
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -44,3 +51,33 @@ for f in failure.txt timeseries.csv solid_0000.pvtu; do
 done
 grep "became unstable" "$dir/unstable/log"
 echo "PASS: the unstable run stopped with exit code != 0, the message and the failed state"
+
+# 3.-5.: Poisson's ratio 0.49, no hardening, very high hardening.
+run_variant () { # name sed-edit
+  mkdir -p "$dir/$1"
+  sed -e "s/SPEED/500/g" -e "$2" "$template" > "$dir/$1/study.prm"
+  (cd "$dir/$1" && mpirun -np 2 "$exe" study.prm > log 2>&1)
+}
+run_variant nu049 "s/Poisson's ratio = 0.3/Poisson's ratio = 0.49/" ||
+  { cat "$dir/nu049/log"; echo "FAIL: the nu = 0.49 run failed"; exit 1; }
+/usr/bin/python3 - "$dir/nu049/output/summary.json" <<'PY' || exit 1
+import json, sys
+s = json.load(open(sys.argv[1]))
+error = s["energy_balance_error_max"]
+print(("PASS" if error < 1e-3 else "FAIL") + f" nu = 0.49: energy balance error {error:.3g} (< 1e-3), "
+      f"rebound ratio {s['pair0_1_normal_rebound_ratio']:.4f}")
+sys.exit(error >= 1e-3 or s["instability_detected"] != 0)
+PY
+run_variant perfectly_plastic "s/Hardening modulus = 2e9/Hardening modulus = 0/" &&
+  { echo "FAIL: the perfectly plastic run at 500 m/s was expected to stop (inverted element)"; exit 1; }
+grep -q "lost stability at step .*t = .*element .* of particle .* at reference position .*has det F = .*(inverted)" "$dir/perfectly_plastic/log" ||
+  { cat "$dir/perfectly_plastic/log"; echo "FAIL: no message naming the inverted element"; exit 1; }
+[ -s "$dir/perfectly_plastic/output/failure.txt" ] || { echo "FAIL: failure.txt missing"; exit 1; }
+grep -m1 "lost stability" "$dir/perfectly_plastic/log"
+run_variant stiff_hardening "s/Hardening modulus = 2e9/Hardening modulus = 200e9/" &&
+  { echo "FAIL: the H = 200 GPa run at 500 m/s was expected to stop (energy created)"; exit 1; }
+grep -q "became unstable at step .*created" "$dir/stiff_hardening/log" ||
+  { cat "$dir/stiff_hardening/log"; echo "FAIL: no instability message"; exit 1; }
+[ -s "$dir/stiff_hardening/output/failure.txt" ] || { echo "FAIL: failure.txt missing"; exit 1; }
+grep -m1 "became unstable" "$dir/stiff_hardening/log"
+echo "PASS: nu = 0.49 completes; no and very high hardening stop with their messages and failed states"

@@ -13,7 +13,7 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 source "$top/scripts/mpi-env"
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 table="$dir/table.txt"
-echo "# speed[m/s] normal_rebound_ratio speed_rebound_ratio peak_force[N] contact_duration[s]" > "$table"
+echo "# speed[m/s] normal_rebound_ratio speed_rebound_ratio peak_force_filtered[N] contact_duration[s]" > "$table"
 for speed in 50 100 150; do
   mkdir -p "$dir/$speed"
   sed "s/SPEED/$speed/g" "$template" > "$dir/$speed/study.prm"
@@ -26,7 +26,7 @@ if s["pair0_1_in_contact_at_end"]:
     sys.exit("FAIL: the particles still touch at the end time at %s m/s" % sys.argv[2])
 print(sys.argv[2], *("%.9e" % s[k] for k in (
     "pair0_1_normal_rebound_ratio", "p0_rebound_ratio",
-    "pair0_1_peak_normal_force", "pair0_1_contact_duration")))
+    "pair0_1_peak_normal_force_filtered", "pair0_1_contact_duration")))
 PY
 done
 cat "$table"

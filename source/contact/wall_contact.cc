@@ -3,6 +3,8 @@
 #include <ricochet/contact/penalty_law.h>
 #include <ricochet/contact/wall_contact.h>
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,6 +44,15 @@ ContactParameters::declare_parameters (ParameterHandler &prm)
                      Patterns::Double (),
                      "Coulomb dynamic friction coefficient, >= 0 and not "
                      "above the static one.");
+  prm.declare_entry ("Force filter time",
+                     "auto",
+                     Patterns::Anything (),
+                     "Time constant [s] of the low-pass filter (two "
+                     "first-order stages) behind the filtered peak contact "
+                     "force in summary.json (*_peak_normal_force_filtered) "
+                     "and the log; the penalty force rings with surface "
+                     "nodes on their springs. 'auto': 100 initial time "
+                     "steps; 0: no filter.");
   prm.leave_subsection ();
 }
 
@@ -52,9 +63,23 @@ ContactParameters::parse_parameters (ParameterHandler &prm)
   penalty_factor = parameters::get_positive (prm, "Contact", "Penalty factor");
   tangential_penalty_ratio =
       parameters::get_positive (prm, "Contact", "Tangential penalty ratio");
-  particle_contact = prm.get_bool ("Particle contact");
-  static_friction  = prm.get_double ("Static friction");
-  dynamic_friction = prm.get_double ("Dynamic friction");
+  particle_contact         = prm.get_bool ("Particle contact");
+  static_friction          = prm.get_double ("Static friction");
+  dynamic_friction         = prm.get_double ("Dynamic friction");
+  const std::string filter = prm.get ("Force filter time");
+  if (filter == "auto")
+    force_filter_time = -1;
+  else
+  {
+    char *end         = nullptr;
+    force_filter_time = std::strtod (filter.c_str (), &end);
+    parameters::require (end != filter.c_str () && *end == '\0' &&
+                             force_filter_time >= 0,
+                         "Contact",
+                         "Force filter time",
+                         filter,
+                         "'auto' or a time >= 0 [s]");
+  }
   parameters::require (static_friction >= 0,
                        "Contact",
                        "Static friction",

@@ -73,6 +73,15 @@ ParticleDescription<dim>::declare_parameters (dealii::ParameterHandler &prm)
                      "Cells that reach within this distance of the "
                      "contact point are refined, as a fraction of the particle "
                      "size, > 0.");
+  prm.declare_entry ("Local refinement grading",
+                     "1",
+                     Double (),
+                     "The radius of local level k is 'Local refinement "
+                     "radius' times this factor to the power k, in (0, 1]: "
+                     "1 refines one zone ever finer (cells grow 2^dim-fold "
+                     "per level), 0.5 gives a graded mesh with about the "
+                     "same number of cells per level, for contact zones much "
+                     "smaller than the particle.");
 }
 
 template <int dim>
@@ -173,6 +182,13 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
   local_refinement_direction /= local_refinement_direction.norm ();
   local_refinement_radius =
       parameters::get_positive (prm, where, "Local refinement radius");
+  local_refinement_grading = prm.get_double ("Local refinement grading");
+  parameters::require (local_refinement_grading > 0 &&
+                           local_refinement_grading <= 1,
+                       where,
+                       "Local refinement grading",
+                       prm.get ("Local refinement grading"),
+                       "a number in (0, 1]");
 }
 
 template <int dim>

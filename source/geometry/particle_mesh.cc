@@ -6,6 +6,7 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -22,9 +23,46 @@ template <int dim>
 void
 create_coarse_particle (const ParticleDescription<dim> &particle,
                         const unsigned int              id,
-                        dealii::Triangulation<dim>     &coarse)
+                        dealii::Triangulation<dim>     &coarse,
+                        const bool                      axisymmetric)
 {
-  if (particle.shape == ParticleDescription<dim>::Shape::ball)
+  if (axisymmetric && particle.shape == ParticleDescription<dim>::Shape::ball)
+  {
+    // The meridian half disk y >= 0: deal.II's half ball (x >= 0, curved
+    // boundary id 0, cut id 1) turned by +90 degrees exactly, (x, y) ->
+    // (-y, x), so the cut lies on the axis y = 0 to the last bit.
+    dealii::GridGenerator::half_hyper_ball (
+        coarse, dealii::Point<dim> (), particle.radius);
+    dealii::GridTools::transform (
+        [] (const dealii::Point<dim> &p)
+        {
+          dealii::Point<dim> q = p;
+          q[0]                 = -p[1];
+          q[1]                 = p[0];
+          return q;
+        },
+        coarse);
+    dealii::GridTools::shift (particle.center, coarse);
+    coarse.set_all_manifold_ids (interior_manifold_id);
+    for (const auto &cell : coarse.active_cell_iterators ())
+      for (const auto f : cell->face_indices ())
+        if (cell->face (f)->at_boundary ())
+          cell->face (f)->set_manifold_id (
+              cell->face (f)->boundary_id () == 0
+                  ? dealii::types::manifold_id (id)
+                  : dealii::numbers::flat_manifold_id);
+  }
+  else if (axisymmetric &&
+           particle.shape == ParticleDescription<dim>::Shape::box)
+  {
+    dealii::Point<dim> low  = particle.center - particle.half_widths,
+                       high = particle.center + particle.half_widths;
+    low[1]                  = 0; // the subdivisions in y then span the radius
+    dealii::GridGenerator::subdivided_hyper_rectangle (
+        coarse, particle.box_subdivisions, low, high);
+    coarse.set_all_manifold_ids (dealii::numbers::flat_manifold_id);
+  }
+  else if (particle.shape == ParticleDescription<dim>::Shape::ball)
   {
     dealii::GridGenerator::hyper_ball (
         coarse, particle.center, particle.radius);
@@ -53,6 +91,13 @@ create_coarse_particle (const ParticleDescription<dim> &particle,
     grid_in.read_msh (file);
     dealii::GridTools::shift (particle.center, coarse);
     coarse.set_all_manifold_ids (dealii::numbers::flat_manifold_id);
+    if (axisymmetric)
+      for (const auto &v : coarse.get_vertices ())
+        AssertThrow (v[1] >= 0,
+                     ExcInputError ("the mesh file <" + particle.mesh_file +
+                                    "> has a vertex at y < 0; an "
+                                    "axisymmetric body is its meridian half "
+                                    "y >= 0 (y is the radius)"));
   }
   for (const auto &cell : coarse.active_cell_iterators ())
     cell->set_material_id (id);
@@ -63,7 +108,7 @@ std::vector<dealii::Point<dim>>
 coarse_vertices (const ParticleDescription<dim> &particle)
 {
   dealii::Triangulation<dim> coarse;
-  create_coarse_particle (particle, 0, coarse);
+  create_coarse_particle (particle, 0, coarse, false);
   return coarse.get_vertices ();
 }
 
@@ -94,14 +139,17 @@ template <int dim>
 void
 create_particle_triangulation (
     const std::vector<ParticleDescription<dim>>       &particles,
-    dealii::parallel::distributed::Triangulation<dim> &triangulation)
+    dealii::parallel::distributed::Triangulation<dim> &triangulation,
+    const bool                                         axisymmetric)
 {
   AssertThrow (!particles.empty (), ExcInputError ("no particles to mesh"));
+  AssertThrow (!axisymmetric || dim == 2,
+               ExcInputError ("axisymmetric bodies need Dimension = 2"));
   std::vector<dealii::Triangulation<dim>>         pieces (particles.size ());
   std::vector<const dealii::Triangulation<dim> *> pointers;
   for (unsigned int p = 0; p < particles.size (); ++p)
   {
-    create_coarse_particle (particles[p], p, pieces[p]);
+    create_coarse_particle (particles[p], p, pieces[p], axisymmetric);
     pointers.push_back (&pieces[p]);
   }
 
@@ -202,7 +250,9 @@ create_particle_triangulation (
       // contact point (center distance less than radius + half diameter).
       if (level < p.local_refinement_levels &&
           cell->center ().distance (targets[cell->material_id ()]) <
-              p.local_refinement_radius * extents[cell->material_id ()] +
+              p.local_refinement_radius *
+                      std::pow (p.local_refinement_grading, level) *
+                      extents[cell->material_id ()] +
                   0.5 * cell->diameter ())
         cell->set_refine_flag ();
     }
@@ -266,11 +316,13 @@ distance_above_plane (const ParticleDescription<dim> &particle,
 template void
 create_particle_triangulation<2> (
     const std::vector<ParticleDescription<2>> &,
-    dealii::parallel::distributed::Triangulation<2> &);
+    dealii::parallel::distributed::Triangulation<2> &,
+    bool);
 template void
 create_particle_triangulation<3> (
     const std::vector<ParticleDescription<3>> &,
-    dealii::parallel::distributed::Triangulation<3> &);
+    dealii::parallel::distributed::Triangulation<3> &,
+    bool);
 template void
 check_no_initial_overlap<2> (const std::vector<ParticleDescription<2>> &);
 template void

@@ -1,11 +1,14 @@
 #include <ricochet/postprocess/contact_statistics.h>
 
+#include <cmath>
+
 namespace ricochet
 {
 template <int dim>
 ContactStatistics<dim>::ContactStatistics (
-    const std::vector<dealii::Tensor<1, dim>> &normals)
-    : all (normals.size ())
+    const std::vector<dealii::Tensor<1, dim>> &normals,
+    const double                               filter_time)
+    : all (normals.size ()), filter_time (filter_time)
 {
   for (unsigned int i = 0; i < normals.size (); ++i)
     all[i].normal = normals[i];
@@ -19,10 +22,16 @@ ContactStatistics<dim>::update (
     const std::vector<dealii::Tensor<1, dim>> &forces,
     const std::vector<double>                 &areas)
 {
+  // Exact discretisation of d f / dt = (F - f) / tau for a step dt.
+  const double alpha = filter_time > 0 ? 1 - std::exp (-dt / filter_time) : 1.;
   for (unsigned int i = 0; i < all.size (); ++i)
   {
     auto        &pair = all[i];
     const double size = forces[i].norm ();
+    pair.filter[0] += alpha * (forces[i] * pair.normal - pair.filter[0]);
+    pair.filter[1] += alpha * (pair.filter[0] - pair.filter[1]);
+    pair.peak_filtered_force =
+        std::max (pair.peak_filtered_force, pair.filter[1]);
     if (size == 0)
     {
       pair.in_contact = false;

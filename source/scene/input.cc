@@ -21,8 +21,11 @@ void
 declare_layout_entries (ParameterHandler &prm)
 {
   prm.enter_subsection ("Simulation");
-  prm.declare_entry (
-      "Dimension", "3", Patterns::Integer (2, 3), "2 (plane strain) or 3.");
+  prm.declare_entry ("Dimension",
+                     "3",
+                     Patterns::Integer (2, 3),
+                     "2 (plane strain or axisymmetric, see Two-dimensional "
+                     "model) or 3.");
   prm.leave_subsection ();
   prm.enter_subsection ("Particles");
   prm.declare_entry ("Number of particles",
@@ -190,6 +193,17 @@ SimulationParameters::declare_parameters (ParameterHandler &prm)
 {
   prm.enter_subsection ("Simulation");
   prm.declare_entry (
+      "Two-dimensional model",
+      "plane strain",
+      Patterns::Selection ("plane strain|axisymmetric"),
+      "With Dimension = 2: 'plane strain' (bodies infinitely long in z, "
+      "forces and energies per metre) or 'axisymmetric' (bodies of "
+      "revolution about the x axis: x is the axis, y >= 0 the radius; each "
+      "particle is meshed as its meridian half, all forces, masses and "
+      "energies are those of the whole 3D body). Axisymmetric scenes need "
+      "particle centres on the axis, velocities along it, no spin, and "
+      "walls normal to the axis.");
+  prm.declare_entry (
       "End time", "1e-6", Patterns::Double (), "Simulated time [s], > 0.");
   prm.declare_entry ("Output directory",
                      "output",
@@ -216,7 +230,13 @@ void
 SimulationParameters::parse_parameters (ParameterHandler &prm)
 {
   prm.enter_subsection ("Simulation");
-  dimension        = prm.get_integer ("Dimension");
+  dimension    = prm.get_integer ("Dimension");
+  axisymmetric = prm.get ("Two-dimensional model") == "axisymmetric";
+  AssertThrow (!axisymmetric || dimension == 2,
+               ExcBadParameter ("Simulation",
+                                "Two-dimensional model",
+                                "axisymmetric",
+                                "'plane strain' unless Dimension = 2"));
   end_time         = parameters::get_positive (prm, "Simulation", "End time");
   output_directory = prm.get ("Output directory");
   field_output_interval = prm.get_integer ("Field output interval");

@@ -30,6 +30,7 @@ Scene<dim>::Scene (MPI_Comm           comm,
   simulation.parse_parameters (prm);
   AssertThrow (simulation.dimension == dim, ExcInternalError ());
   solid_parameters.parse_parameters (prm);
+  solid_parameters.axisymmetric = simulation.axisymmetric;
 
   std::map<std::string, SolidMaterial> materials;
   prm.enter_subsection ("Materials");
@@ -67,6 +68,8 @@ Scene<dim>::Scene (MPI_Comm           comm,
   prm.leave_subsection ();
 
   check_no_initial_overlap (particles);
+  if (simulation.axisymmetric)
+    check_axisymmetric_particles ();
 
   contact_parameters.parse_parameters (prm);
   prm.enter_subsection ("Contact");
@@ -76,6 +79,13 @@ Scene<dim>::Scene (MPI_Comm           comm,
     prm.enter_subsection ("Wall " + std::to_string (w));
     RigidWall<dim> wall;
     wall.parse_parameters (prm, where);
+    AssertThrow (!simulation.axisymmetric ||
+                     std::abs (wall.normal[dim - 1]) < 1e-12,
+                 ExcBadParameter (where,
+                                  "Normal",
+                                  prm.get ("Normal"),
+                                  "a normal along the axis (y component 0) "
+                                  "in an axisymmetric scene"));
     wall.parse_friction (prm, where, contact_parameters);
     walls.push_back (wall);
     prm.leave_subsection ();
@@ -93,6 +103,43 @@ Scene<dim>::Scene (MPI_Comm           comm,
     }
   }
   prm.leave_subsection ();
+}
+
+template <int dim>
+void
+Scene<dim>::check_axisymmetric_particles () const
+{
+  for (unsigned int p = 0; p < particles.size (); ++p)
+  {
+    const auto       &particle = particles[p];
+    const std::string where    = "Particles/Particle " + std::to_string (p);
+    auto              fail     = [&] (const std::string &entry,
+                     const double       value,
+                     const std::string &expected)
+    {
+      AssertThrow (false,
+                   ExcBadParameter (where,
+                                    entry,
+                                    std::to_string (value),
+                                    expected +
+                                        " in an axisymmetric scene (x is "
+                                        "the axis, y the radius)"));
+    };
+    if (particle.center[dim - 1] != 0)
+      fail ("Center", particle.center[dim - 1], "a center on the axis (y = 0)");
+    if (particle.velocity[dim - 1] != 0)
+      fail ("Velocity",
+            particle.velocity[dim - 1],
+            "a velocity along the axis (y component 0)");
+    if (particle.angular_velocity.norm () != 0)
+      fail ("Angular velocity",
+            particle.angular_velocity.norm (),
+            "no spin (0, 0, 0)");
+    if (particle.local_refinement_direction[dim - 1] != 0)
+      fail ("Local refinement direction",
+            particle.local_refinement_direction[dim - 1],
+            "a direction along the axis (y component 0)");
+  }
 }
 
 template <int dim>
@@ -242,8 +289,10 @@ Scene<dim>::run ()
   const auto report = solid->compute_time_step ();
   double     dt     = report.step ();
 
-  pcout << "Ricochet: " << dim << "D, " << particles.size () << " particle(s), "
-        << solid->n_cells () << " cells, " << solid->n_dofs () << " dofs, Q"
+  pcout << "Ricochet: " << dim << "D"
+        << (simulation.axisymmetric ? " axisymmetric" : "") << ", "
+        << particles.size () << " particle(s), " << solid->n_cells ()
+        << " cells, " << solid->n_dofs () << " dofs, Q"
         << solid_parameters.degree << ", "
         << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s)\n"
         << "  time step " << dt << " s = " << report.safety_factor
@@ -337,6 +386,12 @@ Scene<dim>::run ()
   std::ostream     no_output (nullptr);
   ProgressReporter progress (root ? std::cout : no_output,
                              simulation.progress_interval);
+  // Time constant of the contact-force filter: 100 initial steps unless
+  // given (the ringing of surface nodes on their penalty springs has a
+  // period of that order; it shrinks with the mesh like the step).
+  const double filter_time = contact_parameters.force_filter_time >= 0
+                                 ? contact_parameters.force_filter_time
+                                 : 100 * dt;
   // Pairs particle-wall, [particle * n_walls + wall], normal = wall normal.
   std::unique_ptr<ContactStatistics<dim>> statistics;
   if (!walls.empty ())
@@ -345,7 +400,8 @@ Scene<dim>::run ()
     for (unsigned int p = 0; p < particles.size (); ++p)
       for (const auto &wall : walls)
         normals.push_back (wall.normal);
-    statistics = std::make_unique<ContactStatistics<dim>> (normals);
+    statistics =
+        std::make_unique<ContactStatistics<dim>> (normals, filter_time);
   }
   // Particle pairs p < q, [p * n + q]; normal = from q's center to p's at t =
   // 0.
@@ -362,7 +418,8 @@ Scene<dim>::run ()
           normals[p * np + q] = particles[p].center - particles[q].center;
           normals[p * np + q] /= normals[p * np + q].norm ();
         }
-    pair_statistics = std::make_unique<ContactStatistics<dim>> (normals);
+    pair_statistics =
+        std::make_unique<ContactStatistics<dim>> (normals, filter_time);
   }
   // On failure every rank arrives here together (the checks are
   // collective). Keep what the user needs to see where and why: one
@@ -378,9 +435,12 @@ Scene<dim>::run ()
     if (root)
     {
       std::ofstream out (simulation.output_directory + "/failure.txt");
-      out << "time " << solid->time () << "\nlast good field output "
-          << int (field_index) - 2 << "\n"
-          << message << std::endl;
+      out << "time " << solid->time () << "\nlast good field output ";
+      if (field_index >= 2)
+        out << field_index - 2;
+      else
+        out << "none (Simulation/Field output interval = 0)";
+      out << "\n" << message << std::endl;
     }
   };
 
@@ -449,6 +509,7 @@ Scene<dim>::run ()
                           .count ();
   Summary summary;
   summary.add ("dimension", double (dim));
+  summary.add ("axisymmetric", simulation.axisymmetric ? 1. : 0.);
   summary.add ("n_particles", double (particles.size ()));
   summary.add ("n_cells", double (solid->n_cells ()));
   summary.add ("n_dofs", double (solid->n_dofs ()));
@@ -465,6 +526,7 @@ Scene<dim>::run ()
   summary.add ("initial_energy", initial_energy);
   summary.add ("energy_balance_error_max", max_energy_error);
   summary.add ("instability_detected", unstable ? 1. : 0.);
+  summary.add ("force_filter_time", filter_time);
   summary.add ("max_energy_created",
                initial_energy > 0 ? max_energy_created / initial_energy : 0.);
   const char *axes[3] = {"x", "y", "z"};
@@ -510,6 +572,7 @@ Scene<dim>::run ()
     summary.add (pre + "contact_end", pair.end);
     summary.add (pre + "contact_duration", pair.duration ());
     summary.add (pre + "peak_normal_force", pair.peak_force);
+    summary.add (pre + "peak_normal_force_filtered", pair.peak_filtered_force);
     for (unsigned int d = 0; d < dim; ++d)
       summary.add (pre + "peak_force_direction_" + axes[d],
                    pair.peak_direction[d]);
@@ -571,7 +634,8 @@ Scene<dim>::run ()
       pcout << "  collision of particles " << p << " and " << q << " ("
             << particle_materials[p].name << ", " << particle_materials[q].name
             << "): rebound ratio " << (before != 0 ? -after / before : 0.)
-            << ", peak force " << pair.peak_force << " N, contact "
+            << ", peak force " << pair.peak_filtered_force
+            << " N (filtered; sampled " << pair.peak_force << " N), contact "
             << 1e6 * pair.duration () << " us, largest plastic strain "
             << std::max (states[p].max_plastic_strain,
                          states[q].max_plastic_strain)

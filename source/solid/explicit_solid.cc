@@ -106,13 +106,16 @@ ExplicitSolid<dim>::ExplicitSolid (
 {
   AssertThrow (materials.size () == particles.size (),
                ExcInputError ("one material per particle expected"));
+  AssertThrow (!parameters.axisymmetric || dim == 2,
+               ExcInputError ("axisymmetric bodies need Dimension = 2"));
 }
 
 template <int dim>
 void
 ExplicitSolid<dim>::setup ()
 {
-  create_particle_triangulation (particles, triangulation);
+  create_particle_triangulation (
+      particles, triangulation, parameters.axisymmetric);
   mapping.initialize (MappingQ<dim> (parameters.degree), triangulation);
   dof_handler.distribute_dofs (fe);
   owned_dofs = dof_handler.locally_owned_dofs ();
@@ -185,6 +188,7 @@ ExplicitSolid<dim>::setup ()
   plastic_work.assign (
       any_plastic ? std::size_t (elements.n_batches) * kernel::simd_width : 0,
       0.);
+  point_det.assign (elements.point_state_size (), 1.);
   min_det_per_lane.assign (
       std::size_t (elements.n_batches) * kernel::simd_width, 1.);
   force = 0;
@@ -310,8 +314,15 @@ ExplicitSolid<dim>::setup_kernel_data ()
   elements.nodes_per_cell = base.n_dofs_per_cell ();
   elements.n_q_points     = quadrature.size ();
   elements.n_stress       = jaumann::n_stress_components<dim>;
+  elements.axisymmetric   = parameters.axisymmetric;
   const unsigned int nn   = elements.nodes_per_cell;
   const unsigned int nq   = elements.n_q_points;
+  const bool         axi  = parameters.axisymmetric;
+  if (axi)
+    for (unsigned int q = 0; q < nq; ++q)
+      for (unsigned int a = 0; a < nn; ++a)
+        elements.shape_values.push_back (
+            base.shape_value (a, quadrature.point (q)));
 
   elements.shape_gradients.resize (nq * nn * dim);
   for (unsigned int q = 0; q < nq; ++q)
@@ -334,6 +345,8 @@ ExplicitSolid<dim>::setup_kernel_data ()
   elements.dof_index.resize (std::size_t (nb) * dim * nn * W);
   elements.inverse_jacobian.resize (std::size_t (nb) * nq * dim * dim * W);
   elements.jxw.resize (std::size_t (nb) * nq * W);
+  if (axi)
+    elements.inverse_radius.resize (std::size_t (nb) * nq * W);
   elements.lambda.resize (std::size_t (nb) * W);
   elements.two_mu.resize (std::size_t (nb) * W);
   elements.n_lanes.resize (nb);
@@ -345,8 +358,11 @@ ExplicitSolid<dim>::setup_kernel_data ()
   for (const auto &m : materials)
     elements.flow_curves.push_back (m.plasticity.flow_curve);
 
-  FEValues<dim> fe_values (
-      mapping, fe, quadrature, update_inverse_jacobians | update_JxW_values);
+  FEValues<dim>                        fe_values (mapping,
+                           fe,
+                           quadrature,
+                           update_inverse_jacobians | update_JxW_values |
+                               update_quadrature_points);
   std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
   const auto                          &partitioner = *u.get_partitioner ();
   for (unsigned int b = 0; b < nb; ++b)
@@ -375,6 +391,15 @@ ExplicitSolid<dim>::setup_kernel_data ()
             elements.inverse_jacobian[(qp * dim * dim + k * dim + i) * W + l] =
                 jinv[k][i];
         elements.jxw[qp * W + l] = real ? fe_values.JxW (q) : 0.;
+        if (axi)
+        {
+          // The ring of radius Y: dV = 2 pi Y dA (Gauss points are never
+          // on the axis).
+          const double radius = fe_values.quadrature_point (q)[dim - 1];
+          AssertThrow (radius > 0, ExcInternalError ());
+          elements.jxw[qp * W + l] *= 2 * numbers::PI * radius;
+          elements.inverse_radius[qp * W + l] = 1. / radius;
+        }
       }
       const auto &material = materials[cell->material_id ()];
       elements.lambda[std::size_t (b) * W + l] = material.lame_lambda ();
@@ -399,28 +424,56 @@ ExplicitSolid<dim>::setup_kernel_data ()
 
 template <int dim>
 void
+ExplicitSolid<dim>::lumped_cell_mass (const FEValues<dim> &nodal_values,
+                                      const double         density,
+                                      Vector<double>      &cell_mass) const
+{
+  // Nodal Gauss–Lobatto rule: diagonal and positive for any FE_Q degree.
+  // Axisymmetric: the planar lumped mass times 2 pi r_c, r_c the cell's
+  // centroid radius (area-weighted lumping: the ring's exact mass, and
+  // positive on the axis, where 2 pi r at the node would give zero).
+  double ring = 1;
+  if (parameters.axisymmetric)
+  {
+    double area = 0, moment = 0;
+    for (unsigned int q = 0; q < nodal_values.n_quadrature_points; ++q)
+    {
+      area += nodal_values.JxW (q);
+      moment += nodal_values.JxW (q) * nodal_values.quadrature_point (q)[1];
+    }
+    ring = 2 * numbers::PI * moment / area;
+  }
+  for (unsigned int i = 0; i < cell_mass.size (); ++i)
+  {
+    double m = 0;
+    for (unsigned int q = 0; q < nodal_values.n_quadrature_points; ++q)
+      m += nodal_values.shape_value (i, q) * nodal_values.JxW (q);
+    cell_mass (i) = density * ring * m;
+  }
+}
+
+template <int dim>
+void
 ExplicitSolid<dim>::setup_mass ()
 {
-  // Lumped mass from the nodal Gauss–Lobatto rule: diagonal and positive
-  // for any FE_Q degree.
-  const QGaussLobatto<dim> quadrature (parameters.degree + 1);
-  FEValues<dim>            fe_values (
-      mapping, fe, quadrature, update_values | update_JxW_values);
+  const QGaussLobatto<dim>             quadrature (parameters.degree + 1);
+  FEValues<dim>                        fe_values (mapping,
+                           fe,
+                           quadrature,
+                           update_values | update_JxW_values |
+                               update_quadrature_points);
   std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
+  Vector<double>                       cell_mass (fe.n_dofs_per_cell ());
   mass = 0;
   for (const auto &cell : dof_handler.active_cell_iterators ())
     if (cell->is_locally_owned ())
     {
       fe_values.reinit (cell);
       cell->get_dof_indices (dofs);
-      const double rho = materials[cell->material_id ()].density;
+      lumped_cell_mass (
+          fe_values, materials[cell->material_id ()].density, cell_mass);
       for (unsigned int i = 0; i < dofs.size (); ++i)
-      {
-        double m = 0;
-        for (unsigned int q = 0; q < quadrature.size (); ++q)
-          m += rho * fe_values.shape_value (i, q) * fe_values.JxW (q);
-        mass[dofs[i]] += m;
-      }
+        mass[dofs[i]] += cell_mass (i);
     }
   condense (mass);
   mass.compress (VectorOperation::add);
@@ -476,6 +529,12 @@ ExplicitSolid<dim>::setup_node_tables ()
         node_dofs.push_back (node);
         node_position.push_back (fe_values.quadrature_point (a));
         node_particle.push_back (cell->material_id ());
+        // Axisymmetric: a node on the axis moves along it only (u_r = 0);
+        // zero inverse mass keeps its radial velocity at zero.
+        if (parameters.axisymmetric &&
+            std::abs (node_position.back ()[dim - 1]) <
+                1e-9 * cell->minimum_vertex_distance ())
+          inverse_mass.local_element (node[dim - 1]) = 0;
       }
     }
   dof_runs.clear ();
@@ -518,11 +577,14 @@ ExplicitSolid<dim>::compute_time_step () const
   FEValues<dim>                    stiffness_values (mapping,
                                   fe,
                                   QGauss<dim> (parameters.degree + 1),
-                                  update_gradients | update_JxW_values);
+                                  update_values | update_gradients |
+                                      update_JxW_values |
+                                      update_quadrature_points);
   FEValues<dim>                    mass_values (mapping,
                              fe,
                              QGaussLobatto<dim> (parameters.degree + 1),
-                             update_values | update_JxW_values);
+                             update_values | update_JxW_values |
+                                 update_quadrature_points);
   const unsigned int               n = fe.n_dofs_per_cell ();
   FullMatrix<double>               K (n, n);
   Vector<double>                   m (n), x (n), y (n);
@@ -538,27 +600,38 @@ ExplicitSolid<dim>::compute_time_step () const
     mass_values.reinit (cell);
     K = 0;
     for (unsigned int q = 0; q < stiffness_values.n_quadrature_points; ++q)
+    {
+      // Axisymmetric: the ring's volume 2 pi r dA and the hoop strain
+      // u_r / r of the radial shape functions.
+      const double r   = stiffness_values.quadrature_point (q)[dim - 1];
+      const double jxw = stiffness_values.JxW (q) *
+                         (parameters.axisymmetric ? 2 * numbers::PI * r : 1.);
+      auto hoop_strain = [&] (const unsigned int i)
+      {
+        return parameters.axisymmetric &&
+                       fe.system_to_component_index (i).first == dim - 1
+                   ? stiffness_values.shape_value (i, q) / r
+                   : 0.;
+      };
       for (unsigned int i = 0; i < n; ++i)
       {
         const auto ei =
             stiffness_values[displacement].symmetric_gradient (i, q);
+        const double hi = hoop_strain (i);
         for (unsigned int j = 0; j < n; ++j)
         {
           const auto ej =
               stiffness_values[displacement].symmetric_gradient (j, q);
+          const double hj = hoop_strain (j);
           K (i, j) +=
-              (material.lame_lambda () * trace (ei) * trace (ej) +
-               2. * material.shear_modulus () * scalar_product (ei, ej)) *
-              stiffness_values.JxW (q);
+              (material.lame_lambda () * (trace (ei) + hi) * (trace (ej) + hj) +
+               2. * material.shear_modulus () *
+                   (scalar_product (ei, ej) + hi * hj)) *
+              jxw;
         }
       }
-    for (unsigned int i = 0; i < n; ++i)
-    {
-      m (i) = 0;
-      for (unsigned int q = 0; q < mass_values.n_quadrature_points; ++q)
-        m (i) += material.density * mass_values.shape_value (i, q) *
-                 mass_values.JxW (q);
     }
+    lumped_cell_mass (mass_values, material.density, m);
     // Power iteration on A = M^{-1/2} K M^{-1/2} from an alternating
     // start, which is close to the highest mode.
     for (unsigned int i = 0; i < n; ++i)
@@ -770,7 +843,8 @@ ExplicitSolid<dim>::step (const double dt)
       stress.data (),
       kernel::PlasticState{
           plastic_strain.data (), flow_stress.data (), plastic_work.data ()},
-      ff);
+      ff,
+      kernel::PointOutput{point_det.data ()});
   kernel_time +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
@@ -951,9 +1025,14 @@ ExplicitSolid<dim>::particle_states () const
                         plastic_strain[(std::size_t (b) * nq + q) * W + l]);
       }
   // Elastic strain energy as a function of the current stress (the
-  // complementary energy s:s/(4G) + p^2/(2K) per unit volume, reference
-  // volumes): a state function, unlike the work integrals, so that energy
-  // created by an instability shows (Scene checks it).
+  // complementary energy s:s/(4G) + p^2/(2K) per unit current volume): a
+  // state function, unlike the work integrals, so that energy created by an
+  // instability shows (Scene checks it). Hypoelasticity has no exact
+  // energy: per reference volume its rate is sigma:D where the stress power
+  // is J sigma:D, which counted 4 % of the impact energy as 'created' in
+  // elastic collisions at 150 m/s (J < 1 in the contact zone); per current
+  // volume the difference is J tr(D) w <= 0 in compression, so contact
+  // never looks like an instability.
   {
     const unsigned int ns = elements.n_stress;
     for (unsigned int b = 0; b < elements.n_batches; ++b)
@@ -975,6 +1054,7 @@ ExplicitSolid<dim>::particle_states () const
             ss += (i < 3 ? 1. : 2.) * d * d;
           }
           sums[n_sums * p + 23] += elements.jxw[qp * W + l] *
+                                   point_det[qp * W + l] *
                                    (ss / (2 * two_mu) + mean * mean / (2 * K));
         }
       }
@@ -1024,7 +1104,20 @@ ExplicitSolid<dim>::particle_states () const
     second[1][2]  = s[15] - s[0] * xc[1] * xc[2];
     second[0][2]  = s[16] - s[0] * xc[0] * xc[2];
     state.inertia = trace (second) * unit_symmetric_tensor<3> () - second;
-    if (dim == 2)
+    if (parameters.axisymmetric)
+    {
+      // Rings about the x axis: the centroid is on the axis, the radial
+      // momentum and the spin vanish by symmetry; I_xx = sum m r^2 and
+      // about a transverse axis sum m (r^2/2 + (x - xc)^2).
+      state.centroid[1]      = 0;
+      state.velocity[1]      = 0;
+      state.angular_momentum = Tensor<1, 3> ();
+      state.angular_velocity = Tensor<1, 3> ();
+      state.inertia          = SymmetricTensor<2, 3> ();
+      state.inertia[0][0]    = s[12];
+      state.inertia[1][1] = state.inertia[2][2] = 0.5 * s[12] + second[0][0];
+    }
+    else if (dim == 2)
       state.angular_velocity[2] = Hc[2] / (second[0][0] + second[1][1]);
     else
     {
@@ -1128,16 +1221,20 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
                             DataOut<dim>::type_dof_data,
                             vector_field);
   const std::vector<std::string> names =
-      dim == 2 ? std::vector<std::string>{"stress_xx",
-                                          "stress_yy",
-                                          "stress_zz",
-                                          "stress_xy"}
-               : std::vector<std::string>{"stress_xx",
-                                          "stress_yy",
-                                          "stress_zz",
-                                          "stress_xy",
-                                          "stress_yz",
-                                          "stress_xz"};
+      parameters.axisymmetric ? std::vector<std::string>{"stress_xx",
+                                                         "stress_rr",
+                                                         "stress_hoop",
+                                                         "stress_xr"}
+      : dim == 2              ? std::vector<std::string>{"stress_xx",
+                                                         "stress_yy",
+                                                         "stress_zz",
+                                                         "stress_xy"}
+                              : std::vector<std::string>{"stress_xx",
+                                                         "stress_yy",
+                                                         "stress_zz",
+                                                         "stress_xy",
+                                                         "stress_yz",
+                                                         "stress_xz"};
   for (unsigned int i = 0; i < ns; ++i)
     data_out.add_data_vector (
         cell_stress[i], names[i], DataOut<dim>::type_cell_data);
@@ -1170,11 +1267,14 @@ ExplicitSolid<dim>::setup_surface_points ()
   // values of the face's nodes and the reference area weights.
   const unsigned int    degree = parameters.degree;
   const QGauss<dim - 1> quadrature (degree + 1);
-  FEFaceValues<dim>     face_values (
-      mapping, fe, quadrature, update_values | update_JxW_values);
-  const auto        &base        = fe.base_element (0);
-  const unsigned int nn          = base.n_dofs_per_face ();
-  const auto        &partitioner = *u.get_partitioner ();
+  FEFaceValues<dim>     face_values (mapping,
+                                 fe,
+                                 quadrature,
+                                 update_values | update_JxW_values |
+                                     update_quadrature_points);
+  const auto           &base        = fe.base_element (0);
+  const unsigned int    nn          = base.n_dofs_per_face ();
+  const auto           &partitioner = *u.get_partitioner ();
 
   SurfacePoints points;
   points.dim            = dim;
@@ -1195,6 +1295,26 @@ ExplicitSolid<dim>::setup_surface_points ()
         if (cell->face (f)->at_boundary ())
         {
           face_values.reinit (cell, f);
+          // Axisymmetric: the meridian's cut along the axis is not a
+          // surface of the body.
+          if (parameters.axisymmetric)
+          {
+            bool on_axis = true;
+            for (const auto v : cell->face (f)->vertex_indices ())
+              on_axis = on_axis && std::abs (cell->face (f)->vertex (v)[1]) <
+                                       1e-9 * cell->face (f)->diameter ();
+            if (on_axis)
+              continue;
+          }
+          // Weight of a face quadrature point: its area, in axisymmetric
+          // mode that of its ring (2 pi r times the meridian length).
+          auto weight = [&] (const unsigned int q)
+          {
+            return face_values.JxW (q) *
+                   (parameters.axisymmetric
+                        ? 2 * numbers::PI * face_values.quadrature_point (q)[1]
+                        : 1.);
+          };
           cell->get_dof_indices (dofs);
           const auto  &material = materials[cell->material_id ()];
           const double e_star =
@@ -1254,10 +1374,10 @@ ExplicitSolid<dim>::setup_surface_points ()
                 // Lumped penalty stiffness (always positive: N >= 0 at the
                 // Gauss points for Q1; |N| bounds it for Q2).
                 penalty_stiffness.local_element (local) +=
-                    k * std::abs (N) * face_values.JxW (q);
+                    k * std::abs (N) * weight (q);
               }
             }
-            points.weight.push_back (face_values.JxW (q));
+            points.weight.push_back (weight (q));
             points.stiffness.push_back (k);
             points.particle.push_back (cell->material_id ());
           }
@@ -1290,9 +1410,13 @@ ExplicitSolid<dim>::set_particle_contact (const ContactParameters &parameters_)
 namespace
 {
 // Sum of per-rank force vectors over all ranks (collective).
+// The radial components of ring forces cancel around the axis: only the
+// axial part of an axisymmetric force is a force on the body.
 template <int dim>
 std::vector<Tensor<1, dim>>
-sum_over_ranks (const std::vector<Tensor<1, dim>> &local, MPI_Comm comm)
+sum_over_ranks (const std::vector<Tensor<1, dim>> &local,
+                MPI_Comm                           comm,
+                const bool                         axisymmetric)
 {
   std::vector<double> flat;
   for (const auto &f : local)
@@ -1302,7 +1426,7 @@ sum_over_ranks (const std::vector<Tensor<1, dim>> &local, MPI_Comm comm)
   std::vector<Tensor<1, dim>> result (local.size ());
   for (unsigned int i = 0; i < result.size (); ++i)
     for (unsigned int d = 0; d < dim; ++d)
-      result[i][d] = flat[i * dim + d];
+      result[i][d] = axisymmetric && d == dim - 1 ? 0. : flat[i * dim + d];
   return result;
 }
 
@@ -1318,9 +1442,10 @@ template <int dim>
 std::vector<Tensor<1, dim>>
 ExplicitSolid<dim>::particle_pair_forces () const
 {
-  return particle_contact
-             ? sum_over_ranks (particle_contact->pair_forces (), comm)
-             : std::vector<Tensor<1, dim>> ();
+  return particle_contact ? sum_over_ranks (particle_contact->pair_forces (),
+                                            comm,
+                                            parameters.axisymmetric)
+                          : std::vector<Tensor<1, dim>> ();
 }
 
 template <int dim>
@@ -1336,7 +1461,8 @@ template <int dim>
 std::vector<Tensor<1, dim>>
 ExplicitSolid<dim>::wall_forces () const
 {
-  return contact ? sum_over_ranks (contact->wall_forces (), comm)
+  return contact ? sum_over_ranks (
+                       contact->wall_forces (), comm, parameters.axisymmetric)
                  : std::vector<Tensor<1, dim>> ();
 }
 
@@ -1403,6 +1529,10 @@ ExplicitSolid<dim>::particle_extents () const
   for (unsigned int p = 0; p < np; ++p)
     for (unsigned int d = 0; d < dim; ++d)
       extents[p][d] = high[p * dim + d] + low_negated[p * dim + d];
+  // Axisymmetric: the diameter across the axis.
+  if (parameters.axisymmetric)
+    for (unsigned int p = 0; p < np; ++p)
+      extents[p][dim - 1] = 2 * high[p * dim + dim - 1];
   return extents;
 }
 

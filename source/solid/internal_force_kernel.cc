@@ -84,10 +84,10 @@ full_stress (const Batch (&s)[6], Batch (&S)[3][3])
   S[0][2] = S[2][0] = s[5];
 }
 
-// One batch of W cells; Average (mean dilatation) and Plastic (radial
-// return) are compile-time so that the elastic path carries no trace of
-// them.
-template <int dim, int nn, int nq, bool Average, bool Plastic>
+// One batch of W cells; Average (mean dilatation), Plastic (radial
+// return) and Axi (axisymmetric hoop terms, 2D only) are compile-time so
+// that the plain elastic path carries no trace of them.
+template <int dim, int nn, int nq, bool Average, bool Plastic, bool Axi>
 inline void
 batch_forces (const ElementData  &data,
               const unsigned int  b,
@@ -98,6 +98,7 @@ batch_forces (const ElementData  &data,
               double             *stress,
               const PlasticState &plastic_state,
               double             *force,
+              const PointOutput  &output,
               Batch              &min_det)
 {
   constexpr int       ns    = jaumann::n_stress_components<dim>;
@@ -123,12 +124,37 @@ batch_forces (const ElementData  &data,
   const Batch    two_mu  = load (&data.two_mu[std::size_t (b) * W]);
   constexpr bool plastic = Plastic;
   constexpr bool average = Average;
+  static_assert (!Axi || dim == 2, "axisymmetric bodies are 2D");
+
+  // Axisymmetric: the radial displacement and velocity at q (component 1 =
+  // radius) over the reference radius Y give the hoop stretch
+  // F_hoop = 1 + u_r / Y and its rate.
+  auto hoop = [&] (const int q, Batch &F_hoop, Batch &L_hoop, Batch &det_h)
+  {
+    const double *N  = data.shape_values.data () + q * nn;
+    Batch         ur = Batch{}, vr = Batch{};
+    const Batch   inv_y =
+        load (&data.inverse_radius[(std::size_t (b) * nq + q) * W]);
+    for (int a = 0; a < nn; ++a)
+    {
+      ur += ue[dim - 1][a] * N[a];
+      vr += ve[dim - 1][a] * N[a];
+    }
+    F_hoop            = 1.0 + ur * inv_y;
+    const Batch rate  = vr * inv_y;
+    const Batch F_mid = F_hoop - half_dt * rate;
+    L_hoop            = rate / F_mid;
+    det_h *= F_mid;
+  };
 
   // Kinematics at quadrature point q: F = I + Grad u (t_{n+1}),
   // Fdot = Grad v (t_{n+1/2}), L = Fdot F_h^{-1} with the midpoint
   // F_h = F - dt/2 Fdot. Returns det F_h.
-  auto kinematics =
-      [&] (const int q, Batch (&F)[dim][dim], Batch (&L)[dim][dim])
+  auto kinematics = [&] (const int q,
+                         Batch (&F)[dim][dim],
+                         Batch (&L)[dim][dim],
+                         Batch &F_hoop,
+                         Batch &L_hoop)
   {
     const double *g = grads + q * nn * dim;
     // Reference gradients G = sum_a x_a (x) dN_a/dxi.
@@ -167,7 +193,7 @@ batch_forces (const ElementData  &data,
 
     // L = Fdot cof(F_h)^T / det F_h.
     Batch       Ch[dim][dim];
-    const Batch det_h     = cofactor (Fh, Ch);
+    Batch       det_h     = cofactor (Fh, Ch);
     const Batch inv_det_h = 1.0 / det_h;
     for (int c = 0; c < dim; ++c)
       for (int j = 0; j < dim; ++j)
@@ -177,6 +203,8 @@ batch_forces (const ElementData  &data,
           sum += Fd[c][i] * Ch[j][i];
         L[c][j] = sum * inv_det_h;
       }
+    if (Axi)
+      hoop (q, F_hoop, L_hoop, det_h);
     return det_h;
   };
 
@@ -186,6 +214,8 @@ batch_forces (const ElementData  &data,
   auto stress_and_forces = [&] (const int q,
                                 const Batch (&F)[dim][dim],
                                 const Batch (&L)[dim][dim],
+                                const Batch &F_hoop,
+                                const Batch &L_hoop,
                                 const Batch &bulk_dt,
                                 const Batch &mean_trace)
   {
@@ -197,12 +227,15 @@ batch_forces (const ElementData  &data,
     Batch   s[ns];
     for (int i = 0; i < ns; ++i)
       s[i] = load (sp + i * W);
-    jaumann::update_elastic<Batch, dim> (s, L, dt, lambda, two_mu);
+    if constexpr (Axi)
+      jaumann::update_elastic_axisymmetric (s, L, L_hoop, dt, lambda, two_mu);
+    else
+      jaumann::update_elastic<Batch, dim> (s, L, dt, lambda, two_mu);
     if (average)
     {
       // The volumetric increment with the cell-average rate; isotropic,
       // so it commutes with the rotation of the update.
-      Batch trace = Batch{};
+      Batch trace = Axi ? L_hoop : Batch{};
       for (int c = 0; c < dim; ++c)
         trace += L[c][c];
       const Batch correction = bulk_dt * (mean_trace - trace);
@@ -210,11 +243,17 @@ batch_forces (const ElementData  &data,
         s[i] += correction;
     }
 
-    // P = J sigma F^{-T} = sigma cof(F); T = jxw P K^T.
+    // P = J sigma F^{-T} = sigma cof(F); T = jxw P K^T. Axisymmetric:
+    // J = det(F_plane) F_hoop, so the in-plane P carries F_hoop, and the
+    // hoop stress adds det(F_plane) sigma_hoop N_a / Y to the radial force.
     Batch       C[dim][dim], S[dim][dim];
-    const Batch det = cofactor (F, C);
-    min_det         = det < min_det ? det : min_det;
-    const Batch jxw = load (&data.jxw[qp * W]);
+    const Batch det_plane = cofactor (F, C);
+    const Batch det       = Axi ? det_plane * F_hoop : det_plane;
+    min_det               = det < min_det ? det : min_det;
+    if (output.det != nullptr)
+      store (output.det + qp * W, det);
+    const Batch jxw_ref = load (&data.jxw[qp * W]);
+    const Batch jxw     = Axi ? jxw_ref * F_hoop : jxw_ref;
 
     if (plastic)
     {
@@ -239,7 +278,7 @@ batch_forces (const ElementData  &data,
         double sv[ns][W], jv[W];
         for (int i = 0; i < ns; ++i)
           store (sv[i], s[i]);
-        store (jv, jxw * det);
+        store (jv, jxw_ref * det);
         const double *mu2 = &data.two_mu[std::size_t (b) * W];
         for (unsigned int l = 0; l < data.n_lanes[b]; ++l)
         {
@@ -298,26 +337,34 @@ batch_forces (const ElementData  &data,
         for (int c = 0; c < dim; ++c)
           fe[c][a] -= T[c][k] * gk;
       }
+    if (Axi)
+    {
+      const double *N = data.shape_values.data () + q * nn;
+      const Batch   hoop_force =
+          jxw_ref * s[2] * det_plane * load (&data.inverse_radius[qp * W]);
+      for (int a = 0; a < nn; ++a)
+        fe[dim - 1][a] -= hoop_force * N[a];
+    }
   };
 
   if (!average)
     // One pass (the common, fastest path).
     for (int q = 0; q < nq; ++q)
     {
-      Batch F[dim][dim], L[dim][dim];
-      kinematics (q, F, L);
-      stress_and_forces (q, F, L, Batch{}, Batch{});
+      Batch F[dim][dim], L[dim][dim], F_hoop, L_hoop;
+      kinematics (q, F, L, F_hoop, L_hoop);
+      stress_and_forces (q, F, L, F_hoop, L_hoop, Batch{}, Batch{});
     }
   else
   {
     // Two passes: the cell average of tr L over the midpoint volume
     // first (mean dilatation), then the stresses.
-    Batch F[nq][dim][dim], L[nq][dim][dim];
+    Batch F[nq][dim][dim], L[nq][dim][dim], F_hoop[nq], L_hoop[nq];
     Batch volume = Batch{}, dilatation = Batch{};
     for (int q = 0; q < nq; ++q)
     {
-      const Batch det_h = kinematics (q, F[q], L[q]);
-      Batch       trace = Batch{};
+      const Batch det_h = kinematics (q, F[q], L[q], F_hoop[q], L_hoop[q]);
+      Batch       trace = Axi ? L_hoop[q] : Batch{};
       for (int c = 0; c < dim; ++c)
         trace += L[q][c][c];
       const Batch w = load (&data.jxw[(std::size_t (b) * nq + q) * W]) * det_h;
@@ -330,7 +377,8 @@ batch_forces (const ElementData  &data,
     const Batch bulk_dt = (lambda + two_mu * (1.0 / 3.0)) * dt *
                           load (&data.mean_dilatation[std::size_t (b) * W]);
     for (int q = 0; q < nq; ++q)
-      stress_and_forces (q, F[q], L[q], bulk_dt, mean_trace);
+      stress_and_forces (
+          q, F[q], L[q], F_hoop[q], L_hoop[q], bulk_dt, mean_trace);
   }
 
   const unsigned int n_lanes = data.n_lanes[b];
@@ -345,7 +393,7 @@ batch_forces (const ElementData  &data,
     }
 }
 
-template <int dim, int nn, int nq>
+template <int dim, int nn, int nq, bool Axi>
 double
 add_internal_forces_impl (const ElementData  &data,
                           const double       *u,
@@ -353,7 +401,8 @@ add_internal_forces_impl (const ElementData  &data,
                           const double        dt_scalar,
                           double             *stress,
                           const PlasticState &plastic_state,
-                          double             *force)
+                          double             *force,
+                          const PointOutput  &output)
 {
   const Batch dt      = splat (dt_scalar);
   const Batch half_dt = splat (0.5 * dt_scalar);
@@ -365,20 +414,56 @@ add_internal_forces_impl (const ElementData  &data,
     switch (variant)
     {
     case 0:
-      batch_forces<dim, nn, nq, false, false> (
-          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
+      batch_forces<dim, nn, nq, false, false, Axi> (data,
+                                                    b,
+                                                    u,
+                                                    v,
+                                                    dt,
+                                                    half_dt,
+                                                    stress,
+                                                    plastic_state,
+                                                    force,
+                                                    output,
+                                                    min_det);
       break;
     case 1:
-      batch_forces<dim, nn, nq, false, true> (
-          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
+      batch_forces<dim, nn, nq, false, true, Axi> (data,
+                                                   b,
+                                                   u,
+                                                   v,
+                                                   dt,
+                                                   half_dt,
+                                                   stress,
+                                                   plastic_state,
+                                                   force,
+                                                   output,
+                                                   min_det);
       break;
     case 2:
-      batch_forces<dim, nn, nq, true, false> (
-          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
+      batch_forces<dim, nn, nq, true, false, Axi> (data,
+                                                   b,
+                                                   u,
+                                                   v,
+                                                   dt,
+                                                   half_dt,
+                                                   stress,
+                                                   plastic_state,
+                                                   force,
+                                                   output,
+                                                   min_det);
       break;
     default:
-      batch_forces<dim, nn, nq, true, true> (
-          data, b, u, v, dt, half_dt, stress, plastic_state, force, min_det);
+      batch_forces<dim, nn, nq, true, true, Axi> (data,
+                                                  b,
+                                                  u,
+                                                  v,
+                                                  dt,
+                                                  half_dt,
+                                                  stress,
+                                                  plastic_state,
+                                                  force,
+                                                  output,
+                                                  min_det);
     }
   }
 
@@ -396,26 +481,35 @@ add_internal_forces (const ElementData  &data,
                      const double        dt,
                      double             *stress,
                      const PlasticState &plastic_state,
-                     double             *force)
+                     double             *force,
+                     const PointOutput  &output)
 {
-  const unsigned int key = 10 * data.dim + data.degree;
+  const unsigned int key =
+      100 * data.axisymmetric + 10 * data.dim + data.degree;
   switch (key)
   {
   case 21:
-    return add_internal_forces_impl<2, 4, 4> (
-        data, u, v, dt, stress, plastic_state, force);
+    return add_internal_forces_impl<2, 4, 4, false> (
+        data, u, v, dt, stress, plastic_state, force, output);
   case 22:
-    return add_internal_forces_impl<2, 9, 9> (
-        data, u, v, dt, stress, plastic_state, force);
+    return add_internal_forces_impl<2, 9, 9, false> (
+        data, u, v, dt, stress, plastic_state, force, output);
+  case 121:
+    return add_internal_forces_impl<2, 4, 4, true> (
+        data, u, v, dt, stress, plastic_state, force, output);
+  case 122:
+    return add_internal_forces_impl<2, 9, 9, true> (
+        data, u, v, dt, stress, plastic_state, force, output);
   case 31:
-    return add_internal_forces_impl<3, 8, 8> (
-        data, u, v, dt, stress, plastic_state, force);
+    return add_internal_forces_impl<3, 8, 8, false> (
+        data, u, v, dt, stress, plastic_state, force, output);
   case 32:
-    return add_internal_forces_impl<3, 27, 27> (
-        data, u, v, dt, stress, plastic_state, force);
+    return add_internal_forces_impl<3, 27, 27, false> (
+        data, u, v, dt, stress, plastic_state, force, output);
   default:
     throw std::invalid_argument (
-        "add_internal_forces: dimension 2 or 3 and degree 1 or 2 expected");
+        "add_internal_forces: dimension 2 (plane strain or axisymmetric) or "
+        "3 (not axisymmetric) and degree 1 or 2 expected");
   }
 }
 } // namespace kernel

@@ -21,6 +21,8 @@ struct ContactParameters
   /// Contact between the particles' surfaces (walls are separate).
   bool   particle_contact = true;
   double dynamic_friction = 0.;
+  /// Time constant of the contact-force filter [s]; < 0: automatic.
+  double force_filter_time = -1;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);

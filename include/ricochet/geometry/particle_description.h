@@ -37,6 +37,8 @@ template <int dim> struct ParticleDescription
   unsigned int           local_refinement_levels = 0;
   dealii::Tensor<1, dim> local_refinement_direction;
   double                 local_refinement_radius = 0.3;
+  /// Radius of local level k: local_refinement_radius * grading^k.
+  double local_refinement_grading = 1;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);

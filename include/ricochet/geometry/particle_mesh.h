@@ -16,12 +16,17 @@ namespace ricochet
  * interiors a shared TransfiniteInterpolationManifold, so that refinement
  * follows the curved surface. Cells near each particle's expected contact
  * point are refined further as the description asks.
+ *
+ * Axisymmetric (2D only): each body is its meridian half y >= 0 about the x
+ * axis, a half disk for a ball (a sphere), the rectangle [x +- h_x] x
+ * [0, h_y] for a box (a cylinder); a mesh file must lie in y >= 0.
  */
 template <int dim>
 void
 create_particle_triangulation (
     const std::vector<ParticleDescription<dim>>       &particles,
-    dealii::parallel::distributed::Triangulation<dim> &triangulation);
+    dealii::parallel::distributed::Triangulation<dim> &triangulation,
+    bool                                               axisymmetric = false);
 
 /**
  * Fails with ExcInputError when two particles overlap at t = 0. Two balls

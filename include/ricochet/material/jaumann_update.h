@@ -10,7 +10,7 @@
  * run exactly the same code.
  *
  * Stress storage (symmetric): 3D [xx, yy, zz, xy, yz, xz]; 2D plane strain
- * [xx, yy, zz, xy].
+ * [xx, yy, zz, xy]; 2D axisymmetric about x [xx, rr, hoop, xr].
  */
 
 namespace ricochet
@@ -118,6 +118,28 @@ elastic_increment (Number (&s)[4],
 }
 
 /**
+ * Axisymmetric hypoelastic increment: the in-plane (axial x, radial y)
+ * rates L plus the hoop rate L_hoop = v_r / r, which is a principal
+ * direction; s[2] is the hoop stress.
+ */
+template <typename Number>
+inline void
+elastic_increment (Number (&s)[4],
+                   const Number (&L)[2][2],
+                   const Number L_hoop,
+                   const Number dt,
+                   const Number lambda,
+                   const Number two_mu)
+{
+  const Number vol = lambda * dt * (L[0][0] + L[1][1] + L_hoop);
+  const Number g   = two_mu * dt;
+  s[0] += vol + g * L[0][0];
+  s[1] += vol + g * L[1][1];
+  s[2] += vol + g * L_hoop;
+  s[3] += 0.5 * g * (L[0][1] + L[1][0]);
+}
+
+/**
  * One objective elastic update over a step dt with the midpoint velocity
  * gradient L: half the increment, the Hughes–Winget rotation, the other
  * half, i.e. sigma_{n+1} = R (sigma_n + dsigma/2) R^T + dsigma/2. Rotating
@@ -138,6 +160,23 @@ update_elastic (Number (&s)[n_stress_components<dim>],
   elastic_increment (s, L, half_dt, lambda, two_mu);
   rotate (s, L, dt);
   elastic_increment (s, L, half_dt, lambda, two_mu);
+}
+
+/// The same for an axisymmetric body: the spin is in the (x, r) plane, so
+/// the hoop stress is not rotated (Hughes–Winget as above).
+template <typename Number>
+inline void
+update_elastic_axisymmetric (Number (&s)[4],
+                             const Number (&L)[2][2],
+                             const Number L_hoop,
+                             const Number dt,
+                             const Number lambda,
+                             const Number two_mu)
+{
+  const Number half_dt = 0.5 * dt;
+  elastic_increment (s, L, L_hoop, half_dt, lambda, two_mu);
+  rotate (s, L, dt);
+  elastic_increment (s, L, L_hoop, half_dt, lambda, two_mu);
 }
 } // namespace jaumann
 } // namespace ricochet

@@ -14,6 +14,13 @@ namespace ricochet
  * first to the last step with a non-zero force (brief separations while a
  * coarse surface settles count as contact; a scene with several separate
  * collisions of the same pair reports their envelope).
+ *
+ * The penalty force of a finite-element contact rings: surface nodes
+ * vibrate on their penalty springs (period of order 100 steps, amplitude up
+ * to +-50 % in 2D axisymmetric contact at 100 m/s), so the largest sampled
+ * force depends on the mesh. The filtered peak is the maximum of the normal
+ * force after two cascaded first-order low-pass filters of time constant
+ * tau (a smooth peak of duration T is lowered by about (2 tau / T)^2).
  */
 template <int dim> class ContactStatistics
 {
@@ -24,6 +31,10 @@ public:
     bool                   in_contact = false;
     double                 start = -1, end = -1;
     double                 peak_force = 0;
+    /// Peak of the low-pass filtered normal force.
+    double peak_filtered_force = 0;
+    /// States of the two filter stages.
+    double                 filter[2] = {0, 0};
     dealii::Tensor<1, dim> peak_direction;
     dealii::Tensor<1, dim> impulse;
     double                 max_area = 0;
@@ -35,8 +46,9 @@ public:
     }
   };
 
-  explicit ContactStatistics (
-      const std::vector<dealii::Tensor<1, dim>> &normals);
+  /// @param filter_time time constant tau of the force filter [s].
+  ContactStatistics (const std::vector<dealii::Tensor<1, dim>> &normals,
+                     double                                     filter_time);
 
   /// Forces of the step that ended at `time` (size dt).
   void
@@ -53,6 +65,7 @@ public:
 
 private:
   std::vector<Pair> all;
+  double            filter_time;
 };
 } // namespace ricochet
 

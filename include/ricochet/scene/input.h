@@ -42,6 +42,7 @@ parse_input_file (dealii::ParameterHandler &prm,
 struct SimulationParameters
 {
   unsigned int dimension             = 3;
+  bool         axisymmetric          = false; ///< 2D bodies of revolution
   double       end_time              = 1e-6;
   std::string  output_directory      = "output";
   unsigned int field_output_interval = 0;

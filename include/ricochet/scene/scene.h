@@ -40,6 +40,10 @@ public:
 private:
   std::vector<std::string>
   time_series_columns () const;
+  /// Fails unless every particle is a body of revolution about the x axis
+  /// moving along it (axisymmetric scenes).
+  void
+  check_axisymmetric_particles () const;
   std::vector<double>
   time_series_row (const std::vector<ParticleState<dim>> &states,
                    double                                 dt) const;

@@ -8,9 +8,11 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/lac/vector.h>
 
 #include <ricochet/contact/particle_contact.h>
 #include <ricochet/contact/wall_contact.h>
@@ -111,6 +113,9 @@ public:
     /// Steps between updates of the time step to the deformed mesh (0:
     /// never, the step of the undeformed mesh throughout).
     unsigned int time_step_update_interval = 10;
+    /// 2D only: bodies of revolution about the x axis, y = radius >= 0
+    /// (set from Simulation/Two-dimensional model, not a Solid entry).
+    bool axisymmetric = false;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -335,6 +340,12 @@ private:
   setup_kernel_data ();
   void
   setup_mass ();
+  /// Lumped mass of the cell the nodal (Gauss–Lobatto) values were reinit
+  /// on, per cell dof.
+  void
+  lumped_cell_mass (const dealii::FEValues<dim> &nodal_values,
+                    double                       density,
+                    dealii::Vector<double>      &cell_mass) const;
   void
   setup_node_tables ();
   void
@@ -387,6 +398,8 @@ private:
   /// [batch][lane]: plastic work of each cell.
   std::vector<double> plastic_work;
   std::vector<double> min_det_per_lane;
+  /// [batch][q][lane]: det F at the last step (current volumes).
+  std::vector<double> point_det;
 
   // Owned nodes: local index of each component, reference position, particle.
   std::vector<std::array<unsigned int, dim>> node_dofs;

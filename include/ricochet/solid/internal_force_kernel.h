@@ -28,7 +28,11 @@ struct ElementData
   unsigned int nodes_per_cell = 0; ///< (degree+1)^dim
   unsigned int n_q_points     = 0; ///< (degree+1)^dim Gauss points
   unsigned int n_batches      = 0;
-  unsigned int n_stress       = 0; ///< 4 (2D plane strain) or 6 (3D)
+  unsigned int n_stress       = 0; ///< 4 (2D) or 6 (3D)
+  /// 2D only: axisymmetric about the x axis (y = radius >= 0). The third
+  /// stress component is then the hoop stress, jxw carries the 2 pi r of
+  /// the ring, and the hoop strain u_y / y enters the kinematics.
+  bool axisymmetric = false;
 
   /// [batch][component][node][lane]: index into the local (owned + ghost)
   /// storage of the displacement, velocity and force vectors.
@@ -53,6 +57,10 @@ struct ElementData
   std::vector<unsigned char> batch_plastic, batch_mean_dilatation;
   /// [q][node][k]: reference shape-function gradients dN/dxi_k.
   std::vector<double> shape_gradients;
+  /// Axisymmetric only: [q][node] shape values and [batch][q][lane] the
+  /// inverse reference radius 1/Y of the quadrature point.
+  std::vector<double> shape_values;
+  std::vector<double> inverse_radius;
 
   std::size_t
   stress_size () const
@@ -82,6 +90,14 @@ struct PlasticState
   double *work = nullptr;
 };
 
+/// Written by the kernel where not null: det F at t_{n+1} of every
+/// quadrature point ([batch][q][lane]), for the strain energy on current
+/// volumes.
+struct PointOutput
+{
+  double *det = nullptr;
+};
+
 /**
  * For every cell: F = I + Grad u at t_{n+1}, L = dF/dt F^{-1} at the
  * midpoint t_{n+1/2}, Hughes–Winget update of the Cauchy stress at every
@@ -96,6 +112,7 @@ struct PlasticState
  * @param stress Cauchy stress at quadrature points, updated in place
  * @param plastic plastic strain, flow stress and work, updated
  * @param force  nodal forces, added to (not zeroed here)
+ * @param output det F per quadrature point, where asked for
  * @return the smallest det F over all quadrature points (inversion check)
  */
 double
@@ -105,7 +122,8 @@ add_internal_forces (const ElementData  &data,
                      double              dt,
                      double             *stress,
                      const PlasticState &plastic,
-                     double             *force);
+                     double             *force,
+                     const PointOutput  &output = PointOutput ());
 } // namespace kernel
 } // namespace ricochet
 
