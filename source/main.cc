@@ -1,5 +1,6 @@
 // ricochet: parameter-file driven collisions of deformable particles.
 #include <ricochet/base/parameter_reference.h>
+#include <ricochet/scene/gas_scene.h>
 #include <ricochet/scene/input.h>
 #include <ricochet/scene/scene.h>
 
@@ -86,7 +87,19 @@ main (int argc, char *argv[])
     ParameterHandler prm;
     ricochet::declare_parameters (prm, layout);
     ricochet::parse_input_file (prm, filename);
-    if (layout.dimension == 2)
+    if (layout.gas && layout.dimension == 2)
+    {
+      ricochet::GasScene<2> scene (comm, prm);
+      if (!check_only)
+        scene.run ();
+    }
+    else if (layout.gas)
+    {
+      ricochet::GasScene<3> scene (comm, prm);
+      if (!check_only)
+        scene.run ();
+    }
+    else if (layout.dimension == 2)
     {
       ricochet::Scene<2> scene (comm, prm, layout);
       if (!check_only)

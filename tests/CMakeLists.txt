@@ -232,3 +232,56 @@ add_test(NAME j2_extreme_impact_500
          COMMAND ${TEST_DIR}/check_extreme_impact.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm)
 set_tests_properties(j2_extreme_impact_500 PROPERTIES PROCESSORS 2)
+
+# Gas (issue 4): exact Riemann solutions (L1 error of the density at three
+# resolutions and the observed order), positivity in the near-vacuum "123"
+# problem, conservation in a closed box, 1 vs 2 ranks.
+add_test(NAME gas_sod_convergence
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm sod 100,200,400
+                 --max-error 1.6e-3 --min-order 0.7)
+add_test(NAME gas_123_positivity
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-123.prm 123 100,200,400
+                 --max-error 1.4e-3 --min-order 0.8)
+add_test(NAME gas_closed_box
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm)
+add_test(NAME gas_mpi_two_ranks
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm)
+set_tests_properties(gas_closed_box gas_mpi_two_ranks PROPERTIES PROCESSORS 2)
+function(ricochet_gas_error_test name edit regex)
+  add_test(NAME bad_input_${name}
+           COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE}
+                   ${PRM_DIR}/gas-sod.prm "${edit}" "${regex}")
+endfunction()
+ricochet_gas_error_test(gas_with_particles
+                        "s/set Number of particles = 0/set Number of particles = 1/"
+                        "Particles.*Number of particles.*1.*0 with Gas/Model")
+ricochet_gas_error_test(gas_cfl "s/set CFL number = 0.5/set CFL number = 1.5/"
+                        "Gas.*CFL number.*1.5.*in .0, 1.")
+ricochet_gas_error_test(gas_gamma "s/set Ratio of specific heats = 1.4/set Ratio of specific heats = 0.9/"
+                        "Gas.*Ratio of specific heats.*0.9.*> 1")
+ricochet_gas_error_test(gas_flux "s/set Flux = hllc/set Flux = roe/"
+                        "Gas.*roe.*Flux")
+
+# The other fluxes and first order on Sod (measured L1 at 400 cells: HLLE
+# 1.44e-3, Rusanov 1.84e-3, first-order HLLC 8.4e-3, orders 0.87/0.90/0.66).
+add_test(NAME gas_sod_hlle
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --flux hlle
+                 --max-error 1.6e-3 --min-order 0.7)
+add_test(NAME gas_sod_rusanov
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --flux rusanov
+                 --max-error 2.0e-3 --min-order 0.7)
+add_test(NAME gas_sod_first_order
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --order 1
+                 --max-error 9.3e-3 --min-order 0.5)
+# Smooth flow: second order in L1 (issue: >= 1.8; measured 2.29 with the
+# Venkatakrishnan limiter between 64^2 and 128^2 cells).
+add_test(NAME gas_vortex_order
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_vortex.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-isentropic-vortex.prm 32,64,128 --min-order 1.8)

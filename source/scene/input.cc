@@ -1,5 +1,6 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
+#include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/material/solid_material.h>
 #include <ricochet/scene/input.h>
@@ -30,7 +31,7 @@ declare_layout_entries (ParameterHandler &prm)
   prm.enter_subsection ("Particles");
   prm.declare_entry ("Number of particles",
                      "1",
-                     Patterns::Integer (1),
+                     Patterns::Integer (0),
                      "Number of particles; each is described in a "
                      "subsection 'Particle i', i = 0, 1, ...");
   prm.leave_subsection ();
@@ -40,6 +41,15 @@ declare_layout_entries (ParameterHandler &prm)
                      Patterns::List (Patterns::Anything (), 1),
                      "Comma-separated material names; each is described in "
                      "a subsection of that name.");
+  prm.leave_subsection ();
+  prm.enter_subsection ("Gas");
+  prm.declare_entry ("Model",
+                     "none",
+                     Patterns::Selection ("none|compressible finite volume"),
+                     "none: no gas. compressible finite volume: the Euler "
+                     "equations on the channel/box of this subsection (a "
+                     "gas-only study: Number of particles = 0; coupling with "
+                     "particles is the next issue).");
   prm.leave_subsection ();
   prm.enter_subsection ("Contact");
   prm.declare_entry ("Number of walls",
@@ -76,6 +86,22 @@ read_input_layout (const std::string &filename)
   prm.enter_subsection ("Contact");
   layout.n_walls = prm.get_integer ("Number of walls");
   prm.leave_subsection ();
+  prm.enter_subsection ("Gas");
+  layout.gas = prm.get ("Model") != "none";
+  prm.leave_subsection ();
+  AssertThrow (
+      !layout.gas || layout.n_particles == 0,
+      ExcBadParameter ("Particles",
+                       "Number of particles",
+                       std::to_string (layout.n_particles),
+                       "0 with Gas/Model = compressible finite volume "
+                       "(gas-particle coupling is not available yet)"));
+  AssertThrow (layout.gas || layout.n_particles > 0,
+               ExcBadParameter ("Particles",
+                                "Number of particles",
+                                "0",
+                                "at least 1 (0 only in a gas study, Gas/Model "
+                                "= compressible finite volume)"));
   for (unsigned int i = 0; i < layout.material_names.size (); ++i)
     for (unsigned int j = i + 1; j < layout.material_names.size (); ++j)
       AssertThrow (layout.material_names[i] != layout.material_names[j],
@@ -93,6 +119,7 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   SimulationParameters::declare_parameters (prm);
   // The solid module's entries do not depend on the dimension.
   ExplicitSolid<3>::Parameters::declare_parameters (prm);
+  CompressibleFV<3>::Parameters::declare_parameters (prm);
   prm.enter_subsection ("Particles");
   for (unsigned int p = 0; p < layout.n_particles; ++p)
   {

@@ -20,6 +20,8 @@ struct InputLayout
   unsigned int             n_particles = 1;
   std::vector<std::string> material_names{"steel"};
   unsigned int             n_walls = 0;
+  /// Gas/Model is not none (a gas-only study for now).
+  bool gas = false;
 };
 
 /// First pass: reads only the layout entries, ignores everything else.

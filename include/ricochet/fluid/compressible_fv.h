@@ -1,0 +1,132 @@
+#ifndef ricochet_fluid_compressible_fv_h
+#define ricochet_fluid_compressible_fv_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/partitioner.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/lac/la_parallel_vector.h>
+
+#include <ricochet/fluid/fv_kernel.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * Cell-centred finite volumes for the compressible Euler equations of an
+ * ideal gas on a distributed quad/hex mesh (issue 4, first part): HLLC /
+ * HLLE / Rusanov fluxes, MUSCL with limited least-squares gradients of the
+ * primitive variables, SSP Runge–Kutta 2 or 3, CFL-limited step,
+ * transmissive, slip-wall and supersonic-inflow boundaries, initial states
+ * from expressions. The hot loops run in fv_kernel.cc over flat arrays;
+ * deal.II provides the mesh, the partition and the ghost exchange (cells of
+ * the ghost layer, one vector entry per cell and component).
+ */
+template <int dim> class CompressibleFV
+{
+public:
+  struct Parameters
+  {
+    double          gamma        = 1.4;
+    double          gas_constant = 287.05;
+    euler::FluxType flux         = euler::FluxType::hllc;
+    unsigned int    order        = 2;
+    fv::Limiter     limiter      = fv::Limiter::barth_jespersen;
+    unsigned int    runge_kutta  = 3;
+    double          cfl          = 0.5;
+    /// Channel or box [lower, upper] with subdivisions per direction.
+    dealii::Point<dim>        lower, upper;
+    std::vector<unsigned int> subdivisions;
+    /// Initial primitive state: expressions in x, y (, z).
+    std::string density, velocity, pressure;
+    /// Per boundary (left, right, bottom, top, front, back).
+    std::vector<fv::Boundary> boundaries;
+    /// Inflow state (supersonic inflow boundaries).
+    double                 inflow_density = 1, inflow_pressure = 1;
+    dealii::Tensor<1, dim> inflow_velocity;
+
+    static void
+    declare_parameters (dealii::ParameterHandler &prm);
+    void
+    parse_parameters (dealii::ParameterHandler &prm);
+  };
+
+  CompressibleFV (MPI_Comm comm, const Parameters &parameters);
+
+  /// Mesh, geometry arrays, initial state.
+  void
+  setup ();
+
+  /// One Runge–Kutta step of the CFL-limited size, at most max_dt;
+  /// returns the step taken (collective). Throws ExcSolverFailure naming
+  /// the cell and time when a density or pressure becomes non-positive or
+  /// NaN.
+  double
+  advance (double max_dt);
+
+  double
+  time () const
+  {
+    return current_time;
+  }
+  unsigned long
+  n_steps () const
+  {
+    return step_count;
+  }
+  dealii::types::global_cell_index
+  n_cells () const
+  {
+    return triangulation.n_global_active_cells ();
+  }
+  /// Faces where the reconstruction fell back to first order (all ranks).
+  unsigned long
+  n_fallbacks () const;
+
+  /// Totals over the domain: mass, momentum (dim), total energy.
+  std::array<double, dim + 2>
+  conserved_totals () const;
+
+  /// All cells (centroid, rho, u, p) in a CSV on rank 0 (collective).
+  void
+  write_cells_csv (const std::string &filename) const;
+
+  /// VTU/PVTU of rho, u, p, T, Mach; returns the .pvtu name (collective).
+  std::string
+  write_fields (const std::string &directory, unsigned int index) const;
+
+private:
+  using Vector = dealii::LinearAlgebra::distributed::Vector<double>;
+  void
+  build_geometry ();
+  /// Primitive variables and (second order) limited gradients of the owned
+  /// cells, with the ghost layer updated, then the residual.
+  double
+  evaluate_residual ();
+  [[noreturn]] void
+  report_failure (int local_cell) const;
+
+  MPI_Comm                                          comm;
+  Parameters                                        parameters;
+  dealii::parallel::distributed::Triangulation<dim> triangulation;
+  fv::Mesh                                          mesh;
+  fv::Settings                                      settings;
+  /// Conserved state of the owned cells [cell][nc] and the Runge–Kutta
+  /// copy; residual [cell][nc].
+  std::vector<double> U, U0, residual;
+  /// Primitive variables [cell][nc] and gradients [cell][nc][dim] of the
+  /// owned and ghost cells: vectors on blocked cell partitioners.
+  Vector W, gradient;
+  /// Local index -> active cell (owned, then ghosts by global index).
+  std::vector<typename dealii::Triangulation<dim>::active_cell_iterator>
+                local_cells;
+  double        current_time   = 0;
+  unsigned long step_count     = 0;
+  unsigned long fallback_count = 0;
+};
+} // namespace ricochet
+
+#endif

@@ -1,0 +1,581 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/base/parameters.h>
+#include <ricochet/fluid/compressible_fv.h>
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace ricochet
+{
+using namespace dealii;
+
+namespace
+{
+const char *boundary_names[6] = {
+    "left", "right", "bottom", "top", "front", "back"};
+
+fv::Boundary
+boundary_from_name (const std::string &name)
+{
+  return name == "slip wall"           ? fv::Boundary::slip_wall
+         : name == "supersonic inflow" ? fv::Boundary::supersonic_inflow
+                                       : fv::Boundary::transmissive;
+}
+
+// Cell blocks of `block` values on the cells' partitioner: owned indices
+// [begin, end) * block, ghosts the blocks of the ghost cells.
+std::shared_ptr<const Utilities::MPI::Partitioner>
+blocked (const Utilities::MPI::Partitioner &cells,
+         const unsigned int                 block,
+         MPI_Comm                           comm)
+{
+  const auto range = cells.local_range ();
+  IndexSet   owned (cells.size () * block), ghosts (cells.size () * block);
+  owned.add_range (range.first * block, range.second * block);
+  for (const auto g : cells.ghost_indices ())
+    ghosts.add_range (g * block, (g + 1) * block);
+  return std::make_shared<Utilities::MPI::Partitioner> (owned, ghosts, comm);
+}
+} // namespace
+
+template <int dim>
+void
+CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Gas");
+  prm.declare_entry ("Ratio of specific heats",
+                     "1.4",
+                     Patterns::Double (),
+                     "gamma = c_p / c_v of the ideal gas, > 1.");
+  prm.declare_entry ("Specific gas constant",
+                     "287.05",
+                     Patterns::Double (),
+                     "R [J/(kg K)], > 0: T = p / (rho R).");
+  prm.declare_entry ("Flux",
+                     "hllc",
+                     Patterns::Selection ("hllc|hlle|rusanov"),
+                     "Approximate Riemann solver at the faces.");
+  prm.declare_entry ("Order",
+                     "2",
+                     Patterns::Integer (1, 2),
+                     "1: piecewise constant; 2: MUSCL with limited "
+                     "least-squares gradients of rho, u, p.");
+  prm.declare_entry (
+      "Limiter",
+      "barth-jespersen",
+      Patterns::Selection ("barth-jespersen|venkatakrishnan|minmod|none"),
+      "Gradient limiter of the second-order reconstruction.");
+  prm.declare_entry ("Runge-Kutta stages",
+                     "3",
+                     Patterns::Integer (2, 3),
+                     "SSP Runge–Kutta of 2 or 3 stages (Shu & Osher).");
+  prm.declare_entry ("CFL number",
+                     "0.5",
+                     Patterns::Double (),
+                     "dt = CFL * min_i V_i / sum_f |lambda_f| A_f, in (0, 1].");
+  prm.declare_entry ("Lower corner",
+                     "0, 0, 0",
+                     parameters::vector_pattern (),
+                     "Lower corner of the channel (2D) or box (3D) [m].");
+  prm.declare_entry ("Upper corner",
+                     "1, 0.1, 0.1",
+                     parameters::vector_pattern (),
+                     "Upper corner [m].");
+  prm.declare_entry ("Subdivisions",
+                     "100, 1, 1",
+                     Patterns::List (Patterns::Integer (1), 2, 3),
+                     "Cells per direction.");
+  prm.declare_entry ("Initial density",
+                     "1.2",
+                     Patterns::Anything (),
+                     "rho(x, y, z) [kg/m^3]: a muparser expression, e.g. "
+                     "'x < 0.5 ? 1 : 0.125'.");
+  prm.declare_entry ("Initial velocity",
+                     "0; 0; 0",
+                     Patterns::Anything (),
+                     "u(x, y, z) [m/s]: dim expressions separated by ';'.");
+  prm.declare_entry (
+      "Initial pressure", "101325", Patterns::Anything (), "p(x, y, z) [Pa].");
+  for (const auto name : boundary_names)
+    prm.declare_entry (
+        std::string ("Boundary ") + name,
+        "transmissive",
+        Patterns::Selection ("transmissive|slip wall|supersonic inflow"),
+        "Condition on this side of the channel/box (left/right: "
+        "x min/max, bottom/top: y, front/back: z).");
+  prm.declare_entry ("Inflow density", "1.2", Patterns::Double (), "[kg/m^3]");
+  prm.declare_entry (
+      "Inflow velocity", "0, 0, 0", parameters::vector_pattern (), "[m/s]");
+  prm.declare_entry ("Inflow pressure", "101325", Patterns::Double (), "[Pa]");
+  prm.leave_subsection ();
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
+{
+  const std::string where = "Gas";
+  prm.enter_subsection ("Gas");
+  gamma = prm.get_double ("Ratio of specific heats");
+  parameters::require (gamma > 1,
+                       where,
+                       "Ratio of specific heats",
+                       prm.get ("Ratio of specific heats"),
+                       "a number > 1");
+  gas_constant = parameters::get_positive (prm, where, "Specific gas constant");
+  const std::string f = prm.get ("Flux");
+  flux                = f == "hlle"      ? euler::FluxType::hlle
+                        : f == "rusanov" ? euler::FluxType::rusanov
+                                         : euler::FluxType::hllc;
+  order               = prm.get_integer ("Order");
+  const std::string l = prm.get ("Limiter");
+  limiter             = l == "venkatakrishnan" ? fv::Limiter::venkatakrishnan
+                        : l == "minmod"        ? fv::Limiter::minmod
+                        : l == "none"          ? fv::Limiter::none
+                                               : fv::Limiter::barth_jespersen;
+  runge_kutta         = prm.get_integer ("Runge-Kutta stages");
+  cfl                 = prm.get_double ("CFL number");
+  parameters::require (cfl > 0 && cfl <= 1,
+                       where,
+                       "CFL number",
+                       prm.get ("CFL number"),
+                       "a number in (0, 1]");
+  lower = Point<dim> (parameters::get_vector<dim> (prm, where, "Lower corner"));
+  upper = Point<dim> (parameters::get_vector<dim> (prm, where, "Upper corner"));
+  for (unsigned int d = 0; d < dim; ++d)
+    parameters::require (upper[d] > lower[d],
+                         where,
+                         "Upper corner",
+                         prm.get ("Upper corner"),
+                         "each coordinate above the lower corner's");
+  subdivisions.clear ();
+  for (const auto &s : Utilities::split_string_list (prm.get ("Subdivisions")))
+    subdivisions.push_back (std::stoi (s));
+  parameters::require (subdivisions.size () >= dim,
+                       where,
+                       "Subdivisions",
+                       prm.get ("Subdivisions"),
+                       "one number per direction");
+  subdivisions.resize (dim);
+  density  = prm.get ("Initial density");
+  velocity = prm.get ("Initial velocity");
+  pressure = prm.get ("Initial pressure");
+  boundaries.clear ();
+  for (unsigned int b = 0; b < 2 * dim; ++b)
+    boundaries.push_back (boundary_from_name (
+        prm.get (std::string ("Boundary ") + boundary_names[b])));
+  inflow_density  = parameters::get_positive (prm, where, "Inflow density");
+  inflow_pressure = parameters::get_positive (prm, where, "Inflow pressure");
+  inflow_velocity = parameters::get_vector<dim> (prm, where, "Inflow velocity");
+  prm.leave_subsection ();
+}
+
+template <int dim>
+CompressibleFV<dim>::CompressibleFV (MPI_Comm          comm,
+                                     const Parameters &parameters)
+    : comm (comm), parameters (parameters), triangulation (comm)
+{
+  settings.flux         = parameters.flux;
+  settings.second_order = parameters.order == 2;
+  settings.limiter      = parameters.limiter;
+  settings.gamma        = parameters.gamma;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::setup ()
+{
+  GridGenerator::subdivided_hyper_rectangle (triangulation,
+                                             parameters.subdivisions,
+                                             parameters.lower,
+                                             parameters.upper,
+                                             true);
+  build_geometry ();
+
+  // Initial state from the expressions.
+  constexpr unsigned int        nc        = dim + 2;
+  const std::string             variables = dim == 2 ? "x,y" : "x,y,z";
+  std::map<std::string, double> constants{{"pi", numbers::PI}};
+  FunctionParser<dim>           density (1), velocity (dim), pressure (1);
+  auto                          parse = [&] (FunctionParser<dim> &function,
+                    const std::string   &expression,
+                    const std::string   &entry)
+  {
+    try
+    {
+      function.initialize (variables, expression, constants);
+    }
+    catch (...)
+    {
+      AssertThrow (false,
+                   ExcBadParameter ("Gas",
+                                    entry,
+                                    expression,
+                                    "an expression in " + variables +
+                                        " (muparser syntax; vector "
+                                        "components separated by ';')"));
+    }
+  };
+  parse (density, parameters.density, "Initial density");
+  parse (velocity, parameters.velocity, "Initial velocity");
+  parse (pressure, parameters.pressure, "Initial pressure");
+  U.assign (std::size_t (mesh.n_owned) * nc, 0.);
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    Point<dim> x;
+    for (unsigned int d = 0; d < dim; ++d)
+      x[d] = mesh.centroid[i * dim + d];
+    euler::Primitive<dim> w;
+    w.rho = density.value (x);
+    for (unsigned int d = 0; d < dim; ++d)
+      w.u[d] = velocity.value (x, d);
+    w.p = pressure.value (x);
+    if (!(w.rho > 0 && w.p > 0))
+    {
+      std::ostringstream where;
+      where << "at x = (" << x << "): rho = " << w.rho << ", p = " << w.p;
+      AssertThrow (false,
+                   ExcInputError ("the initial state (subsection Gas) must "
+                                  "have positive density and pressure; " +
+                                  where.str ()));
+    }
+    euler::conserved<dim> (w, parameters.gamma, &U[i * nc]);
+  }
+  U0           = U;
+  residual     = U;
+  current_time = 0;
+  step_count   = 0;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::build_geometry ()
+{
+  constexpr unsigned int nc = dim + 2;
+  const auto             cells =
+      triangulation.global_active_cell_index_partitioner ().lock ();
+  W.reinit (blocked (*cells, nc, comm));
+  gradient.reinit (blocked (*cells, nc * dim, comm));
+
+  mesh         = fv::Mesh ();
+  mesh.dim     = dim;
+  mesh.n_owned = cells->locally_owned_size ();
+  mesh.n_local = mesh.n_owned + cells->n_ghost_indices ();
+  local_cells.assign (mesh.n_local,
+                      typename Triangulation<dim>::active_cell_iterator ());
+  auto local = [&] (const typename Triangulation<dim>::active_cell_iterator &c)
+  { return cells->global_to_local (c->global_active_cell_index ()); };
+  for (const auto &cell : triangulation.active_cell_iterators ())
+    if (cell->is_locally_owned () || cell->is_ghost ())
+      local_cells[local (cell)] = cell;
+
+  mesh.volume.assign (mesh.n_owned, 0.);
+  mesh.centroid.assign (std::size_t (mesh.n_local) * dim, 0.);
+  for (unsigned int i = 0; i < mesh.n_local; ++i)
+  {
+    const auto c = local_cells[i];
+    if (i < mesh.n_owned)
+      mesh.volume[i] = c->measure ();
+    const Point<dim> x = c->center ();
+    for (unsigned int d = 0; d < dim; ++d)
+      mesh.centroid[i * dim + d] = x[d];
+  }
+
+  // Faces: each interior face once per rank that owns one of its cells,
+  // oriented from the smaller global cell index, so that every rank
+  // computes bit-identical fluxes.
+  mesh.neighbour_start.assign (1, 0);
+  std::vector<std::vector<unsigned int>> neighbours (mesh.n_owned);
+  std::vector<Tensor<2, dim>>            normal_matrix (mesh.n_owned);
+  auto face_geometry = [] (const auto &face, Tensor<1, dim> &area_normal)
+  {
+    // Area-weighted normal of a straight edge (2D) or of the bilinear quad
+    // through its diagonals (3D); orientation fixed by the caller.
+    if constexpr (dim == 2)
+    {
+      const Tensor<1, dim> t = face->vertex (1) - face->vertex (0);
+      area_normal[0]         = t[1];
+      area_normal[1]         = -t[0];
+    }
+    else
+    {
+      const Tensor<1, 3> a = face->vertex (3) - face->vertex (0);
+      const Tensor<1, 3> b = face->vertex (2) - face->vertex (1);
+      area_normal          = 0.5 * cross_product_3d (a, b);
+    }
+  };
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    const auto cell = local_cells[i];
+    for (const auto f : cell->face_indices ())
+    {
+      const auto     face = cell->face (f);
+      Tensor<1, dim> an;
+      face_geometry (face, an);
+      const Point<dim> xf = face->center ();
+      if ((xf - cell->center ()) * an < 0)
+        an = -an;
+      const double         area = an.norm ();
+      const Tensor<1, dim> n    = an / area;
+      if (face->at_boundary ())
+      {
+        mesh.boundary_cell.push_back (i);
+        for (unsigned int d = 0; d < dim; ++d)
+        {
+          mesh.boundary_normal.push_back (n[d]);
+          mesh.boundary_face_centroid.push_back (xf[d]);
+        }
+        mesh.boundary_area.push_back (area);
+        const auto type = parameters.boundaries[face->boundary_id ()];
+        mesh.boundary_type.push_back (type);
+        mesh.boundary_state_index.push_back (0);
+        // The face centroid as a neighbour with the cell's own value.
+        normal_matrix[i] +=
+            outer_product (xf - cell->center (), xf - cell->center ());
+        continue;
+      }
+      AssertThrow (!cell->neighbor (f)->has_children (),
+                   ExcNotImplemented ("hanging faces in the gas mesh"));
+      const auto         other = cell->neighbor (f);
+      const unsigned int j     = local (other);
+      neighbours[i].push_back (j);
+      normal_matrix[i] += outer_product (other->center () - cell->center (),
+                                         other->center () - cell->center ());
+      const bool i_left = cell->global_active_cell_index () <
+                          other->global_active_cell_index ();
+      // Each face once per rank: from its left cell, or from the right one
+      // when the left is a ghost.
+      if (!i_left && j < mesh.n_owned)
+        continue;
+      mesh.left.push_back (i_left ? i : j);
+      mesh.right.push_back (i_left ? j : i);
+      mesh.left_owned.push_back (i_left ? 1 : (j < mesh.n_owned));
+      mesh.right_owned.push_back (i_left ? (j < mesh.n_owned) : 1);
+      // Geometry from the left cell's side on every rank.
+      const Tensor<1, dim> oriented = i_left ? n : -n;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        mesh.normal.push_back (oriented[d]);
+        mesh.face_centroid.push_back (xf[d]);
+      }
+      mesh.area.push_back (area);
+    }
+  }
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    for (const auto j : neighbours[i])
+      mesh.neighbour.push_back (j);
+    mesh.neighbour_start.push_back (mesh.neighbour.size ());
+    const Tensor<2, dim> inverse = invert (normal_matrix[i]);
+    for (unsigned int d = 0; d < dim; ++d)
+      for (unsigned int e = 0; e < dim; ++e)
+        mesh.lsq_inverse.push_back (inverse[d][e]);
+  }
+  mesh.boundary_states.resize (dim + 2);
+  mesh.boundary_states[0] = parameters.inflow_density;
+  for (unsigned int d = 0; d < dim; ++d)
+    mesh.boundary_states[1 + d] = parameters.inflow_velocity[d];
+  mesh.boundary_states[dim + 1] = parameters.inflow_pressure;
+  mesh.rate.assign (mesh.n_owned, 0.);
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::evaluate_residual ()
+{
+  constexpr unsigned int nc = dim + 2;
+  double                *w  = W.begin ();
+  fv::compute_primitive (mesh, settings, U.data (), w);
+  // A cell that lost positivity stops the run (the reconstruction keeps
+  // face states positive; the update itself may not).
+  int bad = -1;
+  for (unsigned int i = 0; i < mesh.n_owned && bad < 0; ++i)
+    if (!(w[i * nc] > 0 && w[i * nc + nc - 1] > 0))
+      bad = i;
+  if (Utilities::MPI::max (bad >= 0 ? 1 : 0, comm) > 0)
+    report_failure (bad);
+  W.update_ghost_values ();
+  if (settings.second_order)
+  {
+    fv::compute_gradients (mesh, settings, w, gradient.begin ());
+    gradient.update_ghost_values ();
+  }
+  unsigned long fallbacks = 0;
+  const double  rate      = fv::compute_residual (
+      mesh, settings, w, gradient.begin (), residual.data (), fallbacks);
+  fallback_count += fallbacks;
+  return rate;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::report_failure (const int local_cell) const
+{
+  constexpr unsigned int nc = dim + 2;
+  std::ostringstream     where;
+  if (local_cell >= 0)
+    where << "cell at (" << local_cells[local_cell]->center ()
+          << ") has rho = " << W.local_element (local_cell * nc)
+          << ", p = " << W.local_element (local_cell * nc + nc - 1);
+  const auto         all = Utilities::MPI::all_gather (comm, where.str ());
+  std::ostringstream message;
+  message << "the gas solution lost positivity at step " << step_count
+          << ", t = " << current_time << " s: ";
+  for (const auto &w : all)
+    if (!w.empty ())
+    {
+      message << w;
+      break;
+    }
+  message << ". Lower 'CFL number' or use 'Flux = hlle' (subsection Gas).";
+  AssertThrow (false, ExcSolverFailure (message.str ()));
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::advance (const double max_dt)
+{
+  // SSP Runge–Kutta in Shu–Osher form (Shu & Osher 1988): U^(k) = a_k U^n +
+  // (1 - a_k)(U^(k-1) + dt L(U^(k-1))). The first stage's residual also
+  // gives the CFL step, so no residual is evaluated twice.
+  static constexpr double rk2[] = {0., 0.5}, rk3[] = {0., 0.75, 1. / 3.};
+  const double           *a      = parameters.runge_kutta == 2 ? rk2 : rk3;
+  const unsigned int      stages = parameters.runge_kutta;
+  constexpr unsigned int  nc     = dim + 2;
+  std::copy (U.begin (), U.end (), U0.begin ());
+  double dt = 0;
+  for (unsigned int stage = 0; stage < stages; ++stage)
+  {
+    const double rate = evaluate_residual ();
+    if (stage == 0)
+      dt = std::min (max_dt, parameters.cfl / Utilities::MPI::max (rate, comm));
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    {
+      const double factor = dt / mesh.volume[i];
+      for (unsigned int c = 0; c < nc; ++c)
+      {
+        const std::size_t k = std::size_t (i) * nc + c;
+        U[k] =
+            a[stage] * U0[k] + (1 - a[stage]) * (U[k] + factor * residual[k]);
+      }
+    }
+  }
+  current_time += dt;
+  ++step_count;
+  return dt;
+}
+
+template <int dim>
+unsigned long
+CompressibleFV<dim>::n_fallbacks () const
+{
+  return Utilities::MPI::sum (fallback_count, comm);
+}
+
+template <int dim>
+std::array<double, dim + 2>
+CompressibleFV<dim>::conserved_totals () const
+{
+  constexpr unsigned int nc = dim + 2;
+  std::array<double, nc> totals{};
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    for (unsigned int c = 0; c < nc; ++c)
+      totals[c] += mesh.volume[i] * U[std::size_t (i) * nc + c];
+  std::array<double, nc> result;
+  Utilities::MPI::sum (ArrayView<const double> (totals.data (), nc),
+                       comm,
+                       ArrayView<double> (result.data (), nc));
+  return result;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::write_cells_csv (const std::string &filename) const
+{
+  constexpr unsigned int nc = dim + 2;
+  std::vector<double>    local;
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      local.push_back (mesh.centroid[i * dim + d]);
+    const auto w =
+        euler::primitive<dim> (&U[std::size_t (i) * nc], parameters.gamma);
+    local.push_back (w.rho);
+    for (unsigned int d = 0; d < dim; ++d)
+      local.push_back (w.u[d]);
+    local.push_back (w.p);
+  }
+  const auto all = Utilities::MPI::gather (comm, local, 0);
+  if (Utilities::MPI::this_mpi_process (comm) != 0)
+    return;
+  std::ofstream out (filename);
+  AssertThrow (out.good (), ExcInputError ("cannot write <" + filename + ">"));
+  const char *axes[3] = {"x", "y", "z"};
+  for (unsigned int d = 0; d < dim; ++d)
+    out << axes[d] << ",";
+  out << "rho";
+  for (unsigned int d = 0; d < dim; ++d)
+    out << ",u" << axes[d];
+  out << ",p\n" << std::setprecision (15);
+  const unsigned int row = dim + nc;
+  for (const auto &part : all)
+    for (std::size_t k = 0; k + row <= part.size (); k += row)
+      for (unsigned int c = 0; c < row; ++c)
+        out << part[k + c] << (c + 1 < row ? "," : "\n");
+}
+
+template <int dim>
+std::string
+CompressibleFV<dim>::write_fields (const std::string &directory,
+                                   const unsigned int index) const
+{
+  constexpr unsigned int              nc = dim + 2;
+  const unsigned int                  n  = triangulation.n_active_cells ();
+  std::vector<dealii::Vector<double>> fields (dim + 4,
+                                              dealii::Vector<double> (n));
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    const auto w =
+        euler::primitive<dim> (&U[std::size_t (i) * nc], parameters.gamma);
+    const unsigned int c      = local_cells[i]->active_cell_index ();
+    double             speed2 = 0;
+    fields[0][c]              = w.rho;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      fields[1 + d][c] = w.u[d];
+      speed2 += w.u[d] * w.u[d];
+    }
+    fields[dim + 1][c] = w.p;
+    fields[dim + 2][c] = w.p / (w.rho * parameters.gas_constant);
+    fields[dim + 3][c] =
+        std::sqrt (speed2) / std::sqrt (parameters.gamma * w.p / w.rho);
+  }
+  DataOut<dim> data_out;
+  data_out.attach_triangulation (triangulation);
+  const char *names[] = {"density", "velocity_x", "velocity_y", "velocity_z"};
+  data_out.add_data_vector (fields[0], names[0], DataOut<dim>::type_cell_data);
+  for (unsigned int d = 0; d < dim; ++d)
+    data_out.add_data_vector (
+        fields[1 + d], names[1 + d], DataOut<dim>::type_cell_data);
+  data_out.add_data_vector (
+      fields[dim + 1], "pressure", DataOut<dim>::type_cell_data);
+  data_out.add_data_vector (
+      fields[dim + 2], "temperature", DataOut<dim>::type_cell_data);
+  data_out.add_data_vector (
+      fields[dim + 3], "mach_number", DataOut<dim>::type_cell_data);
+  data_out.build_patches ();
+  return data_out.write_vtu_with_pvtu_record (
+      directory + "/", "gas", index, comm, 4);
+}
+
+template class CompressibleFV<2>;
+template class CompressibleFV<3>;
+} // namespace ricochet

@@ -1,0 +1,139 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/base/progress.h>
+#include <ricochet/postprocess/output_writers.h>
+#include <ricochet/scene/gas_scene.h>
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace ricochet
+{
+using namespace dealii;
+
+template <int dim>
+GasScene<dim>::GasScene (MPI_Comm comm, ParameterHandler &prm)
+    : comm (comm),
+      pcout (std::cout, Utilities::MPI::this_mpi_process (comm) == 0)
+{
+  simulation.parse_parameters (prm);
+  gas_parameters.parse_parameters (prm);
+}
+
+template <int dim>
+void
+GasScene<dim>::run ()
+{
+  const auto wall_start = std::chrono::steady_clock::now ();
+  const bool root       = Utilities::MPI::this_mpi_process (comm) == 0;
+  if (root)
+    std::filesystem::create_directories (simulation.output_directory);
+  MPI_Barrier (comm);
+  gas = std::make_unique<CompressibleFV<dim>> (comm, gas_parameters);
+  gas->setup ();
+  pcout << "Ricochet gas: " << dim << "D, " << gas->n_cells () << " cells, "
+        << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s), order "
+        << gas_parameters.order << ", " << gas_parameters.runge_kutta
+        << "-stage SSP Runge-Kutta, CFL " << gas_parameters.cfl << std::endl;
+
+  const char              *axes[3] = {"x", "y", "z"};
+  std::vector<std::string> columns{"step", "time", "dt", "mass"};
+  for (unsigned int d = 0; d < dim; ++d)
+    columns.push_back (std::string ("momentum_") + axes[d]);
+  columns.push_back ("energy");
+  columns.push_back ("fallback_faces");
+  TimeSeriesWriter series (
+      simulation.output_directory + "/timeseries.csv", columns, root);
+  const auto initial         = gas->conserved_totals ();
+  double     max_mass_change = 0, max_energy_change = 0;
+  auto       write_row = [&] (const double dt)
+  {
+    const auto          totals = gas->conserved_totals ();
+    std::vector<double> row{double (gas->n_steps ()), gas->time (), dt};
+    for (const auto t : totals)
+      row.push_back (t);
+    row.push_back (double (gas->n_fallbacks ()));
+    series.write_row (row);
+    max_mass_change   = std::max (max_mass_change,
+                                std::abs (totals[0] - initial[0]) / initial[0]);
+    max_energy_change = std::max (
+        max_energy_change,
+        std::abs (totals[dim + 1] - initial[dim + 1]) / initial[dim + 1]);
+  };
+  std::vector<std::pair<double, std::string>> pvd;
+  unsigned int                                field_index  = 0;
+  auto                                        write_fields = [&] ()
+  {
+    pvd.emplace_back (
+        gas->time (),
+        gas->write_fields (simulation.output_directory, field_index++));
+    if (root)
+    {
+      std::ofstream out (simulation.output_directory + "/gas.pvd");
+      DataOutBase::write_pvd_record (out, pvd);
+    }
+  };
+
+  write_row (0);
+  if (simulation.field_output_interval > 0)
+    write_fields ();
+  std::ostream     no_output (nullptr);
+  ProgressReporter progress (root ? std::cout : no_output,
+                             simulation.progress_interval);
+  double min_dt = std::numeric_limits<double>::max ();
+  while (gas->time () < simulation.end_time * (1 - 1e-12))
+  {
+    const double dt = gas->advance (simulation.end_time - gas->time ());
+    min_dt          = std::min (min_dt, dt);
+    const bool last = gas->time () >= simulation.end_time * (1 - 1e-12);
+    if (gas->n_steps () % simulation.time_series_interval == 0 || last)
+      write_row (dt);
+    if (simulation.field_output_interval > 0 &&
+        (gas->n_steps () % simulation.field_output_interval == 0 || last))
+      write_fields ();
+    progress.update (gas->n_steps (), gas->time (), dt, simulation.end_time);
+  }
+  gas->write_cells_csv (simulation.output_directory + "/cells.csv");
+
+  const double wall = std::chrono::duration<double> (
+                          std::chrono::steady_clock::now () - wall_start)
+                          .count ();
+  const auto totals = gas->conserved_totals ();
+  Summary    summary;
+  summary.add ("dimension", double (dim));
+  summary.add ("n_cells", double (gas->n_cells ()));
+  summary.add ("n_mpi_ranks", double (Utilities::MPI::n_mpi_processes (comm)));
+  summary.add ("end_time", gas->time ());
+  summary.add ("n_steps", double (gas->n_steps ()));
+  summary.add ("min_time_step", min_dt);
+  summary.add ("wall_time", wall);
+  summary.add ("initial_mass", initial[0]);
+  summary.add ("final_mass", totals[0]);
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    summary.add (std::string ("initial_momentum_") + axes[d], initial[1 + d]);
+    summary.add (std::string ("final_momentum_") + axes[d], totals[1 + d]);
+  }
+  summary.add ("initial_energy", initial[dim + 1]);
+  summary.add ("final_energy", totals[dim + 1]);
+  summary.add ("max_relative_mass_change", max_mass_change);
+  summary.add ("max_relative_energy_change", max_energy_change);
+  summary.add ("fallback_faces", double (gas->n_fallbacks ()));
+  if (root)
+    summary.write (simulation.output_directory + "/summary.json");
+  pcout << "Done: " << gas->n_steps () << " steps in " << wall
+        << " s wall time; the second-order reconstruction fell back to "
+           "first order at "
+        << gas->n_fallbacks () << " face evaluations (positivity)\n"
+        << "  relative change of total mass " << max_mass_change
+        << ", of total energy " << max_energy_change << "\n"
+        << "  results in " << simulation.output_directory << "/" << std::endl;
+}
+
+template class GasScene<2>;
+template class GasScene<3>;
+} // namespace ricochet

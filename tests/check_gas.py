@@ -1,0 +1,82 @@
+#!/usr/bin/python3
+"""check_gas.py MODE RICOCHET PRM
+
+closed-box: runs PRM (a box with slip walls everywhere) on 2 ranks and
+  asserts that total mass and energy change by less than 1e-12 (relative)
+  and that the total momentum of the symmetric state stays below 1e-12 of
+  mass times sound speed.
+ranks: runs PRM on 1 and on 2 ranks and asserts that every cell's density,
+  velocity and pressure agree to 1e-10 (relative to the largest value of
+  each field): the same result to round-off. Each cell sums its face fluxes
+  in an order that depends on the partition, and the limiters' min/max
+  switches near shocks amplify that round-off: measured 1.3e-12 after 264
+  steps of the closed-box blast.
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+mode, exe, prm = sys.argv[1:4]
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+
+
+def run(np, directory):
+    lines = []
+    for line in open(prm).read().splitlines():
+        if line.strip().startswith("set Output directory"):
+            line = f"  set Output directory = {directory}"
+        elif line.strip().startswith("set Field output interval"):
+            line = "  set Field output interval = 0"
+        lines.append(line)
+    os.makedirs(directory)
+    study = os.path.join(directory, "study.prm")
+    open(study, "w").write("\n".join(lines) + "\n")
+    result = subprocess.run(["mpirun", "-np", str(np), exe, study],
+                            capture_output=True, text=True, env=env)
+    print(result.stdout[-600:])
+    if result.returncode != 0:
+        print(result.stderr)
+        sys.exit(f"FAIL: ricochet failed on {np} rank(s)")
+    return json.load(open(os.path.join(directory, "summary.json")))
+
+
+def cells(directory):
+    rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+    key = [k for k in rows[0] if k in ("x", "y", "z")]
+    return sorted(rows, key=lambda r: tuple(round(float(r[k]), 12) for k in key))
+
+
+bad = 0
+with tempfile.TemporaryDirectory() as tmp:
+    if mode == "closed-box":
+        s = run(2, os.path.join(tmp, "box"))
+        dim = int(s["dimension"])
+        c = math.sqrt(1.4 * 287.05 * 300)
+        momentum = math.sqrt(sum(s[f"final_momentum_{a}"] ** 2 for a in "xyz"[:dim]))
+        checks = [("mass", s["max_relative_mass_change"], 1e-12),
+                  ("energy", s["max_relative_energy_change"], 1e-12),
+                  ("momentum / (mass c)", momentum / (s["final_mass"] * c), 1e-12)]
+        for name, value, tolerance in checks:
+            ok = value <= tolerance
+            bad += not ok
+            print(f"{'PASS' if ok else 'FAIL'} relative change of {name}: {value:.3e} "
+                  f"(tolerance {tolerance:g})")
+    else:
+        run(1, os.path.join(tmp, "one"))
+        run(2, os.path.join(tmp, "two"))
+        a, b = cells(os.path.join(tmp, "one")), cells(os.path.join(tmp, "two"))
+        if len(a) != len(b):
+            sys.exit("FAIL: different numbers of cells")
+        for field in [k for k in a[0] if k not in ("x", "y", "z")]:
+            scale = max(abs(float(r[field])) for r in a) or 1.0
+            worst = max(abs(float(r[field]) - float(q[field])) for r, q in zip(a, b)) / scale
+            ok = worst <= 1e-10
+            bad += not ok
+            print(f"{'PASS' if ok else 'FAIL'} {field}: largest 1-vs-2-rank difference "
+                  f"{worst:.2e} of its scale (tolerance 1e-10)")
+sys.exit(1 if bad else 0)

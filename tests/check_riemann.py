@@ -1,0 +1,164 @@
+#!/usr/bin/python3
+"""check_riemann.py RICOCHET PRM CASE N1,N2,N3 [--max-error E] [--min-order P]
+                    [--np N] [--flux F] [--order 1|2]
+
+Runs the 1D Riemann problem PRM (a gas channel one cell high) at the given
+numbers of cells along x, compares the density of cells.csv with the exact
+solution (Toro, Riemann Solvers and Numerical Methods, ch. 4; the exact
+solver below, checked against shared/references/formulas.md) and prints the
+L1 error, the observed order between successive meshes, the smallest
+density and pressure and the positivity fallbacks. CASE: sod or 123.
+
+Fails when the L1 error of the finest mesh exceeds E, when the observed
+order between the two finest meshes is below P, or when a density or
+pressure is not positive.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+CASES = {  # (rho, u, p) left, right; gamma; x0; t
+    "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 1.4, 0.5, 0.2),
+    "123": ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 1.4, 0.5, 0.15),
+}
+
+
+def exact_solver(left, right, gamma):
+    """Star pressure and velocity by Newton iteration on p (Toro 4.5)."""
+    rl, ul, pl = left
+    rr, ur, pr = right
+    cl, cr = math.sqrt(gamma * pl / rl), math.sqrt(gamma * pr / rr)
+
+    def f(p, rk, pk, ck):
+        if p > pk:  # shock
+            a, b = 2 / ((gamma + 1) * rk), (gamma - 1) / (gamma + 1) * pk
+            q = math.sqrt(a / (p + b))
+            return (p - pk) * q, q * (1 - (p - pk) / (2 * (p + b)))
+        value = 2 * ck / (gamma - 1) * ((p / pk) ** ((gamma - 1) / (2 * gamma)) - 1)
+        return value, (p / pk) ** (-(gamma + 1) / (2 * gamma)) / (rk * ck)
+
+    p = max(1e-8, 0.5 * (pl + pr))  # then two-rarefaction guess
+    p = max(1e-10, ((cl + cr - 0.5 * (gamma - 1) * (ur - ul)) /
+                    (cl / pl ** ((gamma - 1) / (2 * gamma)) +
+                     cr / pr ** ((gamma - 1) / (2 * gamma)))) ** (2 * gamma / (gamma - 1)))
+    for _ in range(100):
+        fl, dl = f(p, rl, pl, cl)
+        fr, dr = f(p, rr, pr, cr)
+        step = (fl + fr + ur - ul) / (dl + dr)
+        p_new = max(1e-12, p - step)
+        if abs(p_new - p) < 1e-14 * (p_new + p):
+            p = p_new
+            break
+        p = p_new
+    fl, _ = f(p, rl, pl, cl)
+    fr, _ = f(p, rr, pr, cr)
+    return p, 0.5 * (ul + ur) + 0.5 * (fr - fl)
+
+
+def sample(left, right, gamma, p_star, u_star, s):
+    """Density at x/t = s (Toro 4.5.1)."""
+    g = gamma
+    if s <= u_star:
+        rk, uk, pk = left
+        sign = 1
+    else:
+        rk, uk, pk = right
+        sign = -1
+    ck = math.sqrt(g * pk / rk)
+    if p_star > pk:  # shock
+        speed = uk - sign * ck * math.sqrt((g + 1) / (2 * g) * p_star / pk + (g - 1) / (2 * g))
+        star = rk * (p_star / pk + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * p_star / pk + 1)
+        return star if sign * (s - speed) >= 0 else rk
+    head = uk - sign * ck
+    c_star = ck * (p_star / pk) ** ((g - 1) / (2 * g))
+    tail = u_star - sign * c_star
+    star = rk * (p_star / pk) ** (1 / g)
+    if sign * (s - head) <= 0:
+        return rk
+    if sign * (s - tail) >= 0:
+        return star
+    return rk * (2 / (g + 1) + sign * (g - 1) / ((g + 1) * ck) * (uk - s)) ** (2 / (g - 1))
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("exe")
+    parser.add_argument("prm")
+    parser.add_argument("case", choices=CASES)
+    parser.add_argument("cells")
+    parser.add_argument("--max-error", type=float)
+    parser.add_argument("--min-order", type=float)
+    parser.add_argument("--np", type=int, default=1)
+    parser.add_argument("--flux", help="override Gas/Flux (hllc, hlle, rusanov)")
+    parser.add_argument("--order", help="override Gas/Order (1 or 2)")
+    args = parser.parse_args()
+    left, right, gamma, x0, t = CASES[args.case]
+    p_star, u_star = exact_solver(left, right, gamma)
+    print(f"{args.case}: exact p* = {p_star:.6g}, u* = {u_star:.6g}")
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    errors, bad = [], 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in (int(x) for x in args.cells.split(",")):
+            directory = os.path.join(tmp, str(n))
+            os.makedirs(directory)
+            text = open(args.prm).read()
+            lines = []
+            for line in text.splitlines():
+                key = line.strip()
+                if key.startswith("set Subdivisions"):
+                    line = f"  set Subdivisions = {n}, 1"
+                elif key.startswith("set Upper corner"):
+                    line = f"  set Upper corner = 1, {1.0 / n}"
+                elif key.startswith("set Output directory"):
+                    line = f"  set Output directory = {directory}"
+                elif key.startswith("set Flux") and args.flux:
+                    line = f"  set Flux = {args.flux}"
+                elif key.startswith("set Order") and args.order:
+                    line = f"  set Order = {args.order}"
+                lines.append(line)
+            prm = os.path.join(directory, "study.prm")
+            open(prm, "w").write("\n".join(lines) + "\n")
+            run = subprocess.run(["mpirun", "-np", str(args.np), args.exe, prm],
+                                 capture_output=True, text=True, env=env)
+            if run.returncode != 0:
+                print(run.stdout, run.stderr)
+                sys.exit(f"FAIL: ricochet failed at {n} cells")
+            rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+            s = json.load(open(os.path.join(directory, "summary.json")))
+            dx = 1.0 / n
+            error = sum(abs(float(r["rho"]) - sample(left, right, gamma, p_star, u_star,
+                                                   (float(r["x"]) - x0) / t)) * dx
+                        for r in rows)
+            rho_min = min(float(r["rho"]) for r in rows)
+            p_min = min(float(r["p"]) for r in rows)
+            errors.append((n, error))
+            order = ""
+            if len(errors) > 1:
+                (n0, e0), (n1, e1) = errors[-2], errors[-1]
+                order = f", observed order {math.log(e0 / e1) / math.log(n1 / n0):.3f}"
+            print(f"{n:5d} cells: L1(rho) = {error:.4e}{order}; min rho {rho_min:.4g}, "
+                  f"min p {p_min:.4g}; fallback faces {s['fallback_faces']:.0f}; "
+                  f"mass change {s['max_relative_mass_change']:.1e}")
+            if not (rho_min > 0 and p_min > 0):
+                print("FAIL: density or pressure not positive")
+                bad += 1
+    (n0, e0), (n1, e1) = errors[-2], errors[-1]
+    order = math.log(e0 / e1) / math.log(n1 / n0)
+    if args.max_error is not None and e1 > args.max_error:
+        print(f"FAIL: L1 error {e1:.4e} at {n1} cells > {args.max_error:.4e}")
+        bad += 1
+    if args.min_order is not None and order < args.min_order:
+        print(f"FAIL: observed order {order:.3f} < {args.min_order}")
+        bad += 1
+    print("PASS" if bad == 0 else "FAILED")
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    main()
