@@ -8,6 +8,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -450,6 +451,7 @@ CompressibleFV<dim>::advance (const double max_dt)
   const double           *a      = parameters.runge_kutta == 2 ? rk2 : rk3;
   const unsigned int      stages = parameters.runge_kutta;
   constexpr unsigned int  nc     = dim + 2;
+  const auto              start  = std::chrono::steady_clock::now ();
   std::copy (U.begin (), U.end (), U0.begin ());
   double dt = 0;
   for (unsigned int stage = 0; stage < stages; ++stage)
@@ -470,7 +472,22 @@ CompressibleFV<dim>::advance (const double max_dt)
   }
   current_time += dt;
   ++step_count;
+  stage_count += stages;
+  step_seconds +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
   return dt;
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::ns_per_cell_stage () const
+{
+  const double local =
+      stage_count > 0 ? 1e9 * step_seconds /
+                            (double (stage_count) * std::max (1u, mesh.n_owned))
+                      : 0.;
+  return Utilities::MPI::max (local, comm);
 }
 
 template <int dim>

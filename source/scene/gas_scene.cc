@@ -123,10 +123,14 @@ GasScene<dim>::run ()
   summary.add ("max_relative_mass_change", max_mass_change);
   summary.add ("max_relative_energy_change", max_energy_change);
   summary.add ("fallback_faces", double (gas->n_fallbacks ()));
+  const double ns = gas->ns_per_cell_stage ();
+  summary.add ("ns_per_cell_stage", ns);
   if (root)
     summary.write (simulation.output_directory + "/summary.json");
   pcout << "Done: " << gas->n_steps () << " steps in " << wall
-        << " s wall time; the second-order reconstruction fell back to "
+        << " s wall time (" << ns
+        << " ns per cell and Runge-Kutta stage); the second-order "
+           "reconstruction fell back to "
            "first order at "
         << gas->n_fallbacks () << " face evaluations (positivity)\n"
         << "  relative change of total mass " << max_mass_change

@@ -82,6 +82,11 @@ public:
   {
     return triangulation.n_global_active_cells ();
   }
+  /// Wall time per owned cell and Runge–Kutta stage spent in advance(),
+  /// the slowest rank's [ns] (collective).
+  double
+  ns_per_cell_stage () const;
+
   /// Faces where the reconstruction fell back to first order (all ranks).
   unsigned long
   n_fallbacks () const;
@@ -126,6 +131,8 @@ private:
   double        current_time   = 0;
   unsigned long step_count     = 0;
   unsigned long fallback_count = 0;
+  unsigned long stage_count    = 0;
+  double        step_seconds   = 0;
 };
 } // namespace ricochet
 
