@@ -20,22 +20,19 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import write_study  # noqa: E402
+
 mode, exe, prm = sys.argv[1:4]
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 
 
 def run(np, directory):
-    lines = []
-    for line in open(prm).read().splitlines():
-        if line.strip().startswith("set Output directory"):
-            line = f"  set Output directory = {directory}"
-        elif line.strip().startswith("set Field output interval"):
-            line = "  set Field output interval = 0"
-        lines.append(line)
     os.makedirs(directory)
     study = os.path.join(directory, "study.prm")
-    open(study, "w").write("\n".join(lines) + "\n")
+    write_study(prm, study, {"Output directory": directory,
+                             "Field output interval": "0"})
     result = subprocess.run(["mpirun", "-np", str(np), exe, study],
                             capture_output=True, text=True, env=env)
     print(result.stdout[-600:])

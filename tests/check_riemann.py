@@ -22,6 +22,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import write_study  # noqa: E402
+
 CASES = {  # (rho, u, p) left, right; gamma; x0; t
     "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 1.4, 0.5, 0.2),
     "123": ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 1.4, 0.5, 0.15),
@@ -107,23 +110,10 @@ def main():
         for n in (int(x) for x in args.cells.split(",")):
             directory = os.path.join(tmp, str(n))
             os.makedirs(directory)
-            text = open(args.prm).read()
-            lines = []
-            for line in text.splitlines():
-                key = line.strip()
-                if key.startswith("set Subdivisions"):
-                    line = f"  set Subdivisions = {n}, 1"
-                elif key.startswith("set Upper corner"):
-                    line = f"  set Upper corner = 1, {1.0 / n}"
-                elif key.startswith("set Output directory"):
-                    line = f"  set Output directory = {directory}"
-                elif key.startswith("set Flux") and args.flux:
-                    line = f"  set Flux = {args.flux}"
-                elif key.startswith("set Order") and args.order:
-                    line = f"  set Order = {args.order}"
-                lines.append(line)
             prm = os.path.join(directory, "study.prm")
-            open(prm, "w").write("\n".join(lines) + "\n")
+            write_study(args.prm, prm, {
+                "Subdivisions": f"{n}, 1", "Upper corner": f"1, {1.0 / n}",
+                "Output directory": directory, "Flux": args.flux, "Order": args.order})
             run = subprocess.run(["mpirun", "-np", str(args.np), args.exe, prm],
                                  capture_output=True, text=True, env=env)
             if run.returncode != 0:

@@ -15,6 +15,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import write_study  # noqa: E402
+
 parser = argparse.ArgumentParser()
 parser.add_argument("exe")
 parser.add_argument("prm")
@@ -37,18 +40,10 @@ with tempfile.TemporaryDirectory() as tmp:
     for n in (int(v) for v in args.cells.split(",")):
         directory = os.path.join(tmp, str(n))
         os.makedirs(directory)
-        lines = []
-        for line in open(args.prm).read().splitlines():
-            key = line.strip()
-            if key.startswith("set Subdivisions"):
-                line = f"  set Subdivisions = {n}, {n}"
-            elif key.startswith("set Output directory"):
-                line = f"  set Output directory = {directory}"
-            elif key.startswith("set Limiter") and args.limiter:
-                line = f"  set Limiter = {args.limiter}"
-            lines.append(line)
         prm = os.path.join(directory, "study.prm")
-        open(prm, "w").write("\n".join(lines) + "\n")
+        write_study(args.prm, prm, {"Subdivisions": f"{n}, {n}",
+                                    "Output directory": directory,
+                                    "Limiter": args.limiter})
         run = subprocess.run([args.exe, prm], capture_output=True, text=True)
         if run.returncode != 0:
             print(run.stdout, run.stderr)
