@@ -20,8 +20,9 @@ using namespace dealii;
 
 namespace
 {
-const char *boundary_names[6] = {
-    "left", "right", "bottom", "top", "front", "back"};
+// Index = our boundary slot; deal.II boundary ids are mapped to it.
+const char *boundary_names[7] = {
+    "left", "right", "bottom", "top", "front", "back", "hole"};
 
 fv::Boundary
 boundary_from_name (const std::string &name)
@@ -82,6 +83,23 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "0.5",
                      Patterns::Double (),
                      "dt = CFL * min_i V_i / sum_f |lambda_f| A_f, in (0, 1].");
+  prm.declare_entry ("Domain",
+                     "channel",
+                     Patterns::Selection ("channel|plate with hole"),
+                     "channel: the box [Lower corner, Upper corner] with "
+                     "Subdivisions. plate with hole: the same box with a "
+                     "circular (2D) hole of radius 'Hole radius' at 'Hole "
+                     "center' (deal.II's plate_with_a_hole: a square of half "
+                     "width 2 radii around the hole, padded to the box), "
+                     "refined 'Global refinement' times; its boundary "
+                     "condition is 'Boundary hole'.");
+  prm.declare_entry (
+      "Hole center", "0, 0, 0", parameters::vector_pattern (), "[m]");
+  prm.declare_entry ("Hole radius", "0.1", Patterns::Double (), "[m], > 0");
+  prm.declare_entry ("Global refinement",
+                     "3",
+                     Patterns::Integer (0, 12),
+                     "Uniform refinements of the plate with hole.");
   prm.declare_entry ("Lower corner",
                      "0, 0, 0",
                      parameters::vector_pattern (),
@@ -111,7 +129,8 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
         "transmissive",
         Patterns::Selection ("transmissive|slip wall|supersonic inflow"),
         "Condition on this side of the channel/box (left/right: "
-        "x min/max, bottom/top: y, front/back: z).");
+        "x min/max, bottom/top: y, front/back: z; hole: the hole of a "
+        "plate with hole).");
   prm.declare_entry ("Inflow density", "1.2", Patterns::Double (), "[kg/m^3]");
   prm.declare_entry (
       "Inflow velocity", "0, 0, 0", parameters::vector_pattern (), "[m/s]");
@@ -166,11 +185,32 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                        prm.get ("Subdivisions"),
                        "one number per direction");
   subdivisions.resize (dim);
+  plate_with_hole = prm.get ("Domain") == "plate with hole";
+  hole_center =
+      Point<dim> (parameters::get_vector<dim> (prm, where, "Hole center"));
+  hole_radius       = parameters::get_positive (prm, where, "Hole radius");
+  global_refinement = prm.get_integer ("Global refinement");
+  if (plate_with_hole)
+  {
+    AssertThrow (dim == 2,
+                 ExcBadParameter (where,
+                                  "Domain",
+                                  "plate with hole",
+                                  "channel in 3D (the hole is 2D so far)"));
+    for (unsigned int d = 0; d < dim; ++d)
+      parameters::require (hole_center[d] - 2 * hole_radius > lower[d] &&
+                               hole_center[d] + 2 * hole_radius < upper[d],
+                           where,
+                           "Hole radius",
+                           prm.get ("Hole radius"),
+                           "a hole whose square of half width 2 radii lies "
+                           "inside the box");
+  }
   density  = prm.get ("Initial density");
   velocity = prm.get ("Initial velocity");
   pressure = prm.get ("Initial pressure");
   boundaries.clear ();
-  for (unsigned int b = 0; b < 2 * dim; ++b)
+  for (unsigned int b = 0; b < 7; ++b)
     boundaries.push_back (boundary_from_name (
         prm.get (std::string ("Boundary ") + boundary_names[b])));
   inflow_density  = parameters::get_positive (prm, where, "Inflow density");
@@ -194,11 +234,32 @@ template <int dim>
 void
 CompressibleFV<dim>::setup ()
 {
-  GridGenerator::subdivided_hyper_rectangle (triangulation,
-                                             parameters.subdivisions,
-                                             parameters.lower,
-                                             parameters.upper,
-                                             true);
+  if (parameters.plate_with_hole)
+  {
+    // Boundary ids (colorize): 0-3 the box sides, 4 the hole.
+    const double r = parameters.hole_radius, outer = 2 * r;
+    const auto  &c = parameters.hole_center;
+    GridGenerator::plate_with_a_hole (triangulation,
+                                      r,
+                                      outer,
+                                      c[1] - outer - parameters.lower[1],
+                                      parameters.upper[1] - c[1] - outer,
+                                      c[0] - outer - parameters.lower[0],
+                                      parameters.upper[0] - c[0] - outer,
+                                      c,
+                                      0,
+                                      1,
+                                      1.,
+                                      2,
+                                      true);
+    triangulation.refine_global (parameters.global_refinement);
+  }
+  else
+    GridGenerator::subdivided_hyper_rectangle (triangulation,
+                                               parameters.subdivisions,
+                                               parameters.lower,
+                                               parameters.upper,
+                                               true);
   build_geometry ();
 
   // Initial state from the expressions.
@@ -335,7 +396,14 @@ CompressibleFV<dim>::build_geometry ()
           mesh.boundary_face_centroid.push_back (xf[d]);
         }
         mesh.boundary_area.push_back (area);
-        const auto type = parameters.boundaries[face->boundary_id ()];
+        // deal.II ids: 0-3 x/y sides, 4 the hole of a plate (else
+        // front), 5, 6 the z sides of a plate.
+        const unsigned int id   = face->boundary_id ();
+        const unsigned int slot = !parameters.plate_with_hole ? id
+                                  : id == 4                   ? 6
+                                  : id > 4                    ? id - 1
+                                                              : id;
+        const auto         type = parameters.boundaries[slot];
         mesh.boundary_type.push_back (type);
         mesh.boundary_state_index.push_back (0);
         // The face centroid as a neighbour with the cell's own value.
@@ -529,6 +597,7 @@ CompressibleFV<dim>::write_cells_csv (const std::string &filename) const
     for (unsigned int d = 0; d < dim; ++d)
       local.push_back (w.u[d]);
     local.push_back (w.p);
+    local.push_back (mesh.volume[i]);
   }
   const auto all = Utilities::MPI::gather (comm, local, 0);
   if (Utilities::MPI::this_mpi_process (comm) != 0)
@@ -541,8 +610,8 @@ CompressibleFV<dim>::write_cells_csv (const std::string &filename) const
   out << "rho";
   for (unsigned int d = 0; d < dim; ++d)
     out << ",u" << axes[d];
-  out << ",p\n" << std::setprecision (15);
-  const unsigned int row = dim + nc;
+  out << ",p,volume\n" << std::setprecision (15);
+  const unsigned int row = dim + nc + 1;
   for (const auto &part : all)
     for (std::size_t k = 0; k + row <= part.size (); k += row)
       for (unsigned int c = 0; c < row; ++c)

@@ -37,12 +37,17 @@ public:
     fv::Limiter     limiter      = fv::Limiter::barth_jespersen;
     unsigned int    runge_kutta  = 3;
     double          cfl          = 0.5;
+    /// A plate with a circular hole (2D) instead of a plain channel.
+    bool               plate_with_hole = false;
+    dealii::Point<dim> hole_center;
+    double             hole_radius       = 0.1;
+    unsigned int       global_refinement = 3;
     /// Channel or box [lower, upper] with subdivisions per direction.
     dealii::Point<dim>        lower, upper;
     std::vector<unsigned int> subdivisions;
     /// Initial primitive state: expressions in x, y (, z).
     std::string density, velocity, pressure;
-    /// Per boundary (left, right, bottom, top, front, back).
+    /// Per boundary (left, right, bottom, top, front, back, hole).
     std::vector<fv::Boundary> boundaries;
     /// Inflow state (supersonic inflow boundaries).
     double                 inflow_density = 1, inflow_pressure = 1;
@@ -95,7 +100,8 @@ public:
   std::array<double, dim + 2>
   conserved_totals () const;
 
-  /// All cells (centroid, rho, u, p) in a CSV on rank 0 (collective).
+  /// All cells (centroid, rho, u, p, volume) in a CSV on rank 0
+  /// (collective).
   void
   write_cells_csv (const std::string &filename) const;
 
