@@ -454,6 +454,10 @@ CompressibleFV<dim>::build_geometry ()
     mesh.boundary_states[1 + d] = parameters.inflow_velocity[d];
   mesh.boundary_states[dim + 1] = parameters.inflow_pressure;
   mesh.rate.assign (mesh.n_owned, 0.);
+  mesh.venkatakrishnan_threshold.resize (mesh.n_owned);
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    mesh.venkatakrishnan_threshold[i] =
+        std::pow (settings.venkat_k, 3) * std::pow (mesh.volume[i], 3.0 / dim);
 }
 
 template <int dim>

@@ -97,9 +97,10 @@ gradients_impl (const Mesh     &mesh,
     // Limit with the face centroids of the cell (interior faces through the
     // neighbours' midpoints would need the face list; the centroid
     // differences bound them for the meshes used here).
-    // Venkatakrishnan's threshold (K h)^3, h = V^(1/dim).
-    const double eps2 =
-        std::pow (settings.venkat_k * std::pow (mesh.volume[i], 1.0 / dim), 3);
+    // Venkatakrishnan's threshold (K h)^3 = K^3 V^(3/dim), precomputed.
+    const double eps2 = settings.limiter == Limiter::venkatakrishnan
+                            ? mesh.venkatakrishnan_threshold[i]
+                            : 0.;
     for (int c = 0; c < nc; ++c)
     {
       double phi = 1;

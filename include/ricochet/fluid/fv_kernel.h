@@ -59,6 +59,8 @@ struct Mesh
   /// cell's own.
   std::vector<double>       lsq_inverse;
   std::vector<unsigned int> neighbour_start, neighbour;
+  /// [cell]: h^3 = V^(3/dim), times K^3 the Venkatakrishnan threshold.
+  std::vector<double> venkatakrishnan_threshold;
   /// Work array of the residual loop ([owned cell]), allocated once.
   std::vector<double> rate;
 };

@@ -106,13 +106,13 @@ numerical_flux (const FluxType        type,
   const double cL = std::sqrt (gamma * L.p / L.rho);
   const double cR = std::sqrt (gamma * R.p / R.rho);
   double       fL[dim + 2], fR[dim + 2], UL[dim + 2], UR[dim + 2];
-  physical_flux (L, n, unL, gamma, fL);
-  physical_flux (R, n, unR, gamma, fR);
   conserved (L, gamma, UL);
   conserved (R, gamma, UR);
 
   if (type == FluxType::rusanov)
   {
+    physical_flux (L, n, unL, gamma, fL);
+    physical_flux (R, n, unR, gamma, fR);
     const double s = std::max (std::abs (unL) + cL, std::abs (unR) + cR);
     for (int i = 0; i < dim + 2; ++i)
       f[i] = 0.5 * (fL[i] + fR[i]) - 0.5 * s * (UR[i] - UL[i]);
@@ -140,20 +140,21 @@ numerical_flux (const FluxType        type,
   const double sR    = std::max (unR + cR, roe_un + roe_c);
   const double speed = std::max (std::abs (sL), std::abs (sR));
 
+  // Only the fluxes the answer needs (supersonic faces: one side).
   if (sL >= 0)
   {
-    for (int i = 0; i < dim + 2; ++i)
-      f[i] = fL[i];
+    physical_flux (L, n, unL, gamma, f);
     return speed;
   }
   if (sR <= 0)
   {
-    for (int i = 0; i < dim + 2; ++i)
-      f[i] = fR[i];
+    physical_flux (R, n, unR, gamma, f);
     return speed;
   }
   if (type == FluxType::hlle)
   {
+    physical_flux (L, n, unL, gamma, fL);
+    physical_flux (R, n, unR, gamma, fR);
     for (int i = 0; i < dim + 2; ++i)
       f[i] = (sR * fL[i] - sL * fR[i] + sL * sR * (UR[i] - UL[i])) / (sR - sL);
     return speed;
@@ -163,14 +164,15 @@ numerical_flux (const FluxType        type,
   const double s_star =
       (R.p - L.p + L.rho * unL * (sL - unL) - R.rho * unR * (sR - unR)) /
       (L.rho * (sL - unL) - R.rho * (sR - unR));
-  const bool            left   = s_star >= 0;
-  const Primitive<dim> &K      = left ? L : R;
-  const double          sK     = left ? sL : sR;
-  const double          unK    = left ? unL : unR;
-  const double         *UK     = left ? UL : UR;
-  const double         *fK     = left ? fL : fR;
-  const double          factor = K.rho * (sK - unK) / (sK - s_star);
-  double                U_star[dim + 2];
+  const bool            left = s_star >= 0;
+  const Primitive<dim> &K    = left ? L : R;
+  const double          sK   = left ? sL : sR;
+  const double          unK  = left ? unL : unR;
+  const double         *UK   = left ? UL : UR;
+  double               *fK   = left ? fL : fR;
+  physical_flux (K, n, unK, gamma, fK);
+  const double factor = K.rho * (sK - unK) / (sK - s_star);
+  double       U_star[dim + 2];
   U_star[0] = factor;
   for (int d = 0; d < dim; ++d)
     U_star[1 + d] = factor * (K.u[d] + (s_star - unK) * n[d]);
