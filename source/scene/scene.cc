@@ -472,6 +472,11 @@ Scene<dim>::run ()
     const double step_dt = std::min (dt, simulation.end_time - solid->time ());
     try
     {
+      // The time-series row after this step evaluates the strain energy
+      // on current volumes (a failure row in between uses the last ones).
+      if ((solid->n_steps () + 1) % simulation.time_series_interval == 0 ||
+          solid->time () + step_dt >= simulation.end_time * (1. - 1e-12))
+        solid->record_deformation_next_step ();
       solid->step (step_dt);
     }
     catch (const ExcSolverFailure &failure)

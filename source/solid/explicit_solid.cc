@@ -844,7 +844,8 @@ ExplicitSolid<dim>::step (const double dt)
       kernel::PlasticState{
           plastic_strain.data (), flow_stress.data (), plastic_work.data ()},
       ff,
-      kernel::PointOutput{point_det.data ()});
+      kernel::PointOutput{record_point_det ? point_det.data () : nullptr});
+  record_point_det = false;
   kernel_time +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();

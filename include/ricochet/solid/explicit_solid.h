@@ -197,6 +197,16 @@ public:
   void
   step (double dt);
 
+  /// The next step() also stores det F at every quadrature point, which
+  /// the strain energy of particle_states() uses (current volumes). Call it
+  /// before the steps whose states are evaluated: the store costs about
+  /// 10 % of the 3D kernel when done every step.
+  void
+  record_deformation_next_step ()
+  {
+    record_point_det = true;
+  }
+
   /// Per-particle rigid-body state and energies (collective).
   std::vector<ParticleState<dim>>
   particle_states () const;
@@ -398,8 +408,10 @@ private:
   /// [batch][lane]: plastic work of each cell.
   std::vector<double> plastic_work;
   std::vector<double> min_det_per_lane;
-  /// [batch][q][lane]: det F at the last step (current volumes).
+  /// [batch][q][lane]: det F at the last step that recorded it (current
+  /// volumes; 1 before the first).
   std::vector<double> point_det;
+  bool                record_point_det = false;
 
   // Owned nodes: local index of each component, reference position, particle.
   std::vector<std::array<unsigned int, dim>> node_dofs;
