@@ -449,6 +449,12 @@ Scene<dim>::run ()
     write_fields ();
   const double initial_dt = dt;
   double       min_dt = dt, reported_dt = dt;
+  // A time-series row follows step number n ending at time t.
+  auto row_due = [&] (const unsigned long n, const double t)
+  {
+    return n % simulation.time_series_interval == 0 ||
+           t >= simulation.end_time * (1. - 1e-12);
+  };
   while (solid->time () < simulation.end_time * (1. - 1e-12))
   {
     // Follow the deformed mesh: compressed cells shorten the critical step.
@@ -474,8 +480,7 @@ Scene<dim>::run ()
     {
       // The time-series row after this step evaluates the strain energy
       // on current volumes (a failure row in between uses the last ones).
-      if ((solid->n_steps () + 1) % simulation.time_series_interval == 0 ||
-          solid->time () + step_dt >= simulation.end_time * (1. - 1e-12))
+      if (row_due (solid->n_steps () + 1, solid->time () + step_dt))
         solid->record_deformation_next_step ();
       solid->step (step_dt);
     }
@@ -495,7 +500,7 @@ Scene<dim>::run ()
                           solid->wall_forces (),
                           solid->wall_contact_areas ());
     const bool last = solid->time () >= simulation.end_time * (1. - 1e-12);
-    if (solid->n_steps () % simulation.time_series_interval == 0 || last)
+    if (row_due (solid->n_steps (), solid->time ()))
       write_row (step_dt);
     if (unstable)
     {
