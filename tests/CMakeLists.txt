@@ -250,7 +250,28 @@ add_test(NAME gas_closed_box
 add_test(NAME gas_mpi_two_ranks
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm)
-set_tests_properties(gas_closed_box gas_mpi_two_ranks PROPERTIES PROCESSORS 2)
+# Navier–Stokes: the same blast with viscosity, heat conduction and no-slip
+# adiabatic walls (walls at rest do no work and pass no heat).
+add_test(NAME gas_closed_box_viscous
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 Viscosity=0.5 "Type=no-slip wall")
+add_test(NAME gas_mpi_two_ranks_viscous
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 Viscosity=0.5 "Type=no-slip wall")
+set_tests_properties(gas_closed_box gas_mpi_two_ranks gas_closed_box_viscous
+                     gas_mpi_two_ranks_viscous PROPERTIES PROCESSORS 2)
+# Compressible Couette flow with heat against the exact Navier–Stokes
+# solution (issue: observed order >= 1.8; measured 2.00 for T and u in all
+# three cases between 32 and 64 cells); the isothermal case also checks the
+# wall shear force mu U / H A of the time series to 1e-6.
+foreach(case isothermal adiabatic sutherland)
+  add_test(NAME gas_couette_${case}
+           COMMAND /usr/bin/python3 ${TEST_DIR}/check_couette.py ${RICOCHET_EXE}
+                   ${PRM_DIR}/gas-couette-heat.prm 16,32,64 --case ${case}
+                   --min-order 1.8)
+endforeach()
 function(ricochet_gas_error_test name edit regex)
   add_test(NAME bad_input_${name}
            COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE}

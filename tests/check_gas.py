@@ -1,5 +1,8 @@
 #!/usr/bin/python3
-"""check_gas.py MODE RICOCHET PRM
+"""check_gas.py MODE RICOCHET PRM [NAME=VALUE ...]
+
+NAME=VALUE pairs replace the value of every `set NAME = ...` line of PRM
+(e.g. Viscosity=1e-3 "Type=no-slip wall" for a viscous closed box).
 
 closed-box: runs PRM (a box with slip walls everywhere) on 2 ranks and
   asserts that total mass and energy change by less than 1e-12 (relative)
@@ -24,6 +27,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from check_tools import write_study  # noqa: E402
 
 mode, exe, prm = sys.argv[1:4]
+edits = dict(a.split("=", 1) for a in sys.argv[4:])
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 
@@ -31,8 +35,8 @@ env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
 def run(np, directory):
     os.makedirs(directory)
     study = os.path.join(directory, "study.prm")
-    write_study(prm, study, {"Output directory": directory,
-                             "Field output interval": "0"})
+    write_study(prm, study, dict(edits, **{"Output directory": directory,
+                                           "Field output interval": "0"}))
     result = subprocess.run(["mpirun", "-np", str(np), exe, study],
                             capture_output=True, text=True, env=env)
     print(result.stdout[-600:])

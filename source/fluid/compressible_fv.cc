@@ -20,17 +20,6 @@ using namespace dealii;
 
 namespace
 {
-// Index = our boundary slot; deal.II boundary ids are mapped to it.
-const char *boundary_names[7] = {
-    "left", "right", "bottom", "top", "front", "back", "hole"};
-
-fv::Boundary
-boundary_from_name (const std::string &name)
-{
-  return name == "slip wall"           ? fv::Boundary::slip_wall
-         : name == "supersonic inflow" ? fv::Boundary::supersonic_inflow
-                                       : fv::Boundary::transmissive;
-}
 
 // Cell blocks of `block` values on the cells' partitioner: owned indices
 // [begin, end) * block, ghosts the blocks of the ghost cells.
@@ -47,6 +36,16 @@ blocked (const Utilities::MPI::Partitioner &cells,
   return std::make_shared<Utilities::MPI::Partitioner> (owned, ghosts, comm);
 }
 } // namespace
+
+// Index = our boundary slot; deal.II boundary ids are mapped to it.
+template <int dim>
+const std::vector<std::string> &
+CompressibleFV<dim>::boundary_names ()
+{
+  static const std::vector<std::string> names{
+      "left", "right", "bottom", "top", "front", "back", "hole"};
+  return names;
+}
 
 template <int dim>
 void
@@ -123,18 +122,77 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "u(x, y, z) [m/s]: dim expressions separated by ';'.");
   prm.declare_entry (
       "Initial pressure", "101325", Patterns::Anything (), "p(x, y, z) [Pa].");
-  for (const auto name : boundary_names)
-    prm.declare_entry (
-        std::string ("Boundary ") + name,
-        "transmissive",
-        Patterns::Selection ("transmissive|slip wall|supersonic inflow"),
-        "Condition on this side of the channel/box (left/right: "
-        "x min/max, bottom/top: y, front/back: z; hole: the hole of a "
-        "plate with hole).");
-  prm.declare_entry ("Inflow density", "1.2", Patterns::Double (), "[kg/m^3]");
+  prm.declare_entry ("Viscosity",
+                     "0",
+                     Patterns::Double (0),
+                     "Dynamic viscosity mu [Pa s] (at the reference "
+                     "temperature for Sutherland's law); 0: Euler equations, "
+                     "> 0: Navier–Stokes with heat conduction.");
+  prm.declare_entry ("Viscosity law",
+                     "constant",
+                     Patterns::Selection ("constant|sutherland"),
+                     "sutherland: mu(T) = Viscosity (T/T_ref)^(3/2) (T_ref + "
+                     "S) / (T + S).");
+  prm.declare_entry ("Sutherland reference temperature",
+                     "273.15",
+                     Patterns::Double (),
+                     "T_ref [K], > 0");
   prm.declare_entry (
-      "Inflow velocity", "0, 0, 0", parameters::vector_pattern (), "[m/s]");
-  prm.declare_entry ("Inflow pressure", "101325", Patterns::Double (), "[Pa]");
+      "Sutherland constant", "110.4", Patterns::Double (), "S [K], >= 0");
+  prm.declare_entry ("Prandtl number",
+                     "0.72",
+                     Patterns::Double (),
+                     "Pr = mu c_p / k, > 0: the heat conductivity k.");
+  prm.declare_entry ("Report forces on",
+                     "hole",
+                     Patterns::Anything (),
+                     "Comma-separated boundary names (left, right, bottom, "
+                     "top, front, back, hole) whose gas force and moment "
+                     "are written to the time series (columns "
+                     "force_<name>_x, ..., moment_<name>[_x..]); the hole "
+                     "only for a plate with hole.");
+  prm.declare_entry ("Moment reference point",
+                     "0, 0, 0",
+                     parameters::vector_pattern (),
+                     "Point of the moments [m] (the hole's moment is about "
+                     "its centre).");
+  for (const auto &name : boundary_names ())
+  {
+    prm.enter_subsection ("Boundary " + name);
+    prm.declare_entry (
+        "Type",
+        "transmissive",
+        Patterns::Selection ("transmissive|slip wall|symmetry|no-slip "
+                             "wall|supersonic inflow|subsonic "
+                             "inflow|subsonic outflow"),
+        "Condition on this side (left/right: x min/max, bottom/top: y, "
+        "front/back: z; hole: the hole of a plate with hole). "
+        "transmissive: zero-gradient extrapolation; slip wall, symmetry: "
+        "zero normal velocity, no viscous traction or heat flux; no-slip "
+        "wall: the gas moves with 'Velocity', at 'Wall temperature'; "
+        "supersonic inflow: Density, Velocity, Pressure; subsonic inflow: "
+        "Total pressure, Total temperature, Flow direction (static "
+        "pressure from inside); subsonic outflow: static Pressure "
+        "(extrapolation where the outflow is supersonic).");
+    prm.declare_entry ("Density", "1.2", Patterns::Double (), "[kg/m^3]");
+    prm.declare_entry ("Velocity",
+                       "0, 0, 0",
+                       parameters::vector_pattern (),
+                       "[m/s]: the inflow velocity, or the no-slip wall's.");
+    prm.declare_entry ("Pressure", "101325", Patterns::Double (), "[Pa]");
+    prm.declare_entry ("Wall temperature",
+                       "adiabatic",
+                       Patterns::Anything (),
+                       "No-slip wall: 'adiabatic' (no heat flux) or the "
+                       "temperature [K] of an isothermal wall.");
+    prm.declare_entry ("Total pressure", "101325", Patterns::Double (), "[Pa]");
+    prm.declare_entry ("Total temperature", "300", Patterns::Double (), "[K]");
+    prm.declare_entry ("Flow direction",
+                       "1, 0, 0",
+                       parameters::vector_pattern (),
+                       "Direction of the subsonic inflow (normalised).");
+    prm.leave_subsection ();
+  }
   prm.leave_subsection ();
 }
 
@@ -206,16 +264,107 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                            "a hole whose square of half width 2 radii lies "
                            "inside the box");
   }
-  density  = prm.get ("Initial density");
-  velocity = prm.get ("Initial velocity");
-  pressure = prm.get ("Initial pressure");
+  density       = prm.get ("Initial density");
+  velocity      = prm.get ("Initial velocity");
+  pressure      = prm.get ("Initial pressure");
+  viscosity     = prm.get_double ("Viscosity");
+  viscosity_law = prm.get ("Viscosity law") == "sutherland"
+                      ? fv::ViscosityLaw::sutherland
+                      : fv::ViscosityLaw::constant;
+  reference_temperature =
+      parameters::get_positive (prm, where, "Sutherland reference temperature");
+  sutherland_constant = prm.get_double ("Sutherland constant");
+  parameters::require (sutherland_constant >= 0,
+                       where,
+                       "Sutherland constant",
+                       prm.get ("Sutherland constant"),
+                       "a number >= 0");
+  prandtl      = parameters::get_positive (prm, where, "Prandtl number");
+  moment_point = Point<dim> (
+      parameters::get_vector<dim> (prm, where, "Moment reference point"));
+  const auto &names = boundary_names ();
+  force_slots.clear ();
+  for (const auto &name :
+       Utilities::split_string_list (prm.get ("Report forces on")))
+  {
+    const auto it = std::find (names.begin (), names.end (), name);
+    parameters::require (it != names.end (),
+                         where,
+                         "Report forces on",
+                         prm.get ("Report forces on"),
+                         "boundary names among left, right, bottom, top, "
+                         "front, back, hole");
+    const unsigned int slot   = it - names.begin ();
+    const bool         exists = slot == 6 ? plate_with_hole : slot < 2 * dim;
+    if (exists)
+      force_slots.push_back (slot);
+  }
   boundaries.clear ();
-  for (unsigned int b = 0; b < 7; ++b)
-    boundaries.push_back (boundary_from_name (
-        prm.get (std::string ("Boundary ") + boundary_names[b])));
-  inflow_density  = parameters::get_positive (prm, where, "Inflow density");
-  inflow_pressure = parameters::get_positive (prm, where, "Inflow pressure");
-  inflow_velocity = parameters::get_vector<dim> (prm, where, "Inflow velocity");
+  for (const auto &name : names)
+  {
+    const std::string here = where + "/Boundary " + name;
+    prm.enter_subsection ("Boundary " + name);
+    fv::BoundaryCondition bc;
+    const std::string     type = prm.get ("Type");
+    bc.type                    = type == "slip wall"  ? fv::Boundary::slip_wall
+                                 : type == "symmetry" ? fv::Boundary::symmetry
+                                 : type == "no-slip wall" ? fv::Boundary::no_slip_wall
+                                 : type == "supersonic inflow" ? fv::Boundary::supersonic_inflow
+                                 : type == "subsonic inflow" ? fv::Boundary::subsonic_inflow
+                                 : type == "subsonic outflow" ? fv::Boundary::subsonic_outflow
+                                                              : fv::Boundary::transmissive;
+    // Values are checked only where the condition uses them.
+    const auto velocity = parameters::get_vector<dim> (prm, here, "Velocity");
+    for (unsigned int d = 0; d < dim; ++d)
+      bc.u[d] = velocity[d];
+    if (bc.type == fv::Boundary::supersonic_inflow)
+    {
+      bc.rho = parameters::get_positive (prm, here, "Density");
+      bc.p   = parameters::get_positive (prm, here, "Pressure");
+    }
+    if (bc.type == fv::Boundary::subsonic_outflow)
+      bc.p = parameters::get_positive (prm, here, "Pressure");
+    if (bc.type == fv::Boundary::no_slip_wall)
+    {
+      const std::string t = prm.get ("Wall temperature");
+      bc.isothermal       = t != "adiabatic";
+      if (bc.isothermal)
+      {
+        double value = -1;
+        try
+        {
+          value = std::stod (t);
+        }
+        catch (...)
+        {
+        }
+        parameters::require (value > 0,
+                             here,
+                             "Wall temperature",
+                             t,
+                             "'adiabatic' or a temperature > 0 [K]");
+        bc.wall_temperature = value;
+      }
+    }
+    if (bc.type == fv::Boundary::subsonic_inflow)
+    {
+      bc.total_pressure =
+          parameters::get_positive (prm, here, "Total pressure");
+      bc.total_temperature =
+          parameters::get_positive (prm, here, "Total temperature");
+      const Tensor<1, dim> direction =
+          parameters::get_vector<dim> (prm, here, "Flow direction");
+      parameters::require (direction.norm () > 0,
+                           here,
+                           "Flow direction",
+                           prm.get ("Flow direction"),
+                           "a non-zero vector");
+      for (unsigned int d = 0; d < dim; ++d)
+        bc.direction[d] = direction[d] / direction.norm ();
+    }
+    boundaries.push_back (bc);
+    prm.leave_subsection ();
+  }
   prm.leave_subsection ();
 }
 
@@ -224,10 +373,17 @@ CompressibleFV<dim>::CompressibleFV (MPI_Comm          comm,
                                      const Parameters &parameters)
     : comm (comm), parameters (parameters), triangulation (comm)
 {
-  settings.flux         = parameters.flux;
-  settings.second_order = parameters.order == 2;
-  settings.limiter      = parameters.limiter;
-  settings.gamma        = parameters.gamma;
+  settings.flux                  = parameters.flux;
+  settings.second_order          = parameters.order == 2;
+  settings.limiter               = parameters.limiter;
+  settings.gamma                 = parameters.gamma;
+  settings.gas_constant          = parameters.gas_constant;
+  settings.viscous               = parameters.viscosity > 0;
+  settings.viscosity_law         = parameters.viscosity_law;
+  settings.viscosity             = parameters.viscosity;
+  settings.reference_temperature = parameters.reference_temperature;
+  settings.sutherland_constant   = parameters.sutherland_constant;
+  settings.prandtl               = parameters.prandtl;
 }
 
 template <int dim>
@@ -326,8 +482,11 @@ CompressibleFV<dim>::build_geometry ()
       triangulation.global_active_cell_index_partitioner ().lock ();
   W.reinit (blocked (*cells, nc, comm));
   gradient.reinit (blocked (*cells, nc * dim, comm));
+  if (settings.viscous)
+    limiter_factor.reinit (blocked (*cells, nc, comm));
 
-  mesh         = fv::Mesh ();
+  mesh = fv::Mesh ();
+  boundary_slot.clear ();
   mesh.dim     = dim;
   mesh.n_owned = cells->locally_owned_size ();
   mesh.n_local = mesh.n_owned + cells->n_ghost_indices ();
@@ -403,9 +562,8 @@ CompressibleFV<dim>::build_geometry ()
                                   : id == 4                   ? 6
                                   : id > 4                    ? id - 1
                                                               : id;
-        const auto         type = parameters.boundaries[slot];
-        mesh.boundary_type.push_back (type);
-        mesh.boundary_state_index.push_back (0);
+        mesh.boundary_condition.push_back (slot);
+        boundary_slot.push_back (slot);
         // The face centroid as a neighbour with the cell's own value.
         normal_matrix[i] +=
             outer_product (xf - cell->center (), xf - cell->center ());
@@ -448,11 +606,8 @@ CompressibleFV<dim>::build_geometry ()
       for (unsigned int e = 0; e < dim; ++e)
         mesh.lsq_inverse.push_back (inverse[d][e]);
   }
-  mesh.boundary_states.resize (dim + 2);
-  mesh.boundary_states[0] = parameters.inflow_density;
-  for (unsigned int d = 0; d < dim; ++d)
-    mesh.boundary_states[1 + d] = parameters.inflow_velocity[d];
-  mesh.boundary_states[dim + 1] = parameters.inflow_pressure;
+  mesh.conditions = parameters.boundaries;
+  mesh.boundary_traction.assign (mesh.boundary_cell.size () * dim, 0.);
   mesh.rate.assign (mesh.n_owned, 0.);
   mesh.venkatakrishnan_threshold.resize (mesh.n_owned);
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
@@ -476,14 +631,22 @@ CompressibleFV<dim>::evaluate_residual ()
   if (Utilities::MPI::max (bad >= 0 ? 1 : 0, comm) > 0)
     report_failure (bad);
   W.update_ghost_values ();
-  if (settings.second_order)
+  if (settings.second_order || settings.viscous)
   {
-    fv::compute_gradients (mesh, settings, w, gradient.begin ());
+    fv::compute_gradients (
+        mesh, settings, w, gradient.begin (), limiter_factor.begin ());
     gradient.update_ghost_values ();
+    if (settings.viscous)
+      limiter_factor.update_ghost_values ();
   }
   unsigned long fallbacks = 0;
-  const double  rate      = fv::compute_residual (
-      mesh, settings, w, gradient.begin (), residual.data (), fallbacks);
+  const double  rate      = fv::compute_residual (mesh,
+                                            settings,
+                                            w,
+                                            gradient.begin (),
+                                            limiter_factor.begin (),
+                                            residual.data (),
+                                            fallbacks);
   fallback_count += fallbacks;
   return rate;
 }
@@ -567,6 +730,41 @@ unsigned long
 CompressibleFV<dim>::n_fallbacks () const
 {
   return Utilities::MPI::sum (fallback_count, comm);
+}
+
+template <int dim>
+std::vector<double>
+CompressibleFV<dim>::boundary_load (const unsigned int slot) const
+{
+  constexpr unsigned int n_moment = dim == 2 ? 1 : 3;
+  std::vector<double>    load (dim + n_moment, 0.);
+  const Point<dim>       origin =
+      slot == 6 ? parameters.hole_center : parameters.moment_point;
+  for (unsigned int f = 0; f < boundary_slot.size (); ++f)
+    if (boundary_slot[f] == slot)
+    {
+      Tensor<1, dim> force, r;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        force[d] = mesh.boundary_traction[f * dim + d] * mesh.boundary_area[f];
+        r[d]     = mesh.boundary_face_centroid[f * dim + d] - origin[d];
+      }
+      for (unsigned int d = 0; d < dim; ++d)
+        load[d] += force[d];
+      if constexpr (dim == 2)
+        load[2] += r[0] * force[1] - r[1] * force[0];
+      else
+      {
+        const Tensor<1, 3> m = cross_product_3d (r, force);
+        for (unsigned int d = 0; d < 3; ++d)
+          load[3 + d] += m[d];
+      }
+    }
+  std::vector<double> total (load.size ());
+  Utilities::MPI::sum (ArrayView<const double> (load.data (), load.size ()),
+                       comm,
+                       ArrayView<double> (total.data (), total.size ()));
+  return total;
 }
 
 template <int dim>

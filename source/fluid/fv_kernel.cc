@@ -55,7 +55,8 @@ void
 gradients_impl (const Mesh     &mesh,
                 const Settings &settings,
                 const double   *W,
-                double         *gradient)
+                double         *gradient,
+                double         *limiter)
 {
   constexpr int nc = dim + 2;
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
@@ -92,8 +93,13 @@ gradients_impl (const Mesh     &mesh,
           sum += M[d * dim + e] * rhs[c][e];
         g[c * dim + d] = sum;
       }
+    double *phi_out = settings.viscous ? limiter + i * nc : nullptr;
     if (settings.limiter == Limiter::none)
+    {
+      if (phi_out)
+        std::fill (phi_out, phi_out + nc, 1.);
       continue;
+    }
     // Limit with the face centroids of the cell (interior faces through the
     // neighbours' midpoints would need the face list; the centroid
     // differences bound them for the meshes used here).
@@ -129,16 +135,22 @@ gradients_impl (const Mesh     &mesh,
                          eps2);
         phi = std::min (phi, f);
       }
-      for (int d = 0; d < dim; ++d)
-        g[c * dim + d] *= phi;
+      if (phi_out)
+        phi_out[c] = phi;
+      else
+        for (int d = 0; d < dim; ++d)
+          g[c * dim + d] *= phi;
     }
   }
 }
 
+// phi: the limiter factors per component (Navier–Stokes) or nullptr (the
+// gradients are limited already).
 template <int dim>
 inline euler::Primitive<dim>
 reconstruct (const double *w,
              const double *g,
+             const double *phi,
              const double *x_cell,
              const double *x_face,
              const bool    second_order,
@@ -151,8 +163,12 @@ reconstruct (const double *w,
   {
     q[c] = w[c];
     if (second_order)
+    {
+      double dq = 0;
       for (int d = 0; d < dim; ++d)
-        q[c] += g[c * dim + d] * (x_face[d] - x_cell[d]);
+        dq += g[c * dim + d] * (x_face[d] - x_cell[d]);
+      q[c] += phi ? phi[c] * dq : dq;
+    }
   }
   if (second_order && !(q[0] > 0 && q[nc - 1] > 0))
   {
@@ -168,12 +184,87 @@ reconstruct (const double *w,
   return s;
 }
 
+/// Velocity gradient G[i][j] = du_i/dx_j and temperature gradient of a
+/// cell from the gradients of (rho, u, p): T = p / (rho R).
 template <int dim>
+inline void
+velocity_temperature_gradient (const double *w,
+                               const double *g,
+                               const double  R,
+                               double (&G)[dim][dim],
+                               double (&gT)[dim])
+{
+  constexpr int nc = dim + 2;
+  const double  T  = w[nc - 1] / (w[0] * R);
+  for (int i = 0; i < dim; ++i)
+    for (int j = 0; j < dim; ++j)
+      G[i][j] = g[(1 + i) * dim + j];
+  for (int j = 0; j < dim; ++j)
+    gT[j] = (g[(nc - 1) * dim + j] - R * T * g[j]) / (w[0] * R);
+}
+
+/**
+ * Viscous flux (per area, to be added to the residual of the cell the
+ * normal n points out of) of the Navier–Stokes equations at a face with
+ * velocity u, temperature T, velocity gradient G and temperature gradient
+ * gT: [0, tau n, u . tau n + k grad T . n] with tau = mu (G + G^T - 2/3 div
+ * u I) and k = mu c_p / Pr (Stokes' hypothesis, Fourier's law).
+ */
+template <int dim>
+inline double
+viscous_flux (const Settings &s,
+              const double   *u,
+              const double    T,
+              const double (&G)[dim][dim],
+              const double (&gT)[dim],
+              const double *n,
+              double       *f)
+{
+  const double mu = s.viscosity_at (T);
+  const double k  = mu * s.gamma * s.gas_constant / ((s.gamma - 1) * s.prandtl);
+  double       divergence = 0;
+  for (int d = 0; d < dim; ++d)
+    divergence += G[d][d];
+  f[0]          = 0;
+  double energy = 0;
+  for (int i = 0; i < dim; ++i)
+  {
+    double tn = 0;
+    for (int j = 0; j < dim; ++j)
+      tn += (G[i][j] + G[j][i]) * n[j];
+    tn       = mu * (tn - 2. / 3. * divergence * n[i]);
+    f[1 + i] = tn;
+    energy += u[i] * tn + k * gT[i] * n[i];
+  }
+  f[dim + 1] = energy;
+  return mu;
+}
+
+/// Corrects a face gradient along the unit vector e between two points a
+/// distance `distance` apart whose values differ by `jump`: the component
+/// along e becomes jump / distance (compact, no odd–even decoupling).
+template <int dim>
+inline void
+correct_along (double (&g)[dim],
+               const double *e,
+               const double  jump,
+               const double  distance)
+{
+  double along = 0;
+  for (int d = 0; d < dim; ++d)
+    along += g[d] * e[d];
+  const double c = jump / distance - along;
+  for (int d = 0; d < dim; ++d)
+    g[d] += c * e[d];
+}
+
+template <int dim, bool Viscous>
 double
 residual_impl (Mesh           &mesh,
                const Settings &settings,
                const double   *W,
                const double   *gradient,
+               const double   *limiter,
                double         *residual,
                unsigned long  &fallbacks)
 {
@@ -184,28 +275,72 @@ residual_impl (Mesh           &mesh,
   std::fill (rate.begin (), rate.end (), 0.);
   const bool         second = settings.second_order;
   const unsigned int nf     = mesh.left.size ();
+  const double       R_gas  = settings.gas_constant;
+  // Viscous diffusivity bound max(4/3, gamma/Pr) mu / rho, per mu / rho.
+  const double nu_factor =
+      std::max (4. / 3., settings.gamma / settings.prandtl);
   for (unsigned int f = 0; f < nf; ++f)
   {
     const unsigned int l = mesh.left[f], r = mesh.right[f];
     const double      *xf        = &mesh.face_centroid[f * dim];
+    const double      *n         = &mesh.normal[f * dim];
     bool               fell_back = false;
     const auto         L         = reconstruct<dim> (W + l * nc,
                                      gradient + l * nc * dim,
+                                     Viscous ? limiter + l * nc : nullptr,
                                      &mesh.centroid[l * dim],
                                      xf,
                                      second,
                                      fell_back);
     const auto         R         = reconstruct<dim> (W + r * nc,
                                      gradient + r * nc * dim,
+                                     Viscous ? limiter + r * nc : nullptr,
                                      &mesh.centroid[r * dim],
                                      xf,
                                      second,
                                      fell_back);
     fallbacks += fell_back;
-    double       F[nc];
-    const double speed = euler::numerical_flux<dim> (
-        settings.flux, L, R, &mesh.normal[f * dim], settings.gamma, F);
+    double F[nc];
+    double speed =
+        euler::numerical_flux<dim> (settings.flux, L, R, n, settings.gamma, F);
     const double A = mesh.area[f];
+    if constexpr (Viscous)
+    {
+      const double *wl = W + l * nc, *wr = W + r * nc;
+      double        Gl[dim][dim], Gr[dim][dim], gTl[dim], gTr[dim];
+      velocity_temperature_gradient<dim> (
+          wl, gradient + l * nc * dim, R_gas, Gl, gTl);
+      velocity_temperature_gradient<dim> (
+          wr, gradient + r * nc * dim, R_gas, Gr, gTr);
+      double e[dim], distance = 0;
+      for (int d = 0; d < dim; ++d)
+      {
+        e[d] = mesh.centroid[r * dim + d] - mesh.centroid[l * dim + d];
+        distance += e[d] * e[d];
+      }
+      distance = std::sqrt (distance);
+      for (int d = 0; d < dim; ++d)
+        e[d] /= distance;
+      double       G[dim][dim], gT[dim], u[dim];
+      const double Tl = wl[nc - 1] / (wl[0] * R_gas);
+      const double Tr = wr[nc - 1] / (wr[0] * R_gas);
+      for (int i = 0; i < dim; ++i)
+      {
+        for (int j = 0; j < dim; ++j)
+          G[i][j] = 0.5 * (Gl[i][j] + Gr[i][j]);
+        correct_along<dim> (G[i], e, wr[1 + i] - wl[1 + i], distance);
+        u[i] = 0.5 * (wl[1 + i] + wr[1 + i]);
+      }
+      for (int j = 0; j < dim; ++j)
+        gT[j] = 0.5 * (gTl[j] + gTr[j]);
+      correct_along<dim> (gT, e, Tr - Tl, distance);
+      double       Fv[nc];
+      const double mu =
+          viscous_flux<dim> (settings, u, 0.5 * (Tl + Tr), G, gT, n, Fv);
+      for (int c = 0; c < nc; ++c)
+        F[c] -= Fv[c];
+      speed += 2 * nu_factor * mu / (0.5 * (wl[0] + wr[0])) / distance;
+    }
     if (mesh.left_owned[f])
     {
       for (int c = 0; c < nc; ++c)
@@ -219,50 +354,136 @@ residual_impl (Mesh           &mesh,
       rate[r] += speed * A;
     }
   }
-  const unsigned int nb = mesh.boundary_cell.size ();
+  const unsigned int nb  = mesh.boundary_cell.size ();
+  const double       gam = settings.gamma;
   for (unsigned int f = 0; f < nb; ++f)
   {
-    const unsigned int i         = mesh.boundary_cell[f];
-    const double      *n         = &mesh.boundary_normal[f * dim];
-    bool               fell_back = false;
-    const auto         L         = reconstruct<dim> (W + i * nc,
+    const unsigned int       i  = mesh.boundary_cell[f];
+    const double            *n  = &mesh.boundary_normal[f * dim];
+    const double            *xf = &mesh.boundary_face_centroid[f * dim];
+    const BoundaryCondition &bc = mesh.conditions[mesh.boundary_condition[f]];
+    bool                     fell_back = false;
+    const auto               L         = reconstruct<dim> (W + i * nc,
                                      gradient + i * nc * dim,
+                                     Viscous ? limiter + i * nc : nullptr,
                                      &mesh.centroid[i * dim],
-                                     &mesh.boundary_face_centroid[f * dim],
+                                     xf,
                                      second,
                                      fell_back);
     fallbacks += fell_back;
+    double un = 0;
+    for (int d = 0; d < dim; ++d)
+      un += L.u[d] * n[d];
+    // The outside state of the Riemann problem.
     euler::Primitive<dim> R = L;
-    switch (mesh.boundary_type[f])
+    switch (bc.type)
     {
     case Boundary::transmissive:
       break;
     case Boundary::slip_wall:
-    {
-      double un = 0;
-      for (int d = 0; d < dim; ++d)
-        un += L.u[d] * n[d];
+    case Boundary::symmetry:
       for (int d = 0; d < dim; ++d)
         R.u[d] = L.u[d] - 2 * un * n[d];
       break;
-    }
-    case Boundary::supersonic_inflow:
-    {
-      const double *s =
-          &mesh.boundary_states[mesh.boundary_state_index[f] * nc];
-      R.rho = s[0];
+    case Boundary::no_slip_wall:
+      // Mirror about the wall velocity: zero mass flux through the wall.
       for (int d = 0; d < dim; ++d)
-        R.u[d] = s[1 + d];
-      R.p = s[nc - 1];
+        R.u[d] = 2 * bc.u[d] - L.u[d];
+      break;
+    case Boundary::supersonic_inflow:
+      R.rho = bc.rho;
+      for (int d = 0; d < dim; ++d)
+        R.u[d] = bc.u[d];
+      R.p = bc.p;
+      break;
+    case Boundary::subsonic_inflow:
+    {
+      // Total pressure and temperature with the static pressure from the
+      // inside: isentropic expansion p0/p = (1 + (gamma-1)/2 M^2)^(gamma /
+      // (gamma-1)); M = 0 when the inside pressure reaches p0.
+      const double p  = std::min (L.p, bc.total_pressure);
+      const double m2 = 2 / (gam - 1) *
+                        (std::pow (bc.total_pressure / p, (gam - 1) / gam) - 1);
+      const double T = bc.total_temperature / (1 + 0.5 * (gam - 1) * m2);
+      R.p            = p;
+      R.rho          = p / (R_gas * T);
+      const double speed_of_flow = std::sqrt (m2 * gam * R_gas * T);
+      for (int d = 0; d < dim; ++d)
+        R.u[d] = speed_of_flow * bc.direction[d];
+      break;
+    }
+    case Boundary::subsonic_outflow:
+    {
+      // Static pressure, unless the flow leaves supersonically.
+      const double c = std::sqrt (gam * L.p / L.rho);
+      if (un < c)
+        R.p = bc.p;
       break;
     }
     }
-    double       F[nc];
-    const double speed =
-        euler::numerical_flux<dim> (settings.flux, L, R, n, settings.gamma, F);
+    double F[nc];
+    double speed = euler::numerical_flux<dim> (settings.flux, L, R, n, gam, F);
+    if constexpr (Viscous)
+    {
+      // Walls and inflows: the face gradient from the cell's with the jump
+      // to the boundary value along centroid -> face; slip walls and
+      // symmetry planes carry no viscous traction or heat flux; open
+      // boundaries use the cell's gradient.
+      if (bc.type != Boundary::slip_wall && bc.type != Boundary::symmetry)
+      {
+        const double *wi = W + i * nc;
+        double        G[dim][dim], gT[dim], u[dim], e[dim], distance = 0;
+        velocity_temperature_gradient<dim> (
+            wi, gradient + i * nc * dim, R_gas, G, gT);
+        for (int d = 0; d < dim; ++d)
+        {
+          e[d] = xf[d] - mesh.centroid[i * dim + d];
+          distance += e[d] * e[d];
+        }
+        distance = std::sqrt (distance);
+        for (int d = 0; d < dim; ++d)
+          e[d] /= distance;
+        const double Ti = wi[nc - 1] / (wi[0] * R_gas);
+        double       Tf = Ti;
+        for (int d = 0; d < dim; ++d)
+          u[d] = wi[1 + d];
+        const bool wall   = bc.type == Boundary::no_slip_wall;
+        const bool inflow = bc.type == Boundary::supersonic_inflow;
+        if (wall || inflow)
+        {
+          for (int d = 0; d < dim; ++d)
+          {
+            correct_along<dim> (G[d], e, bc.u[d] - wi[1 + d], distance);
+            u[d] = bc.u[d];
+          }
+          const bool fixed_T = inflow || bc.isothermal;
+          if (fixed_T)
+          {
+            Tf = inflow ? bc.p / (bc.rho * R_gas) : bc.wall_temperature;
+            correct_along<dim> (gT, e, Tf - Ti, distance);
+          }
+          else
+          {
+            // Adiabatic wall: no heat flux through it.
+            double gn = 0;
+            for (int d = 0; d < dim; ++d)
+              gn += gT[d] * n[d];
+            for (int d = 0; d < dim; ++d)
+              gT[d] -= gn * n[d];
+          }
+        }
+        double       Fv[nc];
+        const double mu = viscous_flux<dim> (settings, u, Tf, G, gT, n, Fv);
+        for (int c = 0; c < nc; ++c)
+          F[c] -= Fv[c];
+        speed += 2 * nu_factor * mu / wi[0] / (2 * distance);
+      }
+    }
     const double A = mesh.boundary_area[f];
     for (int c = 0; c < nc; ++c)
       residual[i * nc + c] -= F[c] * A;
+    for (int d = 0; d < dim; ++d)
+      mesh.boundary_traction[f * dim + d] = F[1 + d];
     rate[i] += speed * A;
   }
   double largest = 0;
@@ -288,12 +509,13 @@ void
 compute_gradients (const Mesh     &mesh,
                    const Settings &settings,
                    const double   *W,
-                   double         *gradient)
+                   double         *gradient,
+                   double         *limiter)
 {
   if (mesh.dim == 2)
-    gradients_impl<2> (mesh, settings, W, gradient);
+    gradients_impl<2> (mesh, settings, W, gradient, limiter);
   else
-    gradients_impl<3> (mesh, settings, W, gradient);
+    gradients_impl<3> (mesh, settings, W, gradient, limiter);
 }
 
 double
@@ -301,13 +523,20 @@ compute_residual (Mesh           &mesh,
                   const Settings &settings,
                   const double   *W,
                   const double   *gradient,
+                  const double   *limiter,
                   double         *residual,
                   unsigned long  &fallbacks)
 {
-  return mesh.dim == 2 ? residual_impl<2> (
-                             mesh, settings, W, gradient, residual, fallbacks)
-                       : residual_impl<3> (
-                             mesh, settings, W, gradient, residual, fallbacks);
+  const bool v = settings.viscous;
+  if (mesh.dim == 2)
+    return v ? residual_impl<2, true> (
+                   mesh, settings, W, gradient, limiter, residual, fallbacks)
+             : residual_impl<2, false> (
+                   mesh, settings, W, gradient, limiter, residual, fallbacks);
+  return v ? residual_impl<3, true> (
+                 mesh, settings, W, gradient, limiter, residual, fallbacks)
+           : residual_impl<3, false> (
+                 mesh, settings, W, gradient, limiter, residual, fallbacks);
 }
 } // namespace fv
 } // namespace ricochet

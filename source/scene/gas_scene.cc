@@ -38,7 +38,18 @@ GasScene<dim>::run ()
   pcout << "Ricochet gas: " << dim << "D, " << gas->n_cells () << " cells, "
         << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s), order "
         << gas_parameters.order << ", " << gas_parameters.runge_kutta
-        << "-stage SSP Runge-Kutta, CFL " << gas_parameters.cfl << std::endl;
+        << "-stage SSP Runge-Kutta, CFL " << gas_parameters.cfl << ", "
+        << (gas_parameters.viscosity > 0
+                ? std::string ("Navier-Stokes (") +
+                      (gas_parameters.viscosity_law ==
+                               fv::ViscosityLaw::sutherland
+                           ? "Sutherland, "
+                           : "constant ") +
+                      "viscosity " + std::to_string (gas_parameters.viscosity) +
+                      " Pa s, Prandtl " +
+                      std::to_string (gas_parameters.prandtl) + ")"
+                : std::string ("Euler (inviscid)"))
+        << std::endl;
 
   const char              *axes[3] = {"x", "y", "z"};
   std::vector<std::string> columns{"step", "time", "dt", "mass"};
@@ -46,6 +57,18 @@ GasScene<dim>::run ()
     columns.push_back (std::string ("momentum_") + axes[d]);
   columns.push_back ("energy");
   columns.push_back ("fallback_faces");
+  // Gas loads on the reported boundaries (at the start of the step).
+  const auto &names = CompressibleFV<dim>::boundary_names ();
+  for (const auto slot : gas_parameters.force_slots)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back ("force_" + names[slot] + "_" + axes[d]);
+    if (dim == 2)
+      columns.push_back ("moment_" + names[slot]);
+    else
+      for (unsigned int d = 0; d < dim; ++d)
+        columns.push_back ("moment_" + names[slot] + "_" + axes[d]);
+  }
   TimeSeriesWriter series (
       simulation.output_directory + "/timeseries.csv", columns, root);
   const auto initial         = gas->conserved_totals ();
@@ -57,6 +80,9 @@ GasScene<dim>::run ()
     for (const auto t : totals)
       row.push_back (t);
     row.push_back (double (gas->n_fallbacks ()));
+    for (const auto slot : gas_parameters.force_slots)
+      for (const double v : gas->boundary_load (slot))
+        row.push_back (v);
     series.write_row (row);
     max_mass_change   = std::max (max_mass_change,
                                 std::abs (totals[0] - initial[0]) / initial[0]);
@@ -123,6 +149,12 @@ GasScene<dim>::run ()
   summary.add ("max_relative_mass_change", max_mass_change);
   summary.add ("max_relative_energy_change", max_energy_change);
   summary.add ("fallback_faces", double (gas->n_fallbacks ()));
+  for (const auto slot : gas_parameters.force_slots)
+  {
+    const auto load = gas->boundary_load (slot);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add ("final_force_" + names[slot] + "_" + axes[d], load[d]);
+  }
   const double ns = gas->ns_per_cell_stage ();
   summary.add ("ns_per_cell_stage", ns);
   if (root)

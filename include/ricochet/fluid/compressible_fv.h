@@ -20,7 +20,7 @@ namespace ricochet
  * ideal gas on a distributed quad/hex mesh (issue 4, first part): HLLC /
  * HLLE / Rusanov fluxes, MUSCL with limited least-squares gradients of the
  * primitive variables, SSP Runge–Kutta 2 or 3, CFL-limited step,
- * transmissive, slip-wall and supersonic-inflow boundaries, initial states
+ * boundary conditions of fv::Boundary, loads on boundaries, initial states
  * from expressions. The hot loops run in fv_kernel.cc over flat arrays;
  * deal.II provides the mesh, the partition and the ghost exchange (cells of
  * the ghost layer, one vector entry per cell and component).
@@ -47,11 +47,17 @@ public:
     std::vector<unsigned int> subdivisions;
     /// Initial primitive state: expressions in x, y (, z).
     std::string density, velocity, pressure;
-    /// Per boundary (left, right, bottom, top, front, back, hole).
-    std::vector<fv::Boundary> boundaries;
-    /// Inflow state (supersonic inflow boundaries).
-    double                 inflow_density = 1, inflow_pressure = 1;
-    dealii::Tensor<1, dim> inflow_velocity;
+    /// Per boundary slot (left, right, bottom, top, front, back, hole).
+    std::vector<fv::BoundaryCondition> boundaries;
+    /// Navier–Stokes: viscosity law, mu_ref (0: Euler), Sutherland's
+    /// reference temperature and constant, Prandtl number.
+    fv::ViscosityLaw viscosity_law = fv::ViscosityLaw::constant;
+    double           viscosity = 0, reference_temperature = 273.15,
+           sutherland_constant = 110.4, prandtl = 0.72;
+    /// Boundary slots whose force and moment go to the time series, and
+    /// the moment's reference point (the hole's centre for the hole).
+    std::vector<unsigned int> force_slots;
+    dealii::Point<dim>        moment_point;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -96,6 +102,18 @@ public:
   unsigned long
   n_fallbacks () const;
 
+  /// Names of the boundary slots (left, right, bottom, top, front, back,
+  /// hole).
+  static const std::vector<std::string> &
+  boundary_names ();
+
+  /// Force of the gas on the boundary slot (pressure and viscous traction
+  /// of the last residual evaluation, i.e. at the start of the last step)
+  /// and its moment about the slot's reference point: dim force
+  /// components, then the moment (1 component in 2D, 3 in 3D). Collective.
+  std::vector<double>
+  boundary_load (unsigned int slot) const;
+
   /// Totals over the domain: mass, momentum (dim), total energy.
   std::array<double, dim + 2>
   conserved_totals () const;
@@ -128,9 +146,12 @@ private:
   /// Conserved state of the owned cells [cell][nc] and the Runge–Kutta
   /// copy; residual [cell][nc].
   std::vector<double> U, U0, residual;
-  /// Primitive variables [cell][nc] and gradients [cell][nc][dim] of the
-  /// owned and ghost cells: vectors on blocked cell partitioners.
-  Vector W, gradient;
+  /// Primitive variables [cell][nc], gradients [cell][nc][dim] and (for
+  /// Navier–Stokes) limiter factors [cell][nc] of the owned and ghost
+  /// cells: vectors on blocked cell partitioners.
+  Vector W, gradient, limiter_factor;
+  /// Slot of each boundary face of mesh (for the loads).
+  std::vector<unsigned char> boundary_slot;
   /// Local index -> active cell (owned, then ghosts by global index).
   std::vector<typename dealii::Triangulation<dim>::active_cell_iterator>
                 local_cells;

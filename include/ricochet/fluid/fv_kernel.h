@@ -3,6 +3,7 @@
 
 #include <ricochet/fluid/riemann_flux.h>
 
+#include <cmath>
 #include <vector>
 
 namespace ricochet
@@ -27,9 +28,34 @@ enum class Limiter
 /// Boundary condition of a boundary face.
 enum class Boundary : unsigned char
 {
-  transmissive,     ///< zero-gradient extrapolation
-  slip_wall,        ///< reflect the normal velocity
-  supersonic_inflow ///< all of the state prescribed
+  transmissive,      ///< zero-gradient extrapolation
+  slip_wall,         ///< reflect the normal velocity; no viscous traction
+  symmetry,          ///< a mirror plane (as slip wall)
+  no_slip_wall,      ///< the gas sticks to the wall (adiabatic/isothermal)
+  supersonic_inflow, ///< all of the state prescribed
+  subsonic_inflow,   ///< total pressure, total temperature, direction
+  subsonic_outflow   ///< static pressure (extrapolated when supersonic)
+};
+
+/// Data of one boundary condition (one per boundary slot).
+struct BoundaryCondition
+{
+  Boundary type = Boundary::transmissive;
+  /// Supersonic inflow: the state; no-slip wall: u is the wall velocity;
+  /// subsonic outflow: p is the static pressure.
+  double rho = 1, u[3] = {0, 0, 0}, p = 1;
+  /// No-slip wall: isothermal at wall_temperature, else adiabatic.
+  bool   isothermal       = false;
+  double wall_temperature = 300;
+  /// Subsonic inflow: total (stagnation) pressure and temperature, unit
+  /// flow direction.
+  double total_pressure = 1, total_temperature = 300, direction[3] = {1, 0, 0};
+};
+
+enum class ViscosityLaw
+{
+  constant,  ///< mu = mu_ref
+  sutherland ///< mu = mu_ref (T/T_ref)^(3/2) (T_ref + S) / (T + S)
 };
 
 struct Mesh
@@ -46,13 +72,15 @@ struct Mesh
   std::vector<double>        normal, area, face_centroid;
   std::vector<unsigned char> left_owned, right_owned;
   /// Boundary faces of owned cells: cell, outward unit normal, area,
-  /// centroid, condition, index into boundary_states (inflow).
+  /// centroid, index into `conditions`.
   std::vector<unsigned int> boundary_cell;
-  std::vector<double>   boundary_normal, boundary_area, boundary_face_centroid;
-  std::vector<Boundary> boundary_type;
-  std::vector<unsigned int> boundary_state_index;
-  /// Prescribed primitive states ([index][nc]) of inflow faces.
-  std::vector<double> boundary_states;
+  std::vector<double> boundary_normal, boundary_area, boundary_face_centroid;
+  std::vector<unsigned char>     boundary_condition;
+  std::vector<BoundaryCondition> conditions;
+  /// Output of compute_residual: the force per area the gas exerts on each
+  /// boundary face ([face][dim]: pressure and viscous traction, i.e. the
+  /// momentum flux leaving the gas).
+  std::vector<double> boundary_traction;
   /// Least squares: per owned cell the inverse of sum_j dx_j dx_j^T
   /// ([cell][dim*dim]) over its neighbours (CSR: start, neighbour) and its
   /// boundary faces (start_boundary, boundary face), whose value is the
@@ -72,6 +100,25 @@ struct Settings
   Limiter         limiter      = Limiter::barth_jespersen;
   double          gamma        = 1.4;
   double          venkat_k     = 5.;
+  /// Specific gas constant R: T = p / (rho R).
+  double gas_constant = 287.05;
+  /// Navier–Stokes: viscous and heat fluxes (needs second_order, whose
+  /// gradients it uses unlimited).
+  bool         viscous       = false;
+  ViscosityLaw viscosity_law = ViscosityLaw::constant;
+  double       viscosity = 0, reference_temperature = 273.15,
+         sutherland_constant = 110.4, prandtl = 0.72;
+
+  double
+  viscosity_at (const double T) const
+  {
+    if (viscosity_law == ViscosityLaw::constant)
+      return viscosity;
+    const double r = T / reference_temperature;
+    return viscosity * r * std::sqrt (r) *
+           (reference_temperature + sutherland_constant) /
+           (T + sutherland_constant);
+  }
 };
 
 /// Primitive variables of the owned cells from the conserved ones.
@@ -81,26 +128,34 @@ compute_primitive (const Mesh     &mesh,
                    const double   *U,
                    double         *W);
 
-/// Limited least-squares gradients of the primitive variables of the owned
-/// cells (second order only).
+/// Least-squares gradients of the primitive variables of the owned cells
+/// (second order only) and their limiter factors: multiplied into the
+/// gradients for Euler; stored in `limiter` ([cell][nc]) for Navier–Stokes,
+/// whose viscous fluxes use the unlimited gradients.
 void
 compute_gradients (const Mesh     &mesh,
                    const Settings &settings,
                    const double   *W,
-                   double         *gradient);
+                   double         *gradient,
+                   double         *limiter);
 
 /**
  * residual = -sum over faces of F . n A (owned cells). Reconstructed face
  * states with non-positive density or pressure fall back to the cell value
  * (first order at that face); the number of such faces is added to
- * `fallbacks`. Returns the largest signal speed sum per cell volume,
- * max_i sum_f |lambda_f| A_f / V_i (the CFL time step is CFL / that).
+ * `fallbacks`. Navier–Stokes adds the viscous and heat fluxes (face
+ * gradients: the average of the cells' gradients with the jump between
+ * the centroids along their connecting line). Returns the largest rate
+ * max_i sum_f (|lambda_f| + 2 nu_f / d_f) A_f / V_i (the CFL time step is
+ * CFL / that), nu = max(4/3, gamma / Pr) mu / rho, d_f the centroid
+ * distance. Fills mesh.boundary_traction.
  */
 double
 compute_residual (Mesh           &mesh,
                   const Settings &settings,
                   const double   *W,
                   const double   *gradient,
+                  const double   *limiter,
                   double         *residual,
                   unsigned long  &fallbacks);
 } // namespace fv

@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""check_couette.py RICOCHET PRM N1,N2,N3 [--case C] [--min-order P]
+
+Runs the compressible Couette flow PRM (parameter_files/gas-couette-heat.prm)
+with N cells across the channel and compares cells.csv with the exact
+steady Navier–Stokes solution (constant p; H, U, T0, T1, Pr, c_p as in the
+parameter file):
+  isothermal       walls at T0 (y = 0) and T1 (y = H), constant viscosity:
+                   u = U y/H, T = T0 + (T1 - T0) y/H + Pr U^2/(2 c_p) y/H (1 - y/H)
+  adiabatic        the wall at y = 0 adiabatic:
+                   u = U y/H, T = T1 + Pr U^2/(2 c_p) (1 - (y/H)^2)
+  sutherland       isothermal walls, Sutherland's law: u(y) is no longer
+                   linear, but the energy equation integrates to
+                   T(u) = T0 + a u - Pr u^2/(2 c_p) for any mu(T) (a from
+                   T(U) = T1); the error is T_cell - T(u_cell).
+Prints the L1 errors (cell average) of u and T and the observed orders;
+fails when an order between the two finest meshes is below P, or when the
+wall shear force (time series) differs from mu U / H times the wall area by
+more than 1e-6 relative (isothermal case).
+"""
+import argparse
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import write_study  # noqa: E402
+
+parser = argparse.ArgumentParser()
+parser.add_argument("exe")
+parser.add_argument("prm")
+parser.add_argument("cells")
+parser.add_argument("--case", default="isothermal",
+                    choices=["isothermal", "adiabatic", "sutherland"])
+parser.add_argument("--min-order", type=float, default=1.8)
+args = parser.parse_args()
+
+H, U, T0, T1, PR, GAMMA, R, MU, P = 1e-3, 200.0, 300.0, 320.0, 0.72, 1.4, 287.05, 1.8e-5, 1000.0
+CP = GAMMA * R / (GAMMA - 1)
+HEAT = PR * U ** 2 / (2 * CP)
+
+
+def exact(y):
+    s = y / H
+    if args.case == "adiabatic":
+        return U * s, T1 + HEAT * (1 - s * s)
+    return U * s, T0 + (T1 - T0) * s + HEAT * s * (1 - s)
+
+
+def temperature_of_velocity(u):
+    a = (T1 - T0 + PR * U ** 2 / (2 * CP)) / U
+    return T0 + a * u - PR * u ** 2 / (2 * CP)
+
+
+entries = {}
+if args.case == "adiabatic":
+    entries["Initial density"] = (f"{P} / ({R} * ({T1} + {HEAT} * (1 - (y / {H})^2)))")
+if args.case == "sutherland":
+    entries["Viscosity law"] = "sutherland"
+
+errors = []
+failed = False
+with tempfile.TemporaryDirectory() as tmp:
+    for n in (int(v) for v in args.cells.split(",")):
+        directory = os.path.join(tmp, str(n))
+        os.makedirs(directory)
+        prm = os.path.join(directory, "study.prm")
+        write_study(args.prm, prm, dict(entries, **{
+            "Subdivisions": f"2, {n}", "Output directory": directory}))
+        if args.case == "adiabatic":
+            # The first 'Wall temperature' line is the bottom wall's.
+            text = open(prm).read().replace("set Wall temperature = 300",
+                                            "set Wall temperature = adiabatic", 1)
+            open(prm, "w").write(text)
+        run = subprocess.run([args.exe, prm], capture_output=True, text=True)
+        if run.returncode != 0:
+            print(run.stdout, run.stderr)
+            sys.exit(f"FAIL: ricochet failed at {n} cells")
+        rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+        eu = eT = 0
+        for r in rows:
+            y, u = float(r["y"]), float(r["ux"])
+            T = float(r["p"]) / (float(r["rho"]) * R)
+            if args.case == "sutherland":
+                eT += abs(T - temperature_of_velocity(u))
+            else:
+                ue, Te = exact(y)
+                eu += abs(u - ue)
+                eT += abs(T - Te)
+        eu /= len(rows)
+        eT /= len(rows)
+        errors.append((n, eu, eT))
+        line = f"{n:4d} cells across: L1(u) = {eu:.4e} m/s, L1(T) = {eT:.4e} K"
+        if len(errors) > 1:
+            (n0, u0, t0), (n1, u1, t1) = errors[-2], errors[-1]
+            if args.case != "sutherland":
+                line += f", order(u) {math.log(u0 / u1) / math.log(n1 / n0):.3f}"
+            line += f", order(T) {math.log(t0 / t1) / math.log(n1 / n0):.3f}"
+        print(line, flush=True)
+        if args.case == "isothermal":
+            last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
+            shear = MU * U / H * 1e-4
+            for name, value in (("bottom", float(last["force_bottom_x"])),
+                                ("top", -float(last["force_top_x"]))):
+                ok = abs(value / shear - 1) <= 1e-6
+                failed |= not ok
+                print(f"  {'PASS' if ok else 'FAIL'} shear force on the {name} wall "
+                      f"{value:.9e} N vs mu U/H A = {shear:.9e} N (rel. tol. 1e-6)")
+
+(n0, u0, t0), (n1, u1, t1) = errors[-2], errors[-1]
+orders = [("T", math.log(t0 / t1) / math.log(n1 / n0))]
+if args.case != "sutherland":
+    orders.append(("u", math.log(u0 / u1) / math.log(n1 / n0)))
+for name, order in orders:
+    ok = order >= args.min_order
+    failed |= not ok
+    print(f"{'PASS' if ok else 'FAIL'} observed order of L1({name}) between {n0} "
+          f"and {n1} cells: {order:.3f} >= {args.min_order}")
+sys.exit(1 if failed else 0)
