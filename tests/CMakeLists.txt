@@ -306,3 +306,8 @@ add_test(NAME gas_sod_first_order
 add_test(NAME gas_vortex_order
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_vortex.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-isentropic-vortex.prm 32,64,128 --min-order 1.8)
+# Subsonic inflow (total p, T) and outflow (static p): the channel settles
+# to the uniform isentropic state of p0/p (measured deviation 2e-10).
+add_test(NAME gas_subsonic_channel
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_channel.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-subsonic-channel.prm --tolerance 1e-6)

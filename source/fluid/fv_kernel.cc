@@ -426,58 +426,68 @@ residual_impl (Mesh           &mesh,
     if constexpr (Viscous)
     {
       // Walls and inflows: the face gradient from the cell's with the jump
-      // to the boundary value along centroid -> face; slip walls and
-      // symmetry planes carry no viscous traction or heat flux; open
-      // boundaries use the cell's gradient.
-      if (bc.type != Boundary::slip_wall && bc.type != Boundary::symmetry)
+      // to the boundary value along centroid -> face. Slip walls and
+      // symmetry planes: no shear traction and no heat flux, the normal
+      // viscous stress from the cell's gradient. Open boundaries: the
+      // cell's gradient.
+      const double *wi = W + i * nc;
+      double        G[dim][dim], gT[dim], u[dim], e[dim], distance = 0;
+      velocity_temperature_gradient<dim> (
+          wi, gradient + i * nc * dim, R_gas, G, gT);
+      for (int d = 0; d < dim; ++d)
       {
-        const double *wi = W + i * nc;
-        double        G[dim][dim], gT[dim], u[dim], e[dim], distance = 0;
-        velocity_temperature_gradient<dim> (
-            wi, gradient + i * nc * dim, R_gas, G, gT);
-        for (int d = 0; d < dim; ++d)
-        {
-          e[d] = xf[d] - mesh.centroid[i * dim + d];
-          distance += e[d] * e[d];
-        }
-        distance = std::sqrt (distance);
-        for (int d = 0; d < dim; ++d)
-          e[d] /= distance;
-        const double Ti = wi[nc - 1] / (wi[0] * R_gas);
-        double       Tf = Ti;
-        for (int d = 0; d < dim; ++d)
-          u[d] = wi[1 + d];
-        const bool wall   = bc.type == Boundary::no_slip_wall;
-        const bool inflow = bc.type == Boundary::supersonic_inflow;
-        if (wall || inflow)
-        {
-          for (int d = 0; d < dim; ++d)
-          {
-            correct_along<dim> (G[d], e, bc.u[d] - wi[1 + d], distance);
-            u[d] = bc.u[d];
-          }
-          const bool fixed_T = inflow || bc.isothermal;
-          if (fixed_T)
-          {
-            Tf = inflow ? bc.p / (bc.rho * R_gas) : bc.wall_temperature;
-            correct_along<dim> (gT, e, Tf - Ti, distance);
-          }
-          else
-          {
-            // Adiabatic wall: no heat flux through it.
-            double gn = 0;
-            for (int d = 0; d < dim; ++d)
-              gn += gT[d] * n[d];
-            for (int d = 0; d < dim; ++d)
-              gT[d] -= gn * n[d];
-          }
-        }
-        double       Fv[nc];
-        const double mu = viscous_flux<dim> (settings, u, Tf, G, gT, n, Fv);
-        for (int c = 0; c < nc; ++c)
-          F[c] -= Fv[c];
-        speed += 2 * nu_factor * mu / wi[0] / (2 * distance);
+        e[d] = xf[d] - mesh.centroid[i * dim + d];
+        distance += e[d] * e[d];
       }
+      distance = std::sqrt (distance);
+      for (int d = 0; d < dim; ++d)
+        e[d] /= distance;
+      const double Ti = wi[nc - 1] / (wi[0] * R_gas);
+      double       Tf = Ti;
+      for (int d = 0; d < dim; ++d)
+        u[d] = wi[1 + d];
+      const bool wall   = bc.type == Boundary::no_slip_wall;
+      const bool inflow = bc.type == Boundary::supersonic_inflow;
+      const bool mirror =
+          bc.type == Boundary::slip_wall || bc.type == Boundary::symmetry;
+      if (wall || inflow)
+      {
+        for (int d = 0; d < dim; ++d)
+        {
+          correct_along<dim> (G[d], e, bc.u[d] - wi[1 + d], distance);
+          u[d] = bc.u[d];
+        }
+        if (inflow || bc.isothermal)
+        {
+          Tf = inflow ? bc.p / (bc.rho * R_gas) : bc.wall_temperature;
+          correct_along<dim> (gT, e, Tf - Ti, distance);
+        }
+      }
+      if (mirror || (wall && !bc.isothermal))
+      {
+        // Adiabatic: no heat flux through the face.
+        double gn = 0;
+        for (int d = 0; d < dim; ++d)
+          gn += gT[d] * n[d];
+        for (int d = 0; d < dim; ++d)
+          gT[d] -= gn * n[d];
+      }
+      double       Fv[nc];
+      const double mu = viscous_flux<dim> (settings, u, Tf, G, gT, n, Fv);
+      if (mirror)
+      {
+        // Keep the normal stress n . tau n only; u . n = 0 on the face, so
+        // no work is done.
+        double tnn = 0;
+        for (int d = 0; d < dim; ++d)
+          tnn += Fv[1 + d] * n[d];
+        for (int d = 0; d < dim; ++d)
+          Fv[1 + d] = tnn * n[d];
+        Fv[nc - 1] = 0;
+      }
+      for (int c = 0; c < nc; ++c)
+        F[c] -= Fv[c];
+      speed += 2 * nu_factor * mu / wi[0] / (2 * distance);
     }
     const double A = mesh.boundary_area[f];
     for (int c = 0; c < nc; ++c)
