@@ -311,3 +311,8 @@ add_test(NAME gas_vortex_order
 add_test(NAME gas_subsonic_channel
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_channel.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-subsonic-channel.prm --tolerance 1e-6)
+# Parallel HDF5/XDMF fields (2 ranks) agree with cells.csv and gas.pvd.
+add_test(NAME gas_hdf5_output
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_hdf5.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-closed-box.prm)
+set_tests_properties(gas_hdf5_output PROPERTIES PROCESSORS 2)

@@ -63,7 +63,11 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
   prm.declare_entry ("Flux",
                      "hllc",
                      Patterns::Selection ("hllc|hlle|rusanov"),
-                     "Approximate Riemann solver at the faces.");
+                     "Approximate Riemann solver at the faces. hllc resolves "
+                     "contacts and shear but can form a carbuncle at strong "
+                     "bow shocks aligned with the mesh (an asymmetric shock "
+                     "too far from a blunt body: Mach 3 cylinder); use hlle "
+                     "for such flows.");
   prm.declare_entry ("Order",
                      "2",
                      Patterns::Integer (1, 2),
@@ -823,7 +827,9 @@ CompressibleFV<dim>::write_cells_csv (const std::string &filename) const
 template <int dim>
 std::string
 CompressibleFV<dim>::write_fields (const std::string &directory,
-                                   const unsigned int index) const
+                                   const unsigned int index,
+                                   const bool         vtu,
+                                   const bool         hdf5)
 {
   constexpr unsigned int              nc = dim + 2;
   const unsigned int                  n  = triangulation.n_active_cells ();
@@ -860,8 +866,24 @@ CompressibleFV<dim>::write_fields (const std::string &directory,
   data_out.add_data_vector (
       fields[dim + 3], "mach_number", DataOut<dim>::type_cell_data);
   data_out.build_patches ();
-  return data_out.write_vtu_with_pvtu_record (
-      directory + "/", "gas", index, comm, 4);
+  std::string pvtu;
+  if (vtu)
+    pvtu = data_out.write_vtu_with_pvtu_record (
+        directory + "/", "gas", index, comm, 4);
+  if (hdf5)
+  {
+    // Cell data: vertices are not merged (a shared vertex has one value
+    // per cell).
+    DataOutBase::DataOutFilter filter (
+        DataOutBase::DataOutFilterFlags (false, true));
+    data_out.write_filtered_data (filter);
+    const std::string h5 = "gas_" + Utilities::int_to_string (index, 4) + ".h5";
+    data_out.write_hdf5_parallel (filter, directory + "/" + h5, comm);
+    xdmf_entries.push_back (
+        data_out.create_xdmf_entry (filter, h5, current_time, comm));
+    data_out.write_xdmf_file (xdmf_entries, directory + "/gas.xdmf", comm);
+  }
+  return pvtu;
 }
 
 template class CompressibleFV<2>;

@@ -94,9 +94,13 @@ GasScene<dim>::run ()
   unsigned int                                field_index  = 0;
   auto                                        write_fields = [&] ()
   {
-    pvd.emplace_back (
-        gas->time (),
-        gas->write_fields (simulation.output_directory, field_index++));
+    const std::string pvtu = gas->write_fields (simulation.output_directory,
+                                                field_index++,
+                                                simulation.write_vtu,
+                                                simulation.write_hdf5);
+    if (!simulation.write_vtu)
+      return;
+    pvd.emplace_back (gas->time (), pvtu);
     if (root)
     {
       std::ofstream out (simulation.output_directory + "/gas.pvd");

@@ -242,6 +242,13 @@ SimulationParameters::declare_parameters (ParameterHandler &prm)
                      Patterns::Integer (0),
                      "Write VTU/PVD fields every this many steps (and at the "
                      "start and end); 0 writes none.");
+  prm.declare_entry ("Field output format",
+                     "vtu",
+                     Patterns::Selection ("vtu|hdf5|vtu and hdf5"),
+                     "Format of the gas fields: vtu (VTU/PVTU pieces and a "
+                     "PVD time collection), hdf5 (one parallel HDF5 file per "
+                     "output and an XDMF time collection gas.xdmf, for "
+                     "large runs), or both. Particle fields are VTU.");
   prm.declare_entry ("Time series interval",
                      "10",
                      Patterns::Integer (1),
@@ -266,9 +273,12 @@ SimulationParameters::parse_parameters (ParameterHandler &prm)
                                 "'plane strain' unless Dimension = 2"));
   end_time         = parameters::get_positive (prm, "Simulation", "End time");
   output_directory = prm.get ("Output directory");
-  field_output_interval = prm.get_integer ("Field output interval");
-  time_series_interval  = prm.get_integer ("Time series interval");
-  progress_interval     = prm.get_double ("Progress interval");
+  field_output_interval    = prm.get_integer ("Field output interval");
+  const std::string format = prm.get ("Field output format");
+  write_vtu                = format != "hdf5";
+  write_hdf5               = format != "vtu";
+  time_series_interval     = prm.get_integer ("Time series interval");
+  progress_interval        = prm.get_double ("Progress interval");
   prm.leave_subsection ();
 }
 } // namespace ricochet

@@ -1,6 +1,7 @@
 #ifndef ricochet_fluid_compressible_fv_h
 #define ricochet_fluid_compressible_fv_h
 
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/partitioner.h>
 #include <deal.II/distributed/tria.h>
@@ -123,9 +124,14 @@ public:
   void
   write_cells_csv (const std::string &filename) const;
 
-  /// VTU/PVTU of rho, u, p, T, Mach; returns the .pvtu name (collective).
+  /// Fields rho, u, p, T, Mach as VTU/PVTU (returns the .pvtu name, else
+  /// "") and/or as parallel HDF5 gas_NNNN.h5 listed with its time in
+  /// directory/gas.xdmf (rewritten each call). Collective.
   std::string
-  write_fields (const std::string &directory, unsigned int index) const;
+  write_fields (const std::string &directory,
+                unsigned int       index,
+                bool               vtu,
+                bool               hdf5);
 
 private:
   using Vector = dealii::LinearAlgebra::distributed::Vector<double>;
@@ -160,6 +166,8 @@ private:
   unsigned long fallback_count = 0;
   unsigned long stage_count    = 0;
   double        step_seconds   = 0;
+  /// The HDF5 outputs so far (the XDMF time collection).
+  std::vector<dealii::XDMFEntry> xdmf_entries;
 };
 } // namespace ricochet
 

@@ -48,8 +48,10 @@ struct SimulationParameters
   double       end_time              = 1e-6;
   std::string  output_directory      = "output";
   unsigned int field_output_interval = 0;
-  unsigned int time_series_interval  = 10;
-  double       progress_interval     = 5.;
+  /// Field output formats (gas): VTU/PVD and/or HDF5/XDMF.
+  bool         write_vtu = true, write_hdf5 = false;
+  unsigned int time_series_interval = 10;
+  double       progress_interval    = 5.;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
