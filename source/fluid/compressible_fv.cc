@@ -5,6 +5,7 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <algorithm>
@@ -88,14 +89,31 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "dt = CFL * min_i V_i / sum_f |lambda_f| A_f, in (0, 1].");
   prm.declare_entry ("Domain",
                      "channel",
-                     Patterns::Selection ("channel|plate with hole"),
+                     Patterns::Selection ("channel|plate with hole|gmsh"),
                      "channel: the box [Lower corner, Upper corner] with "
                      "Subdivisions. plate with hole: the same box with a "
                      "circular (2D) hole of radius 'Hole radius' at 'Hole "
                      "center' (deal.II's plate_with_a_hole: a square of half "
                      "width 2 radii around the hole, padded to the box), "
                      "refined 'Global refinement' times; its boundary "
-                     "condition is 'Boundary hole'.");
+                     "condition is 'Boundary hole'. gmsh: the quad/hex mesh "
+                     "of 'Mesh file' (any number of holes; refined 'Global "
+                     "refinement' times with straight faces), its boundary "
+                     "ids mapped to the boundary names by 'Boundary ids'.");
+  prm.declare_entry ("Mesh file",
+                     "",
+                     Patterns::Anything (),
+                     "Gmsh .msh file (format 2.2 or 4) of Domain = gmsh; the "
+                     "physical ids of its boundary lines (2D) / surfaces "
+                     "(3D) are deal.II boundary ids.");
+  prm.declare_entry ("Boundary ids",
+                     "left: 0; right: 1; bottom: 2; top: 3; front: 4; back: "
+                     "5; hole: 6",
+                     Patterns::Anything (),
+                     "Domain = gmsh: which boundary ids (Gmsh physical ids) "
+                     "form each boundary name, 'name: id, id; name: id'. "
+                     "Every boundary face's id must be listed; several ids "
+                     "may share a name (e.g. all holes).");
   prm.declare_entry (
       "Hole center", "0, 0, 0", parameters::vector_pattern (), "[m]");
   prm.declare_entry ("Hole radius", "0.1", Patterns::Double (), "[m], > 0");
@@ -248,6 +266,50 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                        "one number per direction");
   subdivisions.resize (dim);
   plate_with_hole = prm.get ("Domain") == "plate with hole";
+  gmsh            = prm.get ("Domain") == "gmsh";
+  mesh_file       = prm.get ("Mesh file");
+  if (gmsh)
+    parameters::require (!mesh_file.empty () &&
+                             std::ifstream (mesh_file).good (),
+                         where,
+                         "Mesh file",
+                         mesh_file,
+                         "the path of a readable Gmsh .msh file (Domain = "
+                         "gmsh)");
+  boundary_ids.clear ();
+  for (const auto &group :
+       Utilities::split_string_list (prm.get ("Boundary ids"), ';'))
+  {
+    const auto parts = Utilities::split_string_list (group, ':');
+    const auto slot_name =
+        std::find (boundary_names ().begin (),
+                   boundary_names ().end (),
+                   parts.empty () ? std::string () : parts[0]);
+    parameters::require (parts.size () == 2 &&
+                             slot_name != boundary_names ().end (),
+                         where,
+                         "Boundary ids",
+                         prm.get ("Boundary ids"),
+                         "'name: id, id; name: id' with names among left, "
+                         "right, bottom, top, front, back, hole");
+    for (const auto &id : Utilities::split_string_list (parts[1]))
+    {
+      int value = -1;
+      try
+      {
+        value = std::stoi (id);
+      }
+      catch (...)
+      {
+      }
+      parameters::require (value >= 0 && boundary_ids.count (value) == 0,
+                           where,
+                           "Boundary ids",
+                           prm.get ("Boundary ids"),
+                           "non-negative integer ids, each under one name");
+      boundary_ids[value] = slot_name - boundary_names ().begin ();
+    }
+  }
   hole_center =
       Point<dim> (parameters::get_vector<dim> (prm, where, "Hole center"));
   hole_radius       = parameters::get_positive (prm, where, "Hole radius");
@@ -299,7 +361,9 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                          "boundary names among left, right, bottom, top, "
                          "front, back, hole");
     const unsigned int slot   = it - names.begin ();
-    const bool         exists = slot == 6 ? plate_with_hole : slot < 2 * dim;
+    const bool         exists = gmsh        ? true
+                                : slot == 6 ? plate_with_hole
+                                            : slot < 2 * dim;
     if (exists)
       force_slots.push_back (slot);
   }
@@ -414,6 +478,19 @@ CompressibleFV<dim>::setup ()
                                       true);
     triangulation.refine_global (parameters.global_refinement);
   }
+  else if (parameters.gmsh)
+  {
+    GridIn<dim> grid_in;
+    grid_in.attach_triangulation (triangulation);
+    std::ifstream file (parameters.mesh_file);
+    AssertThrow (file.good (),
+                 ExcInputError ("cannot open the gas mesh file <" +
+                                parameters.mesh_file +
+                                "> (subsection Gas, Mesh file)"));
+    grid_in.read_msh (file);
+    triangulation.set_all_manifold_ids (numbers::flat_manifold_id);
+    triangulation.refine_global (parameters.global_refinement);
+  }
   else
     GridGenerator::subdivided_hyper_rectangle (triangulation,
                                                parameters.subdivisions,
@@ -518,6 +595,7 @@ CompressibleFV<dim>::build_geometry ()
   // oriented from the smaller global cell index, so that every rank
   // computes bit-identical fluxes.
   mesh.neighbour_start.assign (1, 0);
+  int                                    unnamed_id = -1;
   std::vector<std::vector<unsigned int>> neighbours (mesh.n_owned);
   std::vector<Tensor<2, dim>>            normal_matrix (mesh.n_owned);
   auto face_geometry = [] (const auto &face, Tensor<1, dim> &area_normal)
@@ -561,11 +639,21 @@ CompressibleFV<dim>::build_geometry ()
         mesh.boundary_area.push_back (area);
         // deal.II ids: 0-3 x/y sides, 4 the hole of a plate (else
         // front), 5, 6 the z sides of a plate.
-        const unsigned int id   = face->boundary_id ();
-        const unsigned int slot = !parameters.plate_with_hole ? id
-                                  : id == 4                   ? 6
-                                  : id > 4                    ? id - 1
-                                                              : id;
+        const unsigned int id = face->boundary_id ();
+        unsigned int       slot;
+        if (parameters.gmsh)
+        {
+          // Unnamed ids are reported after the loop, on all ranks.
+          const auto it = parameters.boundary_ids.find (id);
+          slot          = it != parameters.boundary_ids.end () ? it->second : 0;
+          if (it == parameters.boundary_ids.end ())
+            unnamed_id = id;
+        }
+        else
+          slot = !parameters.plate_with_hole ? id
+                 : id == 4                   ? 6
+                 : id > 4                    ? id - 1
+                                             : id;
         mesh.boundary_condition.push_back (slot);
         boundary_slot.push_back (slot);
         // The face centroid as a neighbour with the cell's own value.
@@ -600,6 +688,13 @@ CompressibleFV<dim>::build_geometry ()
       mesh.area.push_back (area);
     }
   }
+  unnamed_id = Utilities::MPI::max (unnamed_id, comm);
+  AssertThrow (unnamed_id < 0,
+               ExcInputError ("the gas mesh <" + parameters.mesh_file +
+                              "> has boundary faces of id " +
+                              std::to_string (unnamed_id) +
+                              ", which 'Boundary ids' (subsection Gas) does "
+                              "not name"));
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
   {
     for (const auto j : neighbours[i])

@@ -10,6 +10,7 @@
 #include <ricochet/fluid/fv_kernel.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,10 +40,15 @@ public:
     unsigned int    runge_kutta  = 3;
     double          cfl          = 0.5;
     /// A plate with a circular hole (2D) instead of a plain channel.
-    bool               plate_with_hole = false;
-    dealii::Point<dim> hole_center;
-    double             hole_radius       = 0.1;
-    unsigned int       global_refinement = 3;
+    bool plate_with_hole = false;
+    /// A Gmsh .msh mesh instead (physical ids of its boundary lines /
+    /// surfaces -> boundary slots through boundary_ids).
+    bool                                 gmsh = false;
+    std::string                          mesh_file;
+    std::map<unsigned int, unsigned int> boundary_ids;
+    dealii::Point<dim>                   hole_center;
+    double                               hole_radius       = 0.1;
+    unsigned int                         global_refinement = 3;
     /// Channel or box [lower, upper] with subdivisions per direction.
     dealii::Point<dim>        lower, upper;
     std::vector<unsigned int> subdivisions;
