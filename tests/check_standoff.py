@@ -88,9 +88,14 @@ with tempfile.TemporaryDirectory() as tmp:
             for r in csv.DictReader(open(os.path.join(directory, "cells.csv")))]
 
 # The two rows of cells next to y = 0 upstream of the cylinder (the mesh is
-# symmetric about it): centres with |y| below 0.9 sqrt(cell area).
-near = [(x, y, rho, math.sqrt(a)) for x, y, rho, a in rows
-        if x < -radius and abs(y) < 0.9 * math.sqrt(a)]
+# symmetric about it): among the cells within half a radius of the axis,
+# those with no cell closer to the axis at about the same x (within 0.3 of
+# their size; works for stretched cells of O-grids).
+band = [(x, y, rho, math.sqrt(a)) for x, y, rho, a in rows
+        if x < -radius and abs(y) < 0.5 * radius]
+near = [c for c in band
+        if not any(abs(o[1]) < abs(c[1]) and o[1] * c[1] > 0
+                   and abs(o[0] - c[0]) < 0.3 * c[3] for o in band)]
 upper = sorted((x, rho, h) for x, y, rho, h in near if y > 0)
 lower = sorted((x, rho, h) for x, y, rho, h in near if y < 0)
 checks = []

@@ -1,6 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/fluid/compressible_fv.h>
+#include <ricochet/fluid/gas_mesh.h>
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
@@ -87,19 +88,27 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "0.5",
                      Patterns::Double (),
                      "dt = CFL * min_i V_i / sum_f |lambda_f| A_f, in (0, 1].");
-  prm.declare_entry ("Domain",
-                     "channel",
-                     Patterns::Selection ("channel|plate with hole|gmsh"),
-                     "channel: the box [Lower corner, Upper corner] with "
-                     "Subdivisions. plate with hole: the same box with a "
-                     "circular (2D) hole of radius 'Hole radius' at 'Hole "
-                     "center' (deal.II's plate_with_a_hole: a square of half "
-                     "width 2 radii around the hole, padded to the box), "
-                     "refined 'Global refinement' times; its boundary "
-                     "condition is 'Boundary hole'. gmsh: the quad/hex mesh "
-                     "of 'Mesh file' (any number of holes; refined 'Global "
-                     "refinement' times with straight faces), its boundary "
-                     "ids mapped to the boundary names by 'Boundary ids'.");
+  prm.declare_entry (
+      "Domain",
+      "channel",
+      Patterns::Selection ("channel|plate with hole|channel with holes|gmsh"),
+      "channel: the box [Lower corner, Upper corner] with "
+      "Subdivisions. plate with hole: the same box with a "
+      "circular (2D) hole of radius 'Hole radius' at 'Hole "
+      "center' (deal.II's plate_with_a_hole: a square of half "
+      "width 2 radii around the hole, padded to the box), "
+      "refined 'Global refinement' times; its boundary "
+      "condition is 'Boundary hole'. channel with holes: "
+      "the box tiled by cubic blocks of edge 'Block size', "
+      "circular (2D) / spherical (3D) holes of 'Hole "
+      "radius' at 'Hole centers' (block centres), each "
+      "block with a hole an O-grid of 2 dim cells, refined "
+      "'Global refinement' times on the curved surfaces; "
+      "every hole's force is reported (force_hole1_x, ...). "
+      "gmsh: the quad/hex mesh "
+      "of 'Mesh file' (any number of holes; refined 'Global "
+      "refinement' times with straight faces), its boundary "
+      "ids mapped to the boundary names by 'Boundary ids'.");
   prm.declare_entry ("Mesh file",
                      "",
                      Patterns::Anything (),
@@ -114,8 +123,16 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "form each boundary name, 'name: id, id; name: id'. "
                      "Every boundary face's id must be listed; several ids "
                      "may share a name (e.g. all holes).");
-  prm.declare_entry (
-      "Hole center", "0, 0, 0", parameters::vector_pattern (), "[m]");
+  prm.declare_entry ("Hole centers",
+                     "0, 0, 0",
+                     Patterns::Anything (),
+                     "[m]: one point (plate with hole) or several separated "
+                     "by ';' (channel with holes), e.g. '-2e-3, 0; 2e-3, 0'.");
+  prm.declare_entry ("Block size",
+                     "0",
+                     Patterns::Double (0),
+                     "Channel with holes: edge of the cubic blocks [m]; 0: "
+                     "four hole radii.");
   prm.declare_entry ("Hole radius", "0.1", Patterns::Double (), "[m], > 0");
   prm.declare_entry ("Global refinement",
                      "3",
@@ -310,10 +327,43 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
       boundary_ids[value] = slot_name - boundary_names ().begin ();
     }
   }
-  hole_center =
-      Point<dim> (parameters::get_vector<dim> (prm, where, "Hole center"));
+  channel_with_holes = prm.get ("Domain") == "channel with holes";
+  hole_centers.clear ();
+  for (const auto &text :
+       Utilities::split_string_list (prm.get ("Hole centers"), ';'))
+  {
+    const auto values = Utilities::split_string_list (text);
+    Point<dim> c;
+    bool       ok = values.size () >= dim;
+    for (unsigned int d = 0; d < dim && ok; ++d)
+      try
+      {
+        c[d] = std::stod (values[d]);
+      }
+      catch (...)
+      {
+        ok = false;
+      }
+    parameters::require (ok,
+                         where,
+                         "Hole centers",
+                         prm.get ("Hole centers"),
+                         "points of dim coordinates separated by ';'");
+    hole_centers.push_back (c);
+  }
+  parameters::require (!hole_centers.empty () &&
+                           (!plate_with_hole || hole_centers.size () == 1),
+                       where,
+                       "Hole centers",
+                       prm.get ("Hole centers"),
+                       "one point for a plate with hole, one or more for a "
+                       "channel with holes");
+  hole_center       = hole_centers[0];
   hole_radius       = parameters::get_positive (prm, where, "Hole radius");
   global_refinement = prm.get_integer ("Global refinement");
+  block_size        = prm.get_double ("Block size");
+  if (block_size == 0)
+    block_size = 4 * hole_radius;
   if (plate_with_hole)
   {
     AssertThrow (dim == 2,
@@ -478,6 +528,16 @@ CompressibleFV<dim>::setup ()
                                       true);
     triangulation.refine_global (parameters.global_refinement);
   }
+  else if (parameters.channel_with_holes)
+  {
+    make_channel_with_holes (triangulation,
+                             parameters.lower,
+                             parameters.upper,
+                             parameters.block_size,
+                             parameters.hole_centers,
+                             parameters.hole_radius);
+    triangulation.refine_global (parameters.global_refinement);
+  }
   else if (parameters.gmsh)
   {
     GridIn<dim> grid_in;
@@ -568,6 +628,7 @@ CompressibleFV<dim>::build_geometry ()
 
   mesh = fv::Mesh ();
   boundary_slot.clear ();
+  boundary_hole.clear ();
   mesh.dim     = dim;
   mesh.n_owned = cells->locally_owned_size ();
   mesh.n_local = mesh.n_owned + cells->n_ghost_indices ();
@@ -649,11 +710,17 @@ CompressibleFV<dim>::build_geometry ()
           if (it == parameters.boundary_ids.end ())
             unnamed_id = id;
         }
+        else if (parameters.plate_with_hole)
+          slot = id == 4 ? 6 : id > 4 ? id - 1 : id;
         else
-          slot = !parameters.plate_with_hole ? id
-                 : id == 4                   ? 6
-                 : id > 4                    ? id - 1
-                                             : id;
+          slot = id;
+        // The nearest hole centre: the hole of a hole face.
+        unsigned int nearest = 0;
+        for (unsigned int h = 1; h < parameters.hole_centers.size (); ++h)
+          if (xf.distance (parameters.hole_centers[h]) <
+              xf.distance (parameters.hole_centers[nearest]))
+            nearest = h;
+        boundary_hole.push_back (nearest);
         mesh.boundary_condition.push_back (slot);
         boundary_slot.push_back (slot);
         // The face centroid as a neighbour with the cell's own value.
@@ -835,12 +902,28 @@ template <int dim>
 std::vector<double>
 CompressibleFV<dim>::boundary_load (const unsigned int slot) const
 {
+  return load_of (
+      slot, -1, slot == 6 ? parameters.hole_center : parameters.moment_point);
+}
+
+template <int dim>
+std::vector<double>
+CompressibleFV<dim>::hole_load (const unsigned int h) const
+{
+  return load_of (6, h, parameters.hole_centers[h]);
+}
+
+template <int dim>
+std::vector<double>
+CompressibleFV<dim>::load_of (const unsigned int slot,
+                              const int          hole,
+                              const Point<dim>  &origin) const
+{
   constexpr unsigned int n_moment = dim == 2 ? 1 : 3;
   std::vector<double>    load (dim + n_moment, 0.);
-  const Point<dim>       origin =
-      slot == 6 ? parameters.hole_center : parameters.moment_point;
   for (unsigned int f = 0; f < boundary_slot.size (); ++f)
-    if (boundary_slot[f] == slot)
+    if (boundary_slot[f] == slot &&
+        (hole < 0 || int (boundary_hole[f]) == hole))
     {
       Tensor<1, dim> force, r;
       for (unsigned int d = 0; d < dim; ++d)

@@ -69,6 +69,21 @@ GasScene<dim>::run ()
       for (unsigned int d = 0; d < dim; ++d)
         columns.push_back ("moment_" + names[slot] + "_" + axes[d]);
   }
+  // Each hole of a channel with holes (force, moment about its centre).
+  const unsigned int n_holes = gas_parameters.channel_with_holes
+                                   ? gas_parameters.hole_centers.size ()
+                                   : 0;
+  for (unsigned int h = 0; h < n_holes; ++h)
+  {
+    const std::string name = "hole" + std::to_string (h + 1);
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back ("force_" + name + "_" + axes[d]);
+    if (dim == 2)
+      columns.push_back ("moment_" + name);
+    else
+      for (unsigned int d = 0; d < dim; ++d)
+        columns.push_back ("moment_" + name + "_" + axes[d]);
+  }
   TimeSeriesWriter series (
       simulation.output_directory + "/timeseries.csv", columns, root);
   const auto initial         = gas->conserved_totals ();
@@ -82,6 +97,9 @@ GasScene<dim>::run ()
     row.push_back (double (gas->n_fallbacks ()));
     for (const auto slot : gas_parameters.force_slots)
       for (const double v : gas->boundary_load (slot))
+        row.push_back (v);
+    for (unsigned int h = 0; h < n_holes; ++h)
+      for (const double v : gas->hole_load (h))
         row.push_back (v);
     series.write_row (row);
     max_mass_change   = std::max (max_mass_change,
@@ -158,6 +176,13 @@ GasScene<dim>::run ()
     const auto load = gas->boundary_load (slot);
     for (unsigned int d = 0; d < dim; ++d)
       summary.add ("final_force_" + names[slot] + "_" + axes[d], load[d]);
+  }
+  for (unsigned int h = 0; h < n_holes; ++h)
+  {
+    const auto load = gas->hole_load (h);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add ("final_force_hole" + std::to_string (h + 1) + "_" + axes[d],
+                   load[d]);
   }
   const double ns = gas->ns_per_cell_stage ();
   summary.add ("ns_per_cell_stage", ns);

@@ -47,8 +47,12 @@ public:
     std::string                          mesh_file;
     std::map<unsigned int, unsigned int> boundary_ids;
     dealii::Point<dim>                   hole_center;
-    double                               hole_radius       = 0.1;
-    unsigned int                         global_refinement = 3;
+    /// A channel/box with holes (one radius) at block centres.
+    bool                            channel_with_holes = false;
+    std::vector<dealii::Point<dim>> hole_centers;
+    double                          block_size        = 0;
+    double                          hole_radius       = 0.1;
+    unsigned int                    global_refinement = 3;
     /// Channel or box [lower, upper] with subdivisions per direction.
     dealii::Point<dim>        lower, upper;
     std::vector<unsigned int> subdivisions;
@@ -121,6 +125,16 @@ public:
   std::vector<double>
   boundary_load (unsigned int slot) const;
 
+  /// The same for hole h alone (about its centre) of a channel with holes.
+  std::vector<double>
+  hole_load (unsigned int h) const;
+
+  unsigned int
+  n_holes () const
+  {
+    return parameters.channel_with_holes ? parameters.hole_centers.size () : 0;
+  }
+
   /// Totals over the domain: mass, momentum (dim), total energy.
   std::array<double, dim + 2>
   conserved_totals () const;
@@ -162,8 +176,12 @@ private:
   /// Navier–Stokes) limiter factors [cell][nc] of the owned and ghost
   /// cells: vectors on blocked cell partitioners.
   Vector W, gradient, limiter_factor;
-  /// Slot of each boundary face of mesh (for the loads).
+  /// Slot of each boundary face of mesh and the hole it belongs to (for
+  /// the loads).
   std::vector<unsigned char> boundary_slot;
+  std::vector<unsigned int>  boundary_hole;
+  std::vector<double>
+  load_of (unsigned int slot, int hole, const dealii::Point<dim> &origin) const;
   /// Local index -> active cell (owned, then ghosts by global index).
   std::vector<typename dealii::Triangulation<dim>::active_cell_iterator>
                 local_cells;

@@ -1,0 +1,37 @@
+#ifndef ricochet_fluid_gas_mesh_h
+#define ricochet_fluid_gas_mesh_h
+
+#include <deal.II/base/point.h>
+#include <deal.II/grid/tria.h>
+
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * A channel (2D) or box (3D) [lower, upper] with circular / spherical
+ * holes of one radius: the box is tiled by cubic blocks of edge `block`;
+ * each hole sits at the centre of a block, which is meshed as 2 dim cells
+ * between the hole and the block's faces (an O-grid: the inner faces on
+ * the sphere, the outer ones flat), every other block is one cell. Blocks
+ * share whole faces, so the mesh stays conforming when refined. Boundary
+ * ids: 0..2 dim-1 the box sides (x min, x max, y min, ...), 6 the holes.
+ * Manifolds: a spherical manifold per hole on its surface, transfinite
+ * interpolation inside its block, so refinement (done by the caller)
+ * follows the curved surface.
+ *
+ * Throws ExcInputError when the box is not a whole number of blocks, a
+ * centre is not at a block centre, two holes share a block, or a hole does
+ * not fit inside its block (radius >= block / 2).
+ */
+template <int dim>
+void
+make_channel_with_holes (dealii::Triangulation<dim>            &triangulation,
+                         const dealii::Point<dim>              &lower,
+                         const dealii::Point<dim>              &upper,
+                         double                                 block,
+                         const std::vector<dealii::Point<dim>> &centers,
+                         double                                 radius);
+} // namespace ricochet
+
+#endif

@@ -1,0 +1,213 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/fluid/gas_mesh.h>
+
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria_description.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <sstream>
+
+namespace ricochet
+{
+using namespace dealii;
+
+template <int dim>
+void
+make_channel_with_holes (Triangulation<dim>            &triangulation,
+                         const Point<dim>              &lower,
+                         const Point<dim>              &upper,
+                         const double                   block,
+                         const std::vector<Point<dim>> &centers,
+                         const double                   radius)
+{
+  AssertThrow (block > 0 && radius > 0 && radius < 0.5 * block,
+               ExcInputError ("the holes (radius " + std::to_string (radius) +
+                              ") must fit inside their blocks (edge " +
+                              std::to_string (block) + "): radius < block/2"));
+  std::array<unsigned int, 3> n{{1, 1, 1}};
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    const double blocks = (upper[d] - lower[d]) / block;
+    n[d]                = static_cast<unsigned int> (std::lround (blocks));
+    AssertThrow (n[d] >= 1 && std::abs (blocks - n[d]) < 1e-9 * blocks,
+                 ExcInputError ("the channel's extent in direction " +
+                                std::to_string (d) + " (" +
+                                std::to_string (upper[d] - lower[d]) +
+                                ") must be a whole number of blocks of edge " +
+                                std::to_string (block)));
+  }
+  // Block of each hole (its centre at the block's centre).
+  std::map<std::array<unsigned int, 3>, unsigned int> hole_of_block;
+  for (unsigned int h = 0; h < centers.size (); ++h)
+  {
+    std::array<unsigned int, 3> b{{0, 0, 0}};
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const double       index = (centers[h][d] - lower[d]) / block - 0.5;
+      const long         k     = std::lround (index);
+      std::ostringstream where;
+      where << "hole " << h + 1 << " at (" << centers[h] << ")";
+      AssertThrow (k >= 0 && k < long (n[d]) &&
+                       std::abs (index - k) < 1e-9 * (1 + std::abs (index)),
+                   ExcInputError (where.str () +
+                                  " is not at the centre of a block: centres "
+                                  "must be lower corner + (i + 1/2) block"));
+      b[d] = k;
+    }
+    AssertThrow (hole_of_block.emplace (b, h).second,
+                 ExcInputError ("two holes in one block (hole " +
+                                std::to_string (h + 1) + ")"));
+  }
+
+  // Vertices are collected with duplicates merged by their position on
+  // the grid of block corners (plain corners) or by identity (hole
+  // vertices).
+  std::vector<Point<dim>>                 vertices;
+  std::map<std::array<long, 3>, unsigned> corner_index;
+  std::vector<CellData<dim>>              cells;
+  auto corner = [&] (const std::array<unsigned int, 3> &b, unsigned int v)
+  {
+    std::array<long, 3> key{{0, 0, 0}};
+    Point<dim>          x;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      key[d] = b[d] + ((v >> d) & 1);
+      x[d]   = lower[d] + key[d] * block;
+    }
+    const auto it = corner_index.find (key);
+    if (it != corner_index.end ())
+      return it->second;
+    vertices.push_back (x);
+    return corner_index[key] = vertices.size () - 1;
+  };
+  const unsigned int          n_v = GeometryInfo<dim>::vertices_per_cell;
+  std::array<unsigned int, 3> b{{0, 0, 0}};
+  for (b[2] = 0; b[2] < n[2]; ++b[2])
+    for (b[1] = 0; b[1] < n[1]; ++b[1])
+      for (b[0] = 0; b[0] < n[0]; ++b[0])
+      {
+        std::array<unsigned int, 8> outer{};
+        for (unsigned int v = 0; v < n_v; ++v)
+          outer[v] = corner (b, v);
+        const auto hole = hole_of_block.find (b);
+        if (hole == hole_of_block.end ())
+        {
+          CellData<dim> cell;
+          for (unsigned int v = 0; v < n_v; ++v)
+            cell.vertices[v] = outer[v];
+          cells.push_back (cell);
+          continue;
+        }
+        // The hole's corners: the block's corner directions on the sphere.
+        const Point<dim>           &c = centers[hole->second];
+        std::array<unsigned int, 8> inner{};
+        for (unsigned int v = 0; v < n_v; ++v)
+        {
+          Tensor<1, dim> direction = vertices[outer[v]] - c;
+          vertices.push_back (c + radius / direction.norm () * direction);
+          inner[v] = vertices.size () - 1;
+        }
+        // One cell per block face f: between the hole's face f and the
+        // block's face f (lexicographic vertices: the face's own vertices,
+        // inner then outer along the face's normal direction).
+        for (const unsigned int f : GeometryInfo<dim>::face_indices ())
+        {
+          CellData<dim> cell;
+          for (unsigned int fv = 0; fv < GeometryInfo<dim>::vertices_per_face;
+               ++fv)
+          {
+            const unsigned int v =
+                GeometryInfo<dim>::face_to_cell_vertices (f, fv);
+            cell.vertices[fv]                                        = inner[v];
+            cell.vertices[fv + GeometryInfo<dim>::vertices_per_face] = outer[v];
+          }
+          // Right-handed: the face's two in-plane directions and the
+          // inner -> outer direction; else outer comes first.
+          const unsigned int   nf = GeometryInfo<dim>::vertices_per_face;
+          const Tensor<1, dim> e0 =
+              vertices[cell.vertices[1]] - vertices[cell.vertices[0]];
+          const Tensor<1, dim> e2 =
+              vertices[cell.vertices[nf]] - vertices[cell.vertices[0]];
+          double orientation;
+          if constexpr (dim == 2)
+            orientation = e0[0] * e2[1] - e0[1] * e2[0];
+          else
+          {
+            const Tensor<1, dim> e1 =
+                vertices[cell.vertices[2]] - vertices[cell.vertices[0]];
+            orientation = cross_product_3d (e0, e1) * e2;
+          }
+          if (orientation < 0)
+            for (unsigned int fv = 0; fv < nf; ++fv)
+              std::swap (cell.vertices[fv], cell.vertices[fv + nf]);
+          cell.manifold_id = 1000 + hole->second;
+          cells.push_back (cell);
+        }
+      }
+  GridTools::consistently_order_cells (cells);
+  triangulation.create_triangulation (vertices, cells, SubCellData ());
+
+  // Boundary ids and manifolds.
+  const double tolerance = 1e-9 * block;
+  for (const auto &cell : triangulation.active_cell_iterators ())
+  {
+    if (cell->manifold_id () != numbers::flat_manifold_id)
+      cell->set_all_manifold_ids (cell->manifold_id ());
+  }
+  for (const auto &cell : triangulation.active_cell_iterators ())
+    for (const auto f : cell->face_indices ())
+    {
+      const auto face = cell->face (f);
+      if (!face->at_boundary ())
+      {
+        // Faces between a hole block and a plain block stay flat.
+        if (cell->manifold_id () != numbers::flat_manifold_id &&
+            cell->neighbor (f)->manifold_id () != cell->manifold_id ())
+          face->set_all_manifold_ids (numbers::flat_manifold_id);
+        continue;
+      }
+      const Point<dim> x    = face->center ();
+      bool             side = false;
+      for (unsigned int d = 0; d < dim && !side; ++d)
+        for (unsigned int s = 0; s < 2 && !side; ++s)
+          if (std::abs (x[d] - (s ? upper[d] : lower[d])) < tolerance)
+          {
+            face->set_boundary_id (2 * d + s);
+            face->set_all_manifold_ids (numbers::flat_manifold_id);
+            side = true;
+          }
+      if (!side)
+      {
+        face->set_boundary_id (6);
+        face->set_all_manifold_ids (cell->manifold_id () - 1000 + 10);
+      }
+    }
+  for (unsigned int h = 0; h < centers.size (); ++h)
+    triangulation.set_manifold (10 + h, SphericalManifold<dim> (centers[h]));
+  for (unsigned int h = 0; h < centers.size (); ++h)
+  {
+    TransfiniteInterpolationManifold<dim> transfinite;
+    transfinite.initialize (triangulation);
+    triangulation.set_manifold (1000 + h, transfinite);
+  }
+}
+
+template void
+make_channel_with_holes (Triangulation<2> &,
+                         const Point<2> &,
+                         const Point<2> &,
+                         double,
+                         const std::vector<Point<2>> &,
+                         double);
+template void
+make_channel_with_holes (Triangulation<3> &,
+                         const Point<3> &,
+                         const Point<3> &,
+                         double,
+                         const std::vector<Point<3>> &,
+                         double);
+} // namespace ricochet
