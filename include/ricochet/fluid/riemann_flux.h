@@ -89,7 +89,7 @@ primitive (const double *U, const double gamma)
  * |lambda| (for the time step).
  */
 template <int dim>
-inline double
+[[gnu::always_inline]] inline double
 numerical_flux (const FluxType        type,
                 const Primitive<dim> &L,
                 const Primitive<dim> &R,
