@@ -363,7 +363,7 @@ add_test(NAME gas_spherical_hole_volume
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm)
 function(ricochet_holes_error_test name edit regex)
   add_test(NAME bad_input_${name}
-           COMMAND bash -c "sed -e '${edit}' -e 's#set Output directory = .*#set Output directory = bad-holes#' ${PRM_DIR}/gas-two-holes-blast.prm > bad.prm && ! ${RICOCHET_EXE} bad.prm > bad.log 2>&1 && cat bad.log && grep -E -q '${regex}' bad.log && ! test -e bad-holes/timeseries.csv")
+           COMMAND bash -c "sed -e '${edit}' -e 's#set Output directory = .*#set Output directory = ${name}-out#' ${PRM_DIR}/gas-two-holes-blast.prm > ${name}.prm && ! ${RICOCHET_EXE} ${name}.prm > ${name}.log 2>&1 && cat ${name}.log && grep -E -q '${regex}' ${name}.log && ! test -e ${name}-out/timeseries.csv")
 endfunction()
 ricochet_holes_error_test(gas_hole_off_block_centre
   "s/set Hole centers = .*/set Hole centers = -2.5e-3, 0; 2e-3, 0/"

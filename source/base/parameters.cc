@@ -92,6 +92,17 @@ get_vector (const ParameterHandler &prm,
   return result;
 }
 
+template <int dim>
+dealii::Tensor<1, dim>
+get_direction (const ParameterHandler &prm,
+               const std::string      &where,
+               const std::string      &entry)
+{
+  const auto v = get_vector<dim> (prm, where, entry);
+  require (v.norm () > 0, where, entry, prm.get (entry), "a non-zero vector");
+  return v / v.norm ();
+}
+
 const dealii::Patterns::List &
 vector_pattern ()
 {
@@ -108,5 +119,13 @@ template dealii::Tensor<1, 3>
 get_vector<3> (const ParameterHandler &,
                const std::string &,
                const std::string &);
+template dealii::Tensor<1, 2>
+get_direction<2> (const ParameterHandler &,
+                  const std::string &,
+                  const std::string &);
+template dealii::Tensor<1, 3>
+get_direction<3> (const ParameterHandler &,
+                  const std::string &,
+                  const std::string &);
 } // namespace parameters
 } // namespace ricochet

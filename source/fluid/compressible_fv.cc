@@ -471,14 +471,9 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
       bc.total_temperature =
           parameters::get_positive (prm, here, "Total temperature");
       const Tensor<1, dim> direction =
-          parameters::get_vector<dim> (prm, here, "Flow direction");
-      parameters::require (direction.norm () > 0,
-                           here,
-                           "Flow direction",
-                           prm.get ("Flow direction"),
-                           "a non-zero vector");
+          parameters::get_direction<dim> (prm, here, "Flow direction");
       for (unsigned int d = 0; d < dim; ++d)
-        bc.direction[d] = direction[d] / direction.norm ();
+        bc.direction[d] = direction[d];
     }
     boundaries.push_back (bc);
     prm.leave_subsection ();

@@ -173,13 +173,7 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
   global_refinement       = prm.get_integer ("Global refinement");
   local_refinement_levels = prm.get_integer ("Local refinement levels");
   local_refinement_direction =
-      parameters::get_vector<dim> (prm, where, "Local refinement direction");
-  parameters::require (local_refinement_direction.norm () > 0,
-                       where,
-                       "Local refinement direction",
-                       prm.get ("Local refinement direction"),
-                       "a non-zero vector");
-  local_refinement_direction /= local_refinement_direction.norm ();
+      parameters::get_direction<dim> (prm, where, "Local refinement direction");
   local_refinement_radius =
       parameters::get_positive (prm, where, "Local refinement radius");
   local_refinement_grading = prm.get_double ("Local refinement grading");

@@ -47,6 +47,13 @@ get_vector (const ParameterHandler &prm,
             const std::string      &where,
             const std::string      &entry);
 
+/// A non-zero vector entry, normalised to unit length.
+template <int dim>
+dealii::Tensor<1, dim>
+get_direction (const ParameterHandler &prm,
+               const std::string      &where,
+               const std::string      &entry);
+
 /// Fail with ExcBadParameter when `ok` is false.
 void
 require (bool               ok,
