@@ -374,3 +374,14 @@ ricochet_holes_error_test(gas_hole_too_large
 ricochet_holes_error_test(gas_channel_not_whole_blocks
   "s/set Upper corner = .*/set Upper corner = 9e-3, 6e-3/"
   "whole number of blocks")
+# HLLC with the shock switch (Gas/Shock switch pressure ratio = 2) at the
+# Mach 3 cylinder: without it HLLC forms a carbuncle (densities above and
+# below the axis differ by 110 %, Delta/R = 0.719); with it 0.7032, the
+# rows agree to 7.8e-3.
+add_test(NAME gas_cylinder_hllc_switch
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-cylinder-mach3.prm --refinement 4
+                 --set Flux=hllc "--set" "Shock switch pressure ratio=2"
+                 --reference 0.7006 --reference-tolerance 0.01
+                 --billig-tolerance 0.10)
+set_tests_properties(gas_cylinder_hllc_switch PROPERTIES PROCESSORS 2)

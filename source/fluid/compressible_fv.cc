@@ -70,6 +70,18 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "bow shocks aligned with the mesh (an asymmetric shock "
                      "too far from a blunt body: Mach 3 cylinder); use hlle "
                      "for such flows.");
+  prm.declare_entry (
+      "Shock switch pressure ratio",
+      "0",
+      Patterns::Double (0),
+      "With Flux = hllc: the faces of cells whose neighbours' pressures "
+      "differ by this factor s or more use HLLE (blended in linearly from "
+      "the ratio 1 + (s - 1)/2), which prevents the carbuncle of HLLC at "
+      "strong shocks (an asymmetric bow shock too far from a blunt body; 2 "
+      "removes it at the Mach 3 cylinder). Below 1 (default): HLLC "
+      "everywhere. Caveat: like Flux = hlle, runs with the switch are "
+      "reproducible across MPI partitions only to about 1e-5 (HLLC alone: "
+      "1e-12), not yet explained.");
   prm.declare_entry ("Order",
                      "2",
                      Patterns::Integer (1, 2),
@@ -253,6 +265,7 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                         : f == "rusanov" ? euler::FluxType::rusanov
                                          : euler::FluxType::hllc;
   order               = prm.get_integer ("Order");
+  shock_switch_ratio  = prm.get_double ("Shock switch pressure ratio");
   const std::string l = prm.get ("Limiter");
   limiter             = l == "venkatakrishnan" ? fv::Limiter::venkatakrishnan
                         : l == "minmod"        ? fv::Limiter::minmod
@@ -491,6 +504,7 @@ CompressibleFV<dim>::CompressibleFV (MPI_Comm          comm,
   settings.limiter               = parameters.limiter;
   settings.gamma                 = parameters.gamma;
   settings.gas_constant          = parameters.gas_constant;
+  settings.shock_switch_ratio    = parameters.shock_switch_ratio;
   settings.viscous               = parameters.viscosity > 0;
   settings.viscosity_law         = parameters.viscosity_law;
   settings.viscosity             = parameters.viscosity;
@@ -620,6 +634,8 @@ CompressibleFV<dim>::build_geometry ()
   gradient.reinit (blocked (*cells, nc * dim, comm));
   if (settings.viscous)
     limiter_factor.reinit (blocked (*cells, nc, comm));
+  if (uses_shock_switch ())
+    shock_flags.reinit (cells);
 
   mesh = fv::Mesh ();
   boundary_slot.clear ();
@@ -792,6 +808,11 @@ CompressibleFV<dim>::evaluate_residual ()
   if (Utilities::MPI::max (bad >= 0 ? 1 : 0, comm) > 0)
     report_failure (bad);
   W.update_ghost_values ();
+  if (uses_shock_switch ())
+  {
+    fv::compute_shock_flags (mesh, settings, w, shock_flags.begin ());
+    shock_flags.update_ghost_values ();
+  }
   if (settings.second_order || settings.viscous)
   {
     fv::compute_gradients (
@@ -801,13 +822,15 @@ CompressibleFV<dim>::evaluate_residual ()
       limiter_factor.update_ghost_values ();
   }
   unsigned long fallbacks = 0;
-  const double  rate      = fv::compute_residual (mesh,
-                                            settings,
-                                            w,
-                                            gradient.begin (),
-                                            limiter_factor.begin (),
-                                            residual.data (),
-                                            fallbacks);
+  const double  rate      = fv::compute_residual (
+      mesh,
+      settings,
+      w,
+      gradient.begin (),
+      limiter_factor.begin (),
+      uses_shock_switch () ? shock_flags.begin () : nullptr,
+      residual.data (),
+      fallbacks);
   fallback_count += fallbacks;
   return rate;
 }

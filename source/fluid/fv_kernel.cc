@@ -304,9 +304,39 @@ residual_impl (Mesh           &mesh,
                const double   *W,
                const double   *gradient,
                const double   *limiter,
+               const double   *shock_flags,
                double         *residual,
                unsigned long  &fallbacks)
 {
+  // The flux of a face: HLLC blended towards HLLE by the larger shock
+  // weight of its cells (continuous, so round-off stays round-off).
+  const bool switching = shock_flags && settings.flux == euler::FluxType::hllc;
+  auto       face_flux = [&] (const unsigned int           a,
+                        const unsigned int           b,
+                        const euler::Primitive<dim> &L,
+                        const euler::Primitive<dim> &R,
+                        const double                *n,
+                        double                      *F)
+  {
+    const double w = switching ? std::max (shock_flags[a], shock_flags[b]) : 0.;
+    if (w <= 0)
+      return euler::numerical_flux<dim> (
+          settings.flux, L, R, n, settings.gamma, F);
+    double       G[dim + 2];
+    const double s = euler::numerical_flux<dim> (
+        euler::FluxType::hlle, L, R, n, settings.gamma, G);
+    if (w >= 1)
+    {
+      for (int c = 0; c < dim + 2; ++c)
+        F[c] = G[c];
+      return s;
+    }
+    const double t = euler::numerical_flux<dim> (
+        euler::FluxType::hllc, L, R, n, settings.gamma, F);
+    for (int c = 0; c < dim + 2; ++c)
+      F[c] = (1 - w) * F[c] + w * G[c];
+    return std::max (s, t);
+  };
   constexpr int nc = dim + 2;
   std::fill (residual, residual + std::size_t (mesh.n_owned) * nc, 0.);
   // Per owned cell: sum of |lambda| A over its faces (time step).
@@ -339,10 +369,9 @@ residual_impl (Mesh           &mesh,
                                      second,
                                      fell_back);
     fallbacks += fell_back;
-    double F[nc];
-    double speed =
-        euler::numerical_flux<dim> (settings.flux, L, R, n, settings.gamma, F);
-    const double A = mesh.area[f];
+    double       F[nc];
+    double       speed = face_flux (l, r, L, R, n, F);
+    const double A     = mesh.area[f];
     if constexpr (Viscous)
     {
       const double *wl = W + l * nc, *wr = W + r * nc;
@@ -555,6 +584,30 @@ compute_primitive (const Mesh     &mesh,
 }
 
 void
+compute_shock_flags (const Mesh     &mesh,
+                     const Settings &settings,
+                     const double   *W,
+                     double         *flags)
+{
+  const unsigned int nc = mesh.dim + 2, p = nc - 1;
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    double low = W[i * nc + p], high = low;
+    for (unsigned int k = mesh.neighbour_start[i];
+         k < mesh.neighbour_start[i + 1];
+         ++k)
+    {
+      const double q = W[mesh.neighbour[k] * nc + p];
+      low            = std::min (low, q);
+      high           = std::max (high, q);
+    }
+    // 0 up to half the ratio's excess, 1 from the ratio on, linear between.
+    const double excess = settings.shock_switch_ratio - 1;
+    flags[i] = std::clamp (2 * (high / low - 1) / excess - 1, 0., 1.);
+  }
+}
+
+void
 compute_gradients (const Mesh     &mesh,
                    const Settings &settings,
                    const double   *W,
@@ -573,19 +626,44 @@ compute_residual (Mesh           &mesh,
                   const double   *W,
                   const double   *gradient,
                   const double   *limiter,
+                  const double   *shock_flags,
                   double         *residual,
                   unsigned long  &fallbacks)
 {
   const bool v = settings.viscous;
   if (mesh.dim == 2)
-    return v ? residual_impl<2, true> (
-                   mesh, settings, W, gradient, limiter, residual, fallbacks)
-             : residual_impl<2, false> (
-                   mesh, settings, W, gradient, limiter, residual, fallbacks);
-  return v ? residual_impl<3, true> (
-                 mesh, settings, W, gradient, limiter, residual, fallbacks)
-           : residual_impl<3, false> (
-                 mesh, settings, W, gradient, limiter, residual, fallbacks);
+    return v ? residual_impl<2, true> (mesh,
+                                       settings,
+                                       W,
+                                       gradient,
+                                       limiter,
+                                       shock_flags,
+                                       residual,
+                                       fallbacks)
+             : residual_impl<2, false> (mesh,
+                                        settings,
+                                        W,
+                                        gradient,
+                                        limiter,
+                                        shock_flags,
+                                        residual,
+                                        fallbacks);
+  return v ? residual_impl<3, true> (mesh,
+                                     settings,
+                                     W,
+                                     gradient,
+                                     limiter,
+                                     shock_flags,
+                                     residual,
+                                     fallbacks)
+           : residual_impl<3, false> (mesh,
+                                      settings,
+                                      W,
+                                      gradient,
+                                      limiter,
+                                      shock_flags,
+                                      residual,
+                                      fallbacks);
 }
 } // namespace fv
 } // namespace ricochet

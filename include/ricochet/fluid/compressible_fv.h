@@ -32,13 +32,14 @@ template <int dim> class CompressibleFV
 public:
   struct Parameters
   {
-    double          gamma        = 1.4;
-    double          gas_constant = 287.05;
-    euler::FluxType flux         = euler::FluxType::hllc;
-    unsigned int    order        = 2;
-    fv::Limiter     limiter      = fv::Limiter::barth_jespersen;
-    unsigned int    runge_kutta  = 3;
-    double          cfl          = 0.5;
+    double          gamma              = 1.4;
+    double          gas_constant       = 287.05;
+    euler::FluxType flux               = euler::FluxType::hllc;
+    double          shock_switch_ratio = 0;
+    unsigned int    order              = 2;
+    fv::Limiter     limiter            = fv::Limiter::barth_jespersen;
+    unsigned int    runge_kutta        = 3;
+    double          cfl                = 0.5;
     /// A plate with a circular hole (2D) instead of a plain channel.
     bool plate_with_hole = false;
     /// A Gmsh .msh mesh instead (physical ids of its boundary lines /
@@ -163,6 +164,12 @@ private:
   evaluate_residual ();
   [[noreturn]] void
   report_failure (int local_cell) const;
+  bool
+  uses_shock_switch () const
+  {
+    return settings.flux == euler::FluxType::hllc &&
+           settings.shock_switch_ratio >= 1;
+  }
 
   MPI_Comm                                          comm;
   Parameters                                        parameters;
@@ -176,6 +183,8 @@ private:
   /// Navier–Stokes) limiter factors [cell][nc] of the owned and ghost
   /// cells: vectors on blocked cell partitioners.
   Vector W, gradient, limiter_factor;
+  /// HLLC shock switch: 1 per flagged cell (owned and ghosts).
+  Vector shock_flags;
   /// Slot of each boundary face of mesh and the hole it belongs to (for
   /// the loads).
   std::vector<unsigned char> boundary_slot;

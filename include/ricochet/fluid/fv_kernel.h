@@ -100,6 +100,10 @@ struct Settings
   Limiter         limiter      = Limiter::barth_jespersen;
   double          gamma        = 1.4;
   double          venkat_k     = 5.;
+  /// HLLC only: faces next to a cell whose neighbours' pressures differ by
+  /// this factor or more use HLLE, blended in from half its excess (the
+  /// carbuncle fix); below 1: never.
+  double shock_switch_ratio = 0;
   /// Specific gas constant R: T = p / (rho R).
   double gas_constant = 287.05;
   /// Navier–Stokes: viscous and heat fluxes (needs second_order, whose
@@ -128,6 +132,16 @@ compute_primitive (const Mesh     &mesh,
                    const double   *U,
                    double         *W);
 
+/// Shock weights of the owned cells (HLLC shock switch): with r the ratio
+/// of the largest to the smallest pressure of the cell and its neighbours
+/// and s = settings.shock_switch_ratio, 0 for r <= 1 + (s - 1)/2, 1 for
+/// r >= s, linear between.
+void
+compute_shock_flags (const Mesh     &mesh,
+                     const Settings &settings,
+                     const double   *W,
+                     double         *flags);
+
 /// Least-squares gradients of the primitive variables of the owned cells
 /// (second order only) and their limiter factors: multiplied into the
 /// gradients for Euler; stored in `limiter` ([cell][nc]) for Navier–Stokes,
@@ -148,7 +162,9 @@ compute_gradients (const Mesh     &mesh,
  * the centroids along their connecting line). Returns the largest rate
  * max_i sum_f (|lambda_f| + 2 nu_f / d_f) A_f / V_i (the CFL time step is
  * CFL / that), nu = max(4/3, gamma / Pr) mu / rho, d_f the centroid
- * distance. Fills mesh.boundary_traction.
+ * distance. Fills mesh.boundary_traction. shock_flags (weights of owned
+ * and ghost cells; nullptr: none) blend HLLC into HLLE at a face by the
+ * larger weight of its cells.
  */
 double
 compute_residual (Mesh           &mesh,
@@ -156,6 +172,7 @@ compute_residual (Mesh           &mesh,
                   const double   *W,
                   const double   *gradient,
                   const double   *limiter,
+                  const double   *shock_flags,
                   double         *residual,
                   unsigned long  &fallbacks);
 } // namespace fv
