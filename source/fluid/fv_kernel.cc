@@ -630,40 +630,20 @@ compute_residual (Mesh           &mesh,
                   double         *residual,
                   unsigned long  &fallbacks)
 {
-  const bool v = settings.viscous;
-  if (mesh.dim == 2)
-    return v ? residual_impl<2, true> (mesh,
-                                       settings,
-                                       W,
-                                       gradient,
-                                       limiter,
-                                       shock_flags,
-                                       residual,
-                                       fallbacks)
-             : residual_impl<2, false> (mesh,
-                                        settings,
-                                        W,
-                                        gradient,
-                                        limiter,
-                                        shock_flags,
-                                        residual,
-                                        fallbacks);
-  return v ? residual_impl<3, true> (mesh,
-                                     settings,
-                                     W,
-                                     gradient,
-                                     limiter,
-                                     shock_flags,
-                                     residual,
-                                     fallbacks)
-           : residual_impl<3, false> (mesh,
-                                      settings,
-                                      W,
-                                      gradient,
-                                      limiter,
-                                      shock_flags,
-                                      residual,
-                                      fallbacks);
+  // The compile-time variants: [3D][Navier–Stokes].
+  using Variant                           = double (*) (Mesh &,
+                              const Settings &,
+                              const double *,
+                              const double *,
+                              const double *,
+                              const double *,
+                              double *,
+                              unsigned long &);
+  static constexpr Variant variants[2][2] = {
+      {residual_impl<2, false>, residual_impl<2, true>},
+      {residual_impl<3, false>, residual_impl<3, true>}};
+  return variants[mesh.dim == 3][settings.viscous](
+      mesh, settings, W, gradient, limiter, shock_flags, residual, fallbacks);
 }
 } // namespace fv
 } // namespace ricochet
