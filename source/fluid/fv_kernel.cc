@@ -297,6 +297,23 @@ correct_along (double (&g)[dim],
     g[d] += c * e[d];
 }
 
+/// The unit vector e from a to b; returns |b - a|.
+template <int dim>
+inline double
+unit_vector (const double *a, const double *b, double *e)
+{
+  double distance = 0;
+  for (int d = 0; d < dim; ++d)
+  {
+    e[d] = b[d] - a[d];
+    distance += e[d] * e[d];
+  }
+  distance = std::sqrt (distance);
+  for (int d = 0; d < dim; ++d)
+    e[d] /= distance;
+  return distance;
+}
+
 template <int dim, bool Viscous>
 double
 residual_impl (Mesh           &mesh,
@@ -348,26 +365,25 @@ residual_impl (Mesh           &mesh,
   // Viscous diffusivity bound max(4/3, gamma/Pr) mu / rho, per mu / rho.
   const double nu_factor =
       std::max (4. / 3., settings.gamma / settings.prandtl);
+  // The state of cell c reconstructed at the face centroid xf.
+  auto state_at = [&] (const unsigned int c, const double *xf, bool &fell_back)
+  {
+    return reconstruct<dim> (W + c * nc,
+                             gradient + c * nc * dim,
+                             Viscous ? limiter + c * nc : nullptr,
+                             &mesh.centroid[c * dim],
+                             xf,
+                             second,
+                             fell_back);
+  };
   for (unsigned int f = 0; f < nf; ++f)
   {
     const unsigned int l = mesh.left[f], r = mesh.right[f];
     const double      *xf        = &mesh.face_centroid[f * dim];
     const double      *n         = &mesh.normal[f * dim];
     bool               fell_back = false;
-    const auto         L         = reconstruct<dim> (W + l * nc,
-                                     gradient + l * nc * dim,
-                                     Viscous ? limiter + l * nc : nullptr,
-                                     &mesh.centroid[l * dim],
-                                     xf,
-                                     second,
-                                     fell_back);
-    const auto         R         = reconstruct<dim> (W + r * nc,
-                                     gradient + r * nc * dim,
-                                     Viscous ? limiter + r * nc : nullptr,
-                                     &mesh.centroid[r * dim],
-                                     xf,
-                                     second,
-                                     fell_back);
+    const auto         L         = state_at (l, xf, fell_back);
+    const auto         R         = state_at (r, xf, fell_back);
     fallbacks += fell_back;
     double       F[nc];
     double       speed = face_flux (l, r, L, R, n, F);
@@ -380,15 +396,9 @@ residual_impl (Mesh           &mesh,
           wl, gradient + l * nc * dim, R_gas, Gl, gTl);
       velocity_temperature_gradient<dim> (
           wr, gradient + r * nc * dim, R_gas, Gr, gTr);
-      double e[dim], distance = 0;
-      for (int d = 0; d < dim; ++d)
-      {
-        e[d] = mesh.centroid[r * dim + d] - mesh.centroid[l * dim + d];
-        distance += e[d] * e[d];
-      }
-      distance = std::sqrt (distance);
-      for (int d = 0; d < dim; ++d)
-        e[d] /= distance;
+      double       e[dim];
+      const double distance = unit_vector<dim> (
+          &mesh.centroid[l * dim], &mesh.centroid[r * dim], e);
       double       G[dim][dim], gT[dim], u[dim];
       const double Tl = wl[nc - 1] / (wl[0] * R_gas);
       const double Tr = wr[nc - 1] / (wr[0] * R_gas);
@@ -431,13 +441,7 @@ residual_impl (Mesh           &mesh,
     const double            *xf = &mesh.boundary_face_centroid[f * dim];
     const BoundaryCondition &bc = mesh.conditions[mesh.boundary_condition[f]];
     bool                     fell_back = false;
-    const auto               L         = reconstruct<dim> (W + i * nc,
-                                     gradient + i * nc * dim,
-                                     Viscous ? limiter + i * nc : nullptr,
-                                     &mesh.centroid[i * dim],
-                                     xf,
-                                     second,
-                                     fell_back);
+    const auto               L         = state_at (i, xf, fell_back);
     fallbacks += fell_back;
     double un = 0;
     for (int d = 0; d < dim; ++d)
@@ -499,19 +503,12 @@ residual_impl (Mesh           &mesh,
       // viscous stress from the cell's gradient. Open boundaries: the
       // cell's gradient.
       const double *wi = W + i * nc;
-      double        G[dim][dim], gT[dim], u[dim], e[dim], distance = 0;
+      double        G[dim][dim], gT[dim], u[dim], e[dim];
       velocity_temperature_gradient<dim> (
           wi, gradient + i * nc * dim, R_gas, G, gT);
-      for (int d = 0; d < dim; ++d)
-      {
-        e[d] = xf[d] - mesh.centroid[i * dim + d];
-        distance += e[d] * e[d];
-      }
-      distance = std::sqrt (distance);
-      for (int d = 0; d < dim; ++d)
-        e[d] /= distance;
-      const double Ti = wi[nc - 1] / (wi[0] * R_gas);
-      double       Tf = Ti;
+      const double distance = unit_vector<dim> (&mesh.centroid[i * dim], xf, e);
+      const double Ti       = wi[nc - 1] / (wi[0] * R_gas);
+      double       Tf       = Ti;
       for (int d = 0; d < dim; ++d)
         u[d] = wi[1 + d];
       const bool wall   = bc.type == Boundary::no_slip_wall;

@@ -57,25 +57,10 @@ GasScene<dim>::run ()
     columns.push_back (std::string ("momentum_") + axes[d]);
   columns.push_back ("energy");
   columns.push_back ("fallback_faces");
-  // Gas loads on the reported boundaries (at the start of the step).
-  const auto &names = CompressibleFV<dim>::boundary_names ();
-  for (const auto slot : gas_parameters.force_slots)
+  // Gas loads on the reported boundaries and on every hole of a channel
+  // with holes (at the start of the step): force, then moment.
+  auto load_columns = [&] (const std::string &name)
   {
-    for (unsigned int d = 0; d < dim; ++d)
-      columns.push_back ("force_" + names[slot] + "_" + axes[d]);
-    if (dim == 2)
-      columns.push_back ("moment_" + names[slot]);
-    else
-      for (unsigned int d = 0; d < dim; ++d)
-        columns.push_back ("moment_" + names[slot] + "_" + axes[d]);
-  }
-  // Each hole of a channel with holes (force, moment about its centre).
-  const unsigned int n_holes = gas_parameters.channel_with_holes
-                                   ? gas_parameters.hole_centers.size ()
-                                   : 0;
-  for (unsigned int h = 0; h < n_holes; ++h)
-  {
-    const std::string name = "hole" + std::to_string (h + 1);
     for (unsigned int d = 0; d < dim; ++d)
       columns.push_back ("force_" + name + "_" + axes[d]);
     if (dim == 2)
@@ -83,7 +68,13 @@ GasScene<dim>::run ()
     else
       for (unsigned int d = 0; d < dim; ++d)
         columns.push_back ("moment_" + name + "_" + axes[d]);
-  }
+  };
+  const auto &names = CompressibleFV<dim>::boundary_names ();
+  for (const auto slot : gas_parameters.force_slots)
+    load_columns (names[slot]);
+  const unsigned int n_holes = gas->n_holes ();
+  for (unsigned int h = 0; h < n_holes; ++h)
+    load_columns ("hole" + std::to_string (h + 1));
   TimeSeriesWriter series (
       simulation.output_directory + "/timeseries.csv", columns, root);
   const auto initial         = gas->conserved_totals ();
