@@ -260,8 +260,23 @@ add_test(NAME gas_mpi_two_ranks_viscous
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
                  Viscosity=0.5 "Type=no-slip wall")
+# The default shock switch (HLLE blended in at strong pressure jumps): mass
+# and energy to round-off; its kinks amplify the round-off that breaks the
+# mirror symmetry (measured 6.7e-8 of M c; pure HLLC 2e-14).
+add_test(NAME gas_closed_box_shock_switch
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 "Shock switch pressure ratio=2" --momentum-tolerance=1e-6)
+# HLLE with Venkatakrishnan's limiter: the combination that differed by
+# 1e-3 between partitions before the faces were sorted globally.
+add_test(NAME gas_mpi_two_ranks_hlle_venkatakrishnan
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 Flux=hlle Limiter=venkatakrishnan)
 set_tests_properties(gas_closed_box gas_mpi_two_ranks gas_closed_box_viscous
-                     gas_mpi_two_ranks_viscous PROPERTIES PROCESSORS 2)
+                     gas_mpi_two_ranks_viscous
+                     gas_mpi_two_ranks_hlle_venkatakrishnan
+                     gas_closed_box_shock_switch PROPERTIES PROCESSORS 2)
 # Compressible Couette flow with heat against the exact Navier–Stokes
 # solution (issue: observed order >= 1.8; measured 2.00 for T and u in all
 # three cases between 32 and 64 cells); the isothermal case also checks the
@@ -297,6 +312,12 @@ add_test(NAME gas_sod_rusanov
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-sod.prm sod 100,200,400 --flux rusanov
                  --max-error 2.0e-3 --min-order 0.7)
+# Minmod (Barth–Jespersen with half the neighbour range): the most
+# diffusive limiter, between Barth–Jespersen (1.38e-3) and first order.
+add_test(NAME gas_sod_minmod
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --limiter minmod
+                 --max-error 2.6e-3 --min-order 0.7)
 add_test(NAME gas_sod_first_order
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-sod.prm sod 100,200,400 --order 1

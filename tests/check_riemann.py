@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """check_riemann.py RICOCHET PRM CASE N1,N2,N3 [--max-error E] [--min-order P]
-                    [--np N] [--flux F] [--order 1|2]
+                    [--np N] [--flux F] [--order 1|2] [--limiter L]
 
 Runs the 1D Riemann problem PRM (a gas channel one cell high) at the given
 numbers of cells along x, compares the density of cells.csv with the exact
@@ -99,6 +99,7 @@ def main():
     parser.add_argument("--np", type=int, default=1)
     parser.add_argument("--flux", help="override Gas/Flux (hllc, hlle, rusanov)")
     parser.add_argument("--order", help="override Gas/Order (1 or 2)")
+    parser.add_argument("--limiter", help="override Gas/Limiter")
     args = parser.parse_args()
     left, right, gamma, x0, t = CASES[args.case]
     p_star, u_star = exact_solver(left, right, gamma)
@@ -113,7 +114,8 @@ def main():
             prm = os.path.join(directory, "study.prm")
             write_study(args.prm, prm, {
                 "Subdivisions": f"{n}, 1", "Upper corner": f"1, {1.0 / n}",
-                "Output directory": directory, "Flux": args.flux, "Order": args.order})
+                "Output directory": directory, "Flux": args.flux, "Order": args.order,
+                "Limiter": args.limiter})
             run = subprocess.run(["mpirun", "-np", str(args.np), args.exe, prm],
                                  capture_output=True, text=True, env=env)
             if run.returncode != 0:

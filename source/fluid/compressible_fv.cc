@@ -14,6 +14,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace ricochet
@@ -66,22 +67,22 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "hllc",
                      Patterns::Selection ("hllc|hlle|rusanov"),
                      "Approximate Riemann solver at the faces. hllc resolves "
-                     "contacts and shear but can form a carbuncle at strong "
-                     "bow shocks aligned with the mesh (an asymmetric shock "
-                     "too far from a blunt body: Mach 3 cylinder); use hlle "
-                     "for such flows.");
+                     "contacts and shear; alone it can form a carbuncle at "
+                     "strong bow shocks aligned with the mesh (an asymmetric "
+                     "shock too far from a blunt body: Mach 3 cylinder), "
+                     "which the 'Shock switch pressure ratio' (default 2) "
+                     "prevents. hlle smears contacts; rusanov is the most "
+                     "diffusive.");
   prm.declare_entry (
       "Shock switch pressure ratio",
-      "0",
+      "2",
       Patterns::Double (0),
       "With Flux = hllc: the faces of cells whose neighbours' pressures "
       "differ by this factor s or more use HLLE (blended in linearly from "
       "the ratio 1 + (s - 1)/2), which prevents the carbuncle of HLLC at "
       "strong shocks (an asymmetric bow shock too far from a blunt body; 2 "
-      "removes it at the Mach 3 cylinder). Below 1 (default): HLLC "
-      "everywhere. Caveat: like Flux = hlle, runs with the switch are "
-      "reproducible across MPI partitions only to about 1e-5 (HLLC alone: "
-      "1e-12), not yet explained.");
+      "removes it at the Mach 3 cylinder) and keeps HLLC's sharp contacts "
+      "and shear layers elsewhere. Below 1: HLLC everywhere.");
   prm.declare_entry ("Order",
                      "2",
                      Patterns::Integer (1, 2),
@@ -766,6 +767,7 @@ CompressibleFV<dim>::build_geometry ()
       mesh.area.push_back (area);
     }
   }
+  sort_faces_globally (*cells);
   unnamed_id = Utilities::MPI::max (unnamed_id, comm);
   AssertThrow (unnamed_id < 0,
                ExcInputError ("the gas mesh <" + parameters.mesh_file +
@@ -790,6 +792,48 @@ CompressibleFV<dim>::build_geometry ()
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
     mesh.venkatakrishnan_threshold[i] =
         std::pow (settings.venkat_k, 3) * std::pow (mesh.volume[i], 3.0 / dim);
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::sort_faces_globally (
+    const Utilities::MPI::Partitioner &cells)
+{
+  // A cell's residual is the sum of its faces' fluxes in the order of the
+  // face list. Built per rank, that order depends on the partition (a face
+  // with a ghost left cell comes at its right cell); sorted by the global
+  // indices of its two cells it is the same on every partition, so 1 and N
+  // ranks add the same numbers in the same order: bit-identical results
+  // even where limiters amplify round-off.
+  const unsigned int nf = mesh.left.size ();
+  std::vector<std::pair<types::global_cell_index, types::global_cell_index>>
+                            key (nf);
+  std::vector<unsigned int> order (nf);
+  for (unsigned int f = 0; f < nf; ++f)
+  {
+    key[f]   = {cells.local_to_global (mesh.left[f]),
+                cells.local_to_global (mesh.right[f])};
+    order[f] = f;
+  }
+  std::sort (order.begin (),
+             order.end (),
+             [&] (const unsigned int a, const unsigned int b)
+             { return key[a] < key[b]; });
+  auto permute = [&] (auto &values, const unsigned int per_face)
+  {
+    auto sorted = values;
+    for (unsigned int f = 0; f < nf; ++f)
+      for (unsigned int k = 0; k < per_face; ++k)
+        sorted[f * per_face + k] = values[order[f] * per_face + k];
+    values.swap (sorted);
+  };
+  permute (mesh.left, 1);
+  permute (mesh.right, 1);
+  permute (mesh.left_owned, 1);
+  permute (mesh.right_owned, 1);
+  permute (mesh.area, 1);
+  permute (mesh.normal, dim);
+  permute (mesh.face_centroid, dim);
 }
 
 template <int dim>
@@ -1012,7 +1056,8 @@ CompressibleFV<dim>::write_cells_csv (const std::string &filename) const
   out << "rho";
   for (unsigned int d = 0; d < dim; ++d)
     out << ",u" << axes[d];
-  out << ",p,volume\n" << std::setprecision (15);
+  out << ",p,volume\n"
+      << std::setprecision (std::numeric_limits<double>::max_digits10);
   const unsigned int row = dim + nc + 1;
   for (const auto &part : all)
     for (std::size_t k = 0; k + row <= part.size (); k += row)

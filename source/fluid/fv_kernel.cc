@@ -107,39 +107,14 @@ gradients_impl (const Mesh     &mesh,
     const double eps2 = settings.limiter == Limiter::venkatakrishnan
                             ? mesh.venkatakrishnan_threshold[i]
                             : 0.;
-    if (settings.limiter == Limiter::minmod)
-    {
-      // Minmod: the most restrictive ratio of the neighbour's difference
-      // to the unlimited change towards it (per neighbour).
-      for (int c = 0; c < nc; ++c)
-      {
-        double phi = 1;
-        for (unsigned int k = mesh.neighbour_start[i];
-             k < mesh.neighbour_start[i + 1];
-             ++k)
-        {
-          const double *xj    = &mesh.centroid[mesh.neighbour[k] * dim];
-          double        delta = 0;
-          for (int d = 0; d < dim; ++d)
-            delta += g[c * dim + d] * 0.5 * (xj[d] - xi[d]);
-          if (delta != 0)
-            phi = std::min (
-                phi,
-                std::max (
-                    0., 0.5 * (W[mesh.neighbour[k] * nc + c] - wi[c]) / delta));
-        }
-        if (phi_out)
-          phi_out[c] = phi;
-        else
-          for (int d = 0; d < dim; ++d)
-            g[c * dim + d] *= phi;
-      }
-      continue;
-    }
     // Barth–Jespersen and Venkatakrishnan: the factor decreases with the
     // change towards a neighbour on either side of the bound, so only the
     // largest increase and the largest decrease over the neighbours count:
     // one pass of dot products, then two evaluations per component.
+    // Minmod is Barth–Jespersen with half the neighbour range as the bound:
+    // in 1D with the central gradient this is exactly minmod(a, b) / h, and
+    // unlike a ratio per neighbour (whose sign flips with the round-off of a
+    // vanishing directional change) it is continuous in the data.
     double up[nc], down[nc];
     for (int c = 0; c < nc; ++c)
       up[c] = down[c] = 0;
@@ -160,20 +135,16 @@ gradients_impl (const Mesh     &mesh,
         down[c] = std::min (down[c], delta);
       }
     }
+    const double range = settings.limiter == Limiter::minmod ? 0.5 : 1.;
     for (int c = 0; c < nc; ++c)
     {
+      const double below = range * (q_min[c] - wi[c]);
+      const double above = range * (q_max[c] - wi[c]);
       // (Venkatakrishnan's function exceeds 1 for small changes: capped.)
-      const double phi = std::min (1.,
-                                   std::min (limit (settings.limiter,
-                                                    up[c],
-                                                    q_min[c] - wi[c],
-                                                    q_max[c] - wi[c],
-                                                    eps2),
-                                             limit (settings.limiter,
-                                                    down[c],
-                                                    q_min[c] - wi[c],
-                                                    q_max[c] - wi[c],
-                                                    eps2)));
+      const double phi = std::min (
+          1.,
+          std::min (limit (settings.limiter, up[c], below, above, eps2),
+                    limit (settings.limiter, down[c], below, above, eps2)));
       if (phi_out)
         phi_out[c] = phi;
       else

@@ -19,8 +19,8 @@ namespace fv
 {
 enum class Limiter
 {
-  none,            ///< unlimited least-squares gradients
-  minmod,          ///< per component: the most restrictive neighbour ratio
+  none,   ///< unlimited least-squares gradients
+  minmod, ///< Barth–Jespersen with half the neighbour range (1D: minmod)
   barth_jespersen, ///< Barth & Jespersen (1989)
   venkatakrishnan  ///< Venkatakrishnan (1995), K = 5
 };

@@ -155,8 +155,16 @@ numerical_flux (const FluxType        type,
   {
     physical_flux (L, n, unL, gamma, fL);
     physical_flux (R, n, unR, gamma, fR);
+    // Central flux plus dissipation (Harten, Lax & van Leer 1983) rather
+    // than (sR fL - sL fR + sL sR (UR - UL)) / (sR - sL): identical in exact
+    // arithmetic, but this form returns the physical flux exactly when
+    // L = R (a uniform gas stays uniform bit for bit) and is exactly
+    // antisymmetric under swapping L and R with n -> -n.
+    const double inv  = 1 / (sR - sL);
+    const double mean = (sR + sL) * inv, diss = sL * sR * inv;
     for (int i = 0; i < dim + 2; ++i)
-      f[i] = (sR * fL[i] - sL * fR[i] + sL * sR * (UR[i] - UL[i])) / (sR - sL);
+      f[i] = 0.5 * (fL[i] + fR[i]) - 0.5 * mean * (fR[i] - fL[i]) +
+             diss * (UR[i] - UL[i]);
     return speed;
   }
 
