@@ -285,6 +285,66 @@ unit_vector (const double *a, const double *b, double *e)
   return distance;
 }
 
+/// Faces evaluated together by the inviscid face loop: the Riemann solver
+/// runs as one vectorised loop over them (structure of arrays).
+constexpr unsigned int face_batch = 8;
+
+/// States, normals and results of a batch of faces, one array per quantity.
+template <int dim> struct FaceBatch
+{
+  double rho_l[face_batch], u_l[dim][face_batch], p_l[face_batch];
+  double rho_r[face_batch], u_r[dim][face_batch], p_r[face_batch];
+  double normal[dim][face_batch];
+  double flux[dim + 2][face_batch], speed[face_batch];
+};
+
+/// The numerical flux of every face of the batch, flux type fixed at compile
+/// time so that the loop has no branches and vectorises.
+template <euler::FluxType type, int dim>
+inline void
+batch_flux (FaceBatch<dim> &batch, const double gamma)
+{
+#pragma GCC ivdep
+  for (unsigned int b = 0; b < face_batch; ++b)
+  {
+    euler::Primitive<dim> L, R;
+    double                n[dim], f[dim + 2];
+    L.rho = batch.rho_l[b];
+    L.p   = batch.p_l[b];
+    R.rho = batch.rho_r[b];
+    R.p   = batch.p_r[b];
+    for (int d = 0; d < dim; ++d)
+    {
+      L.u[d] = batch.u_l[d][b];
+      R.u[d] = batch.u_r[d][b];
+      n[d]   = batch.normal[d][b];
+    }
+    batch.speed[b] = euler::numerical_flux<dim> (type, L, R, n, gamma, f);
+    for (int c = 0; c < dim + 2; ++c)
+      batch.flux[c][b] = f[c];
+  }
+}
+
+template <int dim>
+inline void
+batch_flux (const euler::FluxType type,
+            FaceBatch<dim>       &batch,
+            const double          gamma)
+{
+  switch (type)
+  {
+  case euler::FluxType::hllc:
+    batch_flux<euler::FluxType::hllc> (batch, gamma);
+    break;
+  case euler::FluxType::hlle:
+    batch_flux<euler::FluxType::hlle> (batch, gamma);
+    break;
+  case euler::FluxType::rusanov:
+    batch_flux<euler::FluxType::rusanov> (batch, gamma);
+    break;
+  }
+}
+
 template <int dim, bool Viscous>
 double
 residual_impl (Mesh           &mesh,
@@ -347,62 +407,134 @@ residual_impl (Mesh           &mesh,
                              second,
                              fell_back);
   };
-  for (unsigned int f = 0; f < nf; ++f)
+  if constexpr (!Viscous)
   {
-    const unsigned int l = mesh.left[f], r = mesh.right[f];
-    const double      *xf        = &mesh.face_centroid[f * dim];
-    const double      *n         = &mesh.normal[f * dim];
-    bool               fell_back = false;
-    const auto         L         = state_at (l, xf, fell_back);
-    const auto         R         = state_at (r, xf, fell_back);
-    fallbacks += fell_back;
-    double       F[nc];
-    double       speed = face_flux (l, r, L, R, n, F);
-    const double A     = mesh.area[f];
-    if constexpr (Viscous)
+    // Euler: the faces in batches (gather the reconstructed states, one
+    // vectorised Riemann loop, scatter the fluxes); a batch past the last
+    // face repeats that face and drops the copies.
+    FaceBatch<dim> batch, hlle_batch;
+    double         weight[face_batch];
+    for (unsigned int f0 = 0; f0 < nf; f0 += face_batch)
     {
-      const double *wl = W + l * nc, *wr = W + r * nc;
-      double        Gl[dim][dim], Gr[dim][dim], gTl[dim], gTr[dim];
-      velocity_temperature_gradient<dim> (
-          wl, gradient + l * nc * dim, R_gas, Gl, gTl);
-      velocity_temperature_gradient<dim> (
-          wr, gradient + r * nc * dim, R_gas, Gr, gTr);
-      double       e[dim];
-      const double distance = unit_vector<dim> (
-          &mesh.centroid[l * dim], &mesh.centroid[r * dim], e);
-      double       G[dim][dim], gT[dim], u[dim];
-      const double Tl = wl[nc - 1] / (wl[0] * R_gas);
-      const double Tr = wr[nc - 1] / (wr[0] * R_gas);
-      for (int i = 0; i < dim; ++i)
+      const unsigned int nb        = std::min (face_batch, nf - f0);
+      bool               any_shock = false;
+      for (unsigned int b = 0; b < face_batch; ++b)
       {
-        for (int j = 0; j < dim; ++j)
-          G[i][j] = 0.5 * (Gl[i][j] + Gr[i][j]);
-        correct_along<dim> (G[i], e, wr[1 + i] - wl[1 + i], distance);
-        u[i] = 0.5 * (wl[1 + i] + wr[1 + i]);
+        const unsigned int f = f0 + std::min (b, nb - 1);
+        const unsigned int l = mesh.left[f], r = mesh.right[f];
+        const double      *xf        = &mesh.face_centroid[f * dim];
+        bool               fell_back = false;
+        const auto         L         = state_at (l, xf, fell_back);
+        const auto         R         = state_at (r, xf, fell_back);
+        fallbacks += fell_back && b < nb;
+        batch.rho_l[b] = L.rho;
+        batch.p_l[b]   = L.p;
+        batch.rho_r[b] = R.rho;
+        batch.p_r[b]   = R.p;
+        for (int d = 0; d < dim; ++d)
+        {
+          batch.u_l[d][b]    = L.u[d];
+          batch.u_r[d][b]    = R.u[d];
+          batch.normal[d][b] = mesh.normal[f * dim + d];
+        }
+        weight[b] = switching ? std::max (shock_flags[l], shock_flags[r]) : 0.;
+        any_shock |= weight[b] > 0;
       }
-      for (int j = 0; j < dim; ++j)
-        gT[j] = 0.5 * (gTl[j] + gTr[j]);
-      correct_along<dim> (gT, e, Tr - Tl, distance);
-      double       Fv[nc];
-      const double mu =
-          viscous_flux<dim> (settings, u, 0.5 * (Tl + Tr), G, gT, n, Fv);
-      for (int c = 0; c < nc; ++c)
-        F[c] -= Fv[c];
-      speed += 2 * nu_factor * mu / (0.5 * (wl[0] + wr[0])) / distance;
-    }
-    if (mesh.left_owned[f])
-    {
-      for (int c = 0; c < nc; ++c)
-        residual[l * nc + c] -= F[c] * A;
-      rate[l] += speed * A;
-    }
-    if (mesh.right_owned[f])
-    {
-      for (int c = 0; c < nc; ++c)
-        residual[r * nc + c] += F[c] * A;
-      rate[r] += speed * A;
+      batch_flux<dim> (settings.flux, batch, settings.gamma);
+      if (any_shock)
+      {
+        // The shock switch: HLLE blended in by the weight.
+        hlle_batch = batch;
+        batch_flux<euler::FluxType::hlle> (hlle_batch, settings.gamma);
+        for (unsigned int b = 0; b < face_batch; ++b)
+        {
+          const double w = std::min (weight[b], 1.);
+          if (w <= 0)
+            continue;
+          for (int c = 0; c < nc; ++c)
+            batch.flux[c][b] =
+                w >= 1 ? hlle_batch.flux[c][b]
+                       : (1 - w) * batch.flux[c][b] + w * hlle_batch.flux[c][b];
+          batch.speed[b] = std::max (batch.speed[b], hlle_batch.speed[b]);
+        }
+      }
+      for (unsigned int b = 0; b < nb; ++b)
+      {
+        const unsigned int f = f0 + b;
+        const unsigned int l = mesh.left[f], r = mesh.right[f];
+        const double       A = mesh.area[f];
+        if (mesh.left_owned[f])
+        {
+          for (int c = 0; c < nc; ++c)
+            residual[l * nc + c] -= batch.flux[c][b] * A;
+          rate[l] += batch.speed[b] * A;
+        }
+        if (mesh.right_owned[f])
+        {
+          for (int c = 0; c < nc; ++c)
+            residual[r * nc + c] += batch.flux[c][b] * A;
+          rate[r] += batch.speed[b] * A;
+        }
+      }
     }
   }
+  else
+    for (unsigned int f = 0; f < nf; ++f)
+    {
+      const unsigned int l = mesh.left[f], r = mesh.right[f];
+      const double      *xf        = &mesh.face_centroid[f * dim];
+      const double      *n         = &mesh.normal[f * dim];
+      bool               fell_back = false;
+      const auto         L         = state_at (l, xf, fell_back);
+      const auto         R         = state_at (r, xf, fell_back);
+      fallbacks += fell_back;
+      double       F[nc];
+      double       speed = face_flux (l, r, L, R, n, F);
+      const double A     = mesh.area[f];
+      if constexpr (Viscous)
+      {
+        const double *wl = W + l * nc, *wr = W + r * nc;
+        double        Gl[dim][dim], Gr[dim][dim], gTl[dim], gTr[dim];
+        velocity_temperature_gradient<dim> (
+            wl, gradient + l * nc * dim, R_gas, Gl, gTl);
+        velocity_temperature_gradient<dim> (
+            wr, gradient + r * nc * dim, R_gas, Gr, gTr);
+        double       e[dim];
+        const double distance = unit_vector<dim> (
+            &mesh.centroid[l * dim], &mesh.centroid[r * dim], e);
+        double       G[dim][dim], gT[dim], u[dim];
+        const double Tl = wl[nc - 1] / (wl[0] * R_gas);
+        const double Tr = wr[nc - 1] / (wr[0] * R_gas);
+        for (int i = 0; i < dim; ++i)
+        {
+          for (int j = 0; j < dim; ++j)
+            G[i][j] = 0.5 * (Gl[i][j] + Gr[i][j]);
+          correct_along<dim> (G[i], e, wr[1 + i] - wl[1 + i], distance);
+          u[i] = 0.5 * (wl[1 + i] + wr[1 + i]);
+        }
+        for (int j = 0; j < dim; ++j)
+          gT[j] = 0.5 * (gTl[j] + gTr[j]);
+        correct_along<dim> (gT, e, Tr - Tl, distance);
+        double       Fv[nc];
+        const double mu =
+            viscous_flux<dim> (settings, u, 0.5 * (Tl + Tr), G, gT, n, Fv);
+        for (int c = 0; c < nc; ++c)
+          F[c] -= Fv[c];
+        speed += 2 * nu_factor * mu / (0.5 * (wl[0] + wr[0])) / distance;
+      }
+      if (mesh.left_owned[f])
+      {
+        for (int c = 0; c < nc; ++c)
+          residual[l * nc + c] -= F[c] * A;
+        rate[l] += speed * A;
+      }
+      if (mesh.right_owned[f])
+      {
+        for (int c = 0; c < nc; ++c)
+          residual[r * nc + c] += F[c] * A;
+        rate[r] += speed * A;
+      }
+    }
   const unsigned int nb  = mesh.boundary_cell.size ();
   const double       gam = settings.gamma;
   for (unsigned int f = 0; f < nb; ++f)

@@ -83,10 +83,56 @@ primitive (const double *U, const double gamma)
   return w;
 }
 
+/// What the fluxes need of one side of a face, computed once: 1/rho,
+/// normal velocity, total energy per volume, sound speed.
+template <int dim> struct FaceSide
+{
+  double inv_rho, un, energy, c;
+};
+
+template <int dim>
+[[gnu::always_inline]] inline FaceSide<dim>
+face_side (const Primitive<dim> &w, const double *n, const double gamma)
+{
+  FaceSide<dim> s;
+  s.inv_rho      = 1 / w.rho;
+  s.un           = 0;
+  double kinetic = 0;
+  for (int d = 0; d < dim; ++d)
+  {
+    s.un += w.u[d] * n[d];
+    kinetic += w.u[d] * w.u[d];
+  }
+  s.energy = w.p / (gamma - 1) + 0.5 * w.rho * kinetic;
+  s.c      = std::sqrt (gamma * w.p * s.inv_rho);
+  return s;
+}
+
+/// Physical flux F(U) . n of a state from its face side data.
+template <int dim>
+[[gnu::always_inline]] inline void
+side_flux (const Primitive<dim> &w,
+           const FaceSide<dim>  &s,
+           const double         *n,
+           double               *f)
+{
+  f[0] = w.rho * s.un;
+  for (int d = 0; d < dim; ++d)
+    f[1 + d] = w.rho * w.u[d] * s.un + w.p * n[d];
+  f[dim + 1] = (s.energy + w.p) * s.un;
+}
+
 /**
  * Numerical flux through a face of unit normal n (from L to R); f gets
  * dim + 2 components per unit area. Returns the largest signal speed
  * |lambda| (for the time step).
+ *
+ * Branch-free (both one-sided fluxes are formed and the answer selected),
+ * so that the finite-volume kernel can evaluate it for a batch of faces in
+ * one vectorised loop: the square roots and divisions of the solver are
+ * about half of a second-order stage, and one face at a time they wait on
+ * each other. Few of them: 1/rho once per side, the Roe weights from one
+ * square root of rho_R / rho_L.
  */
 template <int dim>
 [[gnu::always_inline]] inline double
@@ -97,65 +143,51 @@ numerical_flux (const FluxType        type,
                 const double          gamma,
                 double               *f)
 {
-  double unL = 0, unR = 0;
+  const FaceSide<dim> sl  = face_side (L, n, gamma);
+  const FaceSide<dim> sr  = face_side (R, n, gamma);
+  const double        unL = sl.un, unR = sr.un, cL = sl.c, cR = sr.c;
+  double              fL[dim + 2], fR[dim + 2], dU[dim + 2];
+  side_flux (L, sl, n, fL);
+  side_flux (R, sr, n, fR);
+  dU[0] = R.rho - L.rho;
   for (int d = 0; d < dim; ++d)
-  {
-    unL += L.u[d] * n[d];
-    unR += R.u[d] * n[d];
-  }
-  const double cL = std::sqrt (gamma * L.p / L.rho);
-  const double cR = std::sqrt (gamma * R.p / R.rho);
-  double       fL[dim + 2], fR[dim + 2], UL[dim + 2], UR[dim + 2];
-  conserved (L, gamma, UL);
-  conserved (R, gamma, UR);
+    dU[1 + d] = R.rho * R.u[d] - L.rho * L.u[d];
+  dU[dim + 1] = sr.energy - sl.energy;
 
   if (type == FluxType::rusanov)
   {
-    physical_flux (L, n, unL, gamma, fL);
-    physical_flux (R, n, unR, gamma, fR);
     const double s = std::max (std::abs (unL) + cL, std::abs (unR) + cR);
     for (int i = 0; i < dim + 2; ++i)
-      f[i] = 0.5 * (fL[i] + fR[i]) - 0.5 * s * (UR[i] - UL[i]);
+      f[i] = 0.5 * (fL[i] + fR[i]) - 0.5 * s * dU[i];
     return s;
   }
 
   // Wave-speed estimates of Einfeldt (Roe averages bounded by the
-  // one-sided speeds), used by HLLE and HLLC alike.
-  const double sqL = std::sqrt (L.rho), sqR = std::sqrt (R.rho);
-  double       kL = 0, kR = 0, roe_un = 0, roe_k = 0;
+  // one-sided speeds), used by HLLE and HLLC alike. Roe weights
+  // sqrt(rho_K) / (sqrt(rho_L) + sqrt(rho_R)) from r = sqrt(rho_R / rho_L).
+  const double r  = std::sqrt (R.rho * sl.inv_rho);
+  const double wL = 1 / (1 + r), wR = r * wL;
+  double       roe_un = 0, roe_k = 0;
   for (int d = 0; d < dim; ++d)
   {
-    kL += L.u[d] * L.u[d];
-    kR += R.u[d] * R.u[d];
-    const double ud = (sqL * L.u[d] + sqR * R.u[d]) / (sqL + sqR);
+    const double ud = wL * L.u[d] + wR * R.u[d];
     roe_un += ud * n[d];
     roe_k += ud * ud;
   }
-  const double hL    = (UL[dim + 1] + L.p) / L.rho;
-  const double hR    = (UR[dim + 1] + R.p) / R.rho;
-  const double roe_h = (sqL * hL + sqR * hR) / (sqL + sqR);
+  const double hL    = (sl.energy + L.p) * sl.inv_rho;
+  const double hR    = (sr.energy + R.p) * sr.inv_rho;
+  const double roe_h = wL * hL + wR * hR;
   const double roe_c =
       std::sqrt (std::max ((gamma - 1) * (roe_h - 0.5 * roe_k), 1e-300));
   const double sL    = std::min (unL - cL, roe_un - roe_c);
   const double sR    = std::max (unR + cR, roe_un + roe_c);
   const double speed = std::max (std::abs (sL), std::abs (sR));
+  // Supersonic faces take one side's flux (selected at the end).
+  const bool from_left = sL >= 0, from_right = sR <= 0;
 
-  // Only the fluxes the answer needs (supersonic faces: one side).
-  if (sL >= 0)
-  {
-    physical_flux (L, n, unL, gamma, f);
-    return speed;
-  }
-  if (sR <= 0)
-  {
-    physical_flux (R, n, unR, gamma, f);
-    return speed;
-  }
   if (type == FluxType::hlle)
   {
-    physical_flux (L, n, unL, gamma, fL);
-    physical_flux (R, n, unR, gamma, fR);
-    // Central flux plus dissipation (Harten, Lax & van Leer 1983) rather
+    // Central flux minus dissipation (Harten, Lax & van Leer 1983) rather
     // than (sR fL - sL fR + sL sR (UR - UL)) / (sR - sL): identical in exact
     // arithmetic, but this form returns the physical flux exactly when
     // L = R (a uniform gas stays uniform bit for bit) and is exactly
@@ -163,32 +195,41 @@ numerical_flux (const FluxType        type,
     const double inv  = 1 / (sR - sL);
     const double mean = (sR + sL) * inv, diss = sL * sR * inv;
     for (int i = 0; i < dim + 2; ++i)
-      f[i] = 0.5 * (fL[i] + fR[i]) - 0.5 * mean * (fR[i] - fL[i]) +
-             diss * (UR[i] - UL[i]);
+    {
+      const double hlle =
+          0.5 * (fL[i] + fR[i]) - 0.5 * mean * (fR[i] - fL[i]) + diss * dU[i];
+      f[i] = from_left ? fL[i] : from_right ? fR[i] : hlle;
+    }
     return speed;
   }
 
-  // HLLC: the contact speed s* (Toro, eq. 10.37) and the star states.
+  // HLLC: the contact speed s* (Toro, eq. 10.37) and the flux
+  // F_K + s_K (U*_K - U_K) of the side K the contact leaves behind, with
+  // U*_K - U_K written so that it vanishes exactly when s* = u_K . n.
   const double s_star =
       (R.p - L.p + L.rho * unL * (sL - unL) - R.rho * unR * (sR - unR)) /
       (L.rho * (sL - unL) - R.rho * (sR - unR));
-  const bool            left = s_star >= 0;
-  const Primitive<dim> &K    = left ? L : R;
-  const double          sK   = left ? sL : sR;
-  const double          unK  = left ? unL : unR;
-  const double         *UK   = left ? UL : UR;
-  double               *fK   = left ? fL : fR;
-  physical_flux (K, n, unK, gamma, fK);
-  const double factor = K.rho * (sK - unK) / (sK - s_star);
-  double       U_star[dim + 2];
-  U_star[0] = factor;
+  const bool   left    = s_star >= 0;
+  const double rhoK    = left ? L.rho : R.rho;
+  const double pK      = left ? L.p : R.p;
+  const double sK      = left ? sL : sR;
+  const double unK     = left ? unL : unR;
+  const double inv_rho = left ? sl.inv_rho : sr.inv_rho;
+  const double energyK = left ? sl.energy : sr.energy;
+  const double ds      = s_star - unK;
+  const double dfac    = rhoK * ds / (sK - s_star); // rho*_K - rho_K
+  const double factor  = rhoK + dfac;
+  double       dU_star[dim + 2];
+  dU_star[0] = dfac;
   for (int d = 0; d < dim; ++d)
-    U_star[1 + d] = factor * (K.u[d] + (s_star - unK) * n[d]);
-  U_star[dim + 1] =
-      factor * (UK[dim + 1] / K.rho +
-                (s_star - unK) * (s_star + K.p / (K.rho * (sK - unK))));
+    dU_star[1 + d] = dfac * (left ? L.u[d] : R.u[d]) + factor * ds * n[d];
+  dU_star[dim + 1] = dfac * energyK * inv_rho +
+                     factor * ds * (s_star + pK * inv_rho / (sK - unK));
   for (int i = 0; i < dim + 2; ++i)
-    f[i] = fK[i] + sK * (U_star[i] - UK[i]);
+  {
+    const double hllc = (left ? fL[i] : fR[i]) + sK * dU_star[i];
+    f[i]              = from_left ? fL[i] : from_right ? fR[i] : hllc;
+  }
   return speed;
 }
 } // namespace euler
