@@ -47,7 +47,10 @@ limit (const Limiter limiter,
     const double b2 = bound * bound, d2 = delta * delta, bd = bound * delta;
     return (b2 + eps2 + 2 * bd) / (b2 + 2 * d2 + bd + eps2);
   }
-  return std::min (1., bound / delta);
+  // min(1, bound / delta) without the division where the bound holds (most
+  // cells; the same value: the quotient rounds to >= 1 exactly then).
+  const bool within = delta > 0 ? bound >= delta : bound <= delta;
+  return within ? 1. : bound / delta;
 }
 
 template <int dim>
