@@ -395,6 +395,15 @@ ricochet_holes_error_test(gas_hole_too_large
 ricochet_holes_error_test(gas_channel_not_whole_blocks
   "s/set Upper corner = .*/set Upper corner = 9e-3, 6e-3/"
   "whole number of blocks")
+ricochet_holes_error_test(gas_hole_radii_count
+  "s/set Hole radius = .*/set Hole radius = 1e-3, 5e-4, 2e-4/"
+  "one radius, or one per hole centre")
+# Holes of different radii in one channel: the gas area converges to the
+# box's minus pi (R1^2 + R2^2) (measured order 1.998, 3.4e-5 at 4
+# refinements).
+add_test(NAME gas_two_hole_radii
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_holes.py two-radii
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm)
 # HLLC with the shock switch (Gas/Shock switch pressure ratio = 2) at the
 # Mach 3 cylinder: without it HLLC forms a carbuncle (densities above and
 # below the axis differ by 110 %, Delta/R = 0.719); with it 0.7032, the

@@ -12,6 +12,10 @@ sphere-volume: runs a 3D box [-2R, 2R]^3 with one spherical hole of radius
   asserts that the gas volume (sum of cells.csv volumes) approaches
   64 R^3 - 4/3 pi R^3 at second order (observed order >= 1.8; the faces are
   flat, so the hole is a polyhedron inscribed in the sphere).
+two-radii: runs PRM's 2D channel with its two hole centres but the radii
+  R and R/2 ('Hole radius = R, R/2') at 2, 3, 4 refinements for one step
+  and asserts that the gas area approaches the box's minus pi (R^2 + R^2/4)
+  at second order (observed order >= 1.8): each hole gets its own radius.
 """
 import csv
 import json
@@ -60,6 +64,24 @@ with tempfile.TemporaryDirectory() as tmp:
             value = s[f"max_relative_{name}_change"]
             check(f"conservation of {name}", value <= 1e-12,
                   f"relative change {value:.2e} (tolerance 1e-12)")
+    elif mode == "two-radii":
+        R = 1e-3
+        exact = 16e-3 * 12e-3 - math.pi * (R ** 2 + (R / 2) ** 2)
+        errors = []
+        for level in (2, 3, 4):
+            directory = os.path.join(tmp, str(level))
+            os.makedirs(directory)
+            run(directory, {"Hole radius": f"{R}, {R / 2}", "Global refinement": str(level),
+                            "End time": "1e-9"})
+            area = sum(float(r["volume"]) for r in
+                       csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+            errors.append(abs(area / exact - 1))
+            print(f"{level} refinements: gas area {area:.9e} m^2, relative "
+                  f"error {errors[-1]:.3e}")
+        order = math.log(errors[-2] / errors[-1]) / math.log(2)
+        check("area of the channel with holes of radii R and R/2",
+              order >= 1.8 and errors[-1] < 1e-3,
+              f"observed order {order:.3f} (>= 1.8), finest error {errors[-1]:.2e} (< 1e-3)")
     else:
         R = 1e-3
         exact = 64 * R ** 3 - 4 / 3 * math.pi * R ** 3

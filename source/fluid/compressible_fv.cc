@@ -146,7 +146,12 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      Patterns::Double (0),
                      "Channel with holes: edge of the cubic blocks [m]; 0: "
                      "four hole radii.");
-  prm.declare_entry ("Hole radius", "0.1", Patterns::Double (), "[m], > 0");
+  prm.declare_entry ("Hole radius",
+                     "0.1",
+                     Patterns::List (Patterns::Double (), 1),
+                     "[m], > 0: one value for every hole, or (channel with "
+                     "holes) one per entry of 'Hole centers', separated by "
+                     "','.");
   prm.declare_entry ("Global refinement",
                      "3",
                      Patterns::Integer (0, 12),
@@ -372,8 +377,26 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                        prm.get ("Hole centers"),
                        "one point for a plate with hole, one or more for a "
                        "channel with holes");
-  hole_center       = hole_centers[0];
-  hole_radius       = parameters::get_positive (prm, where, "Hole radius");
+  hole_center = hole_centers[0];
+  hole_radii.clear ();
+  for (const auto &r :
+       Utilities::split_string_list (prm.get ("Hole radius"), ','))
+  {
+    const double value = Utilities::string_to_double (r);
+    parameters::require (
+        value > 0, where, "Hole radius", prm.get ("Hole radius"), "radii > 0");
+    hole_radii.push_back (value);
+  }
+  parameters::require (
+      hole_radii.size () == 1 ||
+          (channel_with_holes && hole_radii.size () == hole_centers.size ()),
+      where,
+      "Hole radius",
+      prm.get ("Hole radius"),
+      "one radius, or one per hole centre (channel with "
+      "holes)");
+  hole_radii.resize (hole_centers.size (), hole_radii[0]);
+  hole_radius = *std::max_element (hole_radii.begin (), hole_radii.end ());
   global_refinement = prm.get_integer ("Global refinement");
   block_size        = prm.get_double ("Block size");
   if (block_size == 0)
@@ -545,7 +568,7 @@ CompressibleFV<dim>::setup ()
                              parameters.upper,
                              parameters.block_size,
                              parameters.hole_centers,
-                             parameters.hole_radius);
+                             parameters.hole_radii);
     triangulation.refine_global (parameters.global_refinement);
   }
   else if (parameters.gmsh)

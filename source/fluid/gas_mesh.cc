@@ -22,12 +22,18 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
                          const Point<dim>              &upper,
                          const double                   block,
                          const std::vector<Point<dim>> &centers,
-                         const double                   radius)
+                         const std::vector<double>     &radii)
 {
-  AssertThrow (block > 0 && radius > 0 && radius < 0.5 * block,
-               ExcInputError ("the holes (radius " + std::to_string (radius) +
-                              ") must fit inside their blocks (edge " +
-                              std::to_string (block) + "): radius < block/2"));
+  AssertThrow (radii.size () == centers.size (),
+               ExcInputError ("one hole radius per hole centre expected (" +
+                              std::to_string (radii.size ()) + " radii, " +
+                              std::to_string (centers.size ()) + " centres)"));
+  for (const double radius : radii)
+    AssertThrow (block > 0 && radius > 0 && radius < 0.5 * block,
+                 ExcInputError ("the holes (radius " + std::to_string (radius) +
+                                ") must fit inside their blocks (edge " +
+                                std::to_string (block) +
+                                "): radius < block/2"));
   std::array<unsigned int, 3> n{{1, 1, 1}};
   for (unsigned int d = 0; d < dim; ++d)
   {
@@ -108,7 +114,8 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
         for (unsigned int v = 0; v < n_v; ++v)
         {
           Tensor<1, dim> direction = vertices[outer[v]] - c;
-          vertices.push_back (c + radius / direction.norm () * direction);
+          vertices.push_back (c + radii[hole->second] / direction.norm () *
+                                      direction);
           inner[v] = vertices.size () - 1;
         }
         // One cell per block face f: between the hole's face f and the
@@ -202,12 +209,12 @@ make_channel_with_holes (Triangulation<2> &,
                          const Point<2> &,
                          double,
                          const std::vector<Point<2>> &,
-                         double);
+                         const std::vector<double> &);
 template void
 make_channel_with_holes (Triangulation<3> &,
                          const Point<3> &,
                          const Point<3> &,
                          double,
                          const std::vector<Point<3>> &,
-                         double);
+                         const std::vector<double> &);
 } // namespace ricochet

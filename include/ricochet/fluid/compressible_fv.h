@@ -48,11 +48,12 @@ public:
     std::string                          mesh_file;
     std::map<unsigned int, unsigned int> boundary_ids;
     dealii::Point<dim>                   hole_center;
-    /// A channel/box with holes (one radius) at block centres.
+    /// A channel/box with holes at block centres, one radius per hole.
     bool                            channel_with_holes = false;
     std::vector<dealii::Point<dim>> hole_centers;
+    std::vector<double>             hole_radii;
     double                          block_size        = 0;
-    double                          hole_radius       = 0.1;
+    double                          hole_radius       = 0.1; ///< the largest
     unsigned int                    global_refinement = 3;
     /// Channel or box [lower, upper] with subdivisions per direction.
     dealii::Point<dim>        lower, upper;

@@ -10,9 +10,9 @@ namespace ricochet
 {
 /**
  * A channel (2D) or box (3D) [lower, upper] with circular / spherical
- * holes of one radius: the box is tiled by cubic blocks of edge `block`;
- * each hole sits at the centre of a block, which is meshed as 2 dim cells
- * between the hole and the block's faces (an O-grid: the inner faces on
+ * holes (radii[h] for centers[h]): the box is tiled by cubic blocks of edge
+ * `block`; each hole sits at the centre of a block, which is meshed as 2 dim
+ * cells between the hole and the block's faces (an O-grid: the inner faces on
  * the sphere, the outer ones flat), every other block is one cell. Blocks
  * share whole faces, so the mesh stays conforming when refined. Boundary
  * ids: 0..2 dim-1 the box sides (x min, x max, y min, ...), 6 the holes.
@@ -22,7 +22,8 @@ namespace ricochet
  *
  * Throws ExcInputError when the box is not a whole number of blocks, a
  * centre is not at a block centre, two holes share a block, or a hole does
- * not fit inside its block (radius >= block / 2).
+ * not fit inside its block (radius >= block / 2), or the numbers of radii
+ * and centres differ.
  */
 template <int dim>
 void
@@ -31,7 +32,7 @@ make_channel_with_holes (dealii::Triangulation<dim>            &triangulation,
                          const dealii::Point<dim>              &upper,
                          double                                 block,
                          const std::vector<dealii::Point<dim>> &centers,
-                         double                                 radius);
+                         const std::vector<double>             &radii);
 } // namespace ricochet
 
 #endif
