@@ -47,6 +47,22 @@ def run(directory, entries):
         sys.exit("FAIL: ricochet failed")
 
 
+def gas_volume_order(tmp, levels, exact, entries):
+    """Runs PRM with entries(level) at each refinement level; returns the
+    relative errors of the gas volume (sum of cells.csv volumes) against
+    `exact` and the observed order between the two finest levels."""
+    errors = []
+    for level in levels:
+        directory = os.path.join(tmp, str(level))
+        os.makedirs(directory)
+        run(directory, entries(level))
+        volume = sum(float(r["volume"]) for r in
+                     csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+        errors.append(abs(volume / exact - 1))
+        print(f"{level} refinements: gas volume {volume:.9e}, relative error {errors[-1]:.3e}")
+    return errors, math.log(errors[-2] / errors[-1]) / math.log(2)
+
+
 with tempfile.TemporaryDirectory() as tmp:
     if mode == "symmetric":
         run(tmp, {})
@@ -66,42 +82,24 @@ with tempfile.TemporaryDirectory() as tmp:
                   f"relative change {value:.2e} (tolerance 1e-12)")
     elif mode == "two-radii":
         R = 1e-3
-        exact = 16e-3 * 12e-3 - math.pi * (R ** 2 + (R / 2) ** 2)
-        errors = []
-        for level in (2, 3, 4):
-            directory = os.path.join(tmp, str(level))
-            os.makedirs(directory)
-            run(directory, {"Hole radius": f"{R}, {R / 2}", "Global refinement": str(level),
-                            "End time": "1e-9"})
-            area = sum(float(r["volume"]) for r in
-                       csv.DictReader(open(os.path.join(directory, "cells.csv"))))
-            errors.append(abs(area / exact - 1))
-            print(f"{level} refinements: gas area {area:.9e} m^2, relative "
-                  f"error {errors[-1]:.3e}")
-        order = math.log(errors[-2] / errors[-1]) / math.log(2)
+        errors, order = gas_volume_order(
+            tmp, (2, 3, 4), 16e-3 * 12e-3 - math.pi * (R ** 2 + (R / 2) ** 2),
+            lambda level: {"Hole radius": f"{R}, {R / 2}",
+                           "Global refinement": str(level), "End time": "1e-9"})
         check("area of the channel with holes of radii R and R/2",
               order >= 1.8 and errors[-1] < 1e-3,
               f"observed order {order:.3f} (>= 1.8), finest error {errors[-1]:.2e} (< 1e-3)")
     else:
         R = 1e-3
-        exact = 64 * R ** 3 - 4 / 3 * math.pi * R ** 3
-        errors = []
-        for level in (1, 2, 3):
-            directory = os.path.join(tmp, str(level))
-            os.makedirs(directory)
-            run(directory, {"Dimension": "3", "Domain": "channel with holes",
-                            "Hole centers": "0, 0, 0", "Hole radius": str(R),
-                            "Block size": str(4 * R), "Global refinement": str(level),
-                            "Lower corner": f"{-2 * R}, {-2 * R}, {-2 * R}",
-                            "Upper corner": f"{2 * R}, {2 * R}, {2 * R}",
-                            "Initial velocity": "0; 0; 0", "End time": "1e-9",
-                            "Initial density": "1.2", "Initial pressure": "1e5"})
-            volume = sum(float(r["volume"]) for r in
-                         csv.DictReader(open(os.path.join(directory, "cells.csv"))))
-            errors.append(abs(volume / exact - 1))
-            print(f"{level} refinements: gas volume {volume:.9e} m^3, relative "
-                  f"error {errors[-1]:.3e}")
-        order = math.log(errors[-2] / errors[-1]) / math.log(2)
+        errors, order = gas_volume_order(
+            tmp, (1, 2, 3), 64 * R ** 3 - 4 / 3 * math.pi * R ** 3,
+            lambda level: {"Dimension": "3", "Domain": "channel with holes",
+                           "Hole centers": "0, 0, 0", "Hole radius": str(R),
+                           "Block size": str(4 * R), "Global refinement": str(level),
+                           "Lower corner": f"{-2 * R}, {-2 * R}, {-2 * R}",
+                           "Upper corner": f"{2 * R}, {2 * R}, {2 * R}",
+                           "Initial velocity": "0; 0; 0", "End time": "1e-9",
+                           "Initial density": "1.2", "Initial pressure": "1e5"})
         check("volume of the box with a spherical hole", order >= 1.8,
               f"observed order {order:.3f} (>= 1.8)")
 sys.exit(1 if failed else 0)
