@@ -396,11 +396,10 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
       "one radius, or one per hole centre (channel with "
       "holes)");
   hole_radii.resize (hole_centers.size (), hole_radii[0]);
-  hole_radius = *std::max_element (hole_radii.begin (), hole_radii.end ());
   global_refinement = prm.get_integer ("Global refinement");
   block_size        = prm.get_double ("Block size");
   if (block_size == 0)
-    block_size = 4 * hole_radius;
+    block_size = 4 * *std::max_element (hole_radii.begin (), hole_radii.end ());
   if (plate_with_hole)
   {
     AssertThrow (dim == 2,
@@ -409,8 +408,8 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                                   "plate with hole",
                                   "channel in 3D (the hole is 2D so far)"));
     for (unsigned int d = 0; d < dim; ++d)
-      parameters::require (hole_center[d] - 2 * hole_radius > lower[d] &&
-                               hole_center[d] + 2 * hole_radius < upper[d],
+      parameters::require (hole_center[d] - 2 * hole_radii[0] > lower[d] &&
+                               hole_center[d] + 2 * hole_radii[0] < upper[d],
                            where,
                            "Hole radius",
                            prm.get ("Hole radius"),
@@ -544,7 +543,7 @@ CompressibleFV<dim>::setup ()
   if (parameters.plate_with_hole)
   {
     // Boundary ids (colorize): 0-3 the box sides, 4 the hole.
-    const double r = parameters.hole_radius, outer = 2 * r;
+    const double r = parameters.hole_radii[0], outer = 2 * r;
     const auto  &c = parameters.hole_center;
     GridGenerator::plate_with_a_hole (triangulation,
                                       r,

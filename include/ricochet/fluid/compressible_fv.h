@@ -53,7 +53,6 @@ public:
     std::vector<dealii::Point<dim>> hole_centers;
     std::vector<double>             hole_radii;
     double                          block_size        = 0;
-    double                          hole_radius       = 0.1; ///< the largest
     unsigned int                    global_refinement = 3;
     /// Channel or box [lower, upper] with subdivisions per direction.
     dealii::Point<dim>        lower, upper;
