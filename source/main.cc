@@ -49,8 +49,25 @@ main (int argc, char *argv[])
       ricochet::InputLayout layout; // one particle, one material, one wall
       layout.n_walls = 1;
       ricochet::declare_parameters (prm, layout);
+      // The printout is a valid study: the count of walls matches the one
+      // 'Wall 0' subsection it shows (the default is no wall), and that
+      // wall lies 1 mm behind the default sphere instead of through it.
+      prm.enter_subsection ("Contact");
+      prm.set ("Number of walls", std::to_string (layout.n_walls));
+      prm.enter_subsection ("Wall 0");
+      prm.set ("Point", "-2e-3, 0, 0");
+      prm.leave_subsection ();
+      prm.leave_subsection ();
       if (root)
+      {
+        std::cout
+            << "# Every entry of Ricochet with its documentation, default "
+               "and allowed\n# values. As printed this is a valid study (one "
+               "steel sphere at rest\n# next to one wall: Contact/Number of "
+               "walls = 1, Wall 0/Point);\n# edit it into yours and check it "
+               "with ricochet --check.\n\n";
         ricochet::print_parameter_reference (prm, std::cout);
+      }
       return 0;
     }
     else if (arg == "--check")

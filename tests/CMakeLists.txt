@@ -250,16 +250,37 @@ add_test(NAME gas_closed_box
 add_test(NAME gas_mpi_two_ranks
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm)
-# Navier–Stokes: the same blast with viscosity, heat conduction and no-slip
-# adiabatic walls (walls at rest do no work and pass no heat).
+# Navier–Stokes: the same blast with viscosity, heat conduction (Prandtl
+# 0.72) and no-slip adiabatic walls (walls at rest do no work and pass no
+# heat): mass and energy to round-off, 1, 2 and 3 ranks bit-identical, 2D
+# and 3D. (The entry is inserted into Gas: gas-closed-box.prm is inviscid.)
+# End time 0.6 ms: later, the reflected shocks amplify the round-off that
+# breaks the mirror symmetry (a blast in a box is physically unstable): the
+# momentum grows from 1e-17 to 5e-9 of M c by 1 ms with viscosity and to
+# 1e-6 by 4 ms with or without it; until 0.6 ms it stays below 1e-16. In
+# 3D (20^3 cells) the converging spherical blast amplifies it sooner
+# (1e-17 at 0.25 ms, 3e-15 by 0.45 ms inviscid, 4e-12 by 0.5 ms viscous).
+set(GAS_BOX_3D "Simulation/Dimension=3" "Subdivisions=20, 20, 20"
+    "Lower corner=-0.5, -0.5, -0.5" "Upper corner=0.5, 0.5, 0.5"
+    "Initial velocity=0\; 0\; 0" "End time=2.5e-4"
+    "Initial density=(x*x + y*y + z*z < 0.01 ? 1e6 : 1e5) / (287.05 * 300)"
+    "Initial pressure=x*x + y*y + z*z < 0.01 ? 1e6 : 1e5")
 add_test(NAME gas_closed_box_viscous
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 Viscosity=0.5 "Type=no-slip wall")
-add_test(NAME gas_mpi_two_ranks_viscous
+                 Gas/Viscosity=0.5 "Type=no-slip wall" "End time=6e-4")
+add_test(NAME gas_mpi_ranks_viscous
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 Viscosity=0.5 "Type=no-slip wall")
+                 Gas/Viscosity=0.5 "Type=no-slip wall" --ranks=2,3)
+add_test(NAME gas_closed_box_viscous_3d
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 Gas/Viscosity=0.5 "Type=no-slip wall" ${GAS_BOX_3D})
+add_test(NAME gas_mpi_ranks_viscous_3d
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 Gas/Viscosity=0.5 "Type=no-slip wall" ${GAS_BOX_3D} --ranks=2)
 # The default shock switch (HLLE blended in at strong pressure jumps): mass
 # and energy to round-off; its kinks amplify the round-off that breaks the
 # mirror symmetry (measured 6.7e-8 of M c; pure HLLC 2e-14).
@@ -273,8 +294,30 @@ add_test(NAME gas_mpi_two_ranks_hlle_venkatakrishnan
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
                  Flux=hlle Limiter=venkatakrishnan)
+# Bit-identical on 1, 2 and 3 ranks on every kind of gas mesh: the box
+# (above), a channel with holes, a plate with a hole and a Gmsh O-grid.
+# (Before the faces were sorted by CellId, 3 ranks differed from 1 by
+# 1e-14 on the box after 2 steps and by 7.7e-5 on the channel with holes.)
+add_test(NAME gas_mpi_ranks_box
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm --ranks=3)
+add_test(NAME gas_mpi_ranks_channel_with_holes
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm --ranks=2,3)
+add_test(NAME gas_mpi_ranks_plate_with_hole
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-cylinder-mach3.prm
+                 "Global refinement=3" "End time=5e-5" --ranks=2,3)
+add_test(NAME gas_mpi_ranks_gmsh
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-cylinder-mach3.prm
+                 "Global refinement=0" "End time=5e-5" --gmsh-ogrid --ranks=2,3)
+set_tests_properties(gas_mpi_ranks_box gas_mpi_ranks_channel_with_holes
+                     gas_mpi_ranks_plate_with_hole gas_mpi_ranks_gmsh
+                     PROPERTIES PROCESSORS 2)
 set_tests_properties(gas_closed_box gas_mpi_two_ranks gas_closed_box_viscous
-                     gas_mpi_two_ranks_viscous
+                     gas_mpi_ranks_viscous gas_closed_box_viscous_3d
+                     gas_mpi_ranks_viscous_3d
                      gas_mpi_two_ranks_hlle_venkatakrishnan
                      gas_closed_box_shock_switch PROPERTIES PROCESSORS 2)
 # Compressible Couette flow with heat against the exact Navier–Stokes
@@ -370,7 +413,10 @@ add_test(NAME bad_input_gas_gmsh_missing_file
 # A mesh whose boundary id (0: square.msh has no boundary lines) is not
 # named in 'Boundary ids' stops the run before any step.
 add_test(NAME bad_input_gas_gmsh_unnamed_id
-         COMMAND bash -c "sed -e 's/set Domain = plate with hole/set Domain = gmsh/' -e 's#set Mesh file =.*#set Mesh file = ${TEST_DIR}/inputs/square.msh#' -e 's#set Output directory = .*#set Output directory = unnamed-id#' ${PRM_DIR}/gas-cylinder-mach3.prm > unnamed.prm && ! ${RICOCHET_EXE} unnamed.prm > unnamed.log 2>&1 && cat unnamed.log && grep -q 'boundary faces of id 0, which .Boundary ids' unnamed.log && ! test -e unnamed-id/timeseries.csv")
+         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-cylinder-mach3.prm
+                 "s/set Domain = plate with hole/set Domain = gmsh/; s#set Mesh file =.*#set Mesh file = ${TEST_DIR}/inputs/square.msh#"
+                 "boundary faces of id 0, which .Boundary ids")
 # Meshes with holes generated in code (Domain = channel with holes): two
 # mirror-symmetric cylinders loaded by a blast get equal and opposite
 # forces (measured 1e-7 relative) and the box keeps mass and energy; a
@@ -384,7 +430,8 @@ add_test(NAME gas_spherical_hole_volume
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm)
 function(ricochet_holes_error_test name edit regex)
   add_test(NAME bad_input_${name}
-           COMMAND bash -c "sed -e '${edit}' -e 's#set Output directory = .*#set Output directory = ${name}-out#' ${PRM_DIR}/gas-two-holes-blast.prm > ${name}.prm && ! ${RICOCHET_EXE} ${name}.prm > ${name}.log 2>&1 && cat ${name}.log && grep -E -q '${regex}' ${name}.log && ! test -e ${name}-out/timeseries.csv")
+           COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE}
+                   ${PRM_DIR}/gas-two-holes-blast.prm "${edit}" "${regex}")
 endfunction()
 ricochet_holes_error_test(gas_hole_off_block_centre
   "s/set Hole centers = .*/set Hole centers = -2.5e-3, 0; 2e-3, 0/"
@@ -415,3 +462,13 @@ add_test(NAME gas_cylinder_hllc_switch
                  --reference 0.7006 --reference-tolerance 0.01
                  --billig-tolerance 0.10)
 set_tests_properties(gas_cylinder_hllc_switch PROPERTIES PROCESSORS 2)
+
+# The test helpers themselves: compare_csv.py fails on NaN, inf, a missing
+# column or row; edit_prm.py on an edit that changes nothing; write_study on
+# an entry it cannot place; run_checks on a NaN measurement.
+add_test(NAME test_helpers_fail_on_bad_input
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_helpers.py)
+# `ricochet --print-parameters > all.prm` is a valid study as printed, and
+# runs after an edit (the round trip README promises).
+add_test(NAME print_parameters_round_trip
+         COMMAND ${TEST_DIR}/check_print_parameters.sh ${RICOCHET_EXE})

@@ -14,11 +14,11 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 source "$top/scripts/mpi-env"
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 mkdir -p "$dir/3d" "$dir/axisymmetric"
-sed -e "s#set Output directory = .*#set Output directory = output#" "$prm" > "$dir/3d/study.prm"
-sed -e "s#set Output directory = .*#set Output directory = output#" \
-    -e "s/set Dimension = 3/set Dimension = 2\n  set Two-dimensional model = axisymmetric/" \
-    -e "s/set Shape = sphere/set Shape = disk/" -e "s/, 0, 0$/, 0/" \
-    -e "$axi_edit" "$prm" > "$dir/axisymmetric/study.prm"
+/usr/bin/python3 "$top/tests/edit_prm.py" "$prm" "$dir/3d/study.prm" "s#set Output directory = .*#set Output directory = output#" || exit 1
+/usr/bin/python3 "$top/tests/edit_prm.py" "$prm" "$dir/axisymmetric/study.prm" \
+    "s#set Output directory = .*#set Output directory = output#" \
+    "s/set Dimension = 3/set Dimension = 2\n  set Two-dimensional model = axisymmetric/" \
+    "s/set Shape = sphere/set Shape = disk/" "s/, 0, 0$/, 0/" "$axi_edit" || exit 1
 for case in 3d axisymmetric; do
   (cd "$dir/$case" && mpirun -np 2 "$exe" study.prm > log 2>&1) ||
     { cat "$dir/$case/log"; echo "FAIL: the $case run failed"; exit 1; }

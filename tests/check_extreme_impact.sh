@@ -25,8 +25,8 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 source "$top/scripts/mpi-env"
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 mkdir -p "$dir/stable" "$dir/unstable"
-sed -e "s/SPEED/500/g" "$template" > "$dir/stable/study.prm"
-sed -e "s/SPEED/500/g; s/  set Time step safety factor = 0.8/  set Time step safety factor = 0.8\n  set Time step update interval = 0/" "$template" > "$dir/unstable/study.prm"
+/usr/bin/python3 "$top/tests/edit_prm.py" "$template" "$dir/stable/study.prm" "s/SPEED/500/g" || exit 1
+/usr/bin/python3 "$top/tests/edit_prm.py" "$template" "$dir/unstable/study.prm" "s/SPEED/500/g; s/  set Time step safety factor = 0.8/  set Time step safety factor = 0.8\n  set Time step update interval = 0/" || exit 1
 (cd "$dir/stable" && mpirun -np 2 "$exe" study.prm > log 2>&1) || { cat "$dir/stable/log"; echo "FAIL: the stable run failed"; exit 1; }
 grep -v "^  step" "$dir/stable/log" | tail -4
 /usr/bin/python3 - "$dir/stable/output/summary.json" <<'PY' || exit 1
@@ -55,7 +55,7 @@ echo "PASS: the unstable run stopped with exit code != 0, the message and the fa
 # 3.-5.: Poisson's ratio 0.49, no hardening, very high hardening.
 run_variant () { # name sed-edit
   mkdir -p "$dir/$1"
-  sed -e "s/SPEED/500/g" -e "$2" "$template" > "$dir/$1/study.prm"
+  /usr/bin/python3 "$top/tests/edit_prm.py" "$template" "$dir/$1/study.prm" "s/SPEED/500/g" "$2" || exit 1
   (cd "$dir/$1" && mpirun -np 2 "$exe" study.prm > log 2>&1)
 }
 run_variant nu049 "s/Poisson's ratio = 0.3/Poisson's ratio = 0.49/" ||

@@ -13,10 +13,10 @@ source "$top/scripts/mpi-env"
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 run () { # name degree mean-dilatation
   mkdir -p "$dir/$1"
-  sed -e "s/Finite element degree = 1/Finite element degree = $2/" \
-      -e "s/  set Mass damping = 2e6/  set Mass damping = 2e6\n  set Mean dilatation = $3/" \
-      -e "s|Output directory = output/plastic-upsetting|Output directory = $dir/$1/out|" \
-      "$prm" > "$dir/$1/study.prm"
+  /usr/bin/python3 "$top/tests/edit_prm.py" "$prm" "$dir/$1/study.prm" \
+      "s/Finite element degree = 1/Finite element degree = $2/" \
+      "s/  set Mass damping = 2e6/  set Mass damping = 2e6\n  set Mean dilatation = $3/" \
+      "s|Output directory = output/plastic-upsetting|Output directory = $dir/$1/out|" || exit 1
   mpirun -np 1 "$exe" "$dir/$1/study.prm" > "$dir/$1/log" 2>&1 || { cat "$dir/$1/log"; exit 1; }
 }
 run q1_md 1 auto; run q1_plain 1 off; run q2 2 off

@@ -14,17 +14,55 @@ def run_checks(checks):
 
 
 def write_study(template, study, entries):
-    """Copies the parameter file `template` to `study`, replacing the value
-    of every `set NAME = ...` line whose NAME is a key of `entries` (None
-    keeps the line)."""
-    lines = []
-    for line in open(template).read().splitlines():
-        key = line.strip()
-        if key.startswith("set ") and "=" in key:
-            name = key[4:key.index("=")].strip()
-            if entries.get(name) is not None:
-                indent = line[:len(line) - len(line.lstrip())]
-                line = f"{indent}set {name} = {entries[name]}"
-        lines.append(line)
+    """Copies the parameter file `template` to `study` with the entries
+    changed. A key NAME replaces the value of every `set NAME = ...` line
+    (in any subsection); a key 'Section/Subsection/NAME' replaces that
+    entry of that subsection, or inserts it there (creating the
+    subsections) when the file does not set it. A plain NAME that the file
+    does not set is an error: a silently dropped entry would run, and test,
+    a different study. None values are ignored."""
+    entries = {k: v for k, v in entries.items() if v is not None}
+    lines = open(template).read().splitlines()
+    used, path = set(), []
+    for i, line in enumerate(lines):
+        words = line.split()
+        if words[:1] == ["subsection"]:
+            path.append(line.strip()[len("subsection"):].strip())
+        elif words == ["end"]:
+            path.pop()
+        elif words[:1] == ["set"] and "=" in line:
+            name = line.strip()[4:line.strip().index("=")].strip()
+            for key in (name, "/".join(path + [name])):
+                if key in entries:
+                    indent = line[:len(line) - len(line.lstrip())]
+                    lines[i] = f"{indent}set {name} = {entries[key]}"
+                    used.add(key)
+    for key in [k for k in entries if k not in used]:
+        if "/" not in key:
+            raise SystemExit(f"FAIL: write_study: {template} sets no entry "
+                             f"'{key}'; name its subsection ('Gas/{key}') to "
+                             "insert it")
+        lines = insert_entry(lines, key.split("/"), entries[key])
     with open(study, "w") as f:
         f.write("\n".join(lines) + "\n")
+
+
+def insert_entry(lines, path, value):
+    """Inserts `set path[-1] = value` at the end of the subsection
+    path[:-1], opening the subsections the file does not have."""
+    *sections, name = path
+    depth, end, stack = 0, len(lines), []
+    for i, line in enumerate(lines):
+        words = line.split()
+        if words[:1] == ["subsection"]:
+            stack.append(line.strip()[len("subsection"):].strip())
+        elif words == ["end"]:
+            # The closing line of the deepest (first) existing prefix.
+            if len(stack) > depth and stack == sections[:len(stack)]:
+                depth, end = len(stack), i
+            stack.pop()
+    missing = sections[depth:]
+    new = [f"{'  ' * (depth + k)}subsection {s}" for k, s in enumerate(missing)]
+    new.append(f"{'  ' * len(sections)}set {name} = {value}")
+    new += [f"{'  ' * (depth + k)}end" for k in reversed(range(len(missing)))]
+    return lines[:end] + new + lines[end:]

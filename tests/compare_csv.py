@@ -7,7 +7,9 @@ magnitude over the column and, for vector components (names ending in x, y
 or z), over the sibling components. A component that is zero up to round-off
 is then judged against the size of its vector. Columns that are relative
 errors (names containing "error") have the natural scale 1. Prints the worst
-column."""
+column. Fails on a missing column or row and on any value that is not
+finite (NaN or inf) in either file: a comparison that skipped them would
+pass a broken run."""
 import sys
 import numpy as np
 
@@ -20,6 +22,14 @@ a = np.loadtxt(a_file, delimiter=",", skiprows=1, ndmin=2)
 b = np.loadtxt(b_file, delimiter=",", skiprows=1, ndmin=2)
 if a.shape != b.shape:
     sys.exit(f"FAIL: shapes differ {a.shape} vs {b.shape}")
+if a.shape[0] == 0 or a.shape[1] != len(header_a):
+    sys.exit(f"FAIL: {a.shape[0]} rows of {a.shape[1]} values for {len(header_a)} columns")
+for name, data in ((a_file, a), (b_file, b)):
+    bad = ~np.isfinite(data)
+    if bad.any():
+        row, col = np.argwhere(bad)[0]
+        sys.exit(f"FAIL: {name} holds {data[row, col]} in column <{header_a[col]}>, "
+                 f"row {row + 1} ({bad.sum()} values not finite)")
 def group(name):
     return name[:-1] if name[-1] in "xyz" else name
 

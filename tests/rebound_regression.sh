@@ -16,17 +16,19 @@ table="$dir/table.txt"
 echo "# speed[m/s] normal_rebound_ratio speed_rebound_ratio peak_force_filtered[N] contact_duration[s]" > "$table"
 for speed in 50 100 150; do
   mkdir -p "$dir/$speed"
-  sed "s/SPEED/$speed/g" "$template" > "$dir/$speed/study.prm"
+  /usr/bin/python3 "$top/tests/edit_prm.py" "$template" "$dir/$speed/study.prm" "s/SPEED/$speed/g" || exit 1
   (cd "$dir/$speed" && mpirun -np "$np" "$exe" study.prm > log 2>&1) ||
     { cat "$dir/$speed/log"; exit 1; }
   /usr/bin/python3 - "$dir/$speed/output/summary.json" "$speed" >> "$table" <<'PY' || exit 1
-import json, sys
+import json, math, sys
 s = json.load(open(sys.argv[1]))
+keys = ("pair0_1_normal_rebound_ratio", "p0_rebound_ratio",
+        "pair0_1_peak_normal_force_filtered", "pair0_1_contact_duration")
+if not all(math.isfinite(s[k]) for k in keys):
+    sys.exit("FAIL: not finite: " + ", ".join(f"{k} = {s[k]}" for k in keys))
 if s["pair0_1_in_contact_at_end"]:
     sys.exit("FAIL: the particles still touch at the end time at %s m/s" % sys.argv[2])
-print(sys.argv[2], *("%.9e" % s[k] for k in (
-    "pair0_1_normal_rebound_ratio", "p0_rebound_ratio",
-    "pair0_1_peak_normal_force_filtered", "pair0_1_contact_duration")))
+print(sys.argv[2], *("%.9e" % s[k] for k in keys))
 PY
 done
 cat "$table"

@@ -68,8 +68,10 @@ print_tree (const boost::property_tree::ptree &tree,
                     indent,
                     "Default: " + entry.get<std::string> ("default_value", "") +
                         "  Allowed: " + allowed);
+      // The current value: the counts of repeated subsections are set to
+      // the number printed, so the output parses as it stands.
       out << indent << "set " << demangle (child.first) << " = "
-          << entry.get<std::string> ("default_value", "") << "\n\n";
+          << entry.get<std::string> ("value") << "\n\n";
     }
   for (const auto &child : tree)
     if (!child.second.get_optional<std::string> ("value"))

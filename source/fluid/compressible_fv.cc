@@ -687,8 +687,8 @@ CompressibleFV<dim>::build_geometry ()
   }
 
   // Faces: each interior face once per rank that owns one of its cells,
-  // oriented from the smaller global cell index, so that every rank
-  // computes bit-identical fluxes.
+  // oriented from the smaller CellId, so that every rank computes
+  // bit-identical fluxes.
   mesh.neighbour_start.assign (1, 0);
   int                                    unnamed_id = -1;
   std::vector<std::vector<unsigned int>> neighbours (mesh.n_owned);
@@ -769,8 +769,10 @@ CompressibleFV<dim>::build_geometry ()
       neighbours[i].push_back (j);
       normal_matrix[i] += outer_product (other->center () - cell->center (),
                                          other->center () - cell->center ());
-      const bool i_left = cell->global_active_cell_index () <
-                          other->global_active_cell_index ();
+      // Oriented by CellId (coarse cell, then child indices): the same on
+      // every partition, unlike the global active cell index, which
+      // numbers each rank's cells in turn.
+      const bool i_left = cell->id () < other->id ();
       // Each face once per rank: from its left cell, or from the right one
       // when the left is a ghost.
       if (!i_left && j < mesh.n_owned)
@@ -789,7 +791,7 @@ CompressibleFV<dim>::build_geometry ()
       mesh.area.push_back (area);
     }
   }
-  sort_faces_globally (*cells);
+  sort_faces_globally ();
   unnamed_id = Utilities::MPI::max (unnamed_id, comm);
   AssertThrow (unnamed_id < 0,
                ExcInputError ("the gas mesh <" + parameters.mesh_file +
@@ -818,23 +820,24 @@ CompressibleFV<dim>::build_geometry ()
 
 template <int dim>
 void
-CompressibleFV<dim>::sort_faces_globally (
-    const Utilities::MPI::Partitioner &cells)
+CompressibleFV<dim>::sort_faces_globally ()
 {
   // A cell's residual is the sum of its faces' fluxes in the order of the
   // face list. Built per rank, that order depends on the partition (a face
-  // with a ghost left cell comes at its right cell); sorted by the global
-  // indices of its two cells it is the same on every partition, so 1 and N
-  // ranks add the same numbers in the same order: bit-identical results
-  // even where limiters amplify round-off.
-  const unsigned int nf = mesh.left.size ();
-  std::vector<std::pair<types::global_cell_index, types::global_cell_index>>
-                            key (nf);
+  // with a ghost left cell comes at its right cell); sorted by the CellIds
+  // of its two cells it is the same on every partition, so 1 and N ranks
+  // add the same numbers in the same order: bit-identical results even
+  // where limiters amplify round-off. (Not by global active cell index:
+  // deal.II numbers each rank's cells in turn, so on 3 ranks two faces of
+  // a cell can swap places against 1 rank.)
+  const unsigned int        nf = mesh.left.size ();
+  std::vector<std::pair<CellId, CellId>> key;
+  key.reserve (nf);
   std::vector<unsigned int> order (nf);
   for (unsigned int f = 0; f < nf; ++f)
   {
-    key[f]   = {cells.local_to_global (mesh.left[f]),
-                cells.local_to_global (mesh.right[f])};
+    key.emplace_back (local_cells[mesh.left[f]]->id (),
+                      local_cells[mesh.right[f]]->id ());
     order[f] = f;
   }
   std::sort (order.begin (),

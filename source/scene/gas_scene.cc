@@ -30,11 +30,13 @@ GasScene<dim>::run ()
 {
   const auto wall_start = std::chrono::steady_clock::now ();
   const bool root       = Utilities::MPI::this_mpi_process (comm) == 0;
+  gas = std::make_unique<CompressibleFV<dim>> (comm, gas_parameters);
+  gas->setup ();
+  // Only after the mesh is built: an input error found there leaves no
+  // output behind.
   if (root)
     std::filesystem::create_directories (simulation.output_directory);
   MPI_Barrier (comm);
-  gas = std::make_unique<CompressibleFV<dim>> (comm, gas_parameters);
-  gas->setup ();
   pcout << "Ricochet gas: " << dim << "D, " << gas->n_cells () << " cells, "
         << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s), order "
         << gas_parameters.order << ", " << gas_parameters.runge_kutta

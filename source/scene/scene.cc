@@ -275,10 +275,6 @@ Scene<dim>::run ()
 {
   const auto wall_start = std::chrono::steady_clock::now ();
   const bool root       = Utilities::MPI::this_mpi_process (comm) == 0;
-  if (root)
-    std::filesystem::create_directories (simulation.output_directory);
-  MPI_Barrier (comm);
-
   solid = std::make_unique<ExplicitSolid<dim>> (
       comm, solid_parameters, particles, particle_materials);
   if (!walls.empty ())
@@ -286,6 +282,11 @@ Scene<dim>::run ()
   if (contact_parameters.particle_contact && particles.size () > 1)
     solid->set_particle_contact (contact_parameters);
   solid->setup ();
+  // Only after the meshes are built: an input error found there leaves no
+  // output behind.
+  if (root)
+    std::filesystem::create_directories (simulation.output_directory);
+  MPI_Barrier (comm);
   const auto report = solid->compute_time_step ();
   double     dt     = report.step ();
 

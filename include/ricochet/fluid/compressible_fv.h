@@ -158,10 +158,10 @@ private:
   using Vector = dealii::LinearAlgebra::distributed::Vector<double>;
   void
   build_geometry ();
-  /// Orders the interior faces by the global indices of their cells (the
-  /// same summation order on every partition).
+  /// Orders the interior faces by the CellIds of their cells (the same
+  /// summation order on every partition).
   void
-  sort_faces_globally (const dealii::Utilities::MPI::Partitioner &cells);
+  sort_faces_globally ();
   /// Primitive variables and (second order) limited gradients of the owned
   /// cells, with the ghost layer updated, then the residual.
   double
