@@ -121,19 +121,20 @@ set_tests_properties(particle_contact_head_on mpi_two_ranks_particle_contact
                      PROPERTIES PROCESSORS 2)
 
 # Regression of elastic rebound ratios, peak forces and contact durations at
-# 50, 100 and 150 m/s per particle (numdiff). 3D: relative 1e-6. 2D: 5e-3,
-# because the coarse 2D line contact amplifies round-off (1 and 2 ranks
-# differ by up to 2e-3 in contact duration, 1e-5 in rebound ratio).
+# 50, 100 and 150 m/s per particle, run on 2 ranks as the references were
+# written. 3D: relative 1e-6 (1 and 2 ranks agree to all 9 digits). 2D: per
+# column (normal and speed rebound ratio, filtered peak force, duration) a
+# few times what 1 and 2 ranks differ by (measured 1.1e-5, 1.1e-5, 1e-8,
+# 4.6e-4: the coarse 2D line contact amplifies round-off; contact end is
+# decided within a step), so a change of the rebound ratio by 1e-4 shows.
+set(rebound_tolerance_2d 5e-5,5e-5,1e-5,2e-3)
+set(rebound_tolerance_3d 1e-6)
 foreach(d 2d 3d)
-  if(d STREQUAL "2d")
-    set(tolerance 5e-3)
-  else()
-    set(tolerance 1e-6)
-  endif()
   add_test(NAME rebound_regression_elastic_${d}
            COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
                    ${TEST_DIR}/inputs/rebound_${d}.prm
-                   ${TEST_DIR}/references/rebound_elastic_${d}.txt 2 ${tolerance})
+                   ${TEST_DIR}/references/rebound_elastic_${d}.txt 2
+                   ${rebound_tolerance_${d}})
   set_tests_properties(rebound_regression_elastic_${d} PROPERTIES PROCESSORS 2)
 endforeach()
 
@@ -180,8 +181,10 @@ add_test(NAME particle_hertz_spheres_fine
 set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
                      PROPERTIES PROCESSORS 2)
 set_tests_properties(particle_hertz_spheres_fine PROPERTIES LABELS long)
-# Axisymmetric: relative 5e-3 for the same reason as 2D (1 and 2 ranks differ
-# by up to 1e-3 in rebound ratio, 0.4 % in contact duration).
+# Axisymmetric, per column as in 2D: elastic 1 vs 2 ranks measured 2.3e-5,
+# 2.3e-5, 8.4e-7, 3.7e-3; elastic-plastic 1.0e-3, 1.0e-3, 8.4e-4, 3.7e-3.
+set(rebound_tolerance_elastic 1e-4,1e-4,1e-5,8e-3)
+set(rebound_tolerance_j2 2e-3,2e-3,2e-3,8e-3)
 foreach(model elastic j2)
   if(model STREQUAL "elastic")
     set(input rebound_axisymmetric)
@@ -191,7 +194,8 @@ foreach(model elastic j2)
   add_test(NAME rebound_regression_${model}_axisymmetric
            COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
                    ${TEST_DIR}/inputs/${input}.prm
-                   ${TEST_DIR}/references/${input}.txt 2 5e-3)
+                   ${TEST_DIR}/references/${input}.txt 2
+                   ${rebound_tolerance_${model}})
   set_tests_properties(rebound_regression_${model}_axisymmetric
                        PROPERTIES PROCESSORS 2)
 endforeach()
@@ -472,3 +476,8 @@ add_test(NAME test_helpers_fail_on_bad_input
 # runs after an edit (the round trip README promises).
 add_test(NAME print_parameters_round_trip
          COMMAND ${TEST_DIR}/check_print_parameters.sh ${RICOCHET_EXE})
+# A meshed particle has the mass of the body it models (within 1e-3;
+# masses integrated over the curved reference geometry), Q2 also its moment
+# of inertia; Q1 inertia (lumped at the nodes) converges at second order.
+add_test(NAME particle_mass_of_the_body
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_body_mass.py ${RICOCHET_EXE})

@@ -9,14 +9,21 @@ parameter file):
                    u = U y/H, T = T0 + (T1 - T0) y/H + Pr U^2/(2 c_p) y/H (1 - y/H)
   adiabatic        the wall at y = 0 adiabatic:
                    u = U y/H, T = T1 + Pr U^2/(2 c_p) (1 - (y/H)^2)
-  sutherland       isothermal walls, Sutherland's law: u(y) is no longer
-                   linear, but the energy equation integrates to
-                   T(u) = T0 + a u - Pr u^2/(2 c_p) for any mu(T) (a from
-                   T(U) = T1); the error is T_cell - T(u_cell).
+  sutherland       isothermal walls, Sutherland's law
+                   mu = mu_ref (T/T_ref)^(3/2) (T_ref + S)/(T + S): the energy
+                   equation integrates to T(u) = T0 + a u - Pr u^2/(2 c_p)
+                   for any mu(T) (a from T(U) = T1), the error of T is
+                   T_cell - T(u_cell); the shear stress tau = mu(T(u)) du/dy
+                   is constant, so y(u) = H I(u)/I(U), I(u) = int_0^u mu dv,
+                   and tau = I(U)/H: the velocity profile and the wall shear
+                   are exact only for the right mu(T).
 Prints the L1 errors (cell average) of u and T and the observed orders;
 fails when an order between the two finest meshes is below P, or when the
 wall shear force (time series) differs from mu U / H times the wall area by
-more than 1e-6 relative (isothermal case).
+more than 1e-6 relative (isothermal case) or from tau A by more than 1e-4 on
+the finest mesh (Sutherland; measured 5e-6 at 64 cells, while tau A of a
+constant mu_ref is 10 % off and that of mu(T0) 3 %; with S = 0 instead of
+110.4 K the test fails: L1(u) stops converging and the shear is 3.6 % off).
 """
 import argparse
 import csv
@@ -25,6 +32,8 @@ import os
 import subprocess
 import sys
 import tempfile
+
+import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from check_tools import write_study  # noqa: E402
@@ -55,26 +64,41 @@ def temperature_of_velocity(u):
     return T0 + a * u - PR * u ** 2 / (2 * CP)
 
 
+T_REF, S_SUTHERLAND = 273.15, 110.4  # the defaults of the parameter file
+
+
+def sutherland(T):
+    return MU * (T / T_REF) ** 1.5 * (T_REF + S_SUTHERLAND) / (T + S_SUTHERLAND)
+
+
+# Sutherland case: y(u) = H I(u) / I(U) on a fine grid of u (trapezoidal
+# rule, error ~1e-12 of U), inverted by interpolation; tau = I(U) / H.
+U_GRID = np.linspace(0, U, 200001)
+I_GRID = np.concatenate(([0], np.cumsum(0.5 * np.diff(U_GRID) * (
+    sutherland(temperature_of_velocity(U_GRID[1:])) +
+    sutherland(temperature_of_velocity(U_GRID[:-1]))))))
+Y_GRID = H * I_GRID / I_GRID[-1]
+TAU_SUTHERLAND = I_GRID[-1] / H
+
+
 entries = {}
 if args.case == "adiabatic":
     entries["Initial density"] = (f"{P} / ({R} * ({T1} + {HEAT} * (1 - (y / {H})^2)))")
+    entries["Gas/Boundary bottom/Wall temperature"] = "adiabatic"
 if args.case == "sutherland":
     entries["Viscosity law"] = "sutherland"
 
 errors = []
 failed = False
 with tempfile.TemporaryDirectory() as tmp:
+    last_n = int(args.cells.split(",")[-1])
     for n in (int(v) for v in args.cells.split(",")):
         directory = os.path.join(tmp, str(n))
         os.makedirs(directory)
         prm = os.path.join(directory, "study.prm")
         write_study(args.prm, prm, dict(entries, **{
             "Subdivisions": f"2, {n}", "Output directory": directory}))
-        if args.case == "adiabatic":
-            # The first 'Wall temperature' line is the bottom wall's.
-            text = open(prm).read().replace("set Wall temperature = 300",
-                                            "set Wall temperature = adiabatic", 1)
-            open(prm, "w").write(text)
+        # write_study fails when the file lacks one of these entries.
         run = subprocess.run([args.exe, prm], capture_output=True, text=True)
         if run.returncode != 0:
             print(run.stdout, run.stderr)
@@ -86,6 +110,7 @@ with tempfile.TemporaryDirectory() as tmp:
             T = float(r["p"]) / (float(r["rho"]) * R)
             if args.case == "sutherland":
                 eT += abs(T - temperature_of_velocity(u))
+                eu += abs(u - np.interp(y, Y_GRID, U_GRID))
             else:
                 ue, Te = exact(y)
                 eu += abs(u - ue)
@@ -96,10 +121,21 @@ with tempfile.TemporaryDirectory() as tmp:
         line = f"{n:4d} cells across: L1(u) = {eu:.4e} m/s, L1(T) = {eT:.4e} K"
         if len(errors) > 1:
             (n0, u0, t0), (n1, u1, t1) = errors[-2], errors[-1]
-            if args.case != "sutherland":
-                line += f", order(u) {math.log(u0 / u1) / math.log(n1 / n0):.3f}"
+            line += f", order(u) {math.log(u0 / u1) / math.log(n1 / n0):.3f}"
             line += f", order(T) {math.log(t0 / t1) / math.log(n1 / n0):.3f}"
         print(line, flush=True)
+        if args.case == "sutherland" and n == last_n:
+            last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
+            shear = TAU_SUTHERLAND * 1e-4
+            print(f"  (tau A of constant mu_ref: {MU * U / H * 1e-4:.6e} N, of mu(T0): "
+                  f"{sutherland(T0) * U / H * 1e-4:.6e} N)")
+            for name, value in (("bottom", float(last["force_bottom_x"])),
+                                ("top", -float(last["force_top_x"]))):
+                ok = abs(value / shear - 1) <= 1e-4
+                failed |= not ok
+                print(f"  {'PASS' if ok else 'FAIL'} shear force on the {name} wall "
+                      f"{value:.9e} N vs Sutherland's tau A = {shear:.9e} N "
+                      "(rel. tol. 1e-4)")
         if args.case == "isothermal":
             last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
             shear = MU * U / H * 1e-4
@@ -111,9 +147,8 @@ with tempfile.TemporaryDirectory() as tmp:
                       f"{value:.9e} N vs mu U/H A = {shear:.9e} N (rel. tol. 1e-6)")
 
 (n0, u0, t0), (n1, u1, t1) = errors[-2], errors[-1]
-orders = [("T", math.log(t0 / t1) / math.log(n1 / n0))]
-if args.case != "sutherland":
-    orders.append(("u", math.log(u0 / u1) / math.log(n1 / n0)))
+orders = [("T", math.log(t0 / t1) / math.log(n1 / n0)),
+          ("u", math.log(u0 / u1) / math.log(n1 / n0))]
 for name, order in orders:
     ok = order >= args.min_order
     failed |= not ok

@@ -32,7 +32,8 @@ grep -v "^  step" "$dir/stable/log" | tail -4
 /usr/bin/python3 - "$dir/stable/output/summary.json" <<'PY' || exit 1
 import json, sys
 s = json.load(open(sys.argv[1]))
-m = s["p0_mass"] * s["p0_final_vx"] + s["p1_mass"] * s["p1_final_vx"]
+m = (s["p0_mass"] * (s["p0_final_vx"] - s["p0_initial_vx"]) +
+     s["p1_mass"] * (s["p1_final_vx"] - s["p1_initial_vx"]))
 checks = [("energy balance error (< 1e-3)", s["energy_balance_error_max"] < 1e-3, s["energy_balance_error_max"]),
           ("no instability flagged", s["instability_detected"] == 0, s["instability_detected"]),
           ("momentum / (m v) < 1e-12", abs(m) / (s["p0_mass"] * 500) < 1e-12, abs(m) / (s["p0_mass"] * 500)),

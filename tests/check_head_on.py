@@ -18,7 +18,10 @@ from check_tools import run_checks  # noqa: E402
 s = json.load(open(sys.argv[1] + "/summary.json"))
 m0, m1 = s["p0_mass"], s["p1_mass"]
 v = 50.0
-momentum = m0 * s["p0_final_vx"] + m1 * s["p1_final_vx"]
+# The change of the total momentum (the two FE masses agree only to
+# round-off, so the initial momentum is not exactly zero).
+momentum = (m0 * (s["p0_final_vx"] - s["p0_initial_vx"]) +
+            m1 * (s["p1_final_vx"] - s["p1_initial_vx"]))
 checks = [
     ("total momentum / (m v)", abs(momentum) / (m0 * v), 0.0, 1e-12),
     ("symmetry: |v0 + v1| / v", abs(s["p0_final_vx"] + s["p1_final_vx"]) / v, 0.0, 1e-9),

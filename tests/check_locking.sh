@@ -14,7 +14,7 @@ dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 run () { # name degree mean-dilatation
   mkdir -p "$dir/$1"
   /usr/bin/python3 "$top/tests/edit_prm.py" "$prm" "$dir/$1/study.prm" \
-      "s/Finite element degree = 1/Finite element degree = $2/" \
+      "$([ "$2" = 1 ] || echo "s/Finite element degree = 1/Finite element degree = $2/")" \
       "s/  set Mass damping = 2e6/  set Mass damping = 2e6\n  set Mean dilatation = $3/" \
       "s|Output directory = output/plastic-upsetting|Output directory = $dir/$1/out|" || exit 1
   mpirun -np 1 "$exe" "$dir/$1/study.prm" > "$dir/$1/log" 2>&1 || { cat "$dir/$1/log"; exit 1; }

@@ -16,4 +16,4 @@ cd "$dir"
 mpirun -np "$np" "$exe" study.prm > log 2>&1 || { cat log; exit 1; }
 grep -v "^  step" log
 out=$(find "$dir" -name summary.json -printf '%h\n' | head -1)
-/usr/bin/python3 "$checker" "$out" "$@"
+RICOCHET_LOG="$dir/log" /usr/bin/python3 "$checker" "$out" "$@"

@@ -208,6 +208,27 @@ ParticleDescription<dim>::rigid_velocity (const dealii::Point<dim> &x) const
   return v;
 }
 
+template <int dim>
+double
+ParticleDescription<dim>::body_volume (const bool axisymmetric) const
+{
+  const double pi = dealii::numbers::PI;
+  if (shape == Shape::ball)
+    return dim == 3 || axisymmetric ? 4. / 3 * pi * std::pow (radius, 3)
+                                    : pi * radius * radius;
+  if (shape == Shape::box && !axisymmetric)
+  {
+    double v = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      v *= 2 * half_widths[d];
+    return v;
+  }
+  // A box about the axis: the cylinder of radius half_widths[1].
+  if (shape == Shape::box)
+    return pi * half_widths[1] * half_widths[1] * 2 * half_widths[0];
+  return 0;
+}
+
 template struct ParticleDescription<2>;
 template struct ParticleDescription<3>;
 } // namespace ricochet

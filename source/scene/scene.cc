@@ -299,20 +299,25 @@ Scene<dim>::run ()
         << "  time step " << dt << " s = " << report.safety_factor
         << " x critical " << report.critical_step
         << " s (2/omega_max, omega_max = " << report.omega_max << " rad/s)\n"
-        << "  limited by the element wave transit in particle "
-        << report.particle << " at (" << report.location
-        << "): smallest vertex distance " << report.min_vertex_distance
-        << " m, P-wave speed " << report.wave_speed << " m/s\n";
+        << "  elements: stiffest in particle " << report.particle << " at ("
+        << report.location << "), smallest vertex distance "
+        << report.min_vertex_distance << " m, P-wave speed "
+        << report.wave_speed << " m/s: omega_elements = "
+        << report.omega_elements << " rad/s\n";
   if (report.omega_penalty > 0)
-  {
-    pcout << "  contact penalty: omega_penalty = " << report.omega_penalty
-          << " rad/s beside omega_elements = " << report.omega_elements
-          << " rad/s; the step is " << report.omega_elements / report.omega_max
-          << " of what the elements alone allow\n";
-    if (report.omega_penalty > 2 * report.omega_elements)
-      pcout << "  WARNING: the penalty factor (subsection Contact) makes the "
-               "time step more than 2x smaller than the elements need\n";
-  }
+    // Penalty contact (k = factor E* / h) adds a surface node on its
+    // spring, omega_penalty = sqrt(k / m_node); omega_max holds both. Stated
+    // as information: with the default factor the penalty sets the step by
+    // design (shallow penetration), and the trade is the user's to make.
+    pcout << "  contact penalty (Contact/Penalty factor = "
+          << contact_parameters.penalty_factor
+          << "): omega_penalty = " << report.omega_penalty << " rad/s, "
+          << report.omega_penalty / report.omega_elements
+          << " x omega_elements, so the step is "
+          << report.omega_elements / report.omega_max
+          << " of what the elements alone allow; a smaller factor gives a "
+             "larger step and deeper penetration (max_penetration in "
+             "timeseries.csv)\n";
   pcout << "  " << std::ceil (simulation.end_time / dt)
         << " steps to t = " << simulation.end_time << " s" << std::endl;
 
@@ -321,7 +326,43 @@ Scene<dim>::run ()
   for (const auto &s : states)
     initial_energy += s.kinetic_energy + s.internal_energy;
   const auto initial_states = states;
-
+  // The FE mass against the body each mesh models (masses are integrated
+  // over the curved reference geometry, ExplicitSolid::setup_mass), and for
+  // balls the moment of inertia about the centre (z in 2D, the mean of the
+  // diagonal in 3D): lumped masses sit at the nodes, so it converges at
+  // second order in the cell size (Q1: +4.7 % at 2 global refinements of a
+  // sphere, +1.2 % at 3; Q2: 4e-5).
+  std::vector<double> mass_error (particles.size (), 0.);
+  std::vector<double> inertia_error (particles.size (), 0.);
+  {
+    double largest_mass = -1, largest_inertia = -1;
+    for (unsigned int p = 0; p < particles.size (); ++p)
+    {
+      const double body = particle_materials[p].density *
+                          particles[p].body_volume (simulation.axisymmetric);
+      if (body <= 0)
+        continue;
+      mass_error[p] = states[p].mass / body - 1;
+      largest_mass  = std::max (largest_mass, std::abs (mass_error[p]));
+      if (particles[p].shape != ParticleDescription<dim>::Shape::ball)
+        continue;
+      const double R2 = particles[p].radius * particles[p].radius;
+      const bool   disk = dim == 2 && !simulation.axisymmetric;
+      const double exact = (disk ? 0.5 : 0.4) * body * R2;
+      const double fe    = dim == 2 ? states[p].inertia[2][2]
+                                    : trace (states[p].inertia) / 3;
+      inertia_error[p]   = fe / exact - 1;
+      largest_inertia = std::max (largest_inertia, std::abs (inertia_error[p]));
+    }
+    if (largest_mass >= 0)
+      pcout << "  FE masses within " << largest_mass
+            << " (relative) of the modelled bodies";
+    if (largest_inertia >= 0)
+      pcout << "; moments of inertia of balls within " << largest_inertia
+            << " (lumped at the nodes: second order in the cell size)";
+    if (largest_mass >= 0)
+      pcout << std::endl;
+  }
   TimeSeriesWriter series (simulation.output_directory + "/timeseries.csv",
                            time_series_columns (),
                            root);
@@ -546,6 +587,8 @@ Scene<dim>::run ()
   {
     const std::string pre = "p" + std::to_string (p) + "_";
     summary.add (pre + "mass", states[p].mass);
+    summary.add (pre + "mass_error", mass_error[p]);
+    summary.add (pre + "inertia_error", inertia_error[p]);
     for (unsigned int d = 0; d < dim; ++d)
       summary.add (pre + "final_extent_" + axes[d], extents[p][d]);
     for (unsigned int d = 0; d < dim; ++d)

@@ -8,6 +8,7 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -464,17 +465,50 @@ ExplicitSolid<dim>::setup_mass ()
                                update_quadrature_points);
   std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
   Vector<double>                       cell_mass (fe.n_dofs_per_cell ());
+  // The body's mass, not the polyhedron's: straight-sided Q1 cells cut a
+  // sphere's volume (by 4.4 % at two global refinements). Each cell's
+  // lumped masses are scaled so that they add up to the density times the
+  // cell's volume on the curved reference geometry (the manifolds, mapped
+  // at degree + 2, Gauss rule exact for it). The stiffness keeps the FE
+  // geometry, where every rigid motion lies in the FE space (objectivity);
+  // mass, momentum and inertia become those of the body. Axisymmetric:
+  // volumes of revolution, int 2 pi r dA.
+  const MappingQ<dim> curved (parameters.degree + 2);
+  const QGauss<dim>   volume_rule (parameters.degree + 3);
+  FEValues<dim>       curved_values (curved,
+                               fe,
+                               volume_rule,
+                               update_JxW_values | update_quadrature_points);
+  auto volume_of = [&] (const FEValues<dim> &values)
+  {
+    double v = 0;
+    for (unsigned int q = 0; q < values.n_quadrature_points; ++q)
+      v += values.JxW (q) *
+           (parameters.axisymmetric ? values.quadrature_point (q)[1] : 1.);
+    return v;
+  };
   mass = 0;
   for (const auto &cell : dof_handler.active_cell_iterators ())
     if (cell->is_locally_owned ())
     {
       fe_values.reinit (cell);
+      curved_values.reinit (cell);
+      const double density = materials[cell->material_id ()].density;
       cell->get_dof_indices (dofs);
-      lumped_cell_mass (
-          fe_values, materials[cell->material_id ()].density, cell_mass);
+      lumped_cell_mass (fe_values, density, cell_mass);
+      // Per node dim equal entries: the cell's mass is the sum over one
+      // component's dofs.
+      double lumped = 0;
       for (unsigned int i = 0; i < dofs.size (); ++i)
-        mass[dofs[i]] += cell_mass (i);
+        if (fe.system_to_component_index (i).first == 0)
+          lumped += cell_mass (i);
+      const double to_body =
+          density * (parameters.axisymmetric ? 2 * numbers::PI : 1.) *
+          volume_of (curved_values) / lumped;
+      for (unsigned int i = 0; i < dofs.size (); ++i)
+        mass[dofs[i]] += to_body * cell_mass (i);
     }
+
   condense (mass);
   mass.compress (VectorOperation::add);
   for (unsigned int i = 0; i < mass.locally_owned_size (); ++i)

@@ -48,6 +48,12 @@ template <int dim> struct ParticleDescription
   parse_parameters (const dealii::ParameterHandler &prm,
                     const std::string              &where);
 
+  /// Volume of the body the mesh models (a ball: the sphere, or the disk
+  /// per metre in plane strain; a box; axisymmetric: the body of
+  /// revolution), 0 for a mesh file (no exact value known).
+  double
+  body_volume (bool axisymmetric) const;
+
   /// Rigid-body velocity v0 + omega x (x - center) at a point.
   dealii::Tensor<1, dim>
   rigid_velocity (const dealii::Point<dim> &x) const;
