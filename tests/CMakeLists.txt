@@ -201,16 +201,23 @@ foreach(model elastic j2)
 endforeach()
 # Elastic-perfectly plastic sphere on a rigid wall against Thornton (1997)
 # (scripts/thornton-study, axisymmetric, meshes graded to resolution N =
-# contact radius / smallest cell). Just above the yield velocity: the two
-# meshes within 1 % and Thornton within 5 % (measured 0.02 % and 0.8 %). At
-# 100 and 1000 V_y: the two meshes within 1 % (measured 0.39 %, 0.08 %) and
-# the N = 32 result within 1 % of the converged reference (N = 64,
-# tests/references/thornton_wall.txt; measured 0.10 %, 0.23 %).
+# contact radius / smallest cell). Near yield (1.25 and 2 V_y) and at 10
+# V_y: the two meshes within 1 %, Thornton within 5 % below 1.5 V_y
+# (measured 0.8 %), the N = 16 result within 1 % of the converged N = 32
+# one at 2 and 10 V_y (tests/references/thornton_wall.txt), and plasticity
+# accounts for the lower rebound: an elastic twin on the same mesh rebounds
+# at 1.0000, and e_el^2 - e^2 equals the plastic work per impact energy
+# within 15 % (measured 2.2 %, 5.1 %, 10 %; the rest is the elastic
+# vibration left in the sphere), so a purely elastic run fails. At 100 and
+# 1000 V_y: the two meshes within 1 % and the N = 32 result within 1 % of
+# the converged N = 64 reference.
 add_test(NAME thornton_near_yield
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
                  --exe ${RICOCHET_EXE} --out thornton-near-yield --np 2
-                 --ratios 1.25 --resolutions 8,16
-                 --check-converged 0.01 --check-thornton-below 1.5 0.05)
+                 --ratios 1.25,2,10 --resolutions 8,16
+                 --check-converged 0.01 --check-thornton-below 1.5 0.05
+                 --check-plastic 0.15
+                 --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
 add_test(NAME thornton_high_speed
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
                  --exe ${RICOCHET_EXE} --out thornton-high-speed --np 2
@@ -481,3 +488,26 @@ add_test(NAME print_parameters_round_trip
 # of inertia; Q1 inertia (lumped at the nodes) converges at second order.
 add_test(NAME particle_mass_of_the_body
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_body_mass.py ${RICOCHET_EXE})
+
+# 3 and 4 MPI ranks (oversubscribed on 2 cores). 3D contact across rank
+# boundaries: the time series of 1 and N ranks agree to 1e-9 of each
+# column's scale (measured 6e-14; the stable step is now found on the same
+# cells on every partition). The total momentum, angular momentum and spins
+# of a head-on pair are zero up to round-off: judged against m v, m v R and
+# v / R. Axisymmetric elastic-plastic contact amplifies the round-off of the
+# contact force sums (1 vs 3 ranks: rebound ratio 2.1e-3, duration 3.3e-3,
+# filtered peak force 1.7e-4): the collision results within 5e-3.
+foreach(n 3 4)
+  add_test(NAME mpi_${n}_ranks_particle_contact
+           COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
+                   ${TEST_DIR}/inputs/head_on_coarse.prm ${n} 1e-9 --scale
+                   momentum_=1.6e-3 angular_momentum_=1.6e-6 p0_w=5e4 p1_w=5e4)
+  set_tests_properties(mpi_${n}_ranks_particle_contact PROPERTIES PROCESSORS 2)
+endforeach()
+add_test(NAME mpi_3_ranks_wall_contact
+         COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/oblique-impact.prm 3)
+add_test(NAME mpi_3_ranks_axisymmetric_j2
+         COMMAND bash -c "sed s/SPEED/150/g ${TEST_DIR}/inputs/rebound_axisymmetric_j2.prm > axisymmetric-j2-150.prm && /usr/bin/python3 ${TEST_DIR}/compare_summaries.py ${RICOCHET_EXE} $PWD/axisymmetric-j2-150.prm 3 5e-3 pair0_1_normal_rebound_ratio pair0_1_peak_normal_force_filtered pair0_1_contact_duration pair0_1_impulse_x p0_plastic_work")
+set_tests_properties(mpi_3_ranks_wall_contact mpi_3_ranks_axisymmetric_j2
+                     PROPERTIES PROCESSORS 2)

@@ -586,27 +586,65 @@ ExplicitSolid<dim>::compute_time_step () const
   // Element eigenvalue theorem (Irons & Treharne 1971; Hughes, The Finite
   // Element Method, sec. 9.1): omega_max of the assembled system is
   // bounded by the largest eigenfrequency of the unassembled elements.
-  // The h/c estimate picks the candidates; their exact element
-  // eigenproblem K x = omega^2 M x (lumped M) decides.
+  // Candidates are the cells with the largest wave rate c sqrt(sum_a |grad
+  // N_a|^2) at the centre (vertex shape functions; Flanagan & Belytschko
+  // 1984), a better predictor of the element eigenvalue than h / c, which
+  // missed the stiffest (distorted, not smallest) cell by 15 %. They are
+  // chosen over all ranks, so every partition checks the same cells and
+  // gets the same step; their exact element eigenproblem K x = omega^2 M x
+  // (lumped M) decides.
   struct Candidate
   {
-    double                                         tau;
+    double                                         rate;
     typename DoFHandler<dim>::active_cell_iterator cell;
   };
   std::vector<Candidate> candidates;
-  for (const auto &cell : dof_handler.active_cell_iterators ())
-    if (cell->is_locally_owned ())
-      candidates.push_back (
-          {cell->minimum_vertex_distance () /
-               (parameters.degree *
-                materials[cell->material_id ()].p_wave_speed ()),
-           cell});
-  const unsigned int n_check = std::min<std::size_t> (24, candidates.size ());
+  {
+    const FE_Q<dim> vertex_fe (1);
+    FEValues<dim>   corners (mapping,
+                           vertex_fe,
+                           QGaussLobatto<dim> (2),
+                           update_gradients);
+    for (const auto &cell : dof_handler.active_cell_iterators ())
+      if (cell->is_locally_owned ())
+      {
+        corners.reinit (
+            typename Triangulation<dim>::active_cell_iterator (cell));
+        double largest = 0;
+        for (unsigned int q = 0; q < corners.n_quadrature_points; ++q)
+        {
+          double sum = 0;
+          for (unsigned int a = 0; a < vertex_fe.n_dofs_per_cell (); ++a)
+            sum += corners.shape_grad (a, q).norm_square ();
+          largest = std::max (largest, sum);
+        }
+        candidates.push_back (
+            {parameters.degree *
+                 materials[cell->material_id ()].p_wave_speed () *
+                 std::sqrt (largest),
+             cell});
+      }
+  }
+  constexpr unsigned int n_global = 256;
+  auto by_rate = [] (const Candidate &a, const Candidate &b)
+  { return a.rate > b.rate; };
+  const unsigned int n_local = std::min<std::size_t> (n_global, candidates.size ());
   std::partial_sort (candidates.begin (),
-                     candidates.begin () + n_check,
+                     candidates.begin () + n_local,
                      candidates.end (),
-                     [] (const Candidate &a, const Candidate &b)
-                     { return a.tau < b.tau; });
+                     by_rate);
+  std::vector<double> top;
+  for (unsigned int c = 0; c < n_local; ++c)
+    top.push_back (candidates[c].rate);
+  std::vector<double> all_top;
+  for (const auto &part : Utilities::MPI::all_gather (comm, top))
+    all_top.insert (all_top.end (), part.begin (), part.end ());
+  std::sort (all_top.begin (), all_top.end (), std::greater<double> ());
+  const double threshold =
+      all_top.empty () ? 0. : all_top[std::min<std::size_t> (n_global, all_top.size ()) - 1];
+  unsigned int n_check = 0;
+  while (n_check < n_local && candidates[n_check].rate >= threshold)
+    ++n_check;
 
   FEValues<dim>                    stiffness_values (mapping,
                                   fe,
