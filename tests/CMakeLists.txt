@@ -511,3 +511,36 @@ add_test(NAME mpi_3_ranks_axisymmetric_j2
          COMMAND bash -c "sed s/SPEED/150/g ${TEST_DIR}/inputs/rebound_axisymmetric_j2.prm > axisymmetric-j2-150.prm && /usr/bin/python3 ${TEST_DIR}/compare_summaries.py ${RICOCHET_EXE} $PWD/axisymmetric-j2-150.prm 3 5e-3 pair0_1_normal_rebound_ratio pair0_1_peak_normal_force_filtered pair0_1_contact_duration pair0_1_impulse_x p0_plastic_work")
 set_tests_properties(mpi_3_ranks_wall_contact mpi_3_ranks_axisymmetric_j2
                      PROPERTIES PROCESSORS 2)
+# Plane wave in a bar hitting a wall end-on (parameter_files/bar-impact.prm):
+# contact time 2 L / c, force rho c v A (elementary wave theory).
+add_test(NAME bar_impact_plane_wave
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/bar-impact.prm 1 ${TEST_DIR}/check_bar_impact.py)
+# Linear, Swift, Ludwik and table hardening in a full simulation: uniaxial
+# compression of a cube between frictionless walls, wall stress = the flow
+# curve at the reported plastic strain, and that strain = the log strain.
+add_test(NAME j2_hardening_laws_uniaxial
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_hardening.py ${RICOCHET_EXE})
+# Time-step halving of an elastic-plastic collision: the answer converges
+# and the energy balance error falls at second order.
+add_test(NAME j2_collision_step_halving
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_step_halving.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/rebound_3d_j2.prm 100)
+# Q2 elements in a collision: the axisymmetric Hertz sphere on a wall
+# (measured F/F_H = 1.017, t_c/t_H = 0.990 with the real sphere's mass).
+add_test(NAME axisymmetric_hertz_wall_q2
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/axisymmetric-hertz-wall.prm 1 ${TEST_DIR}/check_hertz_wall.py
+                 "s/set Finite element degree = 1/set Finite element degree = 2/")
+# Friction between two particles: oblique sphere-sphere impact in gross
+# sliding against impulse theory (parameter_files/oblique-pair.prm).
+add_test(NAME particle_oblique_friction
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/oblique-pair.prm 2 ${TEST_DIR}/check_oblique_pair.py)
+set_tests_properties(particle_oblique_friction PROPERTIES PROCESSORS 2)
+# Gas accuracy in 3D: Sod's tube as a box of N x 2 x 2 hexahedra against the
+# exact solution (measured L1(rho) 1.419e-3 at 400 cells, as in 2D).
+add_test(NAME gas_sod_3d
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --dimension 3
+                 --max-error 1.6e-3 --min-order 0.7)

@@ -100,6 +100,10 @@ def main():
     parser.add_argument("--flux", help="override Gas/Flux (hllc, hlle, rusanov)")
     parser.add_argument("--order", help="override Gas/Order (1 or 2)")
     parser.add_argument("--limiter", help="override Gas/Limiter")
+    parser.add_argument("--dimension", type=int, default=2,
+                        help="3: the same tube as a 3D box of N x 2 x 2 cells "
+                             "(slip walls; every cross-section must carry the 1D "
+                             "solution)")
     args = parser.parse_args()
     left, right, gamma, x0, t = CASES[args.case]
     p_star, u_star = exact_solver(left, right, gamma)
@@ -112,10 +116,15 @@ def main():
             directory = os.path.join(tmp, str(n))
             os.makedirs(directory)
             prm = os.path.join(directory, "study.prm")
-            write_study(args.prm, prm, {
-                "Subdivisions": f"{n}, 1", "Upper corner": f"1, {1.0 / n}",
+            tube = {"Subdivisions": f"{n}, 1", "Upper corner": f"1, {1.0 / n}"}
+            if args.dimension == 3:
+                tube = {"Dimension": "3", "Subdivisions": f"{n}, 2, 2",
+                        "Lower corner": "0, 0, 0",
+                        "Upper corner": f"1, {2.0 / n}, {2.0 / n}",
+                        "Initial velocity": "0; 0; 0"}
+            write_study(args.prm, prm, dict(tube, **{
                 "Output directory": directory, "Flux": args.flux, "Order": args.order,
-                "Limiter": args.limiter})
+                "Limiter": args.limiter}))
             run = subprocess.run(["mpirun", "-np", str(args.np), args.exe, prm],
                                  capture_output=True, text=True, env=env)
             if run.returncode != 0:
@@ -123,7 +132,9 @@ def main():
                 sys.exit(f"FAIL: ricochet failed at {n} cells")
             rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
             s = json.load(open(os.path.join(directory, "summary.json")))
-            dx = 1.0 / n
+            if len(rows) % n:
+                sys.exit(f"FAIL: {len(rows)} cells for {n} along the tube")
+            dx = 1.0 / n / (len(rows) // n)  # the weight of a cell
             error = sum(abs(float(r["rho"]) - sample(left, right, gamma, p_star, u_star,
                                                    (float(r["x"]) - x0) / t)) * dx
                         for r in rows)

@@ -830,7 +830,7 @@ CompressibleFV<dim>::sort_faces_globally ()
   // where limiters amplify round-off. (Not by global active cell index:
   // deal.II numbers each rank's cells in turn, so on 3 ranks two faces of
   // a cell can swap places against 1 rank.)
-  const unsigned int        nf = mesh.left.size ();
+  const unsigned int                     nf = mesh.left.size ();
   std::vector<std::pair<CellId, CellId>> key;
   key.reserve (nf);
   std::vector<unsigned int> order (nf);

@@ -275,7 +275,7 @@ Scene<dim>::run ()
 {
   const auto wall_start = std::chrono::steady_clock::now ();
   const bool root       = Utilities::MPI::this_mpi_process (comm) == 0;
-  solid = std::make_unique<ExplicitSolid<dim>> (
+  solid                 = std::make_unique<ExplicitSolid<dim>> (
       comm, solid_parameters, particles, particle_materials);
   if (!walls.empty ())
     solid->set_walls (contact_parameters, walls);
@@ -302,8 +302,8 @@ Scene<dim>::run ()
         << "  elements: stiffest in particle " << report.particle << " at ("
         << report.location << "), smallest vertex distance "
         << report.min_vertex_distance << " m, P-wave speed "
-        << report.wave_speed << " m/s: omega_elements = "
-        << report.omega_elements << " rad/s\n";
+        << report.wave_speed
+        << " m/s: omega_elements = " << report.omega_elements << " rad/s\n";
   if (report.omega_penalty > 0)
     // Penalty contact (k = factor E* / h) adds a surface node on its
     // spring, omega_penalty = sqrt(k / m_node); omega_max holds both. Stated
@@ -346,12 +346,12 @@ Scene<dim>::run ()
       largest_mass  = std::max (largest_mass, std::abs (mass_error[p]));
       if (particles[p].shape != ParticleDescription<dim>::Shape::ball)
         continue;
-      const double R2 = particles[p].radius * particles[p].radius;
-      const bool   disk = dim == 2 && !simulation.axisymmetric;
+      const double R2    = particles[p].radius * particles[p].radius;
+      const bool   disk  = dim == 2 && !simulation.axisymmetric;
       const double exact = (disk ? 0.5 : 0.4) * body * R2;
-      const double fe    = dim == 2 ? states[p].inertia[2][2]
-                                    : trace (states[p].inertia) / 3;
-      inertia_error[p]   = fe / exact - 1;
+      const double fe =
+          dim == 2 ? states[p].inertia[2][2] : trace (states[p].inertia) / 3;
+      inertia_error[p] = fe / exact - 1;
       largest_inertia = std::max (largest_inertia, std::abs (inertia_error[p]));
     }
     if (largest_mass >= 0)

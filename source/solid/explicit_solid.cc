@@ -475,10 +475,8 @@ ExplicitSolid<dim>::setup_mass ()
   // volumes of revolution, int 2 pi r dA.
   const MappingQ<dim> curved (parameters.degree + 2);
   const QGauss<dim>   volume_rule (parameters.degree + 3);
-  FEValues<dim>       curved_values (curved,
-                               fe,
-                               volume_rule,
-                               update_JxW_values | update_quadrature_points);
+  FEValues<dim>       curved_values (
+      curved, fe, volume_rule, update_JxW_values | update_quadrature_points);
   auto volume_of = [&] (const FEValues<dim> &values)
   {
     double v = 0;
@@ -502,9 +500,9 @@ ExplicitSolid<dim>::setup_mass ()
       for (unsigned int i = 0; i < dofs.size (); ++i)
         if (fe.system_to_component_index (i).first == 0)
           lumped += cell_mass (i);
-      const double to_body =
-          density * (parameters.axisymmetric ? 2 * numbers::PI : 1.) *
-          volume_of (curved_values) / lumped;
+      const double to_body = density *
+                             (parameters.axisymmetric ? 2 * numbers::PI : 1.) *
+                             volume_of (curved_values) / lumped;
       for (unsigned int i = 0; i < dofs.size (); ++i)
         mass[dofs[i]] += to_body * cell_mass (i);
     }
@@ -601,10 +599,8 @@ ExplicitSolid<dim>::compute_time_step () const
   std::vector<Candidate> candidates;
   {
     const FE_Q<dim> vertex_fe (1);
-    FEValues<dim>   corners (mapping,
-                           vertex_fe,
-                           QGaussLobatto<dim> (2),
-                           update_gradients);
+    FEValues<dim>   corners (
+        mapping, vertex_fe, QGaussLobatto<dim> (2), update_gradients);
     for (const auto &cell : dof_handler.active_cell_iterators ())
       if (cell->is_locally_owned ())
       {
@@ -626,9 +622,10 @@ ExplicitSolid<dim>::compute_time_step () const
       }
   }
   constexpr unsigned int n_global = 256;
-  auto by_rate = [] (const Candidate &a, const Candidate &b)
+  auto                   by_rate  = [] (const Candidate &a, const Candidate &b)
   { return a.rate > b.rate; };
-  const unsigned int n_local = std::min<std::size_t> (n_global, candidates.size ());
+  const unsigned int n_local =
+      std::min<std::size_t> (n_global, candidates.size ());
   std::partial_sort (candidates.begin (),
                      candidates.begin () + n_local,
                      candidates.end (),
@@ -641,7 +638,9 @@ ExplicitSolid<dim>::compute_time_step () const
     all_top.insert (all_top.end (), part.begin (), part.end ());
   std::sort (all_top.begin (), all_top.end (), std::greater<double> ());
   const double threshold =
-      all_top.empty () ? 0. : all_top[std::min<std::size_t> (n_global, all_top.size ()) - 1];
+      all_top.empty ()
+          ? 0.
+          : all_top[std::min<std::size_t> (n_global, all_top.size ()) - 1];
   unsigned int n_check = 0;
   while (n_check < n_local && candidates[n_check].rate >= threshold)
     ++n_check;
