@@ -7,7 +7,8 @@ ones (pair 2-3) at 0.16-0.5, with a peak force under half the elastic one
 and a longer contact; momentum is conserved and the energy balance closes;
 the elastic rebound stays below sqrt(1 + energy balance error); the log
 holds no WARNING (a newcomer's first run is clean).
-Measured: 0.9992 / 0.2192, 7.12 kN / 3.00 kN, 1.94 / 2.62 us."""
+Measured (real masses, session 6): rebound 0.99921 / 0.2184, filtered
+peak force 6.06 / 2.27 kN, contact 1.95 / 2.63 us."""
 import json
 import os
 import sys

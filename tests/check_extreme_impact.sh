@@ -17,8 +17,11 @@
 #  4. No hardening (elastic-perfectly plastic): an element of the contact
 #     zone inverts at t = 0.83 us; the run stops naming the element, its
 #     particle, reference position, det F and the time.
-#  5. Very high hardening (H = 200 GPa = E): the scheme creates 6 % of the
-#     initial energy by t = 1.06 us; the run stops with the message.
+#  5. Very high hardening (H = 200 GPa = E): completes, no instability
+#     flagged, energy balance error below 2e-3 (measured 1.27e-3, rebound
+#     ratio 0.665). Until the stable step was found on the globally stiffest
+#     cells (session 6) the step here was too large and the run created 6 %
+#     of the initial energy by t = 1.06 us.
 set -u
 exe=$1; template=$2
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -75,10 +78,15 @@ grep -q "lost stability at step .*t = .*element .* of particle .* at reference p
   { cat "$dir/perfectly_plastic/log"; echo "FAIL: no message naming the inverted element"; exit 1; }
 [ -s "$dir/perfectly_plastic/output/failure.txt" ] || { echo "FAIL: failure.txt missing"; exit 1; }
 grep -m1 "lost stability" "$dir/perfectly_plastic/log"
-run_variant stiff_hardening "s/Hardening modulus = 2e9/Hardening modulus = 200e9/" &&
-  { echo "FAIL: the H = 200 GPa run at 500 m/s was expected to stop (energy created)"; exit 1; }
-grep -q "became unstable at step .*created" "$dir/stiff_hardening/log" ||
-  { cat "$dir/stiff_hardening/log"; echo "FAIL: no instability message"; exit 1; }
-[ -s "$dir/stiff_hardening/output/failure.txt" ] || { echo "FAIL: failure.txt missing"; exit 1; }
-grep -m1 "became unstable" "$dir/stiff_hardening/log"
-echo "PASS: nu = 0.49 completes; no and very high hardening stop with their messages and failed states"
+run_variant stiff_hardening "s/Hardening modulus = 2e9/Hardening modulus = 200e9/" ||
+  { cat "$dir/stiff_hardening/log"; echo "FAIL: the H = 200 GPa run failed"; exit 1; }
+/usr/bin/python3 - "$dir/stiff_hardening/output/summary.json" <<'PY' || exit 1
+import json, sys
+s = json.load(open(sys.argv[1]))
+error = s["energy_balance_error_max"]
+ok = error < 2e-3 and s["instability_detected"] == 0
+print(("PASS" if ok else "FAIL") + f" H = 200 GPa: energy balance error {error:.3g} (< 2e-3), "
+      f"no instability flagged, rebound ratio {s['pair0_1_normal_rebound_ratio']:.4f}")
+sys.exit(not ok)
+PY
+echo "PASS: nu = 0.49 and H = 200 GPa complete; no hardening stops with its message and failed state"

@@ -43,13 +43,14 @@ declare_layout_entries (ParameterHandler &prm)
                      "a subsection of that name.");
   prm.leave_subsection ();
   prm.enter_subsection ("Gas");
-  prm.declare_entry ("Model",
-                     "none",
-                     Patterns::Selection ("none|compressible finite volume"),
-                     "none: no gas. compressible finite volume: the Euler "
-                     "equations on the channel/box of this subsection (a "
-                     "gas-only study: Number of particles = 0; coupling with "
-                     "particles is the next issue).");
+  prm.declare_entry (
+      "Model",
+      "none",
+      Patterns::Selection ("none|compressible finite volume"),
+      "none: no gas. compressible finite volume: the Euler "
+      "equations on the channel/box of this subsection (a "
+      "gas-only study: Number of particles = 0; gas and particles "
+      "do not yet run in one study).");
   prm.leave_subsection ();
   prm.enter_subsection ("Contact");
   prm.declare_entry ("Number of walls",
