@@ -6,8 +6,8 @@ Two identical elastic spheres head-on at 0.5 m/s each against Hertz theory
 (m = 4/3 pi R^3 rho; the FE masses must be within 0.1 % of it) and
 1/E* = 2 (1 - nu^2)/E: peak normal force and contact duration within 3 %,
 rebound ratio >= 0.98, energy balance within 1 %, total momentum conserved
-to round-off. Measured (doc/validation.md, 23.7k cells): F/F_H = 1.024,
-t_c/t_H = 0.984."""
+to round-off. Measured (11k cells, the default set): F/F_H = 1.0162,
+t_c/t_H = 0.9784."""
 import json
 import math
 import os

@@ -7,8 +7,9 @@ Elastic sphere on a rigid wall at 1 m/s against Hertz theory
   peak normal force and contact duration within 3 %,
   rebound ratio >= 0.98, energy balance within 1 % through the collision,
   penetration at the peak below 2 % of the Hertz contact radius.
-Measured: F/F_H = 1.0246, t_c/t_H = 0.981 (8288 cells); one more level of
-refinement gives 1.0254 and 0.982, so the mesh is converged."""
+Measured: F/F_H = 1.0249, t_c/t_H = 0.9816 (8288 cells; axisymmetric
+1.0251 / 0.9859, Q2 axisymmetric 1.0171 / 0.9897); with the FE mass one
+more level gave 1.0254 and 0.982, so the mesh is converged."""
 import json
 import math
 import os
