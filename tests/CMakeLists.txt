@@ -544,3 +544,19 @@ add_test(NAME gas_sod_3d
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-sod.prm sod 100,200,400 --dimension 3
                  --max-error 1.6e-3 --min-order 0.7)
+# Toro's five Riemann problems (Table 4.1; test 5 from x0 = 0.4) with the
+# default scheme, L1(rho) at 800 cells within 10 % of the value measured
+# when they were added (session 6) and an observed order >= 0.5 between
+# 400 and 800 cells: accuracy regressions for the gas-physics issue, whose
+# target is to lower them.
+set(toro_max_error_1 1.14e-3)
+set(toro_max_error_2 8.2e-4)
+set(toro_max_error_3 2.38e-2)
+set(toro_max_error_4 2.64e-2)
+set(toro_max_error_5 1.09e-1)
+foreach(t 1 2 3 4 5)
+  add_test(NAME gas_toro_${t}
+           COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                   ${PRM_DIR}/gas-sod.prm toro${t} 100,200,400,800
+                   --max-error ${toro_max_error_${t}} --min-order 0.5)
+endforeach()

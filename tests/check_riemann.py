@@ -7,7 +7,10 @@ numbers of cells along x, compares the density of cells.csv with the exact
 solution (Toro, Riemann Solvers and Numerical Methods, ch. 4; the exact
 solver below, checked against shared/references/formulas.md) and prints the
 L1 error, the observed order between successive meshes, the smallest
-density and pressure and the positivity fallbacks. CASE: sod or 123.
+density and pressure and the positivity fallbacks. CASE: sod or 123 (the
+states of PRM), or toro1 ... toro5 (Toro's Table 4.1: the initial states,
+the interface position and the end time are written into a copy of PRM;
+PRM's left and right boundaries must be transmissive).
 
 Fails when the L1 error of the finest mesh exceeds E, when the observed
 order between the two finest meshes is below P, or when a density or
@@ -28,6 +31,17 @@ from check_tools import write_study  # noqa: E402
 CASES = {  # (rho, u, p) left, right; gamma; x0; t
     "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 1.4, 0.5, 0.2),
     "123": ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 1.4, 0.5, 0.15),
+    # Toro's five tests (Riemann Solvers and Numerical Methods, 3rd ed.,
+    # Table 4.1): modified Sod with a sonic point, the 123 problem, the left
+    # and right halves of the blast wave problem, two colliding shocks.
+    "toro1": ((1.0, 0.75, 1.0), (0.125, 0.0, 0.1), 1.4, 0.3, 0.2),
+    "toro2": ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 1.4, 0.5, 0.15),
+    "toro3": ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 1.4, 0.5, 0.012),
+    "toro4": ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 1.4, 0.4, 0.035),
+    # Test 5 with the interface at x0 = 0.4, where all three waves are
+    # still inside [0, 1] at t = 0.035 (from 0.8 the contact and the right
+    # shock have left through the boundary by then).
+    "toro5": ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 1.4, 0.4, 0.035),
 }
 
 
@@ -122,6 +136,12 @@ def main():
                         "Lower corner": "0, 0, 0",
                         "Upper corner": f"1, {2.0 / n}, {2.0 / n}",
                         "Initial velocity": "0; 0; 0"}
+            if args.case.startswith("toro"):
+                state = [f"x < {x0} ? {a} : {b}" for a, b in zip(left, right)]
+                tube.update({"Initial density": state[0], "Initial pressure": state[2],
+                             "Initial velocity": state[1] + ("; 0" if args.dimension == 2
+                                                              else "; 0; 0"),
+                             "End time": str(t)})
             write_study(args.prm, prm, dict(tube, **{
                 "Output directory": directory, "Flux": args.flux, "Order": args.order,
                 "Limiter": args.limiter}))
