@@ -4,7 +4,7 @@
 A meshed particle has the mass of the body it models. Runs a zero-length
 study of one steel particle (R = 1 mm) for several meshes and asserts:
   - FE mass within 1e-3 of the body's (3D sphere, plane-strain disk per
-    metre, axisymmetric sphere, box; Q1 and Q2; global and local
+    metre, axisymmetric sphere, boxes, an axisymmetric cylinder; Q1 and Q2; global and local
     refinement); measured <= 4e-6 (masses integrated over the curved
     reference geometry; straight-sided Q1 cells alone lose 4.4 % of a
     sphere at two global refinements);
@@ -68,8 +68,8 @@ def run(tmp, **kw):
     s = json.load(open(os.path.join(tmp, "out", "summary.json")))
     dim, shape = kw["dim"], kw["shape"]
     axi = kw.get("axisymmetric", False)
-    if shape == "box":
-        volume = (2e-3) ** dim
+    if shape == "box":  # about the axis: the cylinder of radius and half length 1 mm
+        volume = math.pi * 1e-6 * 2e-3 if axi else (2e-3) ** dim
         return s, s["p0_mass"] / (RHO * volume) - 1, None
     sphere = dim == 3 or axi
     mass = RHO * (4 / 3 * math.pi * R ** 3 if sphere else math.pi * R * R)
@@ -102,7 +102,8 @@ with tempfile.TemporaryDirectory() as tmp:
              ("axisymmetric sphere, 2 local", dict(dim=2, shape="disk", axisymmetric=True,
                                                    local=2)),
              ("3D box", dict(dim=3, shape="box")),
-             ("plane-strain box", dict(dim=2, shape="box"))]
+             ("plane-strain box", dict(dim=2, shape="box")),
+             ("axisymmetric box (a cylinder)", dict(dim=2, shape="box", axisymmetric=True))]
     for name, kw in cases:
         s, mass_error, inertia_error = run(tmp, **kw)
         check(f"mass of the {name} / the body's - 1", mass_error, 1e-3,

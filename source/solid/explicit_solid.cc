@@ -471,8 +471,9 @@ ExplicitSolid<dim>::setup_mass ()
   // cell's volume on the curved reference geometry (the manifolds, mapped
   // at degree + 2, Gauss rule exact for it). The stiffness keeps the FE
   // geometry, where every rigid motion lies in the FE space (objectivity);
-  // mass, momentum and inertia become those of the body. Axisymmetric:
-  // volumes of revolution, int 2 pi r dA.
+  // mass and momentum become those of the body (the moment of inertia is
+  // that of masses at the nodes: second order in the cell size).
+  // Axisymmetric: volumes of revolution, int 2 pi r dA.
   const MappingQ<dim> curved (parameters.degree + 2);
   const QGauss<dim>   volume_rule (parameters.degree + 3);
   FEValues<dim>       curved_values (
