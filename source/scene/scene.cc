@@ -271,6 +271,51 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
 
 template <int dim>
 void
+Scene<dim>::report_body_errors (const std::vector<ParticleState<dim>> &states,
+                                std::vector<double> &mass_error,
+                                std::vector<double> &inertia_error) const
+{
+  // The FE mass against the body each mesh models (masses are integrated
+  // over the curved reference geometry, ExplicitSolid::setup_mass), and for
+  // balls the moment of inertia about the centre (z in 2D, the mean of the
+  // diagonal in 3D): lumped masses sit at the nodes, so it converges at
+  // second order in the cell size (Q1: +4.7 % at 2 global refinements of a
+  // sphere, +1.2 % at 3; Q2: 4e-5).
+  mass_error.assign (particles.size (), 0.);
+  inertia_error.assign (particles.size (), 0.);
+  {
+    double largest_mass = -1, largest_inertia = -1;
+    for (unsigned int p = 0; p < particles.size (); ++p)
+    {
+      const double body = particle_materials[p].density *
+                          particles[p].body_volume (simulation.axisymmetric);
+      if (body <= 0)
+        continue;
+      mass_error[p] = states[p].mass / body - 1;
+      largest_mass  = std::max (largest_mass, std::abs (mass_error[p]));
+      if (particles[p].shape != ParticleDescription<dim>::Shape::ball)
+        continue;
+      const double R2    = particles[p].radius * particles[p].radius;
+      const bool   disk  = dim == 2 && !simulation.axisymmetric;
+      const double exact = (disk ? 0.5 : 0.4) * body * R2;
+      const double fe =
+          dim == 2 ? states[p].inertia[2][2] : trace (states[p].inertia) / 3;
+      inertia_error[p] = fe / exact - 1;
+      largest_inertia = std::max (largest_inertia, std::abs (inertia_error[p]));
+    }
+    if (largest_mass >= 0)
+      pcout << "  FE masses within " << largest_mass
+            << " (relative) of the modelled bodies";
+    if (largest_inertia >= 0)
+      pcout << "; moments of inertia of balls within " << largest_inertia
+            << " (lumped at the nodes: second order in the cell size)";
+    if (largest_mass >= 0)
+      pcout << std::endl;
+  }
+}
+
+template <int dim>
+void
 Scene<dim>::run ()
 {
   const auto wall_start = std::chrono::steady_clock::now ();
@@ -325,44 +370,9 @@ Scene<dim>::run ()
   initial_energy = 0;
   for (const auto &s : states)
     initial_energy += s.kinetic_energy + s.internal_energy;
-  const auto initial_states = states;
-  // The FE mass against the body each mesh models (masses are integrated
-  // over the curved reference geometry, ExplicitSolid::setup_mass), and for
-  // balls the moment of inertia about the centre (z in 2D, the mean of the
-  // diagonal in 3D): lumped masses sit at the nodes, so it converges at
-  // second order in the cell size (Q1: +4.7 % at 2 global refinements of a
-  // sphere, +1.2 % at 3; Q2: 4e-5).
-  std::vector<double> mass_error (particles.size (), 0.);
-  std::vector<double> inertia_error (particles.size (), 0.);
-  {
-    double largest_mass = -1, largest_inertia = -1;
-    for (unsigned int p = 0; p < particles.size (); ++p)
-    {
-      const double body = particle_materials[p].density *
-                          particles[p].body_volume (simulation.axisymmetric);
-      if (body <= 0)
-        continue;
-      mass_error[p] = states[p].mass / body - 1;
-      largest_mass  = std::max (largest_mass, std::abs (mass_error[p]));
-      if (particles[p].shape != ParticleDescription<dim>::Shape::ball)
-        continue;
-      const double R2    = particles[p].radius * particles[p].radius;
-      const bool   disk  = dim == 2 && !simulation.axisymmetric;
-      const double exact = (disk ? 0.5 : 0.4) * body * R2;
-      const double fe =
-          dim == 2 ? states[p].inertia[2][2] : trace (states[p].inertia) / 3;
-      inertia_error[p] = fe / exact - 1;
-      largest_inertia = std::max (largest_inertia, std::abs (inertia_error[p]));
-    }
-    if (largest_mass >= 0)
-      pcout << "  FE masses within " << largest_mass
-            << " (relative) of the modelled bodies";
-    if (largest_inertia >= 0)
-      pcout << "; moments of inertia of balls within " << largest_inertia
-            << " (lumped at the nodes: second order in the cell size)";
-    if (largest_mass >= 0)
-      pcout << std::endl;
-  }
+  const auto          initial_states = states;
+  std::vector<double> mass_error, inertia_error;
+  report_body_errors (states, mass_error, inertia_error);
   TimeSeriesWriter series (simulation.output_directory + "/timeseries.csv",
                            time_series_columns (),
                            root);

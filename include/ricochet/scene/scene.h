@@ -50,6 +50,12 @@ private:
   /// (kinetic + internal + contact - initial) / initial energy.
   double
   energy_balance_error (const std::vector<ParticleState<dim>> &states) const;
+  /// FE mass (and for balls moment of inertia) of every particle against
+  /// the body it models, relative; prints the largest of each.
+  void
+  report_body_errors (const std::vector<ParticleState<dim>> &states,
+                      std::vector<double>                   &mass_error,
+                      std::vector<double> &inertia_error) const;
 
   MPI_Comm                                comm;
   dealii::ConditionalOStream              pcout;
