@@ -106,6 +106,9 @@ set_tests_properties(mpi_two_ranks_wall_contact PROPERTIES PROCESSORS 2)
 ricochet_error_test(friction_order
   "$ a subsection Contact\\n  set Static friction = 0.1\\n  set Dynamic friction = 0.2\\nend"
   "Contact.*Dynamic friction.*0.2.*<= Static friction")
+ricochet_error_test(normal_damping_ratio
+  "$ a subsection Contact\\n  set Normal damping ratio = -0.1\\nend"
+  "Contact.*Normal damping ratio.*-0.1.*>= 0 and < 5")
 ricochet_error_test(particle_inside_wall
   "$ a subsection Contact\\n  set Number of walls = 1\\n  subsection Wall 0\\n    set Point = 0, 0\\n    set Normal = 1, 0\\n  end\\nend"
   "particle 0 starts inside wall 0")
@@ -560,3 +563,21 @@ foreach(t 1 2 3 4 5)
                    ${PRM_DIR}/gas-sod.prm toro${t} 100,200,400,800
                    --max-error ${toro_max_error_${t}} --min-order 0.5)
 endforeach()
+
+# Contact forces readable at the reference study's speeds (issue 13): the
+# normal contact damping makes sampled and filtered peaks agree within 5 %
+# in the six axisymmetric reference collisions at the 3D safety factor 0.8,
+# stable, with the elastic ones losing < 0.5 % to the damper
+# (tests/check_reference_study.py; measured 1.004-1.031, < 2e-4).
+add_test(NAME reference_study_clean_forces
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_reference_study.py clean-forces)
+# The J2 150 m/s peak force mesh-converged within 3 % (2 vs 3 local levels).
+add_test(NAME j2_peak_force_mesh_convergence
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_reference_study.py mesh-convergence)
+# Oblique elastic-plastic impact with friction: the direction of the peak
+# force steady within 1 degree (sampled vs filtered), friction ratio mu.
+add_test(NAME particle_oblique_j2_force_direction
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/oblique-j2-pair.prm 2 ${TEST_DIR}/check_force_direction.py)
+set_tests_properties(reference_study_clean_forces j2_peak_force_mesh_convergence
+                     particle_oblique_j2_force_direction PROPERTIES PROCESSORS 2)

@@ -7,8 +7,9 @@ ones (pair 2-3) at 0.16-0.5, with a peak force under half the elastic one
 and a longer contact; momentum is conserved and the energy balance closes;
 the elastic rebound stays below sqrt(1 + energy balance error); the log
 holds no WARNING (a newcomer's first run is clean).
-Measured (real masses, session 6): rebound 0.99921 / 0.2184, filtered
-peak force 6.06 / 2.27 kN, contact 1.95 / 2.63 us."""
+Measured (session 7: normal contact damping, refined over 0.5 R): rebound
+0.99850 / 0.2234, filtered peak force 6.25 / 2.38 kN (sampled 6.42 / 2.41:
+the two within 5 %, asserted), contact 1.97 / 2.61 us."""
 import json
 import os
 import sys
@@ -32,6 +33,10 @@ checks = [
     ("filtered peak force elastic-plastic / elastic (< 0.5)",
      s[plastic + "peak_normal_force_filtered"] / s[elastic + "peak_normal_force_filtered"], 0.25, 0.25),
     ("sampled peak force elastic-plastic / elastic (< 0.5)", s[plastic + "peak_normal_force"] / s[elastic + "peak_normal_force"], 0.25, 0.25),
+    ("elastic pair: sampled / filtered peak force - 1",
+     s[elastic + "peak_normal_force"] / s[elastic + "peak_normal_force_filtered"] - 1, 0.0, 0.05),
+    ("elastic-plastic pair: sampled / filtered peak force - 1",
+     s[plastic + "peak_normal_force"] / s[plastic + "peak_normal_force_filtered"] - 1, 0.0, 0.05),
     ("contact duration elastic-plastic / elastic (> 1)", s[plastic + "contact_duration"] / s[elastic + "contact_duration"], 1.5, 0.5),
     ("pairs 0-1 and 2-3 never touch (contact start)", s["pair0_2_contact_start"], -1, 0),
     ("total momentum / (m v)", abs(momentum) / (s["p0_mass"] * 100), 0.0, 1e-12),

@@ -8,8 +8,9 @@
 #     instability flagged, rebound ratio below the 150 m/s value (measured
 #     0.0775; 0.0774 with half the step: converged).
 #  2. Time step update interval = 0 (the step of the undeformed mesh
-#     throughout): unstable, the scheme creates 12.5 % of the initial energy
-#     by t = 1.9 us. The run must stop with a non-zero exit code and a
+#     throughout) and no normal contact damping (whose step bound, 0.64 of
+#     the undamped one, leaves enough margin for the crushed cells): unstable,
+#     the scheme creates 12.5 % of the initial energy by t = 1.9 us. The run must stop with a non-zero exit code and a
 #     message that says what happened, when and what to change, after
 #     writing the failed state (failure.txt, timeseries.csv, solid_*.vtu).
 #  3. Poisson's ratio 0.49 (nearly incompressible; mean dilatation): completes,
@@ -29,7 +30,7 @@ source "$top/scripts/mpi-env"
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 mkdir -p "$dir/stable" "$dir/unstable"
 /usr/bin/python3 "$top/tests/edit_prm.py" "$template" "$dir/stable/study.prm" "s/SPEED/500/g" || exit 1
-/usr/bin/python3 "$top/tests/edit_prm.py" "$template" "$dir/unstable/study.prm" "s/SPEED/500/g; s/  set Time step safety factor = 0.8/  set Time step safety factor = 0.8\n  set Time step update interval = 0/" || exit 1
+/usr/bin/python3 "$top/tests/edit_prm.py" "$template" "$dir/unstable/study.prm" "s/SPEED/500/g; s/  set Time step safety factor = 0.8/  set Time step safety factor = 0.8\n  set Time step update interval = 0/; s/subsection Contact/subsection Contact\n  set Normal damping ratio = 0/" || exit 1
 (cd "$dir/stable" && mpirun -np 2 "$exe" study.prm > log 2>&1) || { cat "$dir/stable/log"; echo "FAIL: the stable run failed"; exit 1; }
 grep -v "^  step" "$dir/stable/log" | tail -4
 /usr/bin/python3 - "$dir/stable/output/summary.json" <<'PY' || exit 1

@@ -5,11 +5,18 @@ Time-step convergence of a collision: runs the head-on study TEMPLATE
 (tests/inputs/rebound_3d_j2.prm, SPEED replaced) at time step safety
 factors 0.8, 0.4 and 0.2 and asserts that, between the two smaller steps,
 the rebound ratio, the plastic work and the contact duration agree within
-1 % (measured 0.6 %, 0.05 %, 0.8 %) and that the energy balance error falls
-by at least 2.5x per halving (second-order central differences: measured
-3.7x and 3.3x). The filtered peak force is printed but not asserted: it
-still moves with the step (2010 / 2292 / 2433 N at 100 m/s; the ringing of
-surface nodes on their penalty springs, see the contact-forces issue)."""
+1 % (measured with the default normal contact damping: 1e-5, 4e-5, 3e-4;
+without it 0.6 %, 0.05 %, 0.8 %), and that the energy balance error
+(work-integral consistency of the central-difference scheme) falls by at
+least 2.5x from safety 0.8 to 0.4 and stays below 1e-5 at the smaller steps.
+Measured 1.2e-5 / 3.6e-6 / 2.9e-6: it falls at second order (3.3x) down to
+a floor of about 3e-6 of the impact energy; without damping it was 3.4e-4 /
+9.1e-5 / 2.7e-5 (the undamped ringing carried most of it). The filtered
+peak force is printed but not asserted: on this coarse mesh (one local
+level over 0.3 R) the contact spreads past the refined zone and every ring
+of coarse nodes that touches down spikes the force (2213 / 2397 / 2491 N;
+doc/validation.md, contact-force histories).
+"""
 import json
 import math
 import os
@@ -45,10 +52,14 @@ for key in ("pair0_1_normal_rebound_ratio", "p0_plastic_work", "pair0_1_contact_
     print(f"{'PASS' if ok else 'FAIL'} {key}: change {change:.2e} from safety 0.4 to 0.2 "
           "(tolerance 0.01)")
 errors = [s["energy_balance_error_max"] for s in results]
-for k in range(2):
-    ratio = errors[k] / errors[k + 1] if errors[k + 1] > 0 else math.inf
-    ok = math.isfinite(ratio) and ratio >= 2.5
+ratio = errors[0] / errors[1] if errors[1] > 0 else math.inf
+ok = math.isfinite(ratio) and ratio >= 2.5
+bad += not ok
+print(f"{'PASS' if ok else 'FAIL'} energy balance error falls by {ratio:.2f}x from safety 0.8 "
+      "to 0.4 (>= 2.5)")
+for k in (1, 2):
+    ok = math.isfinite(errors[k]) and errors[k] <= 1e-5
     bad += not ok
-    print(f"{'PASS' if ok else 'FAIL'} energy balance error falls by {ratio:.2f}x per halving "
-          "(>= 2.5)")
+    print(f"{'PASS' if ok else 'FAIL'} energy balance error {errors[k]:.2e} at safety "
+          f"{0.8 / 2 ** k} (<= 1e-5)")
 sys.exit(1 if bad else 0)

@@ -13,8 +13,8 @@ using namespace dealii;
 namespace
 {
 // Packed face record: particle, owner rank, local face, orientation,
-// stiffness, then node positions and node velocities.
-constexpr unsigned int header_size = 5;
+// stiffness, mass per area, then node positions and node velocities.
+constexpr unsigned int header_size = 6;
 } // namespace
 
 template <int dim>
@@ -24,7 +24,8 @@ ParticleContact<dim>::ParticleContact (const ContactParameters &parameters,
                                        MPI_Comm                 comm)
     : parameters (parameters), n_particles (n_particles), comm (comm),
       degree (degree), work (n_particles, 0.), stored (n_particles, 0.),
-      areas (n_particles * n_particles, 0.), forces (n_particles * n_particles)
+      dissipated (n_particles, 0.), areas (n_particles * n_particles, 0.),
+      forces (n_particles * n_particles)
 {
   AssertThrow (degree == 1 || degree == 2,
                ExcMessage ("face degree 1 or 2 expected"));
@@ -93,6 +94,8 @@ ParticleContact<dim>::initialize (const SurfacePoints &surface,
   faces  = std::move (surface_faces);
   tangential.assign (surface.size (), Tensor<1, dim> ());
   previous.assign (surface.size (), Tensor<1, dim> ());
+  previous_damping.assign (surface.size (), Tensor<1, dim> ());
+  face_velocity.assign (surface.size (), Tensor<1, dim> ());
   sliding.assign (surface.size (), 0);
   record_size = header_size + 2 * faces.nodes_per_face * dim;
   counts.resize (Utilities::MPI::n_mpi_processes (comm));
@@ -254,6 +257,7 @@ ParticleContact<dim>::add_forces (const double *X,
     send.push_back (f);
     send.push_back (faces.orientation[f]);
     send.push_back (faces.stiffness[f]);
+    send.push_back (faces.mass_per_area[f]);
     for (unsigned int a = 0; a < nn; ++a)
       for (unsigned int c = 0; c < dim; ++c)
         send.push_back (X[faces.dof_index[(f * nn + a) * dim + c]] +
@@ -329,7 +333,8 @@ ParticleContact<dim>::add_forces (const double *X,
     for (unsigned int k = 0; k < pairs.size () && !candidate; ++k)
       candidate = (pairs[k].first == p || pairs[k].second == p) &&
                   overlap[k].point_inside (x);
-    if (!candidate && previous[q].norm_square () == 0)
+    if (!candidate && previous[q].norm_square () == 0 &&
+        previous_damping[q].norm_square () == 0)
       continue;
 
     int        best = -1;
@@ -353,7 +358,7 @@ ParticleContact<dim>::add_forces (const double *X,
         }
       }
     }
-    Tensor<1, dim> t;
+    Tensor<1, dim> t, damping;
     unsigned int   other       = p;
     double        *face_record = nullptr;
     if (best >= 0)
@@ -380,18 +385,28 @@ ParticleContact<dim>::add_forces (const double *X,
         for (unsigned int a = 0; a < nn; ++a)
           for (unsigned int c = 0; c < dim; ++c)
             vf[c] += phi[a] * vel[a * dim + c];
-        // Two passes (each surface against the other): half the stiffness.
-        const double k      = 0.25 * (points->stiffness[q] + face_record[4]);
-        double       energy = 0;
-        t                   = penalty_traction<dim> (parameters,
+        face_velocity[q] = vf;
+        // Two passes (each surface against the other): half the stiffness,
+        // and half the damping of the two surface layers' relative motion
+        // (reduced mass per area, spring 2k of both passes).
+        const double k  = 0.25 * (points->stiffness[q] + face_record[4]);
+        const double mp = points->mass_per_area[q], mf = face_record[5];
+        const double c = 0.5 * normal_damping (parameters.normal_damping_ratio,
+                                               2 * k,
+                                               mp * mf / (mp + mf));
+        double       energy = 0, damping_pressure = 0;
+        t       = penalty_traction<dim> (parameters,
                                    k,
+                                   c,
                                    gap,
                                    closest.normal,
                                    vq - vf,
                                    dt,
                                    tangential[q],
                                    sliding[q],
-                                   energy);
+                                   energy,
+                                   damping_pressure);
+        damping = damping_pressure * closest.normal;
         stored[p] += w * energy;
         areas[p * np + other] += 0.5 * w;
         areas[other * np + p] += 0.5 * w;
@@ -410,9 +425,16 @@ ParticleContact<dim>::add_forces (const double *X,
       tangential[q] = Tensor<1, dim> ();
       sliding[q]    = 0;
     }
-    // Work taken out of the point's particle (trapezoidal rule).
+    // Work taken out of the point's particle (trapezoidal rule); the
+    // damper's share is booked on the point's particle.
     work[p] -= 0.5 * dt * w * ((t + previous[q]) * vq);
-    previous[q] = t;
+    // (The face's velocity at the projection is that of the last contact
+    // when this step has none.)
+    dissipated[p] -=
+        0.5 * dt * w *
+        ((damping + previous_damping[q]) * (vq - face_velocity[q]));
+    previous[q]         = t;
+    previous_damping[q] = damping;
     if (t.norm_square () == 0)
       continue;
     forces[p * np + other] += w * t;

@@ -25,6 +25,17 @@ ContactParameters::declare_parameters (ParameterHandler &prm)
                      "penetration at the peak force below 2 % of the contact "
                      "radius in the Hertz tests (doc/validation.md); larger "
                      "values shorten the stable time step.");
+  prm.declare_entry ("Normal damping ratio",
+                     "0.5",
+                     Patterns::Double (),
+                     "Viscous damping of the normal penalty, as a fraction "
+                     "of the critical damping 2 sqrt(k mu) of the surface "
+                     "layer (lumped mass mu per unit area) on its penalty "
+                     "spring; >= 0, 0 = undamped. It removes the ringing of "
+                     "surface nodes on their springs (doc/validation.md, "
+                     "issue 13); its dissipation is reported "
+                     "(contact_damping_work) and the stable time step "
+                     "includes it.");
   prm.declare_entry ("Tangential penalty ratio",
                      "1",
                      Patterns::Double (),
@@ -50,9 +61,11 @@ ContactParameters::declare_parameters (ParameterHandler &prm)
                      "Time constant [s] of the low-pass filter (two "
                      "first-order stages) behind the filtered peak contact "
                      "force in summary.json (*_peak_normal_force_filtered) "
-                     "and the log; the penalty force rings with surface "
-                     "nodes on their springs. 'auto': 100 initial time "
-                     "steps; 0: no filter.");
+                     "and the log. With the normal damping on, sampled and "
+                     "filtered peaks agree within a few per cent; without "
+                     "it, surface nodes ring on their penalty springs and "
+                     "the filtered peak is the readable one. 'auto': 100 "
+                     "initial time steps; 0: no filter.");
   prm.leave_subsection ();
 }
 
@@ -63,6 +76,13 @@ ContactParameters::parse_parameters (ParameterHandler &prm)
   penalty_factor = parameters::get_positive (prm, "Contact", "Penalty factor");
   tangential_penalty_ratio =
       parameters::get_positive (prm, "Contact", "Tangential penalty ratio");
+  normal_damping_ratio = prm.get_double ("Normal damping ratio");
+  parameters::require (normal_damping_ratio >= 0 && normal_damping_ratio < 5,
+                       "Contact",
+                       "Normal damping ratio",
+                       prm.get ("Normal damping ratio"),
+                       "a number >= 0 and < 5 (a fraction of critical "
+                       "damping)");
   particle_contact         = prm.get_bool ("Particle contact");
   static_friction          = prm.get_double ("Static friction");
   dynamic_friction         = prm.get_double ("Dynamic friction");
@@ -194,7 +214,7 @@ WallContact<dim>::WallContact (const std::vector<RigidWall<dim>> &walls,
                                const unsigned int                 n_particles)
     : walls (walls), n_particles (n_particles), work (n_particles, 0.),
       stored (n_particles, 0.), moving_wall_work (n_particles, 0.),
-      forces (n_particles * walls.size ()),
+      dissipated (n_particles, 0.), forces (n_particles * walls.size ()),
       areas (n_particles * walls.size (), 0.)
 {
 }
@@ -207,6 +227,7 @@ WallContact<dim>::initialize (SurfacePoints &&surface)
   const std::size_t n = std::size_t (points.size ()) * walls.size ();
   tangential.assign (n, Tensor<1, dim> ());
   previous_traction.assign (n, Tensor<1, dim> ());
+  previous_damping.assign (n, Tensor<1, dim> ());
   sliding.assign (n, 0);
 }
 
@@ -251,19 +272,25 @@ WallContact<dim>::add_forces (const double *reference_position,
       const std::size_t s    = std::size_t (q) * nw + wi;
       const double      gap =
           (x - (wall.point + time * wall.velocity)) * wall.normal;
-      Tensor<1, dim> t;
+      Tensor<1, dim> t, damping;
       if (gap < 0)
       {
-        double point_energy = 0;
-        t                   = penalty_traction<dim> (wall.friction,
+        // The wall is rigid: the point's own surface layer on the spring.
+        const double c = normal_damping (
+            wall.friction.normal_damping_ratio, k, points.mass_per_area[q]);
+        double point_energy = 0, damping_pressure = 0;
+        t       = penalty_traction<dim> (wall.friction,
                                    k,
+                                   c,
                                    gap,
                                    wall.normal,
                                    vq - wall.velocity,
                                    dt,
                                    tangential[s],
                                    sliding[s],
-                                   point_energy);
+                                   point_energy,
+                                   damping_pressure);
+        damping = damping_pressure * wall.normal;
         stored[p] += w * point_energy;
         areas[p * nw + wi] += w;
         deepest = std::max (deepest, -gap);
@@ -279,7 +306,10 @@ WallContact<dim>::add_forces (const double *reference_position,
       work[p] -= 0.5 * dt * w * ((t + previous_traction[s]) * vq);
       moving_wall_work[p] +=
           0.5 * dt * w * ((t + previous_traction[s]) * wall.velocity);
+      dissipated[p] -= 0.5 * dt * w *
+                       ((damping + previous_damping[s]) * (vq - wall.velocity));
       previous_traction[s] = t;
+      previous_damping[s]  = damping;
       forces[p * nw + wi] += w * t;
       traction += t;
     }

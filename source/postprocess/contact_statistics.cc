@@ -28,10 +28,14 @@ ContactStatistics<dim>::update (
   {
     auto        &pair = all[i];
     const double size = forces[i].norm ();
-    pair.filter[0] += alpha * (forces[i] * pair.normal - pair.filter[0]);
+    pair.filter[0] += alpha * (forces[i] - pair.filter[0]);
     pair.filter[1] += alpha * (pair.filter[0] - pair.filter[1]);
-    pair.peak_filtered_force =
-        std::max (pair.peak_filtered_force, pair.filter[1]);
+    const double filtered = pair.filter[1] * pair.normal;
+    if (filtered > pair.peak_filtered_force)
+    {
+      pair.peak_filtered_force     = filtered;
+      pair.peak_filtered_direction = pair.filter[1] / pair.filter[1].norm ();
+    }
     if (size == 0)
     {
       pair.in_contact = false;

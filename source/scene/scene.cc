@@ -363,6 +363,11 @@ Scene<dim>::run ()
           << " of what the elements alone allow; a smaller factor gives a "
              "larger step and deeper penetration (max_penetration in "
              "timeseries.csv)\n";
+  if (report.omega_penalty > 0 && report.damping_ratio > 0)
+    pcout << "  normal contact damping (Contact/Normal damping ratio = "
+          << report.damping_ratio << " of critical): the critical step is "
+          << report.critical_step * report.omega_max / 2
+          << " of the undamped one\n";
   pcout << "  " << std::ceil (simulation.end_time / dt)
         << " steps to t = " << simulation.end_time << " s" << std::endl;
 
@@ -397,8 +402,8 @@ Scene<dim>::run ()
     double created = -initial_energy;
     for (const auto &st : states)
       created += st.kinetic_energy + st.strain_energy + st.contact_stored +
-                 st.plastic_work + st.friction_work + st.damping_work -
-                 st.wall_work;
+                 st.plastic_work + st.friction_work + st.damping_work +
+                 st.contact_damping_work - st.wall_work;
     max_energy_created = std::max (max_energy_created, created);
     if (!unstable && initial_energy > 0 && created > 0.05 * initial_energy)
     {
@@ -610,6 +615,7 @@ Scene<dim>::run ()
     summary.add (pre + "final_internal_energy", states[p].internal_energy);
     summary.add (pre + "final_contact_energy", states[p].contact_energy);
     summary.add (pre + "friction_work", states[p].friction_work);
+    summary.add (pre + "contact_damping_work", states[p].contact_damping_work);
     summary.add (pre + "wall_work", states[p].wall_work);
     summary.add (pre + "damping_work", states[p].damping_work);
     summary.add (pre + "plastic_work", states[p].plastic_work);
@@ -640,6 +646,9 @@ Scene<dim>::run ()
     for (unsigned int d = 0; d < dim; ++d)
       summary.add (pre + "peak_force_direction_" + axes[d],
                    pair.peak_direction[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "peak_filtered_force_direction_" + axes[d],
+                   pair.peak_filtered_direction[d]);
     for (unsigned int d = 0; d < dim; ++d)
       summary.add (pre + "impulse_" + axes[d], pair.impulse[d]);
     summary.add (pre + "max_contact_area", pair.max_area);

@@ -769,7 +769,9 @@ ExplicitSolid<dim>::compute_time_step () const
   report.omega_elements = out.value;
   report.omega_penalty  = std::sqrt (omega_penalty_squared);
   report.omega_max = std::sqrt (out.value * out.value + omega_penalty_squared);
-  report.critical_step = 2. / report.omega_max;
+  report.damping_ratio = contact_damping_ratio ();
+  report.critical_step =
+      damped_critical_step (report.omega_max, report.omega_penalty);
   report.safety_factor = parameters.safety_factor;
   omega_per_wave_rate  = report.omega_elements / largest_wave_rate ();
   omega_penalty_square = omega_penalty_squared;
@@ -856,8 +858,37 @@ double
 ExplicitSolid<dim>::current_critical_step () const
 {
   const double omega_elements = omega_per_wave_rate * largest_wave_rate ();
-  return 2. /
-         std::sqrt (omega_elements * omega_elements + omega_penalty_square);
+  return damped_critical_step (
+      std::sqrt (omega_elements * omega_elements + omega_penalty_square),
+      std::sqrt (omega_penalty_square));
+}
+
+template <int dim>
+double
+ExplicitSolid<dim>::contact_damping_ratio () const
+{
+  double ratio = 0;
+  if (particle_contact)
+    ratio = contact_parameters.normal_damping_ratio;
+  if (contact)
+    for (const auto &wall : walls)
+      ratio = std::max (ratio, wall.friction.normal_damping_ratio);
+  return ratio;
+}
+
+template <int dim>
+double
+ExplicitSolid<dim>::damped_critical_step (const double omega_max,
+                                          const double omega_penalty) const
+{
+  // Central differences with a damper on the half-step velocity: a mode
+  // omega with damping ratio z is stable for dt <= 2 (sqrt(1 + z^2) - z) /
+  // omega = 2 / (sqrt(omega^2 + (z omega)^2) + z omega). The contact damper
+  // C = 2 zeta K_penalty / omega_penalty gives every mode z omega <= zeta
+  // omega_penalty, so dt <= 2 / (sqrt(omega_max^2 + (zeta omega_penalty)^2)
+  // + zeta omega_penalty) bounds them all.
+  const double z = contact_damping_ratio () * omega_penalty;
+  return 2. / (std::sqrt (omega_max * omega_max + z * z) + z);
 }
 
 template <int dim>
@@ -1032,7 +1063,7 @@ ExplicitSolid<dim>::particle_states () const
   // sum m x (x) x (6), internal energy, contact work, contact stored
   // energy, damping work, work of moving walls, plastic work, elastic
   // strain energy of the current stress.
-  constexpr unsigned int n_sums = 24;
+  constexpr unsigned int n_sums = 25;
   const unsigned int     np     = particles.size ();
   std::vector<double>    sums (n_sums * np, 0.);
   const double          *uu = u.begin ();
@@ -1074,11 +1105,13 @@ ExplicitSolid<dim>::particle_states () const
       sums[n_sums * p + 18] = contact->absorbed_work ()[p];
       sums[n_sums * p + 19] = contact->stored_energy ()[p];
       sums[n_sums * p + 21] = contact->wall_work ()[p];
+      sums[n_sums * p + 24] = contact->damping_work ()[p];
     }
     if (particle_contact)
     {
       sums[n_sums * p + 18] += particle_contact->absorbed_work ()[p];
       sums[n_sums * p + 19] += particle_contact->stored_energy ()[p];
+      sums[n_sums * p + 24] += particle_contact->damping_work ()[p];
     }
   }
   // Plastic work and the largest equivalent plastic strain per particle.
@@ -1155,15 +1188,16 @@ ExplicitSolid<dim>::particle_states () const
     state.kinetic_energy = s[7];
     // The solid accumulates the work of all forces; contact's share is
     // taken out of the strain energy.
-    state.internal_energy    = s[17] - s[18];
-    state.contact_energy     = s[18];
-    state.friction_work      = s[18] + s[21] - s[19];
-    state.wall_work          = s[21];
-    state.plastic_work       = s[22];
-    state.strain_energy      = s[23];
-    state.contact_stored     = s[19];
-    state.max_plastic_strain = max_strain[p];
-    state.damping_work       = s[20];
+    state.internal_energy      = s[17] - s[18];
+    state.contact_energy       = s[18];
+    state.contact_damping_work = s[24];
+    state.friction_work        = s[18] + s[21] - s[19] - s[24];
+    state.wall_work            = s[21];
+    state.plastic_work         = s[22];
+    state.strain_energy        = s[23];
+    state.contact_stored       = s[19];
+    state.max_plastic_strain   = max_strain[p];
+    state.damping_work         = s[20];
     for (unsigned int d = 0; d < 3; ++d)
       state.angular_momentum[d] = s[8 + d];
     // About the centroid: H_c = H - M xc x vc, I_c = I - M (|xc|^2 1 - xc xc).
@@ -1362,6 +1396,9 @@ ExplicitSolid<dim>::setup_surface_points ()
   std::vector<types::global_dof_index> dofs (fe.n_dofs_per_cell ());
   penalty_stiffness.reinit (u);
   penalty_stiffness = 0;
+  // Each surface node's share of the surface, sum_q |N_a| w_q.
+  VectorType mass_per_area (u);
+  mass_per_area = 0;
   for (const auto &cell : dof_handler.active_cell_iterators ())
     if (cell->is_locally_owned ())
       for (const auto f : cell->face_indices ())
@@ -1448,6 +1485,8 @@ ExplicitSolid<dim>::setup_surface_points ()
                 // Gauss points for Q1; |N| bounds it for Q2).
                 penalty_stiffness.local_element (local) +=
                     k * std::abs (N) * weight (q);
+                mass_per_area.local_element (local) +=
+                    std::abs (N) * weight (q);
               }
             }
             points.weight.push_back (weight (q));
@@ -1457,6 +1496,34 @@ ExplicitSolid<dim>::setup_surface_points ()
         }
   condense (penalty_stiffness);
   penalty_stiffness.compress (VectorOperation::add);
+  // Mass per unit area of each surface node, m_a / A_a (0 off the surface
+  // and at constrained nodes); a point's or face's layer is its lightest
+  // node, so that the normal damping is never above the node's share.
+  condense (mass_per_area);
+  mass_per_area.compress (VectorOperation::add);
+  for (unsigned int i = 0; i < mass_per_area.locally_owned_size (); ++i)
+    if (mass_per_area.local_element (i) > 0)
+      mass_per_area.local_element (i) =
+          mass.local_element (i) / mass_per_area.local_element (i);
+  mass_per_area.update_ghost_values ();
+  auto lightest = [&] (const unsigned int *dof_index)
+  {
+    double mu = std::numeric_limits<double>::max ();
+    for (unsigned int a = 0; a < nn; ++a)
+    {
+      const double m = mass_per_area.local_element (dof_index[a * dim]);
+      if (m > 0)
+        mu = std::min (mu, m);
+    }
+    AssertThrow (mu < std::numeric_limits<double>::max (), ExcInternalError ());
+    return mu;
+  };
+  for (unsigned int q = 0; q < points.size (); ++q)
+    points.mass_per_area.push_back (
+        lightest (&points.dof_index[std::size_t (q) * nn * dim]));
+  for (unsigned int f = 0; f < faces.size (); ++f)
+    faces.mass_per_area.push_back (
+        lightest (&faces.dof_index[std::size_t (f) * nn * dim]));
   faces.max_size = Utilities::MPI::max (faces.max_size, comm);
   surface_points = std::move (points);
   if (!walls.empty ())

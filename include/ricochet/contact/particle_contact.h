@@ -24,6 +24,9 @@ struct SurfaceFaces
   std::vector<unsigned int> particle;
   std::vector<double>       stiffness;
   std::vector<double>       orientation;
+  /// [face]: mass per unit area of the surface layer (as
+  /// SurfacePoints::mass_per_area, smallest over the face's nodes).
+  std::vector<double> mass_per_area;
   /// Largest face diameter over all ranks (search margin).
   double max_size = 0;
 
@@ -84,6 +87,14 @@ public:
     return stored;
   }
 
+  /// Per particle: energy dissipated by the normal damping of its points
+  /// so far (this rank).
+  const std::vector<double> &
+  damping_work () const
+  {
+    return dissipated;
+  }
+
   /// [p * n_particles + q]: force of q on p in the last call (this rank).
   const std::vector<dealii::Tensor<1, dim>> &
   pair_forces () const
@@ -139,9 +150,11 @@ private:
   const SurfacePoints                     *points = nullptr;
   SurfaceFaces                             faces;
 
-  // Per point: tangential traction, sliding flag, last traction, partner.
-  std::vector<dealii::Tensor<1, dim>> tangential, previous;
-  std::vector<unsigned char>          sliding;
+  // Per point: tangential traction, sliding flag, last traction, its
+  // damping part and the partner face's velocity at the projection.
+  std::vector<dealii::Tensor<1, dim>> tangential, previous, previous_damping,
+      face_velocity;
+  std::vector<unsigned char> sliding;
 
   // Work arrays, kept between calls.
   std::vector<double>       boxes;  // [particle][2 dim] (-min, max)
@@ -153,7 +166,7 @@ private:
   std::vector<std::pair<unsigned int, unsigned int>> pairs;
   std::vector<dealii::BoundingBox<dim>>              overlap;
 
-  std::vector<double>                 work, stored, areas;
+  std::vector<double>                 work, stored, dissipated, areas;
   std::vector<dealii::Tensor<1, dim>> forces;
   double                              deepest = 0;
   std::vector<double>                 active;

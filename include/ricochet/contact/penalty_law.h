@@ -6,32 +6,59 @@
 
 #include <ricochet/contact/wall_contact.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace ricochet
 {
 /**
+ * Normal damping coefficient per unit area [Pa s/m] of a contact point:
+ * the fraction `ratio` of the critical damping 2 sqrt(k mu) of the surface
+ * layer (mass per unit area mu) on its penalty spring (stiffness per unit
+ * area k). For two deformable surfaces mu is the reduced mass per area.
+ */
+inline double
+normal_damping (const double ratio, const double k, const double mu)
+{
+  return 2 * ratio * std::sqrt (k * mu);
+}
+
+/**
  * Traction at one contact point from the penalty law with Coulomb friction:
- * normal part k (-gap) n; tangential part updated incrementally from the
- * tangential relative velocity with the stick penalty k_t and limited to
- * mu_s p while sticking, mu_d p once sliding. `tangential` and `sliding` are
- * the point's state; `stored` gets the energy held by the two springs.
+ * normal pressure p = max(0, k (-gap) - c v_n), with v_n the normal
+ * relative velocity (negative while closing) and c the normal damping per
+ * unit area (normal_damping()); tangential part updated incrementally from
+ * the tangential relative velocity with the stick penalty k_t and limited
+ * to mu_s p while sticking, mu_d p once sliding. `tangential` and `sliding`
+ * are the point's state; `stored` gets the energy held by the two springs,
+ * `damping_pressure` the part of p the damper carries (p minus the spring
+ * pressure; it takes energy out at the rate -damping_pressure v_n >= 0).
  */
 template <int dim>
 inline dealii::Tensor<1, dim>
 penalty_traction (const ContactParameters      &parameters,
                   const double                  k,
+                  const double                  c,
                   const double                  gap,
                   const dealii::Tensor<1, dim> &normal,
                   const dealii::Tensor<1, dim> &relative_velocity,
                   const double                  dt,
                   dealii::Tensor<1, dim>       &tangential,
                   unsigned char                &sliding,
-                  double                       &stored)
+                  double                       &stored,
+                  double                       &damping_pressure)
 {
-  const double           pressure = -k * gap;
-  const double           kt       = parameters.tangential_penalty_ratio * k;
-  dealii::Tensor<1, dim> slip     = relative_velocity;
+  // The damper may slow the separation down to zero pressure but never
+  // pull the surfaces together (no adhesion). (Limiting it to the spring's
+  // pressure as well, so that an arriving node meets no damper jump, made
+  // the J2 histories spikier: doc/validation.md.)
+  const double spring = -k * gap;
+  const double pressure =
+      std::max (0., spring - c * (relative_velocity * normal));
+  damping_pressure            = pressure - spring;
+  const double           kt   = parameters.tangential_penalty_ratio * k;
+  dealii::Tensor<1, dim> slip = relative_velocity;
   slip -= (slip * normal) * normal;
   // Keep the stored traction tangential as the normal turns.
   tangential -= (tangential * normal) * normal;
@@ -51,7 +78,7 @@ penalty_traction (const ContactParameters      &parameters,
     tangential = trial;
     sliding    = 0;
   }
-  stored = 0.5 * (-pressure * gap + tangential.norm_square () / kt);
+  stored = 0.5 * (-spring * gap + tangential.norm_square () / kt);
   return pressure * normal + tangential;
 }
 

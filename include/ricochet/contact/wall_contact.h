@@ -15,6 +15,9 @@ struct ContactParameters
 {
   /// k = factor * E* / h: normal penalty stiffness per unit area.
   double penalty_factor = 20.;
+  /// Normal contact damping as a fraction of the critical damping of the
+  /// surface layer on its penalty spring (penalty_law.h, normal_damping).
+  double normal_damping_ratio = 0.5;
   /// Tangential (stick) penalty as a fraction of the normal one.
   double tangential_penalty_ratio = 1.;
   double static_friction          = 0.;
@@ -82,6 +85,10 @@ struct SurfacePoints
   std::vector<double> weight;
   /// [point]: normal penalty stiffness per unit area [Pa/m].
   std::vector<double> stiffness;
+  /// [point]: lumped mass per unit area of the surface layer [kg/m^2], the
+  /// smallest m_a / A_a of the point's nodes (A_a: the node's share of the
+  /// surface); sets the normal damping.
+  std::vector<double> mass_per_area;
   /// [point]: particle id.
   std::vector<unsigned int> particle;
 
@@ -151,12 +158,21 @@ public:
   }
 
   /// Per particle: energy stored in the penalty springs in the last call
-  /// (this rank). absorbed_work + wall_work - stored_energy is the friction
-  /// work (the interface takes -t . (v_particle - v_wall)).
+  /// (this rank). absorbed_work + wall_work - stored_energy is the work of
+  /// friction and normal damping (the interface takes
+  /// -t . (v_particle - v_wall)).
   const std::vector<double> &
   stored_energy () const
   {
     return stored;
+  }
+
+  /// Per particle: energy dissipated by the normal damping so far (this
+  /// rank; trapezoidal like absorbed_work).
+  const std::vector<double> &
+  damping_work () const
+  {
+    return dissipated;
   }
 
   /// [particle * n_walls + wall][component]: force of the wall on the
@@ -202,9 +218,10 @@ private:
   // [point][wall]: tangential traction and whether the point slides.
   std::vector<dealii::Tensor<1, dim>> tangential;
   std::vector<unsigned char>          sliding;
-  // [point][wall]: total traction of the previous call (for the work).
-  std::vector<dealii::Tensor<1, dim>> previous_traction;
-  std::vector<double>                 work, stored, moving_wall_work;
+  // [point][wall]: total traction and its damping part of the previous
+  // call (for the work).
+  std::vector<dealii::Tensor<1, dim>> previous_traction, previous_damping;
+  std::vector<double> work, stored, moving_wall_work, dissipated;
   std::vector<dealii::Tensor<1, dim>> forces;
   std::vector<double>                 areas;
   double                              deepest = 0;

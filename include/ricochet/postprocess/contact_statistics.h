@@ -15,12 +15,13 @@ namespace ricochet
  * coarse surface settles count as contact; a scene with several separate
  * collisions of the same pair reports their envelope).
  *
- * The penalty force of a finite-element contact rings: surface nodes
- * vibrate on their penalty springs (period of order 100 steps, amplitude up
- * to +-50 % in 2D axisymmetric contact at 100 m/s), so the largest sampled
- * force depends on the mesh. The filtered peak is the maximum of the normal
- * force after two cascaded first-order low-pass filters of time constant
- * tau (a smooth peak of duration T is lowered by about (2 tau / T)^2).
+ * The filtered peak is the maximum of the normal force after two cascaded
+ * first-order low-pass filters of time constant tau (a smooth peak of
+ * duration T is lowered by about (2 tau / T)^2), applied to the force
+ * vector so that the direction at that peak is filtered as well. With the
+ * normal contact damping on, sampled and filtered peaks agree within a
+ * few per cent (doc/validation.md); without it, surface nodes ring on
+ * their penalty springs and only the filtered values are readable.
  */
 template <int dim> class ContactStatistics
 {
@@ -33,9 +34,10 @@ public:
     double                 peak_force = 0;
     /// Peak of the low-pass filtered normal force.
     double peak_filtered_force = 0;
-    /// States of the two filter stages.
-    double                 filter[2] = {0, 0};
-    dealii::Tensor<1, dim> peak_direction;
+    /// States of the two filter stages (force vectors).
+    dealii::Tensor<1, dim> filter[2];
+    /// Direction of the force at the sampled and at the filtered peak.
+    dealii::Tensor<1, dim> peak_direction, peak_filtered_direction;
     dealii::Tensor<1, dim> impulse;
     double                 max_area = 0;
 

@@ -48,6 +48,9 @@ template <int dim> struct ParticleState
   double contact_energy = 0;
   /// Work dissipated by friction (walls and particle pairs).
   double friction_work = 0;
+  /// Work dissipated by the normal contact damping (Contact/Normal damping
+  /// ratio); part of contact_energy.
+  double contact_damping_work = 0;
   /// Plastic work (part of internal_energy) and the largest equivalent
   /// plastic strain at a quadrature point.
   double plastic_work       = 0;
@@ -76,6 +79,9 @@ template <int dim> struct TimeStepReport
   /// (0 without contact); omega_max^2 = omega_elements^2 + omega_penalty^2.
   double omega_penalty  = 0;
   double omega_elements = 0;
+  /// Normal contact damping ratio (Contact/Normal damping ratio) the
+  /// critical step includes.
+  double damping_ratio = 0;
 
   double
   step () const
@@ -440,7 +446,13 @@ private:
   /// Largest degree c / h over the locally owned cells, h the smallest
   /// vertex distance at the current displacement.
   double
-         largest_wave_rate () const;
+  largest_wave_rate () const;
+  /// The largest Contact/Normal damping ratio of the active contacts.
+  double
+  contact_damping_ratio () const;
+  /// Critical step with the contact damper (compute_time_step).
+  double
+         damped_critical_step (double omega_max, double omega_penalty) const;
   double contact_time = 0;
 };
 } // namespace ricochet
