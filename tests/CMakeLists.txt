@@ -172,8 +172,14 @@ ricochet_error_test(wall_friction
   "Contact/Wall 0.*Static friction.*slippery.*inherit' or a number >= 0")
 
 # Hertz for two elastic spheres (parameter_files/hertz-elastic-spheres.prm):
-# 11k cells in the default set (about 140 s on 2 cores), one level finer
-# with the label long (about 10 min on 2 cores).
+# as bodies of revolution in the default set (4 s; measured F/F_H = 1.018,
+# t_c/t_H = 0.986), in 3D with 11k cells and one level finer with the label
+# long (about 3.5 and 15 min on 2 cores).
+add_test(NAME particle_hertz_spheres_axisymmetric
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/hertz-elastic-spheres.prm 2 ${TEST_DIR}/check_hertz_spheres.py
+                 "s/set Dimension = 3/set Dimension = 2\\n  set Two-dimensional model = axisymmetric/; s/set Shape = sphere/set Shape = disk/g; s/set Center = -1.0002e-3, 0, 0/set Center = -1.0002e-3, 0/; s/set Center = 1.0002e-3, 0, 0/set Center = 1.0002e-3, 0/; s/set Velocity = 0.5, 0, 0/set Velocity = 0.5, 0/; s/set Velocity = -0.5, 0, 0/set Velocity = -0.5, 0/; s/set Local refinement direction = 1, 0, 0/set Local refinement direction = 1, 0/; s/set Local refinement direction = -1, 0, 0/set Local refinement direction = -1, 0/")
+set_tests_properties(particle_hertz_spheres_axisymmetric PROPERTIES PROCESSORS 2)
 add_test(NAME particle_hertz_spheres
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/hertz-elastic-spheres.prm 2 ${TEST_DIR}/check_hertz_spheres.py)
@@ -183,7 +189,8 @@ add_test(NAME particle_hertz_spheres_fine
                  "s/Local refinement levels = 5/Local refinement levels = 6/; s/Local refinement radius = 0.1/Local refinement radius = 0.07/")
 set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
                      PROPERTIES PROCESSORS 2)
-set_tests_properties(particle_hertz_spheres_fine PROPERTIES LABELS long)
+set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
+                     PROPERTIES LABELS long)
 # Axisymmetric, per column as in 2D: elastic 1 vs 2 ranks measured 2.3e-5,
 # 2.3e-5, 8.4e-7, 3.7e-3; elastic-plastic 1.0e-3, 1.0e-3, 8.4e-4, 3.7e-3.
 set(rebound_tolerance_elastic 1e-4,1e-4,1e-5,8e-3)
@@ -214,10 +221,20 @@ endforeach()
 # vibration left in the sphere), so a purely elastic run fails. At 100 and
 # 1000 V_y: the two meshes within 1 % and the N = 32 result within 1 % of
 # the converged N = 64 reference.
+# The default set runs 2 V_y (about 55 s); the three speeds with the label
+# long (since the normal contact damping's step bound, 165 s).
 add_test(NAME thornton_near_yield
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
                  --exe ${RICOCHET_EXE} --out thornton-near-yield --np 2
                  --ratios 1.25,2,10 --resolutions 8,16
+                 --check-converged 0.01 --check-thornton-below 1.5 0.05
+                 --check-plastic 0.15
+                 --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
+set_tests_properties(thornton_near_yield PROPERTIES LABELS long)
+add_test(NAME thornton_near_yield_2vy
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
+                 --exe ${RICOCHET_EXE} --out thornton-near-yield-2vy --np 2
+                 --ratios 2 --resolutions 8,16
                  --check-converged 0.01 --check-thornton-below 1.5 0.05
                  --check-plastic 0.15
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
@@ -226,8 +243,8 @@ add_test(NAME thornton_high_speed
                  --exe ${RICOCHET_EXE} --out thornton-high-speed --np 2
                  --ratios 100,1000 --resolutions 16,32 --check-converged 0.01
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
-set_tests_properties(thornton_near_yield thornton_high_speed
-                     PROPERTIES PROCESSORS 2)
+set_tests_properties(thornton_near_yield thornton_near_yield_2vy
+                     thornton_high_speed PROPERTIES PROCESSORS 2)
 add_test(NAME rebound_regression_j2_3d
          COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm
@@ -358,6 +375,12 @@ ricochet_gas_error_test(gas_gamma "s/set Ratio of specific heats = 1.4/set Ratio
                         "Gas.*Ratio of specific heats.*0.9.*> 1")
 ricochet_gas_error_test(gas_flux "s/set Flux = hllc/set Flux = roe/"
                         "Gas.*roe.*Flux")
+ricochet_gas_error_test(gas_mesh_motion_amplitude
+                        "s/subsection Gas/subsection Gas\\n  subsection Mesh motion\\n    set Type = random\\n    set Random amplitude = 0.5\\n  end/"
+                        "Gas/Mesh motion.*Random amplitude.*0.5.*in .0, 0.25.")
+ricochet_gas_error_test(gas_mesh_motion_displacement
+                        "s/subsection Gas/subsection Gas\\n  subsection Mesh motion\\n    set Type = function\\n    set Displacement = x*; 0\\n  end/"
+                        "Gas/Mesh motion.*Displacement.*x\\*; 0.*2 expressions in x, y, t")
 
 # The other fluxes and first order on Sod (measured L1 at 400 cells: HLLE
 # 1.44e-3, Rusanov 1.84e-3, first-order HLLC 8.4e-3, orders 0.87/0.90/0.66).
@@ -581,3 +604,59 @@ add_test(NAME particle_oblique_j2_force_direction
                  ${PRM_DIR}/oblique-j2-pair.prm 2 ${TEST_DIR}/check_force_direction.py)
 set_tests_properties(reference_study_clean_forces j2_peak_force_mesh_convergence
                      particle_oblique_j2_force_direction PROPERTIES PROCESSORS 2)
+
+# Moving gas mesh (ALE, issue 14). Free-stream preservation: a uniform
+# flow stays uniform to 1e-12 while the interior vertices move randomly
+# (0.2 of the cell size), in 2D (1 rank) and 3D (2 ranks); cell volumes
+# advanced by the faces' swept volumes equal the exact volumes of the
+# moved vertices (tests/check_freestream.py; measured 3e-14 and 7e-14 /
+# 7e-13; without the ALE flux term the density drifts by 5 % in 10 steps
+# and the run loses positivity).
+add_test(NAME gas_moving_mesh_freestream
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_freestream_moving.prm 1 ${TEST_DIR}/check_freestream.py
+                 "" 1.2 100,50 1e5)
+add_test(NAME gas_moving_mesh_freestream_3d
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_freestream_moving.prm 2 ${TEST_DIR}/check_freestream.py
+                 "s/set Dimension = 2/set Dimension = 3/; s/set Lower corner = 0, 0/set Lower corner = 0, 0, 0/; s/set Upper corner = 1, 1/set Upper corner = 1, 1, 1/; s/set Subdivisions = 16, 16/set Subdivisions = 8, 8, 8/; s/set Initial velocity = 100; 50/set Initial velocity = 100; 50; -30/; s/set Velocity = 100, 50/set Velocity = 100, 50, -30/g"
+                 1.2 100,50,-30 1e5)
+set_tests_properties(gas_moving_mesh_freestream_3d PROPERTIES PROCESSORS 2)
+# A blast in a closed box on a randomly moving mesh: mass and energy kept
+# to round-off (measured 4e-14, 2e-14; the moving mesh breaks the mirror
+# symmetry, so the momentum the walls give is not zero: 6e-5 of M c), and
+# 1, 2, 3 ranks bit-identical.
+add_test(NAME gas_moving_mesh_closed_box
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 "Gas/Mesh motion/Type=random" "Gas/Mesh motion/Random frequency=3000"
+                 --momentum-tolerance=1e-3)
+add_test(NAME gas_mpi_ranks_moving_mesh
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
+                 "Gas/Mesh motion/Type=random" "Gas/Mesh motion/Random frequency=3000"
+                 --ranks=2,3)
+set_tests_properties(gas_moving_mesh_closed_box gas_mpi_ranks_moving_mesh
+                     PROPERTIES PROCESSORS 2)
+# A piston (moving end wall, stretching mesh) pushed into gas at rest and
+# withdrawn from it at 0.5 (Mach 0.42): shock / rarefaction against the
+# exact solution (tests/check_riemann.py piston-push, piston-pull; measured
+# L1(rho) 8.0e-4 / 6.8e-4 at 400 cells, order 0.98 / 1.01; the star
+# velocity equals the piston's).
+add_test(NAME gas_piston_push
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm piston-push 100,200,400
+                 --max-error 8.8e-4 --min-order 0.9)
+add_test(NAME gas_piston_pull
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm piston-pull 100,200,400
+                 --max-error 7.5e-4 --min-order 0.9)
+# Every study in parameter_files/ is valid input (ricochet --check parses it
+# and checks every value, as a run would before any work).
+file(GLOB RICOCHET_STUDIES ${PRM_DIR}/*.prm)
+foreach(study ${RICOCHET_STUDIES})
+  get_filename_component(name ${study} NAME_WE)
+  add_test(NAME parameter_file_valid_${name} COMMAND ${RICOCHET_EXE} --check ${study})
+  set_tests_properties(parameter_file_valid_${name} PROPERTIES
+                       PASS_REGULAR_EXPRESSION "is valid")
+endforeach()
