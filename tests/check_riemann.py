@@ -10,7 +10,9 @@ L1 error, the observed order between successive meshes, the smallest
 density and pressure and the positivity fallbacks. CASE: sod or 123 (the
 states of PRM), or toro1 ... toro5 (Toro's Table 4.1: the initial states,
 the interface position and the end time are written into a copy of PRM;
-PRM's left and right boundaries must be transmissive).
+PRM's left and right boundaries must be transmissive), or piston-push /
+piston-pull (the right wall moves at -0.5 / +0.5 into / away from gas at
+rest on a moving mesh; issue 14).
 
 Fails when the L1 error of the finest mesh exceeds E, when the observed
 order between the two finest meshes is below P, or when a density or
@@ -42,7 +44,16 @@ CASES = {  # (rho, u, p) left, right; gamma; x0; t
     # still inside [0, 1] at t = 0.035 (from 0.8 the contact and the right
     # shock have left through the boundary by then).
     "toro5": ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 1.4, 0.4, 0.035),
+    # A piston (the right end wall, x = 1 + V t) pushed into gas at rest
+    # (V < 0: a shock runs ahead of it) or withdrawn (V > 0: a
+    # rarefaction). In the frame of the wall the gas meets its mirror image,
+    # so for x < 1 + V t the solution is the Riemann problem (rho, 0, p) |
+    # (rho, 2 V, p) at x0 = 1. The channel stretches with the wall (moving
+    # mesh, Gas/Mesh motion/Displacement = x V t).
+    "piston-push": ((1.0, 0.0, 1.0), (1.0, -1.0, 1.0), 1.4, 1.0, 0.3),
+    "piston-pull": ((1.0, 0.0, 1.0), (1.0, 1.0, 1.0), 1.4, 1.0, 0.3),
 }
+PISTON_SPEED = {"piston-push": -0.5, "piston-pull": 0.5}
 
 
 def exact_solver(left, right, gamma):
@@ -136,6 +147,15 @@ def main():
                         "Lower corner": "0, 0, 0",
                         "Upper corner": f"1, {2.0 / n}, {2.0 / n}",
                         "Initial velocity": "0; 0; 0"}
+            if args.case.startswith("piston"):
+                speed = PISTON_SPEED[args.case]
+                tube.update({"Initial density": "1", "Initial pressure": "1",
+                             "Initial velocity": "0; 0" if args.dimension == 2 else "0; 0; 0",
+                             "End time": str(t),
+                             "Gas/Boundary right/Type": "slip wall",
+                             "Gas/Mesh motion/Type": "function",
+                             "Gas/Mesh motion/Displacement":
+                                 f"x * ({speed}) * t; 0" + ("; 0" if args.dimension == 3 else "")})
             if args.case.startswith("toro"):
                 state = [f"x < {x0} ? {a} : {b}" for a, b in zip(left, right)]
                 tube.update({"Initial density": state[0], "Initial pressure": state[2],
@@ -154,10 +174,12 @@ def main():
             s = json.load(open(os.path.join(directory, "summary.json")))
             if len(rows) % n:
                 sys.exit(f"FAIL: {len(rows)} cells for {n} along the tube")
-            dx = 1.0 / n / (len(rows) // n)  # the weight of a cell
+            # The weight of a cell: its length along the tube (its volume
+            # over the cross-section; cells stretch on a moving mesh).
+            section = 1.0 / n if args.dimension == 2 else (2.0 / n) ** 2
             error = sum(abs(float(r["rho"]) - sample(left, right, gamma, p_star, u_star,
-                                                   (float(r["x"]) - x0) / t)) * dx
-                        for r in rows)
+                                                   (float(r["x"]) - x0) / t))
+                        * float(r["volume"]) / section for r in rows)
             rho_min = min(float(r["rho"]) for r in rows)
             p_min = min(float(r["p"]) for r in rows)
             errors.append((n, error))

@@ -1,6 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/fluid/compressible_fv.h>
+#include <ricochet/fluid/fv_geometry.h>
 #include <ricochet/fluid/gas_mesh.h>
 
 #include <deal.II/base/function_parser.h>
@@ -83,6 +84,7 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
       "strong shocks (an asymmetric bow shock too far from a blunt body; 2 "
       "removes it at the Mach 3 cylinder) and keeps HLLC's sharp contacts "
       "and shear layers elsewhere. Below 1: HLLC everywhere.");
+  GasMeshMotion<dim>::declare_parameters (prm);
   prm.declare_entry ("Order",
                      "2",
                      Patterns::Integer (1, 2),
@@ -278,7 +280,8 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                         : l == "none"          ? fv::Limiter::none
                                                : fv::Limiter::barth_jespersen;
   runge_kutta         = prm.get_integer ("Runge-Kutta stages");
-  cfl                 = prm.get_double ("CFL number");
+  motion.parse_parameters (prm);
+  cfl = prm.get_double ("CFL number");
   parameters::require (cfl > 0 && cfl <= 1,
                        where,
                        "CFL number",
@@ -590,6 +593,7 @@ CompressibleFV<dim>::setup ()
                                                parameters.upper,
                                                true);
   build_geometry ();
+  setup_motion ();
 
   // Initial state from the expressions.
   constexpr unsigned int        nc        = dim + 2;
@@ -674,14 +678,36 @@ CompressibleFV<dim>::build_geometry ()
     if (cell->is_locally_owned () || cell->is_ghost ())
       local_cells[local (cell)] = cell;
 
+  // Topology of the geometry: the local vertices of the owned and ghost
+  // cells, each cell's and each face's vertices; the metrics follow from
+  // the positions (fv_geometry.h), so that a moving mesh can recompute them.
+  constexpr unsigned int    nfv = GeometryInfo<dim>::vertices_per_face;
+  std::vector<unsigned int> local_vertex (triangulation.n_vertices (),
+                                          numbers::invalid_unsigned_int);
+  mesh.vertex_position.clear ();
+  mesh.cell_vertex.clear ();
+  for (unsigned int i = 0; i < mesh.n_local; ++i)
+    for (const auto v : local_cells[i]->vertex_indices ())
+    {
+      const unsigned int global = local_cells[i]->vertex_index (v);
+      if (local_vertex[global] == numbers::invalid_unsigned_int)
+      {
+        local_vertex[global] = mesh.vertex_position.size () / dim;
+        for (unsigned int d = 0; d < dim; ++d)
+          mesh.vertex_position.push_back (local_cells[i]->vertex (v)[d]);
+      }
+      mesh.cell_vertex.push_back (local_vertex[global]);
+    }
+  auto face_vertices = [&] (const auto &face, std::vector<unsigned int> &out)
+  {
+    for (unsigned int k = 0; k < nfv; ++k)
+      out.push_back (local_vertex[face->vertex_index (k)]);
+  };
   mesh.volume.assign (mesh.n_owned, 0.);
   mesh.centroid.assign (std::size_t (mesh.n_local) * dim, 0.);
   for (unsigned int i = 0; i < mesh.n_local; ++i)
   {
-    const auto c = local_cells[i];
-    if (i < mesh.n_owned)
-      mesh.volume[i] = c->measure ();
-    const Point<dim> x = c->center ();
+    const Point<dim> x = local_cells[i]->center ();
     for (unsigned int d = 0; d < dim; ++d)
       mesh.centroid[i * dim + d] = x[d];
   }
@@ -690,13 +716,14 @@ CompressibleFV<dim>::build_geometry ()
   // oriented from the smaller CellId, so that every rank computes
   // bit-identical fluxes.
   mesh.neighbour_start.assign (1, 0);
+  mesh.boundary_start.assign (1, 0);
   int                                    unnamed_id = -1;
   std::vector<std::vector<unsigned int>> neighbours (mesh.n_owned);
-  std::vector<Tensor<2, dim>>            normal_matrix (mesh.n_owned);
   auto face_geometry = [] (const auto &face, Tensor<1, dim> &area_normal)
   {
     // Area-weighted normal of a straight edge (2D) or of the bilinear quad
-    // through its diagonals (3D); orientation fixed by the caller.
+    // through its diagonals (3D), in the face's vertex order (as
+    // fv_geometry.cc); orientation fixed by the caller.
     if constexpr (dim == 2)
     {
       const Tensor<1, dim> t = face->vertex (1) - face->vertex (0);
@@ -719,19 +746,20 @@ CompressibleFV<dim>::build_geometry ()
       Tensor<1, dim> an;
       face_geometry (face, an);
       const Point<dim> xf = face->center ();
-      if ((xf - cell->center ()) * an < 0)
-        an = -an;
-      const double         area = an.norm ();
-      const Tensor<1, dim> n    = an / area;
+      // +1 when the raw normal points out of this cell.
+      const double outward = (xf - cell->center ()) * an < 0 ? -1. : 1.;
       if (face->at_boundary ())
       {
         mesh.boundary_cell.push_back (i);
+        face_vertices (face, mesh.boundary_face_vertex);
+        mesh.boundary_face_sign.push_back (outward);
+        mesh.boundary_of_cell.push_back (mesh.boundary_cell.size () - 1);
         for (unsigned int d = 0; d < dim; ++d)
         {
-          mesh.boundary_normal.push_back (n[d]);
-          mesh.boundary_face_centroid.push_back (xf[d]);
+          mesh.boundary_normal.push_back (0);
+          mesh.boundary_face_centroid.push_back (0);
         }
-        mesh.boundary_area.push_back (area);
+        mesh.boundary_area.push_back (0);
         // deal.II ids: 0-3 x/y sides, 4 the hole of a plate (else
         // front), 5, 6 the z sides of a plate.
         const unsigned int id = face->boundary_id ();
@@ -757,9 +785,6 @@ CompressibleFV<dim>::build_geometry ()
         boundary_hole.push_back (nearest);
         mesh.boundary_condition.push_back (slot);
         boundary_slot.push_back (slot);
-        // The face centroid as a neighbour with the cell's own value.
-        normal_matrix[i] +=
-            outer_product (xf - cell->center (), xf - cell->center ());
         continue;
       }
       AssertThrow (!cell->neighbor (f)->has_children (),
@@ -767,8 +792,6 @@ CompressibleFV<dim>::build_geometry ()
       const auto         other = cell->neighbor (f);
       const unsigned int j     = local (other);
       neighbours[i].push_back (j);
-      normal_matrix[i] += outer_product (other->center () - cell->center (),
-                                         other->center () - cell->center ());
       // Oriented by CellId (coarse cell, then child indices): the same on
       // every partition, unlike the global active cell index, which
       // numbers each rank's cells in turn.
@@ -781,15 +804,17 @@ CompressibleFV<dim>::build_geometry ()
       mesh.right.push_back (i_left ? j : i);
       mesh.left_owned.push_back (i_left ? 1 : (j < mesh.n_owned));
       mesh.right_owned.push_back (i_left ? (j < mesh.n_owned) : 1);
-      // Geometry from the left cell's side on every rank.
-      const Tensor<1, dim> oriented = i_left ? n : -n;
+      // The normal points from the left cell to the right one.
+      face_vertices (face, mesh.face_vertex);
+      mesh.face_sign.push_back (i_left ? outward : -outward);
       for (unsigned int d = 0; d < dim; ++d)
       {
-        mesh.normal.push_back (oriented[d]);
-        mesh.face_centroid.push_back (xf[d]);
+        mesh.normal.push_back (0);
+        mesh.face_centroid.push_back (0);
       }
-      mesh.area.push_back (area);
+      mesh.area.push_back (0);
     }
+    mesh.boundary_start.push_back (mesh.boundary_cell.size ());
   }
   sort_faces_globally ();
   unnamed_id = Utilities::MPI::max (unnamed_id, comm);
@@ -804,18 +829,13 @@ CompressibleFV<dim>::build_geometry ()
     for (const auto j : neighbours[i])
       mesh.neighbour.push_back (j);
     mesh.neighbour_start.push_back (mesh.neighbour.size ());
-    const Tensor<2, dim> inverse = invert (normal_matrix[i]);
-    for (unsigned int d = 0; d < dim; ++d)
-      for (unsigned int e = 0; e < dim; ++e)
-        mesh.lsq_inverse.push_back (inverse[d][e]);
   }
+  mesh.lsq_inverse.assign (std::size_t (mesh.n_owned) * dim * dim, 0.);
+  mesh.venkatakrishnan_threshold.assign (mesh.n_owned, 0.);
+  fv::compute_metrics (mesh, true, settings.venkat_k);
   mesh.conditions = parameters.boundaries;
   mesh.boundary_traction.assign (mesh.boundary_cell.size () * dim, 0.);
   mesh.rate.assign (mesh.n_owned, 0.);
-  mesh.venkatakrishnan_threshold.resize (mesh.n_owned);
-  for (unsigned int i = 0; i < mesh.n_owned; ++i)
-    mesh.venkatakrishnan_threshold[i] =
-        std::pow (settings.venkat_k, 3) * std::pow (mesh.volume[i], 3.0 / dim);
 }
 
 template <int dim>
@@ -859,6 +879,8 @@ CompressibleFV<dim>::sort_faces_globally ()
   permute (mesh.area, 1);
   permute (mesh.normal, dim);
   permute (mesh.face_centroid, dim);
+  permute (mesh.face_vertex, GeometryInfo<dim>::vertices_per_face);
+  permute (mesh.face_sign, 1);
 }
 
 template <int dim>
@@ -932,6 +954,8 @@ template <int dim>
 double
 CompressibleFV<dim>::advance (const double max_dt)
 {
+  if (mesh.moving)
+    return advance_moving (max_dt);
   // SSP Runge–Kutta in Shu–Osher form (Shu & Osher 1988): U^(k) = a_k U^n +
   // (1 - a_k)(U^(k-1) + dt L(U^(k-1))). The first stage's residual also
   // gives the CFL step, so no residual is evaluated twice.
@@ -965,6 +989,179 @@ CompressibleFV<dim>::advance (const double max_dt)
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
   return dt;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::setup_motion ()
+{
+  mesh.moving = parameters.motion.moving ();
+  if (!mesh.moving)
+    return;
+  // Vertices on the domain boundary (from owned and ghost cells, so that
+  // every rank flags a shared vertex alike), and the smallest cell size.
+  const unsigned int         nv = GeometryInfo<dim>::vertices_per_cell;
+  std::vector<unsigned char> on_boundary (mesh.vertex_position.size () / dim,
+                                          0);
+  double                     h = std::numeric_limits<double>::max ();
+  for (unsigned int i = 0; i < mesh.n_local; ++i)
+  {
+    const auto cell = local_cells[i];
+    if (i < mesh.n_owned)
+      h = std::min (h, cell->minimum_vertex_distance ());
+    for (const auto f : cell->face_indices ())
+      if (cell->face (f)->at_boundary ())
+        for (unsigned int k = 0; k < GeometryInfo<dim>::vertices_per_face; ++k)
+          on_boundary[mesh.cell_vertex
+                          [i * nv + GeometryInfo<dim>::face_to_cell_vertices (
+                                        f, k)]] = 1;
+  }
+  h = Utilities::MPI::min (h, comm);
+  parameters.motion.initialize (mesh.vertex_position,
+                                on_boundary,
+                                std::vector<double> (on_boundary.size (), h));
+  const unsigned int nf = mesh.left.size (), nb = mesh.boundary_cell.size ();
+  mesh.face_speed.assign (nf, 0.);
+  mesh.face_swept.assign (nf, 0.);
+  mesh.boundary_speed.assign (nb, 0.);
+  mesh.boundary_swept.assign (nb, 0.);
+  mesh.boundary_wall_velocity.assign (std::size_t (nb) * dim, 0.);
+  mesh.cell_swept.assign (mesh.n_owned, 0.);
+  old_position = mesh.vertex_position;
+  new_position = mesh.vertex_position;
+  volume0      = mesh.volume;
+  // The mesh at t = 0 (the motion may displace it already).
+  parameters.motion.positions (0., mesh.vertex_position);
+  fv::compute_metrics (mesh, true, settings.venkat_k);
+  rate_estimate = 0;
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::advance_moving (const double max_dt)
+{
+  static constexpr double rk2[] = {0., 0.5}, rk3[] = {0., 0.75, 1. / 3.};
+  // The stage times as fractions of the step.
+  static constexpr double tau2[] = {0., 1.}, tau3[] = {0., 1., 0.5};
+  const bool              three  = parameters.runge_kutta == 3;
+  const double           *a      = three ? rk3 : rk2;
+  const double           *tau    = three ? tau3 : tau2;
+  const unsigned int      stages = parameters.runge_kutta;
+  constexpr unsigned int  nc     = dim + 2;
+  constexpr unsigned int  nfv    = GeometryInfo<dim>::vertices_per_face;
+  const auto              start  = std::chrono::steady_clock::now ();
+  std::copy (U.begin (), U.end (), U0.begin ());
+  std::copy (mesh.volume.begin (), mesh.volume.end (), volume0.begin ());
+  std::copy (mesh.vertex_position.begin (),
+             mesh.vertex_position.end (),
+             old_position.begin ());
+  if (rate_estimate <= 0)
+  {
+    // First step: the rate of the mesh at rest.
+    std::fill (mesh.face_speed.begin (), mesh.face_speed.end (), 0.);
+    std::fill (mesh.boundary_speed.begin (), mesh.boundary_speed.end (), 0.);
+    rate_estimate = Utilities::MPI::max (evaluate_residual (), comm);
+  }
+  const double dt = std::min (max_dt, parameters.cfl / rate_estimate);
+  parameters.motion.positions (current_time + dt, new_position);
+  std::copy (new_position.begin (),
+             new_position.end (),
+             mesh.vertex_position.begin ());
+  fv::compute_swept_volumes (mesh, old_position.data ());
+  // No-slip walls move with their vertices.
+  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      double sum = 0;
+      for (unsigned int k = 0; k < nfv; ++k)
+      {
+        const unsigned int v = mesh.boundary_face_vertex[f * nfv + k];
+        sum += new_position[v * dim + d] - old_position[v * dim + d];
+      }
+      mesh.boundary_wall_velocity[f * dim + d] = sum / (nfv * dt);
+    }
+  double largest  = 0;
+  int    inverted = -1;
+  for (unsigned int stage = 0; stage < stages; ++stage)
+  {
+    for (std::size_t k = 0; k < new_position.size (); ++k)
+      mesh.vertex_position[k] =
+          (1 - tau[stage]) * old_position[k] + tau[stage] * new_position[k];
+    fv::compute_metrics (mesh, false, settings.venkat_k);
+    // Each face moves at the speed that sweeps its step volume.
+    for (unsigned int f = 0; f < mesh.left.size (); ++f)
+      mesh.face_speed[f] = mesh.face_swept[f] / (dt * mesh.area[f]);
+    for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+      mesh.boundary_speed[f] =
+          mesh.boundary_swept[f] / (dt * mesh.boundary_area[f]);
+    largest = std::max (largest, evaluate_residual ());
+    // Shu–Osher form for the extensive variables V U and the volume.
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    {
+      const double V = mesh.volume[i];
+      const double Vk =
+          a[stage] * volume0[i] + (1 - a[stage]) * (V + mesh.cell_swept[i]);
+      if (!(Vk > 0) && inverted < 0)
+        inverted = i;
+      for (unsigned int c = 0; c < nc; ++c)
+      {
+        const std::size_t k = std::size_t (i) * nc + c;
+        U[k]                = (a[stage] * volume0[i] * U0[k] +
+                (1 - a[stage]) * (V * U[k] + dt * residual[k])) /
+               Vk;
+      }
+      mesh.volume[i] = Vk;
+    }
+  }
+  std::copy (new_position.begin (),
+             new_position.end (),
+             mesh.vertex_position.begin ());
+  fv::compute_metrics (mesh, false, settings.venkat_k);
+  if (Utilities::MPI::max (inverted, comm) >= 0)
+  {
+    std::ostringstream where;
+    if (inverted >= 0)
+      where << "a cell at (" << mesh.centroid[inverted * dim] << ", "
+            << mesh.centroid[inverted * dim + 1]
+            << (dim == 3
+                    ? ", " + std::to_string (mesh.centroid[inverted * dim + 2])
+                    : std::string ())
+            << ")";
+    const auto  all = Utilities::MPI::all_gather (comm, where.str ());
+    std::string cell;
+    for (const auto &w : all)
+      if (!w.empty () && cell.empty ())
+        cell = w;
+    AssertThrow (
+        false,
+        ExcSolverFailure ("the moving gas mesh inverted " + cell +
+                          " at t = " + std::to_string (current_time + dt) +
+                          " s (its volume became non-positive): the "
+                          "mesh motion (subsection Gas/Mesh motion) "
+                          "moves vertices too far"));
+  }
+  rate_estimate = Utilities::MPI::max (largest, comm);
+  current_time += dt;
+  ++step_count;
+  stage_count += stages;
+  step_seconds +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
+  return dt;
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::volume_error () const
+{
+  double error = 0;
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    error = std::max (
+        error,
+        std::abs (mesh.volume[i] -
+                  fv::cell_volume (mesh, i, mesh.vertex_position.data ())) /
+            mesh.volume[i]);
+  return Utilities::MPI::max (error, comm);
 }
 
 template <int dim>
@@ -1118,6 +1315,17 @@ CompressibleFV<dim>::write_fields (const std::string &directory,
     fields[dim + 3][c] =
         std::sqrt (speed2) / std::sqrt (parameters.gamma * w.p / w.rho);
   }
+  // A moving mesh is written where it is now.
+  if (mesh.moving)
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+      for (const auto v : local_cells[i]->vertex_indices ())
+        for (unsigned int d = 0; d < dim; ++d)
+          local_cells[i]->vertex (v)[d] =
+              mesh.vertex_position
+                  [mesh.cell_vertex[i * GeometryInfo<dim>::vertices_per_cell +
+                                    v] *
+                       dim +
+                   d];
   DataOut<dim> data_out;
   data_out.attach_triangulation (triangulation);
   const char *names[] = {"density", "velocity_x", "velocity_y", "velocity_z"};

@@ -288,6 +288,32 @@ unit_vector (const double *a, const double *b, double *e)
   return distance;
 }
 
+/// Moving faces (ALE): the Riemann problem is solved in the frame of the
+/// face, which moves at normal speed s (Euler is Galilean invariant):
+/// velocities u - s n in, and the lab-frame flux through the moving face
+/// out, from the face-frame flux (m', P', e'): momentum P' + s n m', energy
+/// e' + s n . P' + s^2 m' / 2. A uniform state then gives exactly
+/// F . n - s U, the flux that the geometric conservation law balances.
+template <int dim>
+inline void
+to_face_frame (double *u, const double *n, const double s)
+{
+  for (int d = 0; d < dim; ++d)
+    u[d] -= s * n[d];
+}
+
+template <int dim>
+inline void
+from_face_frame (double *F, const double *n, const double s)
+{
+  double nP = 0;
+  for (int d = 0; d < dim; ++d)
+    nP += n[d] * F[1 + d];
+  F[dim + 1] += s * nP + 0.5 * s * s * F[0];
+  for (int d = 0; d < dim; ++d)
+    F[1 + d] += s * n[d] * F[0];
+}
+
 /// Faces evaluated together by the inviscid face loop: the Riemann solver
 /// runs as one vectorised loop over them (structure of arrays).
 constexpr unsigned int face_batch = 8;
@@ -430,14 +456,15 @@ residual_impl (Mesh           &mesh,
         const auto         L         = state_at (l, xf, fell_back);
         const auto         R         = state_at (r, xf, fell_back);
         fallbacks += fell_back && b < nb;
+        const double s = mesh.moving ? mesh.face_speed[f] : 0.;
         batch.rho_l[b] = L.rho;
         batch.p_l[b]   = L.p;
         batch.rho_r[b] = R.rho;
         batch.p_r[b]   = R.p;
         for (int d = 0; d < dim; ++d)
         {
-          batch.u_l[d][b]    = L.u[d];
-          batch.u_r[d][b]    = R.u[d];
+          batch.u_l[d][b]    = L.u[d] - s * mesh.normal[f * dim + d];
+          batch.u_r[d][b]    = R.u[d] - s * mesh.normal[f * dim + d];
           batch.normal[d][b] = mesh.normal[f * dim + d];
         }
         weight[b] = switching ? std::max (shock_flags[l], shock_flags[r]) : 0.;
@@ -466,6 +493,15 @@ residual_impl (Mesh           &mesh,
         const unsigned int f = f0 + b;
         const unsigned int l = mesh.left[f], r = mesh.right[f];
         const double       A = mesh.area[f];
+        if (mesh.moving)
+        {
+          double F[nc];
+          for (int c = 0; c < nc; ++c)
+            F[c] = batch.flux[c][b];
+          from_face_frame<dim> (F, &mesh.normal[f * dim], mesh.face_speed[f]);
+          for (int c = 0; c < nc; ++c)
+            batch.flux[c][b] = F[c];
+        }
         if (mesh.left_owned[f])
         {
           for (int c = 0; c < nc; ++c)
@@ -488,12 +524,20 @@ residual_impl (Mesh           &mesh,
       const double      *xf        = &mesh.face_centroid[f * dim];
       const double      *n         = &mesh.normal[f * dim];
       bool               fell_back = false;
-      const auto         L         = state_at (l, xf, fell_back);
-      const auto         R         = state_at (r, xf, fell_back);
+      auto               L         = state_at (l, xf, fell_back);
+      auto               R         = state_at (r, xf, fell_back);
       fallbacks += fell_back;
-      double       F[nc];
-      double       speed = face_flux (l, r, L, R, n, F);
-      const double A     = mesh.area[f];
+      const double s = mesh.moving ? mesh.face_speed[f] : 0.;
+      if (mesh.moving)
+      {
+        to_face_frame<dim> (L.u, n, s);
+        to_face_frame<dim> (R.u, n, s);
+      }
+      double F[nc];
+      double speed = face_flux (l, r, L, R, n, F);
+      if (mesh.moving)
+        from_face_frame<dim> (F, n, s);
+      const double A = mesh.area[f];
       if constexpr (Viscous)
       {
         const double *wl = W + l * nc, *wr = W + r * nc;
@@ -547,8 +591,14 @@ residual_impl (Mesh           &mesh,
     const double            *xf = &mesh.boundary_face_centroid[f * dim];
     const BoundaryCondition &bc = mesh.conditions[mesh.boundary_condition[f]];
     bool                     fell_back = false;
-    const auto               L         = state_at (i, xf, fell_back);
+    auto                     L         = state_at (i, xf, fell_back);
     fallbacks += fell_back;
+    // A moving boundary face: the boundary condition in its frame.
+    const double  s = mesh.moving ? mesh.boundary_speed[f] : 0.;
+    const double *u_wall =
+        mesh.moving ? &mesh.boundary_wall_velocity[f * dim] : bc.u;
+    if (mesh.moving)
+      to_face_frame<dim> (L.u, n, s);
     double un = 0;
     for (int d = 0; d < dim; ++d)
       un += L.u[d] * n[d];
@@ -566,12 +616,12 @@ residual_impl (Mesh           &mesh,
     case Boundary::no_slip_wall:
       // Mirror about the wall velocity: zero mass flux through the wall.
       for (int d = 0; d < dim; ++d)
-        R.u[d] = 2 * bc.u[d] - L.u[d];
+        R.u[d] = 2 * (u_wall[d] - s * n[d]) - L.u[d];
       break;
     case Boundary::supersonic_inflow:
       R.rho = bc.rho;
       for (int d = 0; d < dim; ++d)
-        R.u[d] = bc.u[d];
+        R.u[d] = bc.u[d] - s * n[d];
       R.p = bc.p;
       break;
     case Boundary::subsonic_inflow:
@@ -587,7 +637,7 @@ residual_impl (Mesh           &mesh,
       R.rho          = p / (R_gas * T);
       const double speed_of_flow = std::sqrt (m2 * gam * R_gas * T);
       for (int d = 0; d < dim; ++d)
-        R.u[d] = speed_of_flow * bc.direction[d];
+        R.u[d] = speed_of_flow * bc.direction[d] - s * n[d];
       break;
     }
     case Boundary::subsonic_outflow:
@@ -601,6 +651,8 @@ residual_impl (Mesh           &mesh,
     }
     double F[nc];
     double speed = euler::numerical_flux<dim> (settings.flux, L, R, n, gam, F);
+    if (mesh.moving)
+      from_face_frame<dim> (F, n, s);
     if constexpr (Viscous)
     {
       // Walls and inflows: the face gradient from the cell's with the jump
@@ -625,8 +677,9 @@ residual_impl (Mesh           &mesh,
       {
         for (int d = 0; d < dim; ++d)
         {
-          correct_along<dim> (G[d], e, bc.u[d] - wi[1 + d], distance);
-          u[d] = bc.u[d];
+          const double ub = wall ? u_wall[d] : bc.u[d];
+          correct_along<dim> (G[d], e, ub - wi[1 + d], distance);
+          u[d] = ub;
         }
         if (inflow || bc.isothermal)
         {

@@ -81,7 +81,10 @@ GasScene<dim>::run ()
       simulation.output_directory + "/timeseries.csv", columns, root);
   const auto initial         = gas->conserved_totals ();
   double     max_mass_change = 0, max_energy_change = 0;
-  auto       write_row = [&] (const double dt)
+  // Moving mesh: cell volumes (advanced by the swept volumes) against the
+  // exact volumes of the moved vertices, largest relative difference.
+  double max_volume_error = 0;
+  auto   write_row        = [&] (const double dt)
   {
     const auto          totals = gas->conserved_totals ();
     std::vector<double> row{double (gas->n_steps ()), gas->time (), dt};
@@ -95,6 +98,7 @@ GasScene<dim>::run ()
       for (const double v : gas->hole_load (h))
         row.push_back (v);
     series.write_row (row);
+    max_volume_error  = std::max (max_volume_error, gas->volume_error ());
     max_mass_change   = std::max (max_mass_change,
                                 std::abs (totals[0] - initial[0]) / initial[0]);
     max_energy_change = std::max (
@@ -163,6 +167,7 @@ GasScene<dim>::run ()
   summary.add ("final_energy", totals[dim + 1]);
   summary.add ("max_relative_mass_change", max_mass_change);
   summary.add ("max_relative_energy_change", max_energy_change);
+  summary.add ("max_mesh_volume_error", max_volume_error);
   summary.add ("fallback_faces", double (gas->n_fallbacks ()));
   for (const auto slot : gas_parameters.force_slots)
   {

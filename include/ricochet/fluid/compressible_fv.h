@@ -8,6 +8,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 
 #include <ricochet/fluid/fv_kernel.h>
+#include <ricochet/fluid/mesh_motion.h>
 
 #include <array>
 #include <map>
@@ -70,6 +71,8 @@ public:
     /// the moment's reference point (the hole's centre for the hole).
     std::vector<unsigned int> force_slots;
     dealii::Point<dim>        moment_point;
+    /// Prescribed motion of the mesh (subsection Gas/Mesh motion).
+    GasMeshMotion<dim> motion;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -86,9 +89,25 @@ public:
   /// One Runge–Kutta step of the CFL-limited size, at most max_dt;
   /// returns the step taken (collective). Throws ExcSolverFailure naming
   /// the cell and time when a density or pressure becomes non-positive or
-  /// NaN.
+  /// NaN, or (moving mesh) a cell volume non-positive.
+  ///
+  /// Moving mesh (ALE): the vertices move on straight lines from their
+  /// positions at t to those of the mesh motion at t + dt; stage k sees
+  /// the geometry at its time (SSP-RK3: t, t + dt, t + dt/2), the faces
+  /// move at the speed of their swept volume over the step, and each
+  /// cell's volume advances with the same Runge–Kutta weights by the sum
+  /// of its faces' swept volumes (discrete geometric conservation law:
+  /// a uniform flow stays uniform to round-off). The step size comes from
+  /// the largest stage rate of the previous step (the faces' speeds
+  /// depend on dt).
   double
   advance (double max_dt);
+
+  /// Sum over the owned cells of |volume - exact volume of the current
+  /// vertex positions| / volume: the geometric conservation error (all
+  /// ranks, largest).
+  double
+  volume_error () const;
 
   double
   time () const
@@ -168,6 +187,12 @@ private:
   evaluate_residual ();
   [[noreturn]] void
   report_failure (int local_cell) const;
+  /// advance() on a moving mesh.
+  double
+  advance_moving (double max_dt);
+  /// Vertex bookkeeping for the mesh motion (after build_geometry).
+  void
+  setup_motion ();
   bool
   uses_shock_switch () const
   {
@@ -203,6 +228,10 @@ private:
   unsigned long fallback_count = 0;
   unsigned long stage_count    = 0;
   double        step_seconds   = 0;
+  /// Moving mesh: vertex positions at the start and the end of the step,
+  /// volumes at the start, the largest stage rate of the last step.
+  std::vector<double> old_position, new_position, volume0;
+  double              rate_estimate = 0;
   /// The HDF5 outputs so far (the XDMF time collection).
   std::vector<dealii::XDMFEntry> xdmf_entries;
 };

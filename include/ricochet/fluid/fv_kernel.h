@@ -91,6 +91,29 @@ struct Mesh
   std::vector<double> venkatakrishnan_threshold;
   /// Work array of the residual loop ([owned cell]), allocated once.
   std::vector<double> rate;
+
+  /// Topology of the geometry (fixed; fv_geometry.h recomputes the metrics
+  /// above from vertex positions): the vertices of the owned and ghost
+  /// cells, current positions [vertex][dim]; per local cell its 2^dim
+  /// vertices in deal.II order; per interior and per boundary face its
+  /// 2^(dim-1) vertices and the sign that turns the raw area normal of
+  /// that vertex order into the stored orientation; per owned cell its
+  /// boundary faces (CSR, for the least-squares matrix).
+  std::vector<double>       vertex_position;
+  std::vector<unsigned int> cell_vertex, face_vertex, boundary_face_vertex;
+  std::vector<double>       face_sign, boundary_face_sign;
+  std::vector<unsigned int> boundary_start, boundary_of_cell;
+
+  /// Moving mesh (ALE): the residual takes the flux through faces moving
+  /// at normal speed face_speed / boundary_speed [m/s] (along the stored
+  /// normals); no-slip walls stick to boundary_wall_velocity [face][dim].
+  /// Volumes swept by each face over the step along its normal
+  /// (face_swept, boundary_swept) and their sum per owned cell over its
+  /// outward normals (cell_swept): the discrete geometric conservation
+  /// law, dV = cell_swept.
+  bool                moving = false;
+  std::vector<double> face_speed, boundary_speed, boundary_wall_velocity;
+  std::vector<double> face_swept, boundary_swept, cell_swept;
 };
 
 struct Settings

@@ -1,0 +1,46 @@
+#ifndef ricochet_fluid_fv_geometry_h
+#define ricochet_fluid_fv_geometry_h
+
+#include <ricochet/fluid/fv_kernel.h>
+
+namespace ricochet
+{
+namespace fv
+{
+/**
+ * The metrics of the flat gas mesh from its vertex positions
+ * (mesh.vertex_position, topology in mesh.cell_vertex, face_vertex, ...):
+ * cell centroids (vertex averages, as deal.II's center()), face unit
+ * normals, areas (exact vector area of the bilinear face: half the cross
+ * product of its diagonals) and centroids, the least-squares inverses and,
+ * when `volumes` is set, the cell volumes (exact for bilinear and trilinear
+ * cells: 2x2x2 Gauss on det J, whose degree per direction is 2) and the
+ * Venkatakrishnan thresholds. A moving mesh recomputes it every
+ * Runge–Kutta stage without `volumes` (its volumes follow the geometric
+ * conservation law instead); nothing is allocated once the arrays are
+ * sized.
+ */
+void
+compute_metrics (Mesh &mesh, bool volumes, double venkat_k);
+
+/**
+ * Volumes swept by the faces while every vertex moves on a straight line
+ * from `old_position` to mesh.vertex_position, along each face's stored
+ * normal: in 2D the signed area of the quadrilateral between the old and
+ * the new edge, in 3D the volume of the trilinear hexahedron between the
+ * old and the new face (exact). Fills mesh.face_swept, boundary_swept and
+ * cell_swept (per owned cell over its outward normals), so that a cell's
+ * volume at the new positions is its old volume plus cell_swept to
+ * round-off (the discrete geometric conservation law; Thomas & Lombard
+ * 1979).
+ */
+void
+compute_swept_volumes (Mesh &mesh, const double *old_position);
+
+/// Exact volume of local cell `c` at the positions `position`.
+double
+cell_volume (const Mesh &mesh, unsigned int c, const double *position);
+} // namespace fv
+} // namespace ricochet
+
+#endif

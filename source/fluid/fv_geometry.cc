@@ -1,0 +1,302 @@
+#include <ricochet/fluid/fv_geometry.h>
+
+#include <cmath>
+
+namespace ricochet
+{
+namespace fv
+{
+namespace
+{
+// 2-point Gauss points on [0, 1] (weights 1/2 each).
+constexpr double gauss[2] = {0.21132486540518711775, 0.78867513459481288225};
+
+// Raw area normal of face vertices v (in deal.II face order): 2D the edge
+// rotated clockwise, 3D half the cross product of the diagonals.
+template <int dim>
+inline void
+raw_area_normal (const double *x, const unsigned int *v, double *an)
+{
+  if constexpr (dim == 2)
+  {
+    an[0] = x[v[1] * 2 + 1] - x[v[0] * 2 + 1];
+    an[1] = -(x[v[1] * 2] - x[v[0] * 2]);
+  }
+  else
+  {
+    double a[3], b[3];
+    for (int d = 0; d < 3; ++d)
+    {
+      a[d] = x[v[3] * 3 + d] - x[v[0] * 3 + d];
+      b[d] = x[v[2] * 3 + d] - x[v[1] * 3 + d];
+    }
+    an[0] = 0.5 * (a[1] * b[2] - a[2] * b[1]);
+    an[1] = 0.5 * (a[2] * b[0] - a[0] * b[2]);
+    an[2] = 0.5 * (a[0] * b[1] - a[1] * b[0]);
+  }
+}
+
+template <int dim>
+inline double
+determinant (const double J[dim][dim])
+{
+  if constexpr (dim == 2)
+    return J[0][0] * J[1][1] - J[0][1] * J[1][0];
+  else
+    return J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+           J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+           J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+}
+
+// Volume of the trilinear hexahedron with vertices x[a] (a = i + 2j + 4k,
+// lexicographic): 2x2x2 Gauss, exact.
+inline double
+hexahedron_volume (const double (*x)[3])
+{
+  double volume = 0;
+  for (int q = 0; q < 8; ++q)
+  {
+    const double xi[3]   = {gauss[q & 1], gauss[(q >> 1) & 1], gauss[q >> 2]};
+    double       J[3][3] = {};
+    for (int a = 0; a < 8; ++a)
+    {
+      double L[3], dL[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        const bool one = (a >> k) & 1;
+        L[k]           = one ? xi[k] : 1 - xi[k];
+        dL[k]          = one ? 1. : -1.;
+      }
+      const double g[3] = {
+          dL[0] * L[1] * L[2], L[0] * dL[1] * L[2], L[0] * L[1] * dL[2]};
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k)
+          J[c][k] += x[a][c] * g[k];
+    }
+    volume += 0.125 * determinant<3> (J);
+  }
+  return volume;
+}
+
+template <int dim>
+double
+cell_volume_impl (const Mesh &mesh, const unsigned int c, const double *x)
+{
+  const unsigned int *v = &mesh.cell_vertex[c << dim];
+  if constexpr (dim == 2)
+  {
+    // Exact area of the quadrilateral v0 v1 v3 v2 (deal.II order).
+    const double a0 = x[v[3] * 2] - x[v[0] * 2],
+                 a1 = x[v[3] * 2 + 1] - x[v[0] * 2 + 1];
+    const double b0 = x[v[2] * 2] - x[v[1] * 2],
+                 b1 = x[v[2] * 2 + 1] - x[v[1] * 2 + 1];
+    return 0.5 * (a0 * b1 - a1 * b0);
+  }
+  else
+  {
+    double corner[8][3];
+    for (int a = 0; a < 8; ++a)
+      for (int d = 0; d < 3; ++d)
+        corner[a][d] = x[v[a] * 3 + d];
+    return hexahedron_volume (corner);
+  }
+}
+
+template <int dim>
+inline void
+invert (const double A[dim][dim], double *inverse)
+{
+  const double det = determinant<dim> (A);
+  if constexpr (dim == 2)
+  {
+    inverse[0] = A[1][1] / det;
+    inverse[1] = -A[0][1] / det;
+    inverse[2] = -A[1][0] / det;
+    inverse[3] = A[0][0] / det;
+  }
+  else
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        inverse[j * 3 + i] =
+            (A[(i + 1) % 3][(j + 1) % 3] * A[(i + 2) % 3][(j + 2) % 3] -
+             A[(i + 1) % 3][(j + 2) % 3] * A[(i + 2) % 3][(j + 1) % 3]) /
+            det;
+}
+
+// Faces: unit normal, area and centroid of face vertices v with the sign.
+template <int dim>
+inline void
+face_metrics (const double       *x,
+              const unsigned int *v,
+              const double        sign,
+              double             *normal,
+              double             &area,
+              double             *centroid)
+{
+  constexpr int nv = 1 << (dim - 1);
+  double        an[dim];
+  raw_area_normal<dim> (x, v, an);
+  double a2 = 0;
+  for (int d = 0; d < dim; ++d)
+    a2 += an[d] * an[d];
+  area = std::sqrt (a2);
+  for (int d = 0; d < dim; ++d)
+  {
+    normal[d]  = sign * an[d] / area;
+    double sum = 0;
+    for (int k = 0; k < nv; ++k)
+      sum += x[v[k] * dim + d];
+    centroid[d] = sum / nv;
+  }
+}
+
+template <int dim>
+void
+metrics_impl (Mesh &mesh, const bool volumes, const double venkat_k)
+{
+  constexpr int nv = 1 << dim, nfv = 1 << (dim - 1);
+  const double *x = mesh.vertex_position.data ();
+  for (unsigned int c = 0; c < mesh.n_local; ++c)
+    for (int d = 0; d < dim; ++d)
+    {
+      double sum = 0;
+      for (int k = 0; k < nv; ++k)
+        sum += x[mesh.cell_vertex[c * nv + k] * dim + d];
+      mesh.centroid[c * dim + d] = sum / nv;
+    }
+  if (volumes)
+    for (unsigned int c = 0; c < mesh.n_owned; ++c)
+    {
+      mesh.volume[c] = cell_volume_impl<dim> (mesh, c, x);
+      mesh.venkatakrishnan_threshold[c] =
+          venkat_k * venkat_k * venkat_k * std::pow (mesh.volume[c], 3.0 / dim);
+    }
+  for (unsigned int f = 0; f < mesh.left.size (); ++f)
+    face_metrics<dim> (x,
+                       &mesh.face_vertex[f * nfv],
+                       mesh.face_sign[f],
+                       &mesh.normal[f * dim],
+                       mesh.area[f],
+                       &mesh.face_centroid[f * dim]);
+  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+    face_metrics<dim> (x,
+                       &mesh.boundary_face_vertex[f * nfv],
+                       mesh.boundary_face_sign[f],
+                       &mesh.boundary_normal[f * dim],
+                       mesh.boundary_area[f],
+                       &mesh.boundary_face_centroid[f * dim]);
+  // Least squares: sum of dx dx^T over the neighbours and the boundary
+  // face centroids of each owned cell, inverted.
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    double        M[dim][dim] = {};
+    const double *xi          = &mesh.centroid[i * dim];
+    auto          add         = [&] (const double *xj)
+    {
+      for (int d = 0; d < dim; ++d)
+        for (int e = 0; e < dim; ++e)
+          M[d][e] += (xj[d] - xi[d]) * (xj[e] - xi[e]);
+    };
+    for (unsigned int k = mesh.neighbour_start[i];
+         k < mesh.neighbour_start[i + 1];
+         ++k)
+      add (&mesh.centroid[mesh.neighbour[k] * dim]);
+    for (unsigned int k = mesh.boundary_start[i];
+         k < mesh.boundary_start[i + 1];
+         ++k)
+      add (&mesh.boundary_face_centroid[mesh.boundary_of_cell[k] * dim]);
+    invert<dim> (M, &mesh.lsq_inverse[i * dim * dim]);
+  }
+}
+
+// Volume swept by face vertices v from positions x0 to x1 along the raw
+// normal of that vertex order.
+template <int dim>
+inline double
+swept_volume (const double *x0, const double *x1, const unsigned int *v)
+{
+  if constexpr (dim == 2)
+  {
+    // x(s, t) = bilinear in the edge parameter s and time t; the area
+    // -int (dx/ds x dx/dt) is exact at the midpoint. The raw normal (t1,
+    // -t0) is dx/ds turned clockwise, hence the sign.
+    double ds[2], dt[2];
+    for (int d = 0; d < 2; ++d)
+    {
+      ds[d] = 0.5 * (x0[v[1] * 2 + d] - x0[v[0] * 2 + d] + x1[v[1] * 2 + d] -
+                     x1[v[0] * 2 + d]);
+      dt[d] = 0.5 * (x1[v[0] * 2 + d] - x0[v[0] * 2 + d] + x1[v[1] * 2 + d] -
+                     x0[v[1] * 2 + d]);
+    }
+    return -(ds[0] * dt[1] - ds[1] * dt[0]);
+  }
+  else
+  {
+    // The trilinear hexahedron: the old face at the bottom, the new one on
+    // top; d/ds1 x d/ds2 points along the raw normal.
+    double corner[8][3];
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d)
+      {
+        corner[a][d]     = x0[v[a] * 3 + d];
+        corner[a + 4][d] = x1[v[a] * 3 + d];
+      }
+    return hexahedron_volume (corner);
+  }
+}
+
+template <int dim>
+void
+swept_impl (Mesh &mesh, const double *x0)
+{
+  constexpr int nfv = 1 << (dim - 1);
+  const double *x1  = mesh.vertex_position.data ();
+  std::fill (mesh.cell_swept.begin (), mesh.cell_swept.end (), 0.);
+  for (unsigned int f = 0; f < mesh.left.size (); ++f)
+  {
+    const double s = mesh.face_sign[f] *
+                     swept_volume<dim> (x0, x1, &mesh.face_vertex[f * nfv]);
+    mesh.face_swept[f] = s;
+    // The normal points out of the left cell.
+    if (mesh.left_owned[f])
+      mesh.cell_swept[mesh.left[f]] += s;
+    if (mesh.right_owned[f])
+      mesh.cell_swept[mesh.right[f]] -= s;
+  }
+  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+  {
+    const double s =
+        mesh.boundary_face_sign[f] *
+        swept_volume<dim> (x0, x1, &mesh.boundary_face_vertex[f * nfv]);
+    mesh.boundary_swept[f] = s;
+    mesh.cell_swept[mesh.boundary_cell[f]] += s;
+  }
+}
+} // namespace
+
+void
+compute_metrics (Mesh &mesh, const bool volumes, const double venkat_k)
+{
+  if (mesh.dim == 2)
+    metrics_impl<2> (mesh, volumes, venkat_k);
+  else
+    metrics_impl<3> (mesh, volumes, venkat_k);
+}
+
+void
+compute_swept_volumes (Mesh &mesh, const double *old_position)
+{
+  if (mesh.dim == 2)
+    swept_impl<2> (mesh, old_position);
+  else
+    swept_impl<3> (mesh, old_position);
+}
+
+double
+cell_volume (const Mesh &mesh, const unsigned int c, const double *position)
+{
+  return mesh.dim == 2 ? cell_volume_impl<2> (mesh, c, position)
+                       : cell_volume_impl<3> (mesh, c, position);
+}
+} // namespace fv
+} // namespace ricochet
