@@ -982,6 +982,16 @@ CompressibleFV<dim>::advance (const double max_dt)
       }
     }
   }
+  return finish_step (dt, stages, start);
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::finish_step (
+    const double                                 dt,
+    const unsigned int                           stages,
+    const std::chrono::steady_clock::time_point &start)
+{
   current_time += dt;
   ++step_count;
   stage_count += stages;
@@ -1141,13 +1151,7 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
                           "moves vertices too far"));
   }
   rate_estimate = Utilities::MPI::max (largest, comm);
-  current_time += dt;
-  ++step_count;
-  stage_count += stages;
-  step_seconds +=
-      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
-          .count ();
-  return dt;
+  return finish_step (dt, stages, start);
 }
 
 template <int dim>

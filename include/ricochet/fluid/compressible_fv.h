@@ -11,6 +11,7 @@
 #include <ricochet/fluid/mesh_motion.h>
 
 #include <array>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <string>
@@ -190,6 +191,11 @@ private:
   /// advance() on a moving mesh.
   double
   advance_moving (double max_dt);
+  /// Time, counters and timing after a step of size dt; returns dt.
+  double
+  finish_step (double                                       dt,
+               unsigned int                                 stages,
+               const std::chrono::steady_clock::time_point &start);
   /// Vertex bookkeeping for the mesh motion (after build_geometry).
   void
   setup_motion ();
