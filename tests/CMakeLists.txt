@@ -660,3 +660,21 @@ foreach(study ${RICOCHET_STUDIES})
   set_tests_properties(parameter_file_valid_${name} PROPERTIES
                        PASS_REGULAR_EXPRESSION "is valid")
 endforeach()
+# A cylinder oscillating (translation and rotation) in a closed box on a
+# moving mesh, the cells around it moving rigidly and blended out
+# (parameter_files/gas-oscillating-cylinder.prm, Gas/Mesh motion/Type =
+# rigid body): mass kept to round-off, volumes consistent, 1 = 2 ranks
+# bit-identical.
+add_test(NAME gas_moving_mesh_oscillating_cylinder
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-oscillating-cylinder.prm 2 ${TEST_DIR}/check_moving_body.py)
+add_test(NAME gas_mpi_ranks_oscillating_cylinder
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-oscillating-cylinder.prm
+                 "End time=2e-4" --ranks=2)
+set_tests_properties(gas_moving_mesh_oscillating_cylinder gas_mpi_ranks_oscillating_cylinder
+                     PROPERTIES PROCESSORS 2)
+add_test(NAME bad_input_gas_mesh_motion_blend_reaches_wall
+         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
+                        "s/subsection Gas/subsection Gas\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.0025\\n  set Hole radius = 0.001\\n  subsection Mesh motion\\n    set Type = rigid body\\n    set Body center = 0.5, 0.0025\\n    set Rigid radius = 0.0015\\n    set Blend radius = 0.3\\n  end/"
+                        "boundary vertex at .* lies between the Rigid radius and the Blend radius")

@@ -23,6 +23,13 @@ namespace ricochet
  *    a h (sin(omega t + phi) - sin(phi)) per component, h the smallest cell
  *    size at the vertex and phi a phase hashed from X, so that all ranks
  *    agree without communication.
+ *  - rigid body: a body (a hole of the gas mesh) translates by d(t) and
+ *    turns by theta(t) about its moving centre; the vertices within the
+ *    'Rigid radius' of its centre move with it (the cells around the body
+ *    keep their shape), those beyond the 'Blend radius' stay, and between
+ *    the two the rigid displacement is blended out with a C1 smoothstep of
+ *    the distance. Every other boundary vertex must lie beyond the blend
+ *    radius (checked).
  * Positions are evaluated pointwise from X and t on every rank, so the
  * vertices shared between ranks move identically.
  */
@@ -33,7 +40,8 @@ public:
   {
     none,
     function,
-    random
+    random,
+    rigid_body
   };
 
   static void
@@ -68,8 +76,16 @@ private:
   std::string                                  displacement_expression;
   double                                       amplitude = 0, frequency = 0;
   std::shared_ptr<dealii::FunctionParser<dim>> displacement;
-  std::vector<double>                          reference, size, phase;
-  std::vector<unsigned char>                   boundary;
+  /// Rigid body: centre at t = 0, translation d(t) (dim components) and
+  /// rotation angle theta(t) (2D about z; 3D about the unit axis), radii.
+  std::shared_ptr<dealii::FunctionParser<1>> translation, rotation;
+  double                                     body_center[3] = {0, 0, 0};
+  double                                     axis[3]        = {0, 0, 1};
+  double                                     rigid_radius = 0, blend_radius = 0;
+  /// [vertex]: weight of the rigid displacement (1 near the body, 0 far).
+  std::vector<double>        weight;
+  std::vector<double>        reference, size, phase;
+  std::vector<unsigned char> boundary;
 };
 } // namespace ricochet
 
