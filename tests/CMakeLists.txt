@@ -678,3 +678,9 @@ add_test(NAME bad_input_gas_mesh_motion_blend_reaches_wall
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
                         "s/subsection Gas/subsection Gas\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.0025\\n  set Hole radius = 0.001\\n  subsection Mesh motion\\n    set Type = rigid body\\n    set Body center = 0.5, 0.0025\\n    set Rigid radius = 0.0015\\n    set Blend radius = 0.3\\n  end/"
                         "boundary vertex at .* lies between the Rigid radius and the Blend radius")
+# The mesh-quality monitor stops a moving mesh that would fold a cell,
+# naming it, after writing the last good state (tests/check_mesh_quality_stop.sh).
+add_test(NAME gas_moving_mesh_quality_stop
+         COMMAND ${TEST_DIR}/check_mesh_quality_stop.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-oscillating-cylinder.prm)
+set_tests_properties(gas_moving_mesh_quality_stop PROPERTIES PROCESSORS 2)

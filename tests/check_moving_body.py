@@ -7,8 +7,10 @@ over the run, the cell volumes advanced by the swept volumes stay equal to
 the exact volumes of the moved vertices to 1e-11, no cell inverts (the run
 completes), and the moving body loads the gas: the force on the hole at
 the end is above 1 N (at rest it is 0 to round-off: the gas starts
-uniform). Measured: mass 1.3e-13, volume 2.0e-13, force 42.6 N. A NaN or a
-missing entry fails."""
+uniform), and the cells keep their shape: smallest scaled Jacobian over the
+run above 0.3. Measured: mass 1.3e-13, volume 2.0e-13, force 42.6 N,
+scaled Jacobian 0.51 (the plate mesh's skewed cells; aspect ratio 2.3). A
+NaN or a missing entry fails."""
 import json
 import math
 import os
@@ -27,4 +29,5 @@ run_checks([
     ("largest relative cell volume error (swept vs exact)", s["max_mesh_volume_error"], 0.0, 1e-11),
     ("force of the gas on the moving body > 1 N", min(force, 1.0), 1.0, 0.0),
     ("steps taken > 100", min(s["n_steps"], 101), 101, 0),
+    ("smallest scaled Jacobian of the moving mesh > 0.3", min(s["min_scaled_jacobian"], 0.3), 0.3, 0.0),
 ])

@@ -1042,6 +1042,9 @@ CompressibleFV<dim>::setup_motion ()
   volume0      = mesh.volume;
   // The mesh at t = 0 (the motion may displace it already).
   parameters.motion.positions (0., mesh.vertex_position);
+  worst_jacobian = 1;
+  worst_aspect   = 1;
+  check_mesh_quality (mesh.vertex_position, 0.);
   fv::compute_metrics (mesh, true, settings.venkat_k);
   rate_estimate = 0;
 }
@@ -1074,6 +1077,7 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   }
   const double dt = std::min (max_dt, parameters.cfl / rate_estimate);
   parameters.motion.positions (current_time + dt, new_position);
+  check_mesh_quality (new_position, current_time + dt);
   std::copy (new_position.begin (),
              new_position.end (),
              mesh.vertex_position.begin ());
@@ -1152,6 +1156,62 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   }
   rate_estimate = Utilities::MPI::max (largest, comm);
   return finish_step (dt, stages, start);
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::check_mesh_quality (const std::vector<double> &position,
+                                         const double               time)
+{
+  const double min_jacobian = parameters.motion.minimum_scaled_jacobian ();
+  const double max_aspect   = parameters.motion.maximum_aspect_ratio ();
+  int          bad          = -1;
+  double       worst = 1, widest = 1, bad_jacobian = 0, bad_aspect = 0;
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    double       aspect = 1;
+    const double jacobian =
+        fv::cell_quality (mesh, i, position.data (), aspect);
+    worst  = std::min (worst, jacobian);
+    widest = std::max (widest, aspect);
+    if (bad < 0 && (jacobian < min_jacobian || aspect > max_aspect))
+    {
+      bad          = i;
+      bad_jacobian = jacobian;
+      bad_aspect   = aspect;
+    }
+  }
+  worst_jacobian = std::min (worst_jacobian, Utilities::MPI::min (worst, comm));
+  worst_aspect   = std::max (worst_aspect, Utilities::MPI::max (widest, comm));
+  if (Utilities::MPI::max (bad, comm) < 0)
+    return;
+  std::ostringstream where;
+  if (bad >= 0)
+  {
+    constexpr unsigned int nv = GeometryInfo<dim>::vertices_per_cell;
+    where << "the cell at (";
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      double x = 0;
+      for (unsigned int k = 0; k < nv; ++k)
+        x += position[mesh.cell_vertex[bad * nv + k] * dim + d] / nv;
+      where << x << (d + 1 < dim ? ", " : ")");
+    }
+    where << " would reach a scaled Jacobian of " << bad_jacobian
+          << " and an aspect ratio of " << bad_aspect;
+  }
+  std::string cell;
+  for (const auto &w : Utilities::MPI::all_gather (comm, where.str ()))
+    if (cell.empty ())
+      cell = w;
+  std::ostringstream message;
+  message << "the moving gas mesh degenerates at t = " << time << " s: " << cell
+          << " (limits: Minimum scaled Jacobian " << min_jacobian
+          << ", Maximum aspect ratio " << max_aspect
+          << ", subsection Gas/Mesh motion). The state at t = " << current_time
+          << " s is the last good one. Move the mesh less (a larger rigid or "
+             "blend zone, a smaller displacement) or stop before this time.";
+  AssertThrow (false, ExcSolverFailure (message.str ()));
 }
 
 template <int dim>

@@ -272,7 +272,64 @@ swept_impl (Mesh &mesh, const double *x0)
     mesh.cell_swept[mesh.boundary_cell[f]] += s;
   }
 }
+template <int dim>
+double
+quality_impl (const Mesh        &mesh,
+              const unsigned int c,
+              const double      *x,
+              double            &aspect_ratio)
+{
+  constexpr int       nv    = 1 << dim;
+  const unsigned int *v     = &mesh.cell_vertex[c * nv];
+  double              worst = 1, longest = 0, shortest = 1e300;
+  for (int a = 0; a < nv; ++a)
+  {
+    // The corner's edges along +-xi_d to its neighbours (vertex a ^ 2^d),
+    // each pointing into the cell, so that det > 0 for a valid corner;
+    // the sign of the corner's parity keeps the orientation.
+    double e[dim][dim], length[dim], sign = 1;
+    for (int d = 0; d < dim; ++d)
+    {
+      const int b = a ^ (1 << d);
+      if ((a >> d) & 1)
+        sign = -sign;
+      double l2 = 0;
+      for (int k = 0; k < dim; ++k)
+      {
+        e[d][k] = x[v[b] * dim + k] - x[v[a] * dim + k];
+        l2 += e[d][k] * e[d][k];
+      }
+      length[d] = std::sqrt (l2);
+      // Every edge is seen from both ends; count it once.
+      if (!((a >> d) & 1))
+      {
+        longest  = std::max (longest, length[d]);
+        shortest = std::min (shortest, length[d]);
+      }
+    }
+    double J[dim][dim];
+    for (int i = 0; i < dim; ++i)
+      for (int d = 0; d < dim; ++d)
+        J[i][d] = e[d][i];
+    double scale = 1;
+    for (int d = 0; d < dim; ++d)
+      scale *= length[d];
+    worst = std::min (worst, sign * determinant<dim> (J) / scale);
+  }
+  aspect_ratio = longest / shortest;
+  return worst;
+}
 } // namespace
+
+double
+cell_quality (const Mesh        &mesh,
+              const unsigned int c,
+              const double      *position,
+              double            &aspect_ratio)
+{
+  return mesh.dim == 2 ? quality_impl<2> (mesh, c, position, aspect_ratio)
+                       : quality_impl<3> (mesh, c, position, aspect_ratio);
+}
 
 void
 compute_metrics (Mesh &mesh, const bool volumes, const double venkat_k)

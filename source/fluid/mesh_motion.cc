@@ -79,6 +79,19 @@ GasMeshMotion<dim>::declare_parameters (ParameterHandler &prm)
                      "Type = rigid body: vertices beyond this distance stay "
                      "fixed [m]; > Rigid radius. Between the two the rigid "
                      "displacement fades out smoothly.");
+  prm.declare_entry ("Minimum scaled Jacobian",
+                     "0.1",
+                     Patterns::Double (),
+                     "A step that would take a moving cell's smallest "
+                     "scaled Jacobian (corner determinant over the product "
+                     "of its edge lengths: 1 for right angles, 0 folded "
+                     "flat) below this stops the run, naming the cell, "
+                     "after writing the last good state; in (0, 1).");
+  prm.declare_entry ("Maximum aspect ratio",
+                     "100",
+                     Patterns::Double (),
+                     "The same for a cell's longest over shortest edge; "
+                     "> 1.");
   prm.declare_entry ("Random frequency",
                      "1e5",
                      Patterns::Double (),
@@ -169,6 +182,18 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
                        "Random amplitude",
                        prm.get ("Random amplitude"),
                        "a number in [0, 0.25]");
+  min_jacobian = prm.get_double ("Minimum scaled Jacobian");
+  max_aspect   = prm.get_double ("Maximum aspect ratio");
+  parameters::require (min_jacobian > 0 && min_jacobian < 1,
+                       where,
+                       "Minimum scaled Jacobian",
+                       prm.get ("Minimum scaled Jacobian"),
+                       "a number in (0, 1)");
+  parameters::require (max_aspect > 1,
+                       where,
+                       "Maximum aspect ratio",
+                       prm.get ("Maximum aspect ratio"),
+                       "a number > 1");
   parameters::require (frequency >= 0,
                        where,
                        "Random frequency",

@@ -132,7 +132,22 @@ GasScene<dim>::run ()
   double min_dt = std::numeric_limits<double>::max ();
   while (gas->time () < simulation.end_time * (1 - 1e-12))
   {
-    const double dt = gas->advance (simulation.end_time - gas->time ());
+    double dt = 0;
+    try
+    {
+      dt = gas->advance (simulation.end_time - gas->time ());
+    }
+    catch (const ExcSolverFailure &failure)
+    {
+      // The last good state (the gas keeps it when a step fails) for
+      // ParaView and the failure's description beside it.
+      gas->write_cells_csv (simulation.output_directory + "/cells.csv");
+      write_fields ();
+      if (root)
+        std::ofstream (simulation.output_directory + "/failure.txt")
+            << failure.what ();
+      throw;
+    }
     min_dt          = std::min (min_dt, dt);
     const bool last = gas->time () >= simulation.end_time * (1 - 1e-12);
     if (gas->n_steps () % simulation.time_series_interval == 0 || last)
@@ -168,6 +183,8 @@ GasScene<dim>::run ()
   summary.add ("max_relative_mass_change", max_mass_change);
   summary.add ("max_relative_energy_change", max_energy_change);
   summary.add ("max_mesh_volume_error", max_volume_error);
+  summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
+  summary.add ("max_aspect_ratio", gas->mesh_quality ().second);
   summary.add ("fallback_faces", double (gas->n_fallbacks ()));
   for (const auto slot : gas_parameters.force_slots)
   {

@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ricochet
@@ -103,6 +104,14 @@ public:
   /// depend on dt).
   double
   advance (double max_dt);
+
+  /// Moving mesh: the smallest scaled Jacobian and the largest aspect ratio
+  /// of any cell so far (fv::cell_quality; 1 and 1 for a fixed mesh).
+  std::pair<double, double>
+  mesh_quality () const
+  {
+    return {worst_jacobian, worst_aspect};
+  }
 
   /// Sum over the owned cells of |volume - exact volume of the current
   /// vertex positions| / volume: the geometric conservation error (all
@@ -196,6 +205,11 @@ private:
   finish_step (double                                       dt,
                unsigned int                                 stages,
                const std::chrono::steady_clock::time_point &start);
+  /// Stops the run (ExcSolverFailure naming the cell) when a cell at the
+  /// vertex positions `position` of time `time` falls below the quality
+  /// limits of the mesh motion; records the worst values.
+  void
+  check_mesh_quality (const std::vector<double> &position, double time);
   /// Vertex bookkeeping for the mesh motion (after build_geometry).
   void
   setup_motion ();
@@ -237,7 +251,8 @@ private:
   /// Moving mesh: vertex positions at the start and the end of the step,
   /// volumes at the start, the largest stage rate of the last step.
   std::vector<double> old_position, new_position, volume0;
-  double              rate_estimate = 0;
+  double              rate_estimate  = 0;
+  double              worst_jacobian = 1, worst_aspect = 1;
   /// The HDF5 outputs so far (the XDMF time collection).
   std::vector<dealii::XDMFEntry> xdmf_entries;
 };

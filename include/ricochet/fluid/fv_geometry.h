@@ -37,6 +37,19 @@ compute_metrics (Mesh &mesh, bool volumes, double venkat_k);
 void
 compute_swept_volumes (Mesh &mesh, const double *old_position);
 
+/**
+ * Shape quality of local cell `c` at the positions `position`: the smallest
+ * scaled Jacobian over its corners (det of the corner's edge vectors over
+ * the product of their lengths: 1 for a right-angled cell, 0 for a corner
+ * folded flat, negative when inverted), and in `aspect_ratio` its longest
+ * over its shortest edge.
+ */
+double
+cell_quality (const Mesh   &mesh,
+              unsigned int  c,
+              const double *position,
+              double       &aspect_ratio);
+
 /// Exact volume of local cell `c` at the positions `position`.
 double
 cell_volume (const Mesh &mesh, unsigned int c, const double *position);

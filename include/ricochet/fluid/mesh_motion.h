@@ -56,6 +56,20 @@ public:
     return type != Type::none;
   }
 
+  /// Quality limits of the moving cells (fv::cell_quality): a step that
+  /// would take a cell below the scaled Jacobian or above the aspect ratio
+  /// stops the run.
+  double
+  minimum_scaled_jacobian () const
+  {
+    return min_jacobian;
+  }
+  double
+  maximum_aspect_ratio () const
+  {
+    return max_aspect;
+  }
+
   /**
    * Stores the reference positions [vertex][dim], whether each vertex lies
    * on the boundary, and the smallest cell size at each vertex (for the
@@ -82,6 +96,7 @@ private:
   double                                     body_center[3] = {0, 0, 0};
   double                                     axis[3]        = {0, 0, 1};
   double                                     rigid_radius = 0, blend_radius = 0;
+  double min_jacobian = 0.1, max_aspect = 100;
   /// [vertex]: weight of the rigid displacement (1 near the body, 0 far).
   std::vector<double>        weight;
   std::vector<double>        reference, size, phase;
