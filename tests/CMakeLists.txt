@@ -674,6 +674,32 @@ add_test(NAME gas_mpi_ranks_oscillating_cylinder
                  "End time=2e-4" --ranks=2)
 set_tests_properties(gas_moving_mesh_oscillating_cylinder gas_mpi_ranks_oscillating_cylinder
                      PROPERTIES PROCESSORS 2)
+# Galilean check: a cylinder / sphere moving at Mach 2 through gas at rest
+# on the moving mesh against the same body at rest in a Mach 2 stream
+# (force histories and surface pressures within 1 %; tests/check_galilean.py).
+add_test(NAME gas_moving_mesh_galilean_cylinder
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_galilean.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_galilean_cylinder.prm 2)
+add_test(NAME gas_moving_mesh_galilean_sphere
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_galilean.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_galilean_sphere.prm 2)
+set_tests_properties(gas_moving_mesh_galilean_cylinder gas_moving_mesh_galilean_sphere
+                     PROPERTIES PROCESSORS 2)
+# Two bodies, each with its own rigid motion and boundary id, in a closed box
+# (mass, energy balance, volumes to round-off; mirrored forces).
+add_test(NAME gas_moving_mesh_two_cylinders
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-two-cylinders.prm 2 ${TEST_DIR}/check_moving_body.py
+                 "s/Global refinement = 4/Global refinement = 3/")
+set_tests_properties(gas_moving_mesh_two_cylinders PROPERTIES PROCESSORS 2)
+add_test(NAME bad_input_gas_mesh_motion_rigid_zones_overlap
+         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
+                 "s/Rigid radius = 0.012/Rigid radius = 0.025/"
+                 "lies within the Rigid radius of two moving bodies")
+add_test(NAME bad_input_gas_mesh_motion_bodies_count
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
+                 "s/Rigid radius = 0.012/Rigid radius = 0.012, 0.01, 0.01/"
+                 "one entry for all bodies or one per body")
 add_test(NAME bad_input_gas_mesh_motion_blend_reaches_wall
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
                         "s/subsection Gas/subsection Gas\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.0025\\n  set Hole radius = 0.001\\n  subsection Mesh motion\\n    set Type = rigid body\\n    set Body center = 0.5, 0.0025\\n    set Rigid radius = 0.0015\\n    set Blend radius = 0.3\\n  end/"

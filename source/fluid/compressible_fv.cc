@@ -775,13 +775,10 @@ CompressibleFV<dim>::build_geometry ()
         else if (parameters.plate_with_hole)
           slot = id == 4 ? 6 : id > 4 ? id - 1 : id;
         else
-          slot = id;
-        // The nearest hole centre: the hole of a hole face.
-        unsigned int nearest = 0;
-        for (unsigned int h = 1; h < parameters.hole_centers.size (); ++h)
-          if (xf.distance (parameters.hole_centers[h]) <
-              xf.distance (parameters.hole_centers[nearest]))
-            nearest = h;
+          slot = std::min (id, 6u);
+        // Hole h of a channel with holes has the id 6 + h.
+        const unsigned int nearest =
+            parameters.channel_with_holes && id >= 6 ? id - 6 : 0;
         boundary_hole.push_back (nearest);
         mesh.boundary_condition.push_back (slot);
         boundary_slot.push_back (slot);
@@ -835,6 +832,10 @@ CompressibleFV<dim>::build_geometry ()
   fv::compute_metrics (mesh, true, settings.venkat_k);
   mesh.conditions = parameters.boundaries;
   mesh.boundary_traction.assign (mesh.boundary_cell.size () * dim, 0.);
+  mesh.boundary_energy_flux.assign (mesh.boundary_cell.size (), 0.);
+  step_force.assign (mesh.boundary_cell.size () * dim, 0.);
+  step_power.assign (mesh.boundary_cell.size (), 0.);
+  boundary_work_done.assign (mesh.boundary_cell.size (), 0.);
   mesh.rate.assign (mesh.n_owned, 0.);
 }
 
@@ -969,6 +970,7 @@ CompressibleFV<dim>::advance (const double max_dt)
   for (unsigned int stage = 0; stage < stages; ++stage)
   {
     const double rate = evaluate_residual ();
+    add_stage_loads (stage);
     if (stage == 0)
       dt = std::min (max_dt, parameters.cfl / Utilities::MPI::max (rate, comm));
     for (unsigned int i = 0; i < mesh.n_owned; ++i)
@@ -986,12 +988,38 @@ CompressibleFV<dim>::advance (const double max_dt)
 }
 
 template <int dim>
+void
+CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
+{
+  // Weight b_k of stage k's residual in the step: U^(n+1) = U^n + dt sum_k
+  // b_k L(U^(k)), b_k = (1 - a_k) prod_{j > k} (1 - a_j) of the Shu–Osher
+  // coefficients a_k (SSP-RK2: 1/2, 1/2; SSP-RK3: 1/6, 1/6, 2/3), so that
+  // the step's impulse and work are exactly those the cells received.
+  static constexpr double b2[] = {0.5, 0.5}, b3[] = {1. / 6, 1. / 6, 2. / 3};
+  const double            b = (parameters.runge_kutta == 2 ? b2 : b3)[stage];
+  if (stage == 0)
+  {
+    std::fill (step_force.begin (), step_force.end (), 0.);
+    std::fill (step_power.begin (), step_power.end (), 0.);
+  }
+  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+  {
+    const double A = b * mesh.boundary_area[f];
+    for (unsigned int d = 0; d < dim; ++d)
+      step_force[f * dim + d] += A * mesh.boundary_traction[f * dim + d];
+    step_power[f] += A * mesh.boundary_energy_flux[f];
+  }
+}
+
+template <int dim>
 double
 CompressibleFV<dim>::finish_step (
     const double                                 dt,
     const unsigned int                           stages,
     const std::chrono::steady_clock::time_point &start)
 {
+  for (unsigned int f = 0; f < step_power.size (); ++f)
+    boundary_work_done[f] += dt * step_power[f];
   current_time += dt;
   ++step_count;
   stage_count += stages;
@@ -1068,12 +1096,35 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   std::copy (mesh.vertex_position.begin (),
              mesh.vertex_position.end (),
              old_position.begin ());
+  // Face speeds of the step dt from the start positions to those at
+  // t + dt (the geometry stays at the start).
+  auto sweep = [&] (const double dt)
+  {
+    parameters.motion.positions (current_time + dt, new_position);
+    std::copy (new_position.begin (),
+               new_position.end (),
+               mesh.vertex_position.begin ());
+    fv::compute_swept_volumes (mesh, old_position.data ());
+    std::copy (old_position.begin (),
+               old_position.end (),
+               mesh.vertex_position.begin ());
+    for (unsigned int f = 0; f < mesh.left.size (); ++f)
+      mesh.face_speed[f] = mesh.face_swept[f] / (dt * mesh.area[f]);
+    for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+      mesh.boundary_speed[f] =
+          mesh.boundary_swept[f] / (dt * mesh.boundary_area[f]);
+  };
   if (rate_estimate <= 0)
   {
-    // First step: the rate of the mesh at rest.
+    // First step: the rate of the mesh at rest gives a trial step, the
+    // rate with the faces moving over it the estimate (a body that starts
+    // impulsively sweeps the gas at its full speed in the first step).
     std::fill (mesh.face_speed.begin (), mesh.face_speed.end (), 0.);
     std::fill (mesh.boundary_speed.begin (), mesh.boundary_speed.end (), 0.);
-    rate_estimate = Utilities::MPI::max (evaluate_residual (), comm);
+    const double at_rest = Utilities::MPI::max (evaluate_residual (), comm);
+    sweep (std::min (max_dt, parameters.cfl / at_rest));
+    rate_estimate =
+        std::max (at_rest, Utilities::MPI::max (evaluate_residual (), comm));
   }
   const double dt = std::min (max_dt, parameters.cfl / rate_estimate);
   parameters.motion.positions (current_time + dt, new_position);
@@ -1109,6 +1160,7 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
       mesh.boundary_speed[f] =
           mesh.boundary_swept[f] / (dt * mesh.boundary_area[f]);
     largest = std::max (largest, evaluate_residual ());
+    add_stage_loads (stage);
     // Shu–Osher form for the extensive variables V U and the volume.
     for (unsigned int i = 0; i < mesh.n_owned; ++i)
     {
@@ -1248,24 +1300,35 @@ CompressibleFV<dim>::n_fallbacks () const
 
 template <int dim>
 std::vector<double>
-CompressibleFV<dim>::boundary_load (const unsigned int slot) const
+CompressibleFV<dim>::boundary_load (const unsigned int slot,
+                                    const Load         kind) const
 {
-  return load_of (
-      slot, -1, slot == 6 ? parameters.hole_center : parameters.moment_point);
+  return load_of (slot,
+                  -1,
+                  slot == 6 ? parameters.motion.position_of (
+                                  parameters.hole_center, current_time)
+                            : parameters.moment_point,
+                  kind);
 }
 
 template <int dim>
 std::vector<double>
-CompressibleFV<dim>::hole_load (const unsigned int h) const
+CompressibleFV<dim>::hole_load (const unsigned int h, const Load kind) const
 {
-  return load_of (6, h, parameters.hole_centers[h]);
+  // About the hole's centre where the mesh motion has taken it.
+  return load_of (
+      6,
+      h,
+      parameters.motion.position_of (parameters.hole_centers[h], current_time),
+      kind);
 }
 
 template <int dim>
 std::vector<double>
 CompressibleFV<dim>::load_of (const unsigned int slot,
                               const int          hole,
-                              const Point<dim>  &origin) const
+                              const Point<dim>  &origin,
+                              const Load         kind) const
 {
   constexpr unsigned int n_moment = dim == 2 ? 1 : 3;
   std::vector<double>    load (dim + n_moment, 0.);
@@ -1276,8 +1339,11 @@ CompressibleFV<dim>::load_of (const unsigned int slot,
       Tensor<1, dim> force, r;
       for (unsigned int d = 0; d < dim; ++d)
       {
-        force[d] = mesh.boundary_traction[f * dim + d] * mesh.boundary_area[f];
-        r[d]     = mesh.boundary_face_centroid[f * dim + d] - origin[d];
+        force[d] =
+            kind == Load::step_average
+                ? step_force[f * dim + d]
+                : mesh.boundary_traction[f * dim + d] * mesh.boundary_area[f];
+        r[d] = mesh.boundary_face_centroid[f * dim + d] - origin[d];
       }
       for (unsigned int d = 0; d < dim; ++d)
         load[d] += force[d];
@@ -1295,6 +1361,18 @@ CompressibleFV<dim>::load_of (const unsigned int slot,
                        comm,
                        ArrayView<double> (total.data (), total.size ()));
   return total;
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::boundary_work (const int slot, const int hole) const
+{
+  double work = 0;
+  for (unsigned int f = 0; f < boundary_slot.size (); ++f)
+    if ((slot < 0 || boundary_slot[f] == slot) &&
+        (hole < 0 || int (boundary_hole[f]) == hole))
+      work += boundary_work_done[f];
+  return Utilities::MPI::sum (work, comm);
 }
 
 template <int dim>

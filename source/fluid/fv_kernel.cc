@@ -718,6 +718,7 @@ residual_impl (Mesh           &mesh,
       residual[i * nc + c] -= F[c] * A;
     for (int d = 0; d < dim; ++d)
       mesh.boundary_traction[f * dim + d] = F[1 + d];
+    mesh.boundary_energy_flux[f] = F[nc - 1];
     rate[i] += speed * A;
   }
   double largest = 0;

@@ -189,7 +189,9 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
           }
       if (!side)
       {
-        face->set_boundary_id (6);
+        // Hole h: boundary id 6 + h (its own id, for its loads and its
+        // motion).
+        face->set_boundary_id (6 + cell->manifold_id () - 1000);
         face->set_all_manifold_ids (cell->manifold_id () - 1000 + 10);
       }
     }

@@ -47,38 +47,47 @@ GasMeshMotion<dim>::declare_parameters (ParameterHandler &prm)
                      "in [0, 0.25] (larger ones may invert cells).");
   prm.declare_entry ("Body center",
                      "0, 0, 0",
-                     parameters::vector_pattern (),
-                     "Type = rigid body: the body's centre at t = 0 [m] "
-                     "(the hole's centre); the rotation turns about it as "
-                     "it translates.");
+                     Patterns::Anything (),
+                     "Type = rigid body: the centre of each moving body at "
+                     "t = 0 [m] (a hole's centre), points separated by ';' "
+                     "(e.g. '-2e-3, 0; 2e-3, 0' for two bodies); the "
+                     "rotation turns about it as it translates.");
   prm.declare_entry ("Translation",
                      "0; 0; 0",
                      Patterns::Anything (),
-                     "Type = rigid body: displacement d(t) [m] of the body, "
+                     "Type = rigid body: displacement d(t) [m] of each body, "
                      "one expression of t per component separated by ';' "
-                     "(2D: two, or a third that is 0); d(0) must be 0.");
+                     "(2D: two, or a third that is 0), the bodies separated "
+                     "by '|' (one entry for all bodies, or one per body); "
+                     "d(0) must be 0.");
   prm.declare_entry ("Rotation angle",
                      "0",
                      Patterns::Anything (),
-                     "Type = rigid body: angle theta(t) [rad] the body has "
+                     "Type = rigid body: angle theta(t) [rad] each body has "
                      "turned by, an expression of t (2D: about z; 3D: about "
-                     "'Rotation axis'); theta(0) must be 0.");
+                     "'Rotation axis'), separated by '|' as 'Translation'; "
+                     "theta(0) must be 0.");
   prm.declare_entry ("Rotation axis",
                      "0, 0, 1",
-                     parameters::vector_pattern (),
-                     "Type = rigid body, 3D: the axis of the rotation.");
+                     Patterns::Anything (),
+                     "Type = rigid body, 3D: the axis of the rotation (one "
+                     "for all bodies, or one per body separated by ';').");
   prm.declare_entry ("Rigid radius",
                      "1",
-                     Patterns::Double (),
+                     Patterns::Anything (),
                      "Type = rigid body: vertices within this distance of "
-                     "the body's centre move rigidly with it [m]; > 0, at "
-                     "least the body's radius.");
+                     "a body's centre move rigidly with it [m]; > 0, at "
+                     "least the body's radius (one value for all bodies or "
+                     "one per body, separated by ',').");
   prm.declare_entry ("Blend radius",
                      "2",
-                     Patterns::Double (),
-                     "Type = rigid body: vertices beyond this distance stay "
-                     "fixed [m]; > Rigid radius. Between the two the rigid "
-                     "displacement fades out smoothly.");
+                     Patterns::Anything (),
+                     "Type = rigid body: vertices beyond this distance of "
+                     "every body stay fixed [m]; > Rigid radius (one value "
+                     "or one per body, separated by ','). Between the two "
+                     "the rigid displacement fades out smoothly; where the "
+                     "blend zones of several bodies overlap, their "
+                     "displacements are averaged with their weights.");
   prm.declare_entry ("Minimum scaled Jacobian",
                      "0.1",
                      Patterns::Double (),
@@ -128,12 +137,11 @@ two_components (const std::string &expression,
 // A vector function of t from an entry, checked to parse and to vanish at
 // t = 0.
 std::shared_ptr<FunctionParser<1>>
-parse_function_of_t (const ParameterHandler &prm,
-                     const std::string      &where,
-                     const std::string      &entry,
-                     const unsigned int      components)
+parse_function_of_t (const std::string &given,
+                     const std::string &where,
+                     const std::string &entry,
+                     const unsigned int components)
 {
-  const std::string given = prm.get (entry);
   const std::string expression =
       components == 2 ? two_components (given, where, entry) : given;
   auto   f       = std::make_shared<FunctionParser<1>> (components);
@@ -161,7 +169,91 @@ parse_function_of_t (const ParameterHandler &prm,
                        "where it was made)");
   return f;
 }
+// Points (or vectors) of `dim` comma-separated coordinates separated by
+// ';'; in 2D a third coordinate must be 0. Padded with zeros to 3.
+std::vector<std::vector<double>>
+points_of (const std::string &given,
+           const std::string &where,
+           const std::string &entry,
+           const unsigned int dim)
+{
+  std::vector<std::vector<double>> points;
+  for (const auto &text : Utilities::split_string_list (given, ';'))
+  {
+    const auto          values = Utilities::split_string_list (text);
+    std::vector<double> x (3, 0.);
+    bool ok = values.size () == dim || (dim == 2 && values.size () == 3);
+    for (unsigned int d = 0; d < values.size () && ok; ++d)
+      try
+      {
+        x[d] = std::stod (values[d]);
+      }
+      catch (...)
+      {
+        ok = false;
+      }
+    ok = ok && (dim == 3 || x[2] == 0);
+    parameters::require (ok,
+                         where,
+                         entry,
+                         given,
+                         "points of " + std::to_string (dim) +
+                             " comma-separated coordinates, separated by ';'");
+    points.push_back (x);
+  }
+  parameters::require (!points.empty (), where, entry, given, "a point");
+  return points;
+}
 } // namespace
+
+template <int dim>
+typename GasMeshMotion<dim>::Pose
+GasMeshMotion<dim>::Body::pose (const double t) const
+{
+  Pose p;
+  for (unsigned int k = 0; k < 3; ++k)
+    p.d[k] = k < dim ? translation->value (Point<1> (t), k) : 0.;
+  const double theta = rotation->value (Point<1> (t));
+  // Rodrigues' rotation about the unit axis n (2D: about z).
+  const double  c = std::cos (theta), s = std::sin (theta);
+  const double *n = axis;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      p.R[i][j] = (i == j ? c : 0.) + (1 - c) * n[i] * n[j];
+  p.R[0][1] -= s * n[2];
+  p.R[0][2] += s * n[1];
+  p.R[1][0] += s * n[2];
+  p.R[1][2] -= s * n[0];
+  p.R[2][0] -= s * n[1];
+  p.R[2][1] += s * n[0];
+  return p;
+}
+
+template <int dim>
+void
+GasMeshMotion<dim>::Body::map (const Pose   &p,
+                               const double *r,
+                               double       *moved) const
+{
+  for (unsigned int k = 0; k < dim; ++k)
+  {
+    moved[k] = center[k] + p.d[k];
+    for (unsigned int j = 0; j < dim; ++j)
+      moved[k] += p.R[k][j] * (r[j] - center[j]);
+  }
+}
+
+template <int dim>
+double
+GasMeshMotion<dim>::Body::weight (const double *r) const
+{
+  double r2 = 0;
+  for (unsigned int d = 0; d < dim; ++d)
+    r2 += (r[d] - center[d]) * (r[d] - center[d]);
+  const double s = std::clamp (
+      (blend_radius - std::sqrt (r2)) / (blend_radius - rigid_radius), 0., 1.);
+  return s * s * (3 - 2 * s);
+}
 
 template <int dim>
 void
@@ -227,28 +319,90 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
                            (dim == 3 ? ", z" : "") + ", t separated by ';'"));
     }
   }
+  bodies.clear ();
   if (type == Type::rigid_body)
   {
-    const auto c = parameters::get_vector<dim> (prm, where, "Body center");
-    for (unsigned int d = 0; d < dim; ++d)
-      body_center[d] = c[d];
-    // 2D: about z; 3D: the given axis.
+    const auto centers =
+        points_of (prm.get ("Body center"), where, "Body center", dim);
+    const unsigned int n = centers.size ();
+    bodies.resize (n);
+    const auto per_body = [&] (const std::string &entry, const char separator)
+    {
+      const auto parts =
+          Utilities::split_string_list (prm.get (entry), separator);
+      parameters::require (parts.size () == 1 || parts.size () == n,
+                           where,
+                           entry,
+                           prm.get (entry),
+                           "one entry for all bodies or one per body (" +
+                               std::to_string (n) + " in 'Body center')");
+      std::vector<std::string> all (n);
+      for (unsigned int b = 0; b < n; ++b)
+        all[b] = parts[parts.size () == 1 ? 0 : b];
+      return all;
+    };
+    const auto translations = per_body ("Translation", '|');
+    const auto rotations    = per_body ("Rotation angle", '|');
+    const auto rigid        = per_body ("Rigid radius", ',');
+    const auto blend        = per_body ("Blend radius", ',');
+    std::vector<std::vector<double>> axes (n, {0, 0, 1});
     if constexpr (dim == 3)
     {
-      const auto a =
-          parameters::get_direction<dim> (prm, where, "Rotation axis");
-      for (unsigned int d = 0; d < dim; ++d)
-        axis[d] = a[d];
+      const auto given =
+          points_of (prm.get ("Rotation axis"), where, "Rotation axis", 3);
+      parameters::require (given.size () == 1 || given.size () == n,
+                           where,
+                           "Rotation axis",
+                           prm.get ("Rotation axis"),
+                           "one axis for all bodies or one per body");
+      for (unsigned int b = 0; b < n; ++b)
+        axes[b] = given[given.size () == 1 ? 0 : b];
     }
-    rigid_radius = parameters::get_positive (prm, where, "Rigid radius");
-    blend_radius = prm.get_double ("Blend radius");
-    parameters::require (blend_radius > rigid_radius,
-                         where,
-                         "Blend radius",
-                         prm.get ("Blend radius"),
-                         "a distance > Rigid radius");
-    translation = parse_function_of_t (prm, where, "Translation", dim);
-    rotation    = parse_function_of_t (prm, where, "Rotation angle", 1);
+    const auto number = [&] (const std::string &entry, const std::string &v)
+    {
+      double value = 0;
+      try
+      {
+        value = std::stod (v);
+      }
+      catch (...)
+      {
+        parameters::require (false, where, entry, prm.get (entry), "numbers");
+      }
+      return value;
+    };
+    for (unsigned int b = 0; b < n; ++b)
+    {
+      Body &body = bodies[b];
+      for (unsigned int d = 0; d < dim; ++d)
+        body.center[d] = centers[b][d];
+      const double norm =
+          std::sqrt (axes[b][0] * axes[b][0] + axes[b][1] * axes[b][1] +
+                     axes[b][2] * axes[b][2]);
+      parameters::require (norm > 0,
+                           where,
+                           "Rotation axis",
+                           prm.get ("Rotation axis"),
+                           "non-zero vectors");
+      for (unsigned int d = 0; d < 3; ++d)
+        body.axis[d] = axes[b][d] / norm;
+      body.rigid_radius = number ("Rigid radius", rigid[b]);
+      body.blend_radius = number ("Blend radius", blend[b]);
+      parameters::require (body.rigid_radius > 0,
+                           where,
+                           "Rigid radius",
+                           prm.get ("Rigid radius"),
+                           "distances > 0");
+      parameters::require (body.blend_radius > body.rigid_radius,
+                           where,
+                           "Blend radius",
+                           prm.get ("Blend radius"),
+                           "distances > Rigid radius");
+      body.translation =
+          parse_function_of_t (translations[b], where, "Translation", dim);
+      body.rotation =
+          parse_function_of_t (rotations[b], where, "Rotation angle", 1);
+    }
   }
   prm.leave_subsection ();
 }
@@ -264,34 +418,41 @@ GasMeshMotion<dim>::initialize (const std::vector<double>        &reference_,
   size      = cell_size;
   if (type == Type::rigid_body)
   {
-    // Weights: 1 within the rigid radius, 0 beyond the blend radius, a C1
-    // smoothstep of the distance between.
-    const std::size_t nv = reference.size () / dim;
-    weight.assign (nv, 0.);
+    const std::size_t  nv = reference.size () / dim;
+    const unsigned int nb = bodies.size ();
+    weight.assign (nb * nv, 0.);
+    poses.resize (nb);
     for (std::size_t v = 0; v < nv; ++v)
     {
-      double r2 = 0;
-      for (unsigned int d = 0; d < dim; ++d)
-        r2 += (reference[v * dim + d] - body_center[d]) *
-              (reference[v * dim + d] - body_center[d]);
-      const double r = std::sqrt (r2);
-      const double s = std::clamp (
-          (blend_radius - r) / (blend_radius - rigid_radius), 0., 1.);
-      weight[v] = s * s * (3 - 2 * s);
-      if (boundary[v] && weight[v] > 0 && weight[v] < 1)
+      const double *X     = &reference[v * dim];
+      unsigned int  rigid = 0, partial = 0;
+      for (unsigned int b = 0; b < nb; ++b)
+      {
+        const double w     = bodies[b].weight (X);
+        weight[b * nv + v] = w;
+        rigid += w == 1;
+        partial += w > 0 && w < 1;
+      }
+      const bool dragged = boundary[v] && (partial > 0 || rigid > 1);
+      if (rigid > 1 || dragged)
       {
         std::ostringstream where;
-        where << "the boundary vertex at (";
+        where << "the " << (boundary[v] ? "boundary " : "") << "vertex at (";
         for (unsigned int d = 0; d < dim; ++d)
-          where << reference[v * dim + d] << (d + 1 < dim ? ", " : ")");
-        AssertThrow (false,
-                     ExcInputError (
-                         where.str () +
-                         " lies between the Rigid radius and the Blend radius "
-                         "of the moving body (subsection Gas/Mesh motion): it "
-                         "would be dragged along; make the rigid zone cover "
-                         "the body and keep the blend zone off the other "
-                         "boundaries"));
+          where << X[d] << (d + 1 < dim ? ", " : ")");
+        AssertThrow (
+            false,
+            ExcInputError (
+                where.str () +
+                (rigid > 1 ? " lies within the Rigid radius of two moving "
+                             "bodies (subsection Gas/Mesh motion): make "
+                             "the rigid zones smaller than half the "
+                             "bodies' distance"
+                           : " lies between the Rigid radius and the "
+                             "Blend radius of a moving body (subsection "
+                             "Gas/Mesh motion): it would be dragged along; "
+                             "make each rigid zone cover its body and keep "
+                             "the blend zones off the other boundaries")));
       }
     }
   }
@@ -333,36 +494,28 @@ GasMeshMotion<dim>::positions (const double t, std::vector<double> &x) const
     break;
   case Type::rigid_body:
   {
-    double d[3] = {0, 0, 0};
-    for (unsigned int k = 0; k < dim; ++k)
-      d[k] = translation->value (Point<1> (t), k);
-    const double theta = rotation->value (Point<1> (t));
-    // Rodrigues' rotation about the unit axis n (2D: about z).
-    const double  c = std::cos (theta), s = std::sin (theta);
-    const double *n = axis;
-    double        R[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        R[i][j] = (i == j ? c : 0.) + (1 - c) * n[i] * n[j];
-    R[0][1] -= s * n[2];
-    R[0][2] += s * n[1];
-    R[1][0] += s * n[2];
-    R[1][2] -= s * n[0];
-    R[2][0] -= s * n[1];
-    R[2][1] += s * n[0];
+    const unsigned int nb = bodies.size ();
+    for (unsigned int b = 0; b < nb; ++b)
+      poses[b] = bodies[b].pose (t);
     for (std::size_t v = 0; v < nv; ++v)
     {
-      double r[3] = {0, 0, 0};
-      for (unsigned int k = 0; k < dim; ++k)
-        r[k] = reference[v * dim + k] - body_center[k];
-      for (unsigned int k = 0; k < dim; ++k)
+      const double *X       = &reference[v * dim];
+      double        sum[3]  = {0, 0, 0};
+      double        total_w = 0;
+      for (unsigned int b = 0; b < nb; ++b)
       {
-        double moved = body_center[k] + d[k];
-        for (unsigned int j = 0; j < dim; ++j)
-          moved += R[k][j] * r[j];
-        x[v * dim + k] = reference[v * dim + k] +
-                         weight[v] * (moved - reference[v * dim + k]);
+        const double w = weight[b * nv + v];
+        if (w == 0)
+          continue;
+        double moved[3];
+        bodies[b].map (poses[b], X, moved);
+        for (unsigned int k = 0; k < dim; ++k)
+          sum[k] += w * (moved[k] - X[k]);
+        total_w += w;
       }
+      const double scale = 1 / std::max (1., total_w);
+      for (unsigned int k = 0; k < dim; ++k)
+        x[v * dim + k] = X[k] + scale * sum[k];
     }
     break;
   }
@@ -379,6 +532,39 @@ GasMeshMotion<dim>::positions (const double t, std::vector<double> &x) const
       }
     break;
   }
+}
+
+template <int dim>
+Point<dim>
+GasMeshMotion<dim>::position_of (const Point<dim> &X, const double t) const
+{
+  Point<dim> x = X;
+  if (type == Type::function)
+  {
+    displacement->set_time (t);
+    for (unsigned int d = 0; d < dim; ++d)
+      x[d] += displacement->value (X, d);
+  }
+  else if (type == Type::rigid_body)
+  {
+    double r[dim], sum[3] = {0, 0, 0}, total_w = 0;
+    for (unsigned int d = 0; d < dim; ++d)
+      r[d] = X[d];
+    for (const Body &body : bodies)
+    {
+      const double w = body.weight (r);
+      if (w == 0)
+        continue;
+      double moved[3];
+      body.map (body.pose (t), r, moved);
+      for (unsigned int k = 0; k < dim; ++k)
+        sum[k] += w * (moved[k] - r[k]);
+      total_w += w;
+    }
+    for (unsigned int d = 0; d < dim; ++d)
+      x[d] += sum[d] / std::max (1., total_w);
+  }
+  return x;
 }
 
 template class GasMeshMotion<2>;

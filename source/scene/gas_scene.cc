@@ -58,6 +58,9 @@ GasScene<dim>::run ()
   for (unsigned int d = 0; d < dim; ++d)
     columns.push_back (std::string ("momentum_") + axes[d]);
   columns.push_back ("energy");
+  // Energy the gas gave away through its boundaries (work on moving walls,
+  // enthalpy through open ends): energy + boundary_work stays constant.
+  columns.push_back ("boundary_work");
   columns.push_back ("fallback_faces");
   // Gas loads on the reported boundaries and on every hole of a channel
   // with holes (at the start of the step): force, then moment.
@@ -81,6 +84,7 @@ GasScene<dim>::run ()
       simulation.output_directory + "/timeseries.csv", columns, root);
   const auto initial         = gas->conserved_totals ();
   double     max_mass_change = 0, max_energy_change = 0;
+  double     max_energy_balance_error = 0;
   // Moving mesh: cell volumes (advanced by the swept volumes) against the
   // exact volumes of the moved vertices, largest relative difference.
   double max_volume_error = 0;
@@ -90,6 +94,8 @@ GasScene<dim>::run ()
     std::vector<double> row{double (gas->n_steps ()), gas->time (), dt};
     for (const auto t : totals)
       row.push_back (t);
+    const double work = gas->boundary_work ();
+    row.push_back (work);
     row.push_back (double (gas->n_fallbacks ()));
     for (const auto slot : gas_parameters.force_slots)
       for (const double v : gas->boundary_load (slot))
@@ -104,6 +110,10 @@ GasScene<dim>::run ()
     max_energy_change = std::max (
         max_energy_change,
         std::abs (totals[dim + 1] - initial[dim + 1]) / initial[dim + 1]);
+    max_energy_balance_error =
+        std::max (max_energy_balance_error,
+                  std::abs (totals[dim + 1] + work - initial[dim + 1]) /
+                      initial[dim + 1]);
   };
   std::vector<std::pair<double, std::string>> pvd;
   unsigned int                                field_index  = 0;
@@ -182,6 +192,8 @@ GasScene<dim>::run ()
   summary.add ("final_energy", totals[dim + 1]);
   summary.add ("max_relative_mass_change", max_mass_change);
   summary.add ("max_relative_energy_change", max_energy_change);
+  summary.add ("max_relative_energy_balance_error", max_energy_balance_error);
+  summary.add ("boundary_work", gas->boundary_work ());
   summary.add ("max_mesh_volume_error", max_volume_error);
   summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
   summary.add ("max_aspect_ratio", gas->mesh_quality ().second);

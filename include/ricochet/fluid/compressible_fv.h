@@ -148,16 +148,35 @@ public:
   static const std::vector<std::string> &
   boundary_names ();
 
-  /// Force of the gas on the boundary slot (pressure and viscous traction
-  /// of the last residual evaluation, i.e. at the start of the last step)
-  /// and its moment about the slot's reference point: dim force
-  /// components, then the moment (1 component in 2D, 3 in 3D). Collective.
+  /// Which gas load: that of the last residual evaluation (the last
+  /// Runge–Kutta stage), or the step's average sum_k b_k F_k with the
+  /// stages' weights, the load whose impulse dt sum_k b_k F_k the cells
+  /// received exactly (what a coupling must transfer to conserve momentum).
+  enum class Load
+  {
+    last_stage,
+    step_average
+  };
+
+  /// Force of the gas on the boundary slot (pressure and viscous traction)
+  /// and its moment about the slot's reference point (a hole: its centre
+  /// where the mesh motion has taken it): dim force components, then the
+  /// moment (1 component in 2D, 3 in 3D); moments use the face centroids
+  /// at the end of the step. Collective.
   std::vector<double>
-  boundary_load (unsigned int slot) const;
+  boundary_load (unsigned int slot, Load kind = Load::last_stage) const;
 
   /// The same for hole h alone (about its centre) of a channel with holes.
   std::vector<double>
-  hole_load (unsigned int h) const;
+  hole_load (unsigned int h, Load kind = Load::last_stage) const;
+
+  /// Energy the gas has given away through the boundary faces since the
+  /// start, the time integral of the energy flux with the stages' weights
+  /// (work on moving walls, enthalpy through outlets; negative: received):
+  /// all faces (slot < 0) or those of one slot, or of one hole (hole >= 0).
+  /// The gas's total energy changes by minus this to round-off. Collective.
+  double
+  boundary_work (int slot = -1, int hole = -1) const;
 
   unsigned int
   n_holes () const
@@ -239,7 +258,17 @@ private:
   std::vector<unsigned char> boundary_slot;
   std::vector<unsigned int>  boundary_hole;
   std::vector<double>
-  load_of (unsigned int slot, int hole, const dealii::Point<dim> &origin) const;
+  load_of (unsigned int              slot,
+           int                       hole,
+           const dealii::Point<dim> &origin,
+           Load                      kind) const;
+  /// Adds stage `stage`'s boundary loads with its Runge–Kutta weight to
+  /// step_force and step_power.
+  void
+  add_stage_loads (unsigned int stage);
+  /// [boundary face][dim]: the step's weighted force; [boundary face]: its
+  /// weighted power and the energy given away since the start.
+  std::vector<double> step_force, step_power, boundary_work_done;
   /// Local index -> active cell (owned, then ghosts by global index).
   std::vector<typename dealii::Triangulation<dim>::active_cell_iterator>
                 local_cells;

@@ -81,6 +81,9 @@ struct Mesh
   /// boundary face ([face][dim]: pressure and viscous traction, i.e. the
   /// momentum flux leaving the gas).
   std::vector<double> boundary_traction;
+  /// [face]: the energy flux leaving the gas per area (the power per area
+  /// the gas does on a moving wall, or the enthalpy flux out of an outlet).
+  std::vector<double> boundary_energy_flux;
   /// Least squares: per owned cell the inverse of sum_j dx_j dx_j^T
   /// ([cell][dim*dim]) over its neighbours (CSR: start, neighbour) and its
   /// boundary faces (start_boundary, boundary face), whose value is the

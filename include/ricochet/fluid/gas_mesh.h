@@ -15,7 +15,7 @@ namespace ricochet
  * cells between the hole and the block's faces (an O-grid: the inner faces on
  * the sphere, the outer ones flat), every other block is one cell. Blocks
  * share whole faces, so the mesh stays conforming when refined. Boundary
- * ids: 0..2 dim-1 the box sides (x min, x max, y min, ...), 6 the holes.
+ * ids: 0..2 dim-1 the box sides (x min, x max, y min, ...), 6 + h hole h.
  * Manifolds: a spherical manifold per hole on its surface, transfinite
  * interpolation inside its block, so refinement (done by the caller)
  * follows the curved surface.

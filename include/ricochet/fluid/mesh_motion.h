@@ -23,13 +23,15 @@ namespace ricochet
  *    a h (sin(omega t + phi) - sin(phi)) per component, h the smallest cell
  *    size at the vertex and phi a phase hashed from X, so that all ranks
  *    agree without communication.
- *  - rigid body: a body (a hole of the gas mesh) translates by d(t) and
- *    turns by theta(t) about its moving centre; the vertices within the
- *    'Rigid radius' of its centre move with it (the cells around the body
- *    keep their shape), those beyond the 'Blend radius' stay, and between
- *    the two the rigid displacement is blended out with a C1 smoothstep of
- *    the distance. Every other boundary vertex must lie beyond the blend
- *    radius (checked).
+ *  - rigid body: one or more bodies (holes of the gas mesh) translate by
+ *    d_b(t) and turn by theta_b(t) about their moving centres; the vertices
+ *    within the 'Rigid radius' of a centre move with that body (the cells
+ *    around it keep their shape), those beyond every 'Blend radius' stay,
+ *    and between the two the rigid displacement is blended out with a C1
+ *    smoothstep weight w_b of the distance: x = X + sum_b w_b (x_b(X) - X)
+ *    / max(1, sum_b w_b). A boundary vertex must either stay (all w_b = 0)
+ *    or move rigidly with one body (checked), and no vertex may lie in two
+ *    rigid zones.
  * Positions are evaluated pointwise from X and t on every rank, so the
  * vertices shared between ranks move identically.
  */
@@ -85,19 +87,53 @@ public:
   void
   positions (double t, std::vector<double> &position) const;
 
+  /// Where the motion takes the point X (position at t = 0, e.g. a body's
+  /// centre, the origin of its moment) at time t; random: X.
+  dealii::Point<dim>
+  position_of (const dealii::Point<dim> &X, double t) const;
+
+  /// Rigid body: the number of bodies (else 0).
+  unsigned int
+  n_bodies () const
+  {
+    return type == Type::rigid_body ? bodies.size () : 0;
+  }
+
 private:
   Type                                         type = Type::none;
   std::string                                  displacement_expression;
   double                                       amplitude = 0, frequency = 0;
   std::shared_ptr<dealii::FunctionParser<dim>> displacement;
-  /// Rigid body: centre at t = 0, translation d(t) (dim components) and
+  /// A rigid body: centre at t = 0, translation d(t) (dim components) and
   /// rotation angle theta(t) (2D about z; 3D about the unit axis), radii.
-  std::shared_ptr<dealii::FunctionParser<1>> translation, rotation;
-  double                                     body_center[3] = {0, 0, 0};
-  double                                     axis[3]        = {0, 0, 1};
-  double                                     rigid_radius = 0, blend_radius = 0;
-  double min_jacobian = 0.1, max_aspect = 100;
-  /// [vertex]: weight of the rigid displacement (1 near the body, 0 far).
+  /// A body's rotation matrix and translation at one time.
+  struct Pose
+  {
+    double R[3][3];
+    double d[3];
+  };
+  struct Body
+  {
+    std::shared_ptr<dealii::FunctionParser<1>> translation, rotation;
+    double                                     center[3] = {0, 0, 0};
+    double                                     axis[3]   = {0, 0, 1};
+    double rigid_radius = 0, blend_radius = 0;
+    Pose
+    pose (double t) const;
+    /// Where the pose takes a point r: c + d + R (r - c).
+    void
+    map (const Pose &pose, const double *r, double *moved) const;
+    /// C1 smoothstep weight of the rigid displacement at r: 1 within the
+    /// rigid radius, 0 beyond the blend radius.
+    double
+    weight (const double *r) const;
+  };
+  std::vector<Body> bodies;
+  /// [body]: the poses of the current positions() call.
+  mutable std::vector<Pose> poses;
+  double                    min_jacobian = 0.1, max_aspect = 100;
+  /// [body][vertex]: weight of each body's rigid displacement (1 near the
+  /// body, 0 far).
   std::vector<double>        weight;
   std::vector<double>        reference, size, phase;
   std::vector<unsigned char> boundary;
