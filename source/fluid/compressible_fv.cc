@@ -988,6 +988,27 @@ CompressibleFV<dim>::advance (const double max_dt)
 }
 
 template <int dim>
+double
+CompressibleFV<dim>::moving_cell_fraction () const
+{
+  double owned = 0;
+  for (const unsigned int c : mesh.moving_cell)
+    owned += c < mesh.n_owned;
+  return Utilities::MPI::sum (owned, comm) / n_cells ();
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::set_face_speeds (const double dt)
+{
+  for (const unsigned int f : mesh.moving_face)
+    mesh.face_speed[f] = mesh.face_swept[f] / (dt * mesh.area[f]);
+  for (const unsigned int f : mesh.moving_boundary_face)
+    mesh.boundary_speed[f] =
+        mesh.boundary_swept[f] / (dt * mesh.boundary_area[f]);
+}
+
+template <int dim>
 void
 CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
 {
@@ -1058,6 +1079,7 @@ CompressibleFV<dim>::setup_motion ()
   parameters.motion.initialize (mesh.vertex_position,
                                 on_boundary,
                                 std::vector<double> (on_boundary.size (), h));
+  fv::set_moving_vertices (mesh, parameters.motion.moving_vertices ());
   const unsigned int nf = mesh.left.size (), nb = mesh.boundary_cell.size ();
   mesh.face_speed.assign (nf, 0.);
   mesh.face_swept.assign (nf, 0.);
@@ -1072,7 +1094,7 @@ CompressibleFV<dim>::setup_motion ()
   parameters.motion.positions (0., mesh.vertex_position);
   worst_jacobian = 1;
   worst_aspect   = 1;
-  check_mesh_quality (mesh.vertex_position, 0.);
+  check_mesh_quality (mesh.vertex_position, 0., true);
   fv::compute_metrics (mesh, true, settings.venkat_k);
   rate_estimate = 0;
 }
@@ -1093,26 +1115,28 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   const auto              start  = std::chrono::steady_clock::now ();
   std::copy (U.begin (), U.end (), U0.begin ());
   std::copy (mesh.volume.begin (), mesh.volume.end (), volume0.begin ());
-  std::copy (mesh.vertex_position.begin (),
-             mesh.vertex_position.end (),
-             old_position.begin ());
+  // The vertices the motion moves: x = (1 - tau) x_old + tau x_new (the
+  // others never leave their place).
+  auto place = [&] (const double tau)
+  {
+    for (const unsigned int v : mesh.moving_vertex)
+      for (unsigned int d = 0; d < dim; ++d)
+        mesh.vertex_position[v * dim + d] =
+            (1 - tau) * old_position[v * dim + d] +
+            tau * new_position[v * dim + d];
+  };
+  for (const unsigned int v : mesh.moving_vertex)
+    for (unsigned int d = 0; d < dim; ++d)
+      old_position[v * dim + d] = mesh.vertex_position[v * dim + d];
   // Face speeds of the step dt from the start positions to those at
   // t + dt (the geometry stays at the start).
   auto sweep = [&] (const double dt)
   {
     parameters.motion.positions (current_time + dt, new_position);
-    std::copy (new_position.begin (),
-               new_position.end (),
-               mesh.vertex_position.begin ());
+    place (1);
     fv::compute_swept_volumes (mesh, old_position.data ());
-    std::copy (old_position.begin (),
-               old_position.end (),
-               mesh.vertex_position.begin ());
-    for (unsigned int f = 0; f < mesh.left.size (); ++f)
-      mesh.face_speed[f] = mesh.face_swept[f] / (dt * mesh.area[f]);
-    for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
-      mesh.boundary_speed[f] =
-          mesh.boundary_swept[f] / (dt * mesh.boundary_area[f]);
+    place (0);
+    set_face_speeds (dt);
   };
   if (rate_estimate <= 0)
   {
@@ -1129,12 +1153,10 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   const double dt = std::min (max_dt, parameters.cfl / rate_estimate);
   parameters.motion.positions (current_time + dt, new_position);
   check_mesh_quality (new_position, current_time + dt);
-  std::copy (new_position.begin (),
-             new_position.end (),
-             mesh.vertex_position.begin ());
+  place (1);
   fv::compute_swept_volumes (mesh, old_position.data ());
   // No-slip walls move with their vertices.
-  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+  for (const unsigned int f : mesh.moving_boundary_face)
     for (unsigned int d = 0; d < dim; ++d)
     {
       double sum = 0;
@@ -1149,16 +1171,13 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   int    inverted = -1;
   for (unsigned int stage = 0; stage < stages; ++stage)
   {
-    for (std::size_t k = 0; k < new_position.size (); ++k)
-      mesh.vertex_position[k] =
-          (1 - tau[stage]) * old_position[k] + tau[stage] * new_position[k];
-    fv::compute_metrics (mesh, false, settings.venkat_k);
+    // The geometry at the stage's time (at tau = 0 that of the step's
+    // start, current already).
+    place (tau[stage]);
+    if (tau[stage] > 0)
+      fv::update_moving_metrics (mesh);
     // Each face moves at the speed that sweeps its step volume.
-    for (unsigned int f = 0; f < mesh.left.size (); ++f)
-      mesh.face_speed[f] = mesh.face_swept[f] / (dt * mesh.area[f]);
-    for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
-      mesh.boundary_speed[f] =
-          mesh.boundary_swept[f] / (dt * mesh.boundary_area[f]);
+    set_face_speeds (dt);
     largest = std::max (largest, evaluate_residual ());
     add_stage_loads (stage);
     // Shu–Osher form for the extensive variables V U and the volume.
@@ -1179,10 +1198,11 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
       mesh.volume[i] = Vk;
     }
   }
-  std::copy (new_position.begin (),
-             new_position.end (),
-             mesh.vertex_position.begin ());
-  fv::compute_metrics (mesh, false, settings.venkat_k);
+  if (tau[stages - 1] != 1)
+  {
+    place (1);
+    fv::update_moving_metrics (mesh);
+  }
   if (Utilities::MPI::max (inverted, comm) >= 0)
   {
     std::ostringstream where;
@@ -1213,14 +1233,19 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
 template <int dim>
 void
 CompressibleFV<dim>::check_mesh_quality (const std::vector<double> &position,
-                                         const double               time)
+                                         const double               time,
+                                         const bool                 all)
 {
   const double min_jacobian = parameters.motion.minimum_scaled_jacobian ();
   const double max_aspect   = parameters.motion.maximum_aspect_ratio ();
   int          bad          = -1;
   double       worst = 1, widest = 1, bad_jacobian = 0, bad_aspect = 0;
-  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  const unsigned int n = all ? mesh.n_owned : mesh.moving_cell.size ();
+  for (unsigned int k = 0; k < n; ++k)
   {
+    const unsigned int i = all ? k : mesh.moving_cell[k];
+    if (i >= mesh.n_owned)
+      continue;
     double       aspect = 1;
     const double jacobian =
         fv::cell_quality (mesh, i, position.data (), aspect);

@@ -49,33 +49,41 @@ determinant (const double J[dim][dim])
 }
 
 // Volume of the trilinear hexahedron with vertices x[a] (a = i + 2j + 4k,
-// lexicographic): 2x2x2 Gauss, exact.
+// lexicographic): x(xi, eta, zeta) = x0 + b xi + c eta + d zeta + e xi eta
+// + f eta zeta + g xi zeta + h xi eta zeta, det J = x_xi . (x_eta x
+// x_zeta) has degree 2 per direction, so 2x2x2 Gauss is exact.
 inline double
 hexahedron_volume (const double (*x)[3])
 {
+  double b[3], c[3], d[3], e[3], f[3], g[3], h[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    b[k] = x[1][k] - x[0][k];
+    c[k] = x[2][k] - x[0][k];
+    d[k] = x[4][k] - x[0][k];
+    e[k] = x[3][k] - x[1][k] - c[k];
+    f[k] = x[6][k] - x[2][k] - d[k];
+    g[k] = x[5][k] - x[1][k] - d[k];
+    h[k] = x[7][k] - x[6][k] - x[5][k] - x[3][k] + x[4][k] + x[2][k] + x[1][k] -
+           x[0][k];
+  }
   double volume = 0;
   for (int q = 0; q < 8; ++q)
   {
-    const double xi[3]   = {gauss[q & 1], gauss[(q >> 1) & 1], gauss[q >> 2]};
-    double       J[3][3] = {};
-    for (int a = 0; a < 8; ++a)
+    const double xi = gauss[q & 1], eta = gauss[(q >> 1) & 1],
+                 zeta = gauss[q >> 2];
+    double J0[3], J1[3], J2[3];
+    for (int k = 0; k < 3; ++k)
     {
-      double L[3], dL[3];
-      for (int k = 0; k < 3; ++k)
-      {
-        const bool one = (a >> k) & 1;
-        L[k]           = one ? xi[k] : 1 - xi[k];
-        dL[k]          = one ? 1. : -1.;
-      }
-      const double g[3] = {
-          dL[0] * L[1] * L[2], L[0] * dL[1] * L[2], L[0] * L[1] * dL[2]};
-      for (int c = 0; c < 3; ++c)
-        for (int k = 0; k < 3; ++k)
-          J[c][k] += x[a][c] * g[k];
+      J0[k] = b[k] + e[k] * eta + g[k] * zeta + h[k] * eta * zeta;
+      J1[k] = c[k] + e[k] * xi + f[k] * zeta + h[k] * xi * zeta;
+      J2[k] = d[k] + f[k] * eta + g[k] * xi + h[k] * xi * eta;
     }
-    volume += 0.125 * determinant<3> (J);
+    volume += J0[0] * (J1[1] * J2[2] - J1[2] * J2[1]) +
+              J0[1] * (J1[2] * J2[0] - J1[0] * J2[2]) +
+              J0[2] * (J1[0] * J2[1] - J1[1] * J2[0]);
   }
-  return volume;
+  return 0.125 * volume;
 }
 
 template <int dim>
@@ -151,62 +159,104 @@ face_metrics (const double       *x,
 }
 
 template <int dim>
+inline void
+cell_centroid (Mesh &mesh, const unsigned int c)
+{
+  constexpr int nv = 1 << dim;
+  const double *x  = mesh.vertex_position.data ();
+  for (int d = 0; d < dim; ++d)
+  {
+    double sum = 0;
+    for (int k = 0; k < nv; ++k)
+      sum += x[mesh.cell_vertex[c * nv + k] * dim + d];
+    mesh.centroid[c * dim + d] = sum / nv;
+  }
+}
+
+template <int dim>
+inline void
+interior_face (Mesh &mesh, const unsigned int f)
+{
+  constexpr int nfv = 1 << (dim - 1);
+  face_metrics<dim> (mesh.vertex_position.data (),
+                     &mesh.face_vertex[f * nfv],
+                     mesh.face_sign[f],
+                     &mesh.normal[f * dim],
+                     mesh.area[f],
+                     &mesh.face_centroid[f * dim]);
+}
+
+template <int dim>
+inline void
+boundary_face (Mesh &mesh, const unsigned int f)
+{
+  constexpr int nfv = 1 << (dim - 1);
+  face_metrics<dim> (mesh.vertex_position.data (),
+                     &mesh.boundary_face_vertex[f * nfv],
+                     mesh.boundary_face_sign[f],
+                     &mesh.boundary_normal[f * dim],
+                     mesh.boundary_area[f],
+                     &mesh.boundary_face_centroid[f * dim]);
+}
+
+// Least squares: sum of dx dx^T over the neighbours and the boundary face
+// centroids of owned cell i, inverted.
+template <int dim>
+inline void
+least_squares (Mesh &mesh, const unsigned int i)
+{
+  double        M[dim][dim] = {};
+  const double *xi          = &mesh.centroid[i * dim];
+  auto          add         = [&] (const double *xj)
+  {
+    for (int d = 0; d < dim; ++d)
+      for (int e = 0; e < dim; ++e)
+        M[d][e] += (xj[d] - xi[d]) * (xj[e] - xi[e]);
+  };
+  for (unsigned int k = mesh.neighbour_start[i];
+       k < mesh.neighbour_start[i + 1];
+       ++k)
+    add (&mesh.centroid[mesh.neighbour[k] * dim]);
+  for (unsigned int k = mesh.boundary_start[i]; k < mesh.boundary_start[i + 1];
+       ++k)
+    add (&mesh.boundary_face_centroid[mesh.boundary_of_cell[k] * dim]);
+  invert<dim> (M, &mesh.lsq_inverse[i * dim * dim]);
+}
+
+template <int dim>
 void
 metrics_impl (Mesh &mesh, const bool volumes, const double venkat_k)
 {
-  constexpr int nv = 1 << dim, nfv = 1 << (dim - 1);
-  const double *x = mesh.vertex_position.data ();
   for (unsigned int c = 0; c < mesh.n_local; ++c)
-    for (int d = 0; d < dim; ++d)
-    {
-      double sum = 0;
-      for (int k = 0; k < nv; ++k)
-        sum += x[mesh.cell_vertex[c * nv + k] * dim + d];
-      mesh.centroid[c * dim + d] = sum / nv;
-    }
+    cell_centroid<dim> (mesh, c);
   if (volumes)
     for (unsigned int c = 0; c < mesh.n_owned; ++c)
     {
-      mesh.volume[c] = cell_volume_impl<dim> (mesh, c, x);
+      mesh.volume[c] =
+          cell_volume_impl<dim> (mesh, c, mesh.vertex_position.data ());
       mesh.venkatakrishnan_threshold[c] =
           venkat_k * venkat_k * venkat_k * std::pow (mesh.volume[c], 3.0 / dim);
     }
   for (unsigned int f = 0; f < mesh.left.size (); ++f)
-    face_metrics<dim> (x,
-                       &mesh.face_vertex[f * nfv],
-                       mesh.face_sign[f],
-                       &mesh.normal[f * dim],
-                       mesh.area[f],
-                       &mesh.face_centroid[f * dim]);
+    interior_face<dim> (mesh, f);
   for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
-    face_metrics<dim> (x,
-                       &mesh.boundary_face_vertex[f * nfv],
-                       mesh.boundary_face_sign[f],
-                       &mesh.boundary_normal[f * dim],
-                       mesh.boundary_area[f],
-                       &mesh.boundary_face_centroid[f * dim]);
-  // Least squares: sum of dx dx^T over the neighbours and the boundary
-  // face centroids of each owned cell, inverted.
+    boundary_face<dim> (mesh, f);
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
-  {
-    double        M[dim][dim] = {};
-    const double *xi          = &mesh.centroid[i * dim];
-    auto          add         = [&] (const double *xj)
-    {
-      for (int d = 0; d < dim; ++d)
-        for (int e = 0; e < dim; ++e)
-          M[d][e] += (xj[d] - xi[d]) * (xj[e] - xi[e]);
-    };
-    for (unsigned int k = mesh.neighbour_start[i];
-         k < mesh.neighbour_start[i + 1];
-         ++k)
-      add (&mesh.centroid[mesh.neighbour[k] * dim]);
-    for (unsigned int k = mesh.boundary_start[i];
-         k < mesh.boundary_start[i + 1];
-         ++k)
-      add (&mesh.boundary_face_centroid[mesh.boundary_of_cell[k] * dim]);
-    invert<dim> (M, &mesh.lsq_inverse[i * dim * dim]);
-  }
+    least_squares<dim> (mesh, i);
+}
+
+template <int dim>
+void
+moving_metrics_impl (Mesh &mesh)
+{
+  for (const unsigned int c : mesh.moving_cell)
+    cell_centroid<dim> (mesh, c);
+  for (const unsigned int f : mesh.moving_face)
+    interior_face<dim> (mesh, f);
+  for (const unsigned int f : mesh.moving_boundary_face)
+    boundary_face<dim> (mesh, f);
+  for (const unsigned int i : mesh.moving_lsq_cell)
+    least_squares<dim> (mesh, i);
 }
 
 // Volume swept by face vertices v from positions x0 to x1 along the raw
@@ -251,8 +301,10 @@ swept_impl (Mesh &mesh, const double *x0)
 {
   constexpr int nfv = 1 << (dim - 1);
   const double *x1  = mesh.vertex_position.data ();
-  std::fill (mesh.cell_swept.begin (), mesh.cell_swept.end (), 0.);
-  for (unsigned int f = 0; f < mesh.left.size (); ++f)
+  for (const unsigned int c : mesh.moving_cell)
+    if (c < mesh.n_owned)
+      mesh.cell_swept[c] = 0;
+  for (const unsigned int f : mesh.moving_face)
   {
     const double s = mesh.face_sign[f] *
                      swept_volume<dim> (x0, x1, &mesh.face_vertex[f * nfv]);
@@ -263,7 +315,7 @@ swept_impl (Mesh &mesh, const double *x0)
     if (mesh.right_owned[f])
       mesh.cell_swept[mesh.right[f]] -= s;
   }
-  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+  for (const unsigned int f : mesh.moving_boundary_face)
   {
     const double s =
         mesh.boundary_face_sign[f] *
@@ -338,6 +390,59 @@ compute_metrics (Mesh &mesh, const bool volumes, const double venkat_k)
     metrics_impl<2> (mesh, volumes, venkat_k);
   else
     metrics_impl<3> (mesh, volumes, venkat_k);
+}
+
+void
+update_moving_metrics (Mesh &mesh)
+{
+  if (mesh.dim == 2)
+    moving_metrics_impl<2> (mesh);
+  else
+    moving_metrics_impl<3> (mesh);
+}
+
+void
+set_moving_vertices (Mesh &mesh, const std::vector<unsigned char> &moves)
+{
+  const unsigned int nv = 1u << mesh.dim, nfv = nv / 2;
+  auto               any = [&] (const unsigned int *v, const unsigned int n)
+  {
+    for (unsigned int k = 0; k < n; ++k)
+      if (moves[v[k]])
+        return true;
+    return false;
+  };
+  mesh.moving_vertex.clear ();
+  for (unsigned int v = 0; v < moves.size (); ++v)
+    if (moves[v])
+      mesh.moving_vertex.push_back (v);
+  std::vector<unsigned char> cell_moves (mesh.n_local, 0);
+  mesh.moving_cell.clear ();
+  for (unsigned int c = 0; c < mesh.n_local; ++c)
+    if (any (&mesh.cell_vertex[c * nv], nv))
+    {
+      cell_moves[c] = 1;
+      mesh.moving_cell.push_back (c);
+    }
+  mesh.moving_face.clear ();
+  for (unsigned int f = 0; f < mesh.left.size (); ++f)
+    if (any (&mesh.face_vertex[f * nfv], nfv))
+      mesh.moving_face.push_back (f);
+  mesh.moving_boundary_face.clear ();
+  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+    if (any (&mesh.boundary_face_vertex[f * nfv], nfv))
+      mesh.moving_boundary_face.push_back (f);
+  mesh.moving_lsq_cell.clear ();
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    bool sees = cell_moves[i];
+    for (unsigned int k = mesh.neighbour_start[i];
+         k < mesh.neighbour_start[i + 1] && !sees;
+         ++k)
+      sees = cell_moves[mesh.neighbour[k]];
+    if (sees)
+      mesh.moving_lsq_cell.push_back (i);
+  }
 }
 
 void

@@ -535,6 +535,22 @@ GasMeshMotion<dim>::positions (const double t, std::vector<double> &x) const
 }
 
 template <int dim>
+std::vector<unsigned char>
+GasMeshMotion<dim>::moving_vertices () const
+{
+  const std::size_t          nv = reference.size () / dim;
+  std::vector<unsigned char> moves (nv, type == Type::function);
+  if (type == Type::random)
+    for (std::size_t v = 0; v < nv; ++v)
+      moves[v] = !boundary[v];
+  if (type == Type::rigid_body)
+    for (std::size_t b = 0; b < bodies.size (); ++b)
+      for (std::size_t v = 0; v < nv; ++v)
+        moves[v] |= weight[b * nv + v] > 0;
+  return moves;
+}
+
+template <int dim>
 Point<dim>
 GasMeshMotion<dim>::position_of (const Point<dim> &X, const double t) const
 {

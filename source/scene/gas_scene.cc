@@ -195,6 +195,7 @@ GasScene<dim>::run ()
   summary.add ("max_relative_energy_balance_error", max_energy_balance_error);
   summary.add ("boundary_work", gas->boundary_work ());
   summary.add ("max_mesh_volume_error", max_volume_error);
+  summary.add ("moving_cell_fraction", gas->moving_cell_fraction ());
   summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
   summary.add ("max_aspect_ratio", gas->mesh_quality ().second);
   summary.add ("fallback_faces", double (gas->n_fallbacks ()));

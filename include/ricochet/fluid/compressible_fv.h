@@ -113,6 +113,11 @@ public:
     return {worst_jacobian, worst_aspect};
   }
 
+  /// Moving mesh: the fraction of the cells the motion moves (those with
+  /// a moving vertex; collective).
+  double
+  moving_cell_fraction () const;
+
   /// Sum over the owned cells of |volume - exact volume of the current
   /// vertex positions| / volume: the geometric conservation error (all
   /// ranks, largest).
@@ -227,8 +232,15 @@ private:
   /// Stops the run (ExcSolverFailure naming the cell) when a cell at the
   /// vertex positions `position` of time `time` falls below the quality
   /// limits of the mesh motion; records the worst values.
+  /// Checks the owned cells the motion moves (all of them: `all`).
   void
-  check_mesh_quality (const std::vector<double> &position, double time);
+  check_mesh_quality (const std::vector<double> &position,
+                      double                     time,
+                      bool                       all = false);
+  /// Face speeds of the moving faces that sweep their step volumes in dt
+  /// (the other faces stay at rest).
+  void
+  set_face_speeds (double dt);
   /// Vertex bookkeeping for the mesh motion (after build_geometry).
   void
   setup_motion ();

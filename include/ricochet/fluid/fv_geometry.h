@@ -24,13 +24,30 @@ void
 compute_metrics (Mesh &mesh, bool volumes, double venkat_k);
 
 /**
+ * Fills the lists of moving entities of the mesh (mesh.moving_cell, ...)
+ * from a flag per local vertex (1: the motion moves it).
+ */
+void
+set_moving_vertices (Mesh &mesh, const std::vector<unsigned char> &moves);
+
+/**
+ * compute_metrics without the volumes for the moving entities only: the
+ * centroids of mesh.moving_cell, the faces of moving_face and
+ * moving_boundary_face, the least-squares inverses of moving_lsq_cell.
+ * The same values as a full call when nothing else moved.
+ */
+void
+update_moving_metrics (Mesh &mesh);
+
+/**
  * Volumes swept by the faces while every vertex moves on a straight line
  * from `old_position` to mesh.vertex_position, along each face's stored
  * normal: in 2D the signed area of the quadrilateral between the old and
  * the new edge, in 3D the volume of the trilinear hexahedron between the
  * old and the new face (exact). Fills mesh.face_swept, boundary_swept and
- * cell_swept (per owned cell over its outward normals), so that a cell's
- * volume at the new positions is its old volume plus cell_swept to
+ * cell_swept of the moving entities (the others are zero: call
+ * set_moving_vertices first) (per owned cell over its outward normals), so that
+ * a cell's volume at the new positions is its old volume plus cell_swept to
  * round-off (the discrete geometric conservation law; Thomas & Lombard
  * 1979).
  */

@@ -117,6 +117,14 @@ struct Mesh
   bool                moving = false;
   std::vector<double> face_speed, boundary_speed, boundary_wall_velocity;
   std::vector<double> face_swept, boundary_swept, cell_swept;
+  /// What the motion moves (built once, fv::set_moving_vertices): the
+  /// vertices, the local cells with a moving vertex, the interior and boundary faces with
+  /// one, and the owned cells whose least-squares matrix sees a moving
+  /// centroid (the cell or a neighbour moves). Metrics, swept volumes and
+  /// quality checks of a step visit only these; the rest keep their
+  /// values (a body moving in a large fixed gas mesh costs what it moves).
+  std::vector<unsigned int> moving_vertex, moving_cell, moving_face,
+      moving_boundary_face, moving_lsq_cell;
 };
 
 struct Settings

@@ -92,6 +92,12 @@ public:
   dealii::Point<dim>
   position_of (const dealii::Point<dim> &X, double t) const;
 
+  /// [vertex]: 1 where the motion may move the vertex (after initialize):
+  /// function: all; random: those off the boundary; rigid body: those
+  /// with a non-zero weight; none: no vertex.
+  std::vector<unsigned char>
+  moving_vertices () const;
+
   /// Rigid body: the number of bodies (else 0).
   unsigned int
   n_bodies () const
