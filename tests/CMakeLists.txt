@@ -692,6 +692,26 @@ add_test(NAME gas_moving_mesh_two_cylinders
                  ${PRM_DIR}/gas-two-cylinders.prm 2 ${TEST_DIR}/check_moving_body.py
                  "s/Global refinement = 4/Global refinement = 3/")
 set_tests_properties(gas_moving_mesh_two_cylinders PROPERTIES PROCESSORS 2)
+# Gap closure: two cylinders driven together until the gap closes, held and
+# driven apart (tests/check_gap_closure.py), and 1 vs 2 ranks through the
+# closing.
+add_test(NAME gas_moving_mesh_gap_closure
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-gap-closure.prm 2 ${TEST_DIR}/check_gap_closure.py)
+add_test(NAME gas_mpi_ranks_gap_closure
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
+                 ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
+                 "End time=1.1e-4" --ranks=2)
+set_tests_properties(gas_moving_mesh_gap_closure gas_mpi_ranks_gap_closure
+                     PROPERTIES PROCESSORS 2)
+add_test(NAME bad_input_gas_gap_closure_smoothstep
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
+                 "s/set Blend profile = linear/set Blend profile = smoothstep/"
+                 "linear when Minimum gap > 0")
+add_test(NAME bad_input_gas_gap_closure_closed_gap
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
+                 "s/set Closed gap = 0.002/set Closed gap = 0.0005/"
+                 "Closed gap.*a gap > Minimum gap")
 add_test(NAME bad_input_gas_mesh_motion_rigid_zones_overlap
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
                  "s/Rigid radius = 0.012/Rigid radius = 0.025/"

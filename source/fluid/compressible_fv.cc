@@ -988,6 +988,48 @@ CompressibleFV<dim>::advance (const double max_dt)
 }
 
 template <int dim>
+void
+CompressibleFV<dim>::close_cells (const std::vector<double> &position)
+{
+  if (mesh.closed.empty ())
+    return;
+  // A cell is closed for the step when the gap at its centre at the end
+  // of the step is below the closing gap; the same on every rank that
+  // holds it (the positions are).
+  constexpr unsigned int nv  = GeometryInfo<dim>::vertices_per_cell;
+  const double           gap = parameters.motion.closing_gap ();
+  for (unsigned int c = 0; c < mesh.n_local; ++c)
+  {
+    double x[dim] = {};
+    for (unsigned int k = 0; k < nv; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        x[d] += position[mesh.cell_vertex[c * nv + k] * dim + d] / nv;
+    mesh.closed[c] = parameters.motion.gap (x) < gap;
+  }
+  mesh.closed_face.clear ();
+  for (unsigned int f = 0; f < mesh.left.size (); ++f)
+    if (mesh.closed[mesh.left[f]] || mesh.closed[mesh.right[f]])
+      mesh.closed_face.push_back (f);
+  mesh.closed_face_area.resize (mesh.closed_face.size ());
+  mesh.closed_face_energy_flux.assign (mesh.closed_face.size (), 0.);
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::closed_area () const
+{
+  double area = 0;
+  for (unsigned int k = 0; k < mesh.closed_face.size (); ++k)
+  {
+    const unsigned int f = mesh.closed_face[k];
+    const bool l = mesh.closed[mesh.left[f]], r = mesh.closed[mesh.right[f]];
+    if (l != r && (l ? mesh.right_owned[f] : mesh.left_owned[f]))
+      area += mesh.area[f];
+  }
+  return Utilities::MPI::sum (area, comm);
+}
+
+template <int dim>
 double
 CompressibleFV<dim>::moving_cell_fraction () const
 {
@@ -1030,6 +1072,11 @@ CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
       step_force[f * dim + d] += A * mesh.boundary_traction[f * dim + d];
     step_power[f] += A * mesh.boundary_energy_flux[f];
   }
+  if (stage == 0)
+    step_closed_power = 0;
+  for (unsigned int k = 0; k < mesh.closed_face.size (); ++k)
+    step_closed_power +=
+        b * mesh.area[mesh.closed_face[k]] * mesh.closed_face_energy_flux[k];
 }
 
 template <int dim>
@@ -1041,6 +1088,8 @@ CompressibleFV<dim>::finish_step (
 {
   for (unsigned int f = 0; f < step_power.size (); ++f)
     boundary_work_done[f] += dt * step_power[f];
+  closed_wall_work += dt * step_closed_power;
+  step_closed_power = 0;
   current_time += dt;
   ++step_count;
   stage_count += stages;
@@ -1080,6 +1129,18 @@ CompressibleFV<dim>::setup_motion ()
                                 on_boundary,
                                 std::vector<double> (on_boundary.size (), h));
   fv::set_moving_vertices (mesh, parameters.motion.moving_vertices ());
+  if (parameters.motion.closes_gaps ())
+  {
+    // Gap closure: each body is the hole at its centre.
+    std::vector<double> radii;
+    for (const auto &c : parameters.motion.body_centers ())
+      for (unsigned int h = 0; h < parameters.hole_centers.size (); ++h)
+        if (c.distance (parameters.hole_centers[h]) <=
+            1e-9 * parameters.hole_radii[h])
+          radii.push_back (parameters.hole_radii[h]);
+    parameters.motion.set_body_radii (radii);
+    mesh.closed.assign (mesh.n_local, 0);
+  }
   const unsigned int nf = mesh.left.size (), nb = mesh.boundary_cell.size ();
   mesh.face_speed.assign (nf, 0.);
   mesh.face_swept.assign (nf, 0.);
@@ -1153,6 +1214,7 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   const double dt = std::min (max_dt, parameters.cfl / rate_estimate);
   parameters.motion.positions (current_time + dt, new_position);
   check_mesh_quality (new_position, current_time + dt);
+  close_cells (new_position);
   place (1);
   fv::compute_swept_volumes (mesh, old_position.data ());
   // No-slip walls move with their vertices.
@@ -1397,6 +1459,9 @@ CompressibleFV<dim>::boundary_work (const int slot, const int hole) const
     if ((slot < 0 || boundary_slot[f] == slot) &&
         (hole < 0 || int (boundary_hole[f]) == hole))
       work += boundary_work_done[f];
+  // All faces: with the walls of closed cells.
+  if (slot < 0 && hole < 0)
+    work += closed_wall_work;
   return Utilities::MPI::sum (work, comm);
 }
 

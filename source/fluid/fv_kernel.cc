@@ -416,6 +416,16 @@ residual_impl (Mesh           &mesh,
   };
   constexpr int nc = dim + 2;
   std::fill (residual, residual + std::size_t (mesh.n_owned) * nc, 0.);
+  // Gap closure: the faces of closed cells carry no flux in the face loops
+  // (their area is zeroed for the loops and restored below).
+  const unsigned int n_closed    = mesh.closed_face.size ();
+  double            *closed_area = mesh.closed_face_area.data ();
+  for (unsigned int k = 0; k < n_closed; ++k)
+  {
+    const unsigned int f = mesh.closed_face[k];
+    closed_area[k]       = mesh.area[f];
+    mesh.area[f]         = 0;
+  }
   // Per owned cell: sum of |lambda| A over its faces (time step).
   std::vector<double> &rate = mesh.rate;
   std::fill (rate.begin (), rate.end (), 0.);
@@ -720,6 +730,65 @@ residual_impl (Mesh           &mesh,
       mesh.boundary_traction[f * dim + d] = F[1 + d];
     mesh.boundary_energy_flux[f] = F[nc - 1];
     rate[i] += speed * A;
+  }
+  if (!mesh.closed.empty ())
+  {
+    // The walls of the closed cells, seen from the open side: the slip
+    // wall's Riemann problem in the frame of the moving face, along the
+    // normal out of the open cell.
+    for (unsigned int k = 0; k < n_closed; ++k)
+    {
+      const unsigned int f = mesh.closed_face[k];
+      const double       A = closed_area[k];
+      mesh.area[f]         = A;
+      const unsigned int l = mesh.left[f], r = mesh.right[f];
+      const bool left_open = !mesh.closed[l], right_open = !mesh.closed[r];
+      double     flux_out = 0;
+      if (left_open != right_open &&
+          (left_open ? mesh.left_owned[f] : mesh.right_owned[f]))
+      {
+        const unsigned int i    = left_open ? l : r;
+        const double       sign = left_open ? 1. : -1.;
+        double             n[dim];
+        for (int d = 0; d < dim; ++d)
+          n[d] = sign * mesh.normal[f * dim + d];
+        const double s         = sign * mesh.face_speed[f];
+        bool         fell_back = false;
+        auto         L = state_at (i, &mesh.face_centroid[f * dim], fell_back);
+        fallbacks += fell_back;
+        to_face_frame<dim> (L.u, n, s);
+        double un = 0;
+        for (int d = 0; d < dim; ++d)
+          un += L.u[d] * n[d];
+        euler::Primitive<dim> R = L;
+        for (int d = 0; d < dim; ++d)
+          R.u[d] = L.u[d] - 2 * un * n[d];
+        double       F[nc];
+        const double speed =
+            euler::numerical_flux<dim> (settings.flux, L, R, n, gam, F);
+        from_face_frame<dim> (F, n, s);
+        for (int c = 0; c < nc; ++c)
+          residual[i * nc + c] -= F[c] * A;
+        rate[i] += speed * A;
+        flux_out = F[nc - 1];
+      }
+      mesh.closed_face_energy_flux[k] = flux_out;
+    }
+    // Closed cells hold V U; their boundary faces carry nothing.
+    for (unsigned int f = 0; f < nb; ++f)
+      if (mesh.closed[mesh.boundary_cell[f]])
+      {
+        for (int d = 0; d < dim; ++d)
+          mesh.boundary_traction[f * dim + d] = 0;
+        mesh.boundary_energy_flux[f] = 0;
+      }
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+      if (mesh.closed[i])
+      {
+        for (int c = 0; c < nc; ++c)
+          residual[i * nc + c] = 0;
+        rate[i] = 0;
+      }
   }
   double largest = 0;
   for (unsigned int i = 0; i < mesh.n_owned; ++i)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace ricochet
@@ -88,6 +89,35 @@ GasMeshMotion<dim>::declare_parameters (ParameterHandler &prm)
                      "the rigid displacement fades out smoothly; where the "
                      "blend zones of several bodies overlap, their "
                      "displacements are averaged with their weights.");
+  prm.declare_entry ("Blend profile",
+                     "smoothstep",
+                     Patterns::Selection ("smoothstep|linear"),
+                     "Type = rigid body: how a body's weight falls from 1 at "
+                     "the Rigid radius to 0 at the Blend radius: smoothstep "
+                     "(C1, the smoother mesh at the zone edges) or linear "
+                     "(the weights of two bodies then sum to a constant on "
+                     "the line between them, so the gap between them "
+                     "compresses uniformly: needed for gap closure).");
+  prm.declare_entry ("Minimum gap",
+                     "0",
+                     Patterns::Double (0),
+                     "Type = rigid body, gap closure: the gas never sees two "
+                     "bodies closer than this [m] (0: off). When the "
+                     "prescribed motion brings two bodies closer, the gas "
+                     "mesh holds them this far apart along the line of their "
+                     "centres (the gas surfaces stop following the bodies) "
+                     "until they separate again. The bodies must be the "
+                     "holes of the gas mesh (a hole at each 'Body center').");
+  prm.declare_entry ("Closed gap",
+                     "0",
+                     Patterns::Double (0),
+                     "Gap closure: the gas cells where the gap between the "
+                     "two nearest bodies' gas surfaces (the sum of the "
+                     "distances of the cell's centre to them) is below this "
+                     "[m] are closed: they keep their mass, momentum and "
+                     "energy, and their faces are walls for the open cells "
+                     "beside them, until the gap opens again; > Minimum "
+                     "gap.");
   prm.declare_entry ("Minimum scaled Jacobian",
                      "0.1",
                      Patterns::Double (),
@@ -252,7 +282,7 @@ GasMeshMotion<dim>::Body::weight (const double *r) const
     r2 += (r[d] - center[d]) * (r[d] - center[d]);
   const double s = std::clamp (
       (blend_radius - std::sqrt (r2)) / (blend_radius - rigid_radius), 0., 1.);
-  return s * s * (3 - 2 * s);
+  return linear ? s : s * s * (3 - 2 * s);
 }
 
 template <int dim>
@@ -319,6 +349,26 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
                            (dim == 3 ? ", z" : "") + ", t separated by ';'"));
     }
   }
+  linear_blend = prm.get ("Blend profile") == "linear";
+  minimum_gap  = prm.get_double ("Minimum gap");
+  parameters::require (minimum_gap == 0 || linear_blend,
+                       where,
+                       "Blend profile",
+                       prm.get ("Blend profile"),
+                       "linear when Minimum gap > 0 (a smoothstep blend "
+                       "squeezes the middle of a closing gap first and folds "
+                       "its cells before the gap closes)");
+  closed_gap = prm.get_double ("Closed gap");
+  parameters::require (minimum_gap == 0 || type == Type::rigid_body,
+                       where,
+                       "Minimum gap",
+                       prm.get ("Minimum gap"),
+                       "0 unless Type = rigid body");
+  parameters::require (minimum_gap == 0 || closed_gap > minimum_gap,
+                       where,
+                       "Closed gap",
+                       prm.get ("Closed gap"),
+                       "a gap > Minimum gap (" + prm.get ("Minimum gap") + ")");
   bodies.clear ();
   if (type == Type::rigid_body)
   {
@@ -386,6 +436,7 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
                            "non-zero vectors");
       for (unsigned int d = 0; d < 3; ++d)
         body.axis[d] = axes[b][d] / norm;
+      body.linear       = linear_blend;
       body.rigid_radius = number ("Rigid radius", rigid[b]);
       body.blend_radius = number ("Blend radius", blend[b]);
       parameters::require (body.rigid_radius > 0,
@@ -497,6 +548,7 @@ GasMeshMotion<dim>::positions (const double t, std::vector<double> &x) const
     const unsigned int nb = bodies.size ();
     for (unsigned int b = 0; b < nb; ++b)
       poses[b] = bodies[b].pose (t);
+    hold_apart ();
     for (std::size_t v = 0; v < nv; ++v)
     {
       const double *X       = &reference[v * dim];
@@ -532,6 +584,78 @@ GasMeshMotion<dim>::positions (const double t, std::vector<double> &x) const
       }
     break;
   }
+}
+
+template <int dim>
+void
+GasMeshMotion<dim>::set_body_radii (const std::vector<double> &radii)
+{
+  AssertThrow (minimum_gap == 0 || radii.size () == bodies.size (),
+               ExcInputError ("gap closure (Gas/Mesh motion/Minimum gap) needs "
+                              "a hole of the gas mesh at every Body center"));
+  for (unsigned int b = 0; b < bodies.size () && b < radii.size (); ++b)
+    bodies[b].radius = radii[b];
+}
+
+template <int dim>
+void
+GasMeshMotion<dim>::hold_apart () const
+{
+  if (minimum_gap <= 0)
+    return;
+  // Pairs closer than the minimum gap are pushed apart symmetrically along
+  // the line of their centres; a few sweeps settle several bodies.
+  const unsigned int nb = bodies.size ();
+  for (int sweep = 0; sweep < 4; ++sweep)
+    for (unsigned int b = 0; b < nb; ++b)
+      for (unsigned int c = b + 1; c < nb; ++c)
+      {
+        double e[3] = {0, 0, 0}, distance2 = 0;
+        for (unsigned int k = 0; k < dim; ++k)
+        {
+          e[k] = bodies[c].center[k] + poses[c].d[k] - bodies[b].center[k] -
+                 poses[b].d[k];
+          distance2 += e[k] * e[k];
+        }
+        const double distance = std::sqrt (distance2);
+        const double gap      = distance - bodies[b].radius - bodies[c].radius;
+        if (gap >= minimum_gap || distance == 0)
+          continue;
+        const double push = 0.5 * (minimum_gap - gap) / distance;
+        for (unsigned int k = 0; k < dim; ++k)
+        {
+          poses[b].d[k] -= push * e[k];
+          poses[c].d[k] += push * e[k];
+        }
+      }
+}
+
+template <int dim>
+double
+GasMeshMotion<dim>::gap (const double *x) const
+{
+  // The two smallest distances to the bodies' gas surfaces.
+  double first = std::numeric_limits<double>::infinity (), second = first;
+  if (minimum_gap <= 0)
+    return first;
+  for (unsigned int b = 0; b < bodies.size (); ++b)
+  {
+    double r2 = 0;
+    for (unsigned int k = 0; k < dim; ++k)
+    {
+      const double dx = x[k] - bodies[b].center[k] - poses[b].d[k];
+      r2 += dx * dx;
+    }
+    const double distance = std::sqrt (r2) - bodies[b].radius;
+    if (distance < first)
+    {
+      second = first;
+      first  = distance;
+    }
+    else if (distance < second)
+      second = distance;
+  }
+  return first + second;
 }
 
 template <int dim>

@@ -61,6 +61,8 @@ GasScene<dim>::run ()
   // Energy the gas gave away through its boundaries (work on moving walls,
   // enthalpy through open ends): energy + boundary_work stays constant.
   columns.push_back ("boundary_work");
+  // Gap closure: the area of the closed cells' walls.
+  columns.push_back ("closed_area");
   columns.push_back ("fallback_faces");
   // Gas loads on the reported boundaries and on every hole of a channel
   // with holes (at the start of the step): force, then moment.
@@ -84,7 +86,7 @@ GasScene<dim>::run ()
       simulation.output_directory + "/timeseries.csv", columns, root);
   const auto initial         = gas->conserved_totals ();
   double     max_mass_change = 0, max_energy_change = 0;
-  double     max_energy_balance_error = 0;
+  double     max_energy_balance_error = 0, max_closed_area = 0;
   // Moving mesh: cell volumes (advanced by the swept volumes) against the
   // exact volumes of the moved vertices, largest relative difference.
   double max_volume_error = 0;
@@ -96,6 +98,9 @@ GasScene<dim>::run ()
       row.push_back (t);
     const double work = gas->boundary_work ();
     row.push_back (work);
+    const double closed = gas->closed_area ();
+    max_closed_area     = std::max (max_closed_area, closed);
+    row.push_back (closed);
     row.push_back (double (gas->n_fallbacks ()));
     for (const auto slot : gas_parameters.force_slots)
       for (const double v : gas->boundary_load (slot))
@@ -196,6 +201,7 @@ GasScene<dim>::run ()
   summary.add ("boundary_work", gas->boundary_work ());
   summary.add ("max_mesh_volume_error", max_volume_error);
   summary.add ("moving_cell_fraction", gas->moving_cell_fraction ());
+  summary.add ("max_closed_area", max_closed_area);
   summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
   summary.add ("max_aspect_ratio", gas->mesh_quality ().second);
   summary.add ("fallback_faces", double (gas->n_fallbacks ()));

@@ -113,6 +113,11 @@ public:
     return {worst_jacobian, worst_aspect};
   }
 
+  /// Gap closure: the area of the walls between closed and open cells
+  /// (2D: per unit depth) at the last step (collective).
+  double
+  closed_area () const;
+
   /// Moving mesh: the fraction of the cells the motion moves (those with
   /// a moving vertex; collective).
   double
@@ -178,7 +183,8 @@ public:
   /// Energy the gas has given away through the boundary faces since the
   /// start, the time integral of the energy flux with the stages' weights
   /// (work on moving walls, enthalpy through outlets; negative: received):
-  /// all faces (slot < 0) or those of one slot, or of one hole (hole >= 0).
+  /// all faces (slot < 0, with the walls of closed cells) or those of one
+  /// slot, or of one hole (hole >= 0).
   /// The gas's total energy changes by minus this to round-off. Collective.
   double
   boundary_work (int slot = -1, int hole = -1) const;
@@ -237,6 +243,11 @@ private:
   check_mesh_quality (const std::vector<double> &position,
                       double                     time,
                       bool                       all = false);
+  /// Gap closure: marks the cells in gaps narrower than the closing gap at
+  /// the vertex positions `position` (the end of the step) closed and lists
+  /// their faces.
+  void
+  close_cells (const std::vector<double> &position);
   /// Face speeds of the moving faces that sweep their step volumes in dt
   /// (the other faces stay at rest).
   void
@@ -281,6 +292,9 @@ private:
   /// [boundary face][dim]: the step's weighted force; [boundary face]: its
   /// weighted power and the energy given away since the start.
   std::vector<double> step_force, step_power, boundary_work_done;
+  /// Gap closure: the step's weighted power on the closed walls and the
+  /// work done on them since the start.
+  double step_closed_power = 0, closed_wall_work = 0;
   /// Local index -> active cell (owned, then ghosts by global index).
   std::vector<typename dealii::Triangulation<dim>::active_cell_iterator>
                 local_cells;

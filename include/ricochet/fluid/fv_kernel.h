@@ -118,13 +118,29 @@ struct Mesh
   std::vector<double> face_speed, boundary_speed, boundary_wall_velocity;
   std::vector<double> face_swept, boundary_swept, cell_swept;
   /// What the motion moves (built once, fv::set_moving_vertices): the
-  /// vertices, the local cells with a moving vertex, the interior and boundary faces with
-  /// one, and the owned cells whose least-squares matrix sees a moving
-  /// centroid (the cell or a neighbour moves). Metrics, swept volumes and
-  /// quality checks of a step visit only these; the rest keep their
-  /// values (a body moving in a large fixed gas mesh costs what it moves).
+  /// vertices, the local cells with a moving vertex, the interior and boundary
+  /// faces with one, and the owned cells whose least-squares matrix sees a
+  /// moving centroid (the cell or a neighbour moves). Metrics, swept volumes
+  /// and quality checks of a step visit only these; the rest keep their values
+  /// (a body moving in a large fixed gas mesh costs what it moves).
   std::vector<unsigned int> moving_vertex, moving_cell, moving_face,
       moving_boundary_face, moving_lsq_cell;
+
+  /// Gap closure: [local cell] 1 for a closed cell (in a gap between two
+  /// bodies narrower than the closing gap). A closed cell keeps V U (no
+  /// flux in or out, so its mass, momentum and energy are held while its
+  /// volume follows the mesh); its faces to open cells are slip walls
+  /// moving at the face speed, seen from the open side; its boundary faces
+  /// carry no load. closed_face lists the interior faces with a closed
+  /// cell, closed_face_energy_flux [k] gets the energy flux per area that
+  /// leaves the open side through it (the work on the closed wall; 0 when
+  /// both cells are closed or the open one is a ghost). Empty: no cell
+  /// closed.
+  std::vector<unsigned char> closed;
+  std::vector<unsigned int>  closed_face;
+  std::vector<double>        closed_face_energy_flux;
+  /// Work array: the true areas of the closed faces during a residual.
+  std::vector<double> closed_face_area;
 };
 
 struct Settings

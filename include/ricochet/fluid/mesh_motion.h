@@ -31,7 +31,10 @@ namespace ricochet
  *    smoothstep weight w_b of the distance: x = X + sum_b w_b (x_b(X) - X)
  *    / max(1, sum_b w_b). A boundary vertex must either stay (all w_b = 0)
  *    or move rigidly with one body (checked), and no vertex may lie in two
- *    rigid zones.
+ *    rigid zones. With a Minimum gap, bodies that the prescribed motion
+ *    brings closer than it are held that far apart in the gas (their gas
+ *    poses are pushed apart along the line of centres), and the cells in
+ *    the gap narrower than the Closed gap are closed (CompressibleFV).
  * Positions are evaluated pointwise from X and t on every rank, so the
  * vertices shared between ranks move identically.
  */
@@ -92,11 +95,42 @@ public:
   dealii::Point<dim>
   position_of (const dealii::Point<dim> &X, double t) const;
 
+  /// Gap closure (Minimum gap > 0): the radii of the bodies (the holes at
+  /// their centres), needed to measure their gaps.
+  void
+  set_body_radii (const std::vector<double> &radii);
+  bool
+  closes_gaps () const
+  {
+    return minimum_gap > 0;
+  }
+  double
+  closing_gap () const
+  {
+    return closed_gap;
+  }
+  /// Gap closure: the gap at the point x between the gas surfaces of the two
+  /// nearest bodies (the sum of x's distances to them) where the last
+  /// positions() call put them; infinity without gap closure.
+  double
+  gap (const double *x) const;
+
   /// [vertex]: 1 where the motion may move the vertex (after initialize):
   /// function: all; random: those off the boundary; rigid body: those
   /// with a non-zero weight; none: no vertex.
   std::vector<unsigned char>
   moving_vertices () const;
+
+  /// Rigid body: the bodies' centres at t = 0.
+  std::vector<dealii::Point<dim>>
+  body_centers () const
+  {
+    std::vector<dealii::Point<dim>> centers (bodies.size ());
+    for (unsigned int b = 0; b < bodies.size (); ++b)
+      for (unsigned int d = 0; d < dim; ++d)
+        centers[b][d] = bodies[b].center[d];
+    return centers;
+  }
 
   /// Rigid body: the number of bodies (else 0).
   unsigned int
@@ -124,20 +158,30 @@ private:
     double                                     center[3] = {0, 0, 0};
     double                                     axis[3]   = {0, 0, 1};
     double rigid_radius = 0, blend_radius = 0;
+    /// The body's radius (gap closure).
+    double radius = 0;
+    /// Blend profile: linear, else smoothstep.
+    bool linear = false;
     Pose
     pose (double t) const;
     /// Where the pose takes a point r: c + d + R (r - c).
     void
     map (const Pose &pose, const double *r, double *moved) const;
-    /// C1 smoothstep weight of the rigid displacement at r: 1 within the
-    /// rigid radius, 0 beyond the blend radius.
+    /// Weight of the rigid displacement at r: 1 within the rigid radius, 0
+    /// beyond the blend radius, smoothstep (C1) or linear between.
     double
     weight (const double *r) const;
   };
   std::vector<Body> bodies;
   /// [body]: the poses of the current positions() call.
   mutable std::vector<Pose> poses;
-  double                    min_jacobian = 0.1, max_aspect = 100;
+  double                    minimum_gap = 0, closed_gap = 0;
+  bool                      linear_blend = false;
+  /// Gap closure: moves the poses of bodies closer than the minimum gap
+  /// apart (the gas's view of them).
+  void
+         hold_apart () const;
+  double min_jacobian = 0.1, max_aspect = 100;
   /// [body][vertex]: weight of each body's rigid displacement (1 near the
   /// body, 0 far).
   std::vector<double>        weight;
