@@ -692,6 +692,18 @@ add_test(NAME gas_moving_mesh_two_cylinders
                  ${PRM_DIR}/gas-two-cylinders.prm 2 ${TEST_DIR}/check_moving_body.py
                  "s/Global refinement = 4/Global refinement = 3/")
 set_tests_properties(gas_moving_mesh_two_cylinders PROPERTIES PROCESSORS 2)
+# The Laplace mesh motion takes the 2.5 cm translation that folds the blend
+# law (gas_moving_mesh_quality_stop) with every conservation check.
+add_test(NAME gas_moving_mesh_laplacian_large_motion
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-oscillating-cylinder.prm 2 ${TEST_DIR}/check_moving_body.py
+                 "s/set Translation = 0.002 \\* sin/set Translation = 0.025 * sin/; s/    set Blend radius = 0.04/    set Blend radius = 0.04\\n    set Interior motion = laplacian/; s/set End time = 1e-3/set End time = 2.5e-4/"
+                 --min-jacobian=0.1)
+set_tests_properties(gas_moving_mesh_laplacian_large_motion PROPERTIES PROCESSORS 2)
+add_test(NAME bad_input_gas_mesh_motion_laplacian_type
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-piston.prm
+                 "s/subsection Mesh motion/subsection Mesh motion\\n    set Interior motion = laplacian/"
+                 "blend unless Type = rigid body")
 # Gap closure: two cylinders driven together until the gap closes, held and
 # driven apart (tests/check_gap_closure.py), and 1 vs 2 ranks through the
 # closing.

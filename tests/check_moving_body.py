@@ -22,7 +22,10 @@ images: |F1x + F2x| and |F1y - F2y| <= 1e-3 |F1| (measured 5.7e-5 and
 6.7e-5: the mesh and the limiters are mirror symmetric only to that; a
 wrong body's motion is off by its whole force). The cells between the two
 cylinders are squeezed: their scaled Jacobian limit is 0.1 there (measured
-0.17). A NaN or a missing entry fails."""
+0.17). --min-jacobian=J replaces the scaled Jacobian limit (the Laplace
+mesh motion of a 2.5 cm translation, gas_moving_mesh_laplacian_large_motion:
+0.1; measured 0.156, where the blend law folds the mesh and stops,
+gas_moving_mesh_quality_stop). A NaN or a missing entry fails."""
 import json
 import math
 import os
@@ -43,6 +46,9 @@ if two:
 else:
     force = math.hypot(s["final_force_hole_x"], s["final_force_hole_y"])
 jacobian_limit = 0.1 if two else 0.3
+for a in sys.argv[2:]:
+    if a.startswith("--min-jacobian="):
+        jacobian_limit = float(a.split("=", 1)[1])
 values = [s["max_relative_mass_change"], s["max_mesh_volume_error"], force,
           s["max_relative_energy_balance_error"], s["max_relative_energy_change"]]
 if not all(math.isfinite(v) for v in values):

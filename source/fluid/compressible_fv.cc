@@ -3,6 +3,7 @@
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/fluid/fv_geometry.h>
 #include <ricochet/fluid/gas_mesh.h>
+#include <ricochet/fluid/laplacian_mesh_motion.h>
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
@@ -987,6 +988,28 @@ CompressibleFV<dim>::advance (const double max_dt)
   return finish_step (dt, stages, start);
 }
 
+template <int dim> CompressibleFV<dim>::~CompressibleFV () = default;
+
+template <int dim>
+std::array<double, 3>
+CompressibleFV<dim>::mesh_motion_solver_cost () const
+{
+  if (!laplacian)
+    return {{0, 0, 0}};
+  return {{double (laplacian->n_solves),
+           double (laplacian->n_iterations),
+           laplacian->seconds}};
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::mesh_positions (const double t, std::vector<double> &x)
+{
+  parameters.motion.positions (t, x);
+  if (laplacian)
+    laplacian->solve (x);
+}
+
 template <int dim>
 void
 CompressibleFV<dim>::close_cells (const std::vector<double> &position)
@@ -1129,6 +1152,17 @@ CompressibleFV<dim>::setup_motion ()
                                 on_boundary,
                                 std::vector<double> (on_boundary.size (), h));
   fv::set_moving_vertices (mesh, parameters.motion.moving_vertices ());
+  if (parameters.motion.laplacian ())
+  {
+    laplacian = std::make_unique<LaplacianMeshMotion<dim>> ();
+    laplacian->setup (triangulation,
+                      local_cells,
+                      mesh.cell_vertex,
+                      mesh.vertex_position,
+                      parameters.motion.fixed_vertices (),
+                      parameters.motion.stiffening (),
+                      parameters.motion.solver_tolerance ());
+  }
   if (parameters.motion.closes_gaps ())
   {
     // Gap closure: each body is the hole at its centre.
@@ -1152,7 +1186,7 @@ CompressibleFV<dim>::setup_motion ()
   new_position = mesh.vertex_position;
   volume0      = mesh.volume;
   // The mesh at t = 0 (the motion may displace it already).
-  parameters.motion.positions (0., mesh.vertex_position);
+  mesh_positions (0., mesh.vertex_position);
   worst_jacobian = 1;
   worst_aspect   = 1;
   check_mesh_quality (mesh.vertex_position, 0., true);
@@ -1193,7 +1227,7 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   // t + dt (the geometry stays at the start).
   auto sweep = [&] (const double dt)
   {
-    parameters.motion.positions (current_time + dt, new_position);
+    mesh_positions (current_time + dt, new_position);
     place (1);
     fv::compute_swept_volumes (mesh, old_position.data ());
     place (0);
@@ -1212,7 +1246,7 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
         std::max (at_rest, Utilities::MPI::max (evaluate_residual (), comm));
   }
   const double dt = std::min (max_dt, parameters.cfl / rate_estimate);
-  parameters.motion.positions (current_time + dt, new_position);
+  mesh_positions (current_time + dt, new_position);
   check_mesh_quality (new_position, current_time + dt);
   close_cells (new_position);
   place (1);

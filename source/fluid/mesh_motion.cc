@@ -89,6 +89,29 @@ GasMeshMotion<dim>::declare_parameters (ParameterHandler &prm)
                      "the rigid displacement fades out smoothly; where the "
                      "blend zones of several bodies overlap, their "
                      "displacements are averaged with their weights.");
+  prm.declare_entry ("Interior motion",
+                     "blend",
+                     Patterns::Selection ("blend|laplacian"),
+                     "Type = rigid body: how the vertices between the rigid "
+                     "zones and the fixed boundary move. blend: the bodies' "
+                     "rigid displacements faded out to the Blend radius "
+                     "(explicit, cheap). laplacian: a Laplace solve for the "
+                     "displacement with the boundary and the rigid zones "
+                     "given, the diffusivity (V_min / V)^chi stiffening "
+                     "small cells ('Laplacian stiffening' chi), CG with "
+                     "Trilinos AMG every step (for large motions; its cost "
+                     "is in summary.json). The Blend radius still marks "
+                     "where boundary vertices must not lie.");
+  prm.declare_entry ("Laplacian stiffening",
+                     "1",
+                     Patterns::Double (0),
+                     "Interior motion = laplacian: the exponent chi of the "
+                     "diffusivity (V_min / V)^chi (0: plain Laplacian).");
+  prm.declare_entry ("Laplacian tolerance",
+                     "1e-8",
+                     Patterns::Double (0),
+                     "Interior motion = laplacian: the CG tolerance relative "
+                     "to the right-hand side's norm, in (0, 1e-3].");
   prm.declare_entry ("Blend profile",
                      "smoothstep",
                      Patterns::Selection ("smoothstep|linear"),
@@ -349,6 +372,20 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
                            (dim == 3 ? ", z" : "") + ", t separated by ';'"));
     }
   }
+  laplacian_law        = prm.get ("Interior motion") == "laplacian";
+  laplacian_stiffening = prm.get_double ("Laplacian stiffening");
+  laplacian_tolerance  = prm.get_double ("Laplacian tolerance");
+  parameters::require (!laplacian_law || type == Type::rigid_body,
+                       where,
+                       "Interior motion",
+                       prm.get ("Interior motion"),
+                       "blend unless Type = rigid body (the other types move "
+                       "every vertex themselves)");
+  parameters::require (laplacian_tolerance > 0 && laplacian_tolerance <= 1e-3,
+                       where,
+                       "Laplacian tolerance",
+                       prm.get ("Laplacian tolerance"),
+                       "a number in (0, 1e-3]");
   linear_blend = prm.get ("Blend profile") == "linear";
   minimum_gap  = prm.get_double ("Minimum gap");
   parameters::require (minimum_gap == 0 || linear_blend,
@@ -660,10 +697,23 @@ GasMeshMotion<dim>::gap (const double *x) const
 
 template <int dim>
 std::vector<unsigned char>
+GasMeshMotion<dim>::fixed_vertices () const
+{
+  const std::size_t          nv = reference.size () / dim;
+  std::vector<unsigned char> fixed (boundary.begin (), boundary.end ());
+  for (std::size_t b = 0; b < bodies.size (); ++b)
+    for (std::size_t v = 0; v < nv; ++v)
+      fixed[v] |= weight[b * nv + v] == 1;
+  return fixed;
+}
+
+template <int dim>
+std::vector<unsigned char>
 GasMeshMotion<dim>::moving_vertices () const
 {
   const std::size_t          nv = reference.size () / dim;
-  std::vector<unsigned char> moves (nv, type == Type::function);
+  std::vector<unsigned char> moves (nv,
+                                    type == Type::function || laplacian_law);
   if (type == Type::random)
     for (std::size_t v = 0; v < nv; ++v)
       moves[v] = !boundary[v];

@@ -201,6 +201,12 @@ GasScene<dim>::run ()
   summary.add ("boundary_work", gas->boundary_work ());
   summary.add ("max_mesh_volume_error", max_volume_error);
   summary.add ("moving_cell_fraction", gas->moving_cell_fraction ());
+  {
+    const auto cost = gas->mesh_motion_solver_cost ();
+    summary.add ("mesh_motion_solves", cost[0]);
+    summary.add ("mesh_motion_cg_iterations", cost[1]);
+    summary.add ("mesh_motion_solve_seconds", cost[2]);
+  }
   summary.add ("max_closed_area", max_closed_area);
   summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
   summary.add ("max_aspect_ratio", gas->mesh_quality ().second);

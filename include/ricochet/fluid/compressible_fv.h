@@ -20,6 +20,8 @@
 
 namespace ricochet
 {
+template <int dim> class LaplacianMeshMotion;
+
 /**
  * Cell-centred finite volumes for the compressible Euler equations of an
  * ideal gas on a distributed quad/hex mesh (issue 4, first part): HLLC /
@@ -83,6 +85,7 @@ public:
   };
 
   CompressibleFV (MPI_Comm comm, const Parameters &parameters);
+  ~CompressibleFV ();
 
   /// Mesh, geometry arrays, initial state.
   void
@@ -112,6 +115,11 @@ public:
   {
     return {worst_jacobian, worst_aspect};
   }
+
+  /// Interior motion = laplacian: solves, CG iterations (all components)
+  /// and wall time [s] of the mesh-motion solves so far (zeros otherwise).
+  std::array<double, 3>
+  mesh_motion_solver_cost () const;
 
   /// Gap closure: the area of the walls between closed and open cells
   /// (2D: per unit depth) at the last step (collective).
@@ -248,6 +256,11 @@ private:
   /// their faces.
   void
   close_cells (const std::vector<double> &position);
+  /// The vertex positions of the mesh motion at time t (the Laplace solve
+  /// for the interior with Interior motion = laplacian).
+  void
+  mesh_positions (double t, std::vector<double> &position);
+  std::unique_ptr<LaplacianMeshMotion<dim>> laplacian;
   /// Face speeds of the moving faces that sweep their step volumes in dt
   /// (the other faces stay at rest).
   void

@@ -115,6 +115,28 @@ public:
   double
   gap (const double *x) const;
 
+  /// Interior motion = laplacian: the interior vertices follow a Laplace
+  /// solve (LaplacianMeshMotion) from the fixed ones.
+  bool
+  laplacian () const
+  {
+    return laplacian_law;
+  }
+  double
+  stiffening () const
+  {
+    return laplacian_stiffening;
+  }
+  double
+  solver_tolerance () const
+  {
+    return laplacian_tolerance;
+  }
+  /// [vertex]: the vertices whose positions the motion prescribes for a
+  /// Laplace solve: the boundary and the rigid zones (after initialize).
+  std::vector<unsigned char>
+  fixed_vertices () const;
+
   /// [vertex]: 1 where the motion may move the vertex (after initialize):
   /// function: all; random: those off the boundary; rigid body: those
   /// with a non-zero weight; none: no vertex.
@@ -176,7 +198,8 @@ private:
   /// [body]: the poses of the current positions() call.
   mutable std::vector<Pose> poses;
   double                    minimum_gap = 0, closed_gap = 0;
-  bool                      linear_blend = false;
+  bool                      linear_blend = false, laplacian_law = false;
+  double laplacian_stiffening = 1, laplacian_tolerance = 1e-8;
   /// Gap closure: moves the poses of bodies closer than the minimum gap
   /// apart (the gas's view of them).
   void
