@@ -16,6 +16,14 @@ ricochet_cxx_test(kernel_consistency)
 ricochet_cxx_test(spinning_particle)
 ricochet_cxx_test(free_vibration)
 ricochet_cxx_test(j2_material_point)
+# The moving-mesh interface of the coupling (position source, stage hook,
+# stable step, step-averaged loads) on the oscillating-cylinder study.
+add_executable(test_gas_position_source gas_position_source.cc)
+target_link_libraries(test_gas_position_source ricochet_lib)
+deal_ii_setup_target(test_gas_position_source)
+add_test(NAME gas_position_source
+         COMMAND test_gas_position_source
+                 ${CMAKE_SOURCE_DIR}/parameter_files/gas-oscillating-cylinder.prm)
 
 # Bad input: a clear message naming subsection, entry, value and what is
 # allowed, a non-zero exit code, and no work done.

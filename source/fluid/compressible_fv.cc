@@ -962,18 +962,22 @@ CompressibleFV<dim>::advance (const double max_dt)
   // (1 - a_k)(U^(k-1) + dt L(U^(k-1))). The first stage's residual also
   // gives the CFL step, so no residual is evaluated twice.
   static constexpr double rk2[] = {0., 0.5}, rk3[] = {0., 0.75, 1. / 3.};
+  static constexpr double tau[]  = {0., 1., 0.5};
   const double           *a      = parameters.runge_kutta == 2 ? rk2 : rk3;
   const unsigned int      stages = parameters.runge_kutta;
   constexpr unsigned int  nc     = dim + 2;
   const auto              start  = std::chrono::steady_clock::now ();
   std::copy (U.begin (), U.end (), U0.begin ());
-  double dt = 0;
+  double dt = 0, largest = 0;
   for (unsigned int stage = 0; stage < stages; ++stage)
   {
     const double rate = evaluate_residual ();
     add_stage_loads (stage);
     if (stage == 0)
       dt = std::min (max_dt, parameters.cfl / Utilities::MPI::max (rate, comm));
+    largest = std::max (largest, rate);
+    if (stage_hook)
+      stage_hook (stage, current_time + tau[stage] * dt);
     for (unsigned int i = 0; i < mesh.n_owned; ++i)
     {
       const double factor = dt / mesh.volume[i];
@@ -985,10 +989,73 @@ CompressibleFV<dim>::advance (const double max_dt)
       }
     }
   }
+  // The next step's estimate (stable_step).
+  rate_estimate = Utilities::MPI::max (largest, comm);
   return finish_step (dt, stages, start);
 }
 
 template <int dim> CompressibleFV<dim>::~CompressibleFV () = default;
+
+template <int dim>
+void
+CompressibleFV<dim>::set_position_source (PositionSource source)
+{
+  AssertThrow (mesh.vertex_position.empty (),
+               ExcInternalError ("set_position_source() must come before "
+                                 "setup()"));
+  position_source = std::move (source);
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::stable_step ()
+{
+  if (rate_estimate <= 0)
+  {
+    if (mesh.moving)
+      estimate_first_rate (std::numeric_limits<double>::max ());
+    else
+      rate_estimate = Utilities::MPI::max (evaluate_residual (), comm);
+  }
+  return parameters.cfl / rate_estimate;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::place_vertices (const double tau)
+{
+  // The vertices the motion moves: x = (1 - tau) x_old + tau x_new (the
+  // others never leave their place).
+  for (const unsigned int v : mesh.moving_vertex)
+    for (unsigned int d = 0; d < dim; ++d)
+      mesh.vertex_position[v * dim + d] =
+          (1 - tau) * old_position[v * dim + d] +
+          tau * new_position[v * dim + d];
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::estimate_first_rate (const double max_dt)
+{
+  // The rate of the mesh at rest gives a trial step, the rate with the
+  // faces moving over it the estimate (a body that starts impulsively
+  // sweeps the gas at its full speed in the first step). The geometry
+  // stays at the start.
+  for (const unsigned int v : mesh.moving_vertex)
+    for (unsigned int d = 0; d < dim; ++d)
+      old_position[v * dim + d] = mesh.vertex_position[v * dim + d];
+  std::fill (mesh.face_speed.begin (), mesh.face_speed.end (), 0.);
+  std::fill (mesh.boundary_speed.begin (), mesh.boundary_speed.end (), 0.);
+  const double at_rest = Utilities::MPI::max (evaluate_residual (), comm);
+  const double trial   = std::min (max_dt, parameters.cfl / at_rest);
+  mesh_positions (current_time + trial, new_position);
+  place_vertices (1);
+  fv::compute_swept_volumes (mesh, old_position.data ());
+  place_vertices (0);
+  set_face_speeds (trial);
+  rate_estimate =
+      std::max (at_rest, Utilities::MPI::max (evaluate_residual (), comm));
+}
 
 template <int dim>
 std::array<double, 3>
@@ -1005,6 +1072,11 @@ template <int dim>
 void
 CompressibleFV<dim>::mesh_positions (const double t, std::vector<double> &x)
 {
+  if (position_source)
+  {
+    position_source (t, x);
+    return;
+  }
   parameters.motion.positions (t, x);
   if (laplacian)
     laplacian->solve (x);
@@ -1126,7 +1198,8 @@ template <int dim>
 void
 CompressibleFV<dim>::setup_motion ()
 {
-  mesh.moving = parameters.motion.moving ();
+  mesh.moving        = parameters.motion.moving () || position_source;
+  reference_position = mesh.vertex_position;
   if (!mesh.moving)
     return;
   // Vertices on the domain boundary (from owned and ghost cells, so that
@@ -1151,7 +1224,10 @@ CompressibleFV<dim>::setup_motion ()
   parameters.motion.initialize (mesh.vertex_position,
                                 on_boundary,
                                 std::vector<double> (on_boundary.size (), h));
-  fv::set_moving_vertices (mesh, parameters.motion.moving_vertices ());
+  fv::set_moving_vertices (
+      mesh,
+      position_source ? std::vector<unsigned char> (on_boundary.size (), 1)
+                      : parameters.motion.moving_vertices ());
   if (parameters.motion.laplacian ())
   {
     laplacian = std::make_unique<LaplacianMeshMotion<dim>> ();
@@ -1210,42 +1286,13 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   const auto              start  = std::chrono::steady_clock::now ();
   std::copy (U.begin (), U.end (), U0.begin ());
   std::copy (mesh.volume.begin (), mesh.volume.end (), volume0.begin ());
-  // The vertices the motion moves: x = (1 - tau) x_old + tau x_new (the
-  // others never leave their place).
-  auto place = [&] (const double tau)
-  {
-    for (const unsigned int v : mesh.moving_vertex)
-      for (unsigned int d = 0; d < dim; ++d)
-        mesh.vertex_position[v * dim + d] =
-            (1 - tau) * old_position[v * dim + d] +
-            tau * new_position[v * dim + d];
-  };
   for (const unsigned int v : mesh.moving_vertex)
     for (unsigned int d = 0; d < dim; ++d)
       old_position[v * dim + d] = mesh.vertex_position[v * dim + d];
-  // Face speeds of the step dt from the start positions to those at
-  // t + dt (the geometry stays at the start).
-  auto sweep = [&] (const double dt)
-  {
-    mesh_positions (current_time + dt, new_position);
-    place (1);
-    fv::compute_swept_volumes (mesh, old_position.data ());
-    place (0);
-    set_face_speeds (dt);
-  };
   if (rate_estimate <= 0)
-  {
-    // First step: the rate of the mesh at rest gives a trial step, the
-    // rate with the faces moving over it the estimate (a body that starts
-    // impulsively sweeps the gas at its full speed in the first step).
-    std::fill (mesh.face_speed.begin (), mesh.face_speed.end (), 0.);
-    std::fill (mesh.boundary_speed.begin (), mesh.boundary_speed.end (), 0.);
-    const double at_rest = Utilities::MPI::max (evaluate_residual (), comm);
-    sweep (std::min (max_dt, parameters.cfl / at_rest));
-    rate_estimate =
-        std::max (at_rest, Utilities::MPI::max (evaluate_residual (), comm));
-  }
-  const double dt = std::min (max_dt, parameters.cfl / rate_estimate);
+    estimate_first_rate (max_dt);
+  const auto   place = [this] (const double tau) { place_vertices (tau); };
+  const double dt    = std::min (max_dt, parameters.cfl / rate_estimate);
   mesh_positions (current_time + dt, new_position);
   check_mesh_quality (new_position, current_time + dt);
   close_cells (new_position);
@@ -1276,6 +1323,8 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
     set_face_speeds (dt);
     largest = std::max (largest, evaluate_residual ());
     add_stage_loads (stage);
+    if (stage_hook)
+      stage_hook (stage, current_time + tau[stage] * dt);
     // Shu–Osher form for the extensive variables V U and the volume.
     for (unsigned int i = 0; i < mesh.n_owned; ++i)
     {

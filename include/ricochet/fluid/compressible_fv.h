@@ -12,6 +12,7 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -107,6 +108,40 @@ public:
   /// depend on dt).
   double
   advance (double max_dt);
+
+  /// The step the CFL condition allows next, from the largest stage rate
+  /// of the last step (before the first: of the current state); advance
+  /// never takes more than its max_dt, and less only if the first stage's
+  /// rate (fixed mesh) exceeds the estimate. Collective.
+  double
+  stable_step ();
+
+  /// A source of the vertex positions [local vertex][dim] at time t,
+  /// replacing Gas/Mesh motion (e.g. the coupling's predicted particle
+  /// surfaces at the end of the gas step): called at the start of each
+  /// step with t + dt; the stages interpolate linearly.
+  using PositionSource =
+      std::function<void (double t, std::vector<double> &position)>;
+  /// Sets the source; call before setup(). Every vertex may then move.
+  void
+  set_position_source (PositionSource source);
+  /// The local vertices at t = 0 [vertex][dim] (the order of the
+  /// positions a source fills; after setup()).
+  const std::vector<double> &
+  reference_positions () const
+  {
+    return reference_position;
+  }
+
+  /// Called after each Runge–Kutta stage's residual with the stage index
+  /// and time (SSP-RK3: t, t + dt, t + dt / 2): boundary_load (...,
+  /// Load::last_stage) is then that stage's load.
+  using StageHook = std::function<void (unsigned int stage, double time)>;
+  void
+  set_stage_hook (StageHook hook)
+  {
+    stage_hook = std::move (hook);
+  }
 
   /// Moving mesh: the smallest scaled Jacobian and the largest aspect ratio
   /// of any cell so far (fv::cell_quality; 1 and 1 for a fixed mesh).
@@ -260,7 +295,17 @@ private:
   /// for the interior with Interior motion = laplacian).
   void
   mesh_positions (double t, std::vector<double> &position);
+  /// Moving mesh: the moving vertices at (1 - tau) old + tau new.
+  void
+  place_vertices (double tau);
+  /// Moving mesh, first step: the rate of the mesh at rest, then that of
+  /// the faces sweeping over the step it allows (rate_estimate).
+  void
+                                            estimate_first_rate (double max_dt);
   std::unique_ptr<LaplacianMeshMotion<dim>> laplacian;
+  PositionSource                            position_source;
+  StageHook                                 stage_hook;
+  std::vector<double>                       reference_position;
   /// Face speeds of the moving faces that sweep their step volumes in dt
   /// (the other faces stay at rest).
   void
