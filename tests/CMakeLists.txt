@@ -426,27 +426,42 @@ add_test(NAME gas_hdf5_output
                  ${PRM_DIR}/gas-closed-box.prm)
 set_tests_properties(gas_hdf5_output PROPERTIES PROCESSORS 2)
 # Bow shock in front of a circular cylinder (tests/check_standoff.py).
-# Mesh-converged Delta/R (HLLE, Venkatakrishnan) at Mach 3: 0.7219 / 0.7031 /
-# 0.7006 at 3/4/5 refinements, 0.7010 on a Gmsh O-grid: +8.0 % above
-# Billig's correlation, outside the issue's 5 % (see doc/validation.md);
-# asserted: symmetry, the finest-mesh value within 1 %, Billig within 10 %.
-# At Mach 6 (0.4587 / 0.4529 / 0.4478): Billig within 5 %.
+# References: an independent solver, rhoCentralFoam (Kurganov flux, body-
+# fitted polar meshes at four resolutions, run on this machine; issue 16):
+# Delta/R = 0.700 +- 0.002 at Mach 3, 0.447 +- 0.002 at Mach 6. Ours (HLLE,
+# Venkatakrishnan) at 3/4/5 refinements: Mach 3 0.7219 / 0.7031 / 0.7006,
+# Mach 6 0.4587 / 0.4529 / 0.4478 (converging on the reference). Asserted:
+# the reference within 1 % on the finest mesh a test can afford (Mach 3 at 4
+# refinements; Mach 6 at 4 refinements within 2 %, at 5 within 1 % in the
+# long set), symmetry, Billig's fit (7.4 % low at Mach 3) as a loose check.
 add_test(NAME gas_cylinder_mach3
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-cylinder-mach3.prm --refinement 4
-                 --reference 0.7006 --reference-tolerance 0.01
+                 --reference 0.700 --reference-tolerance 0.01
                  --billig-tolerance 0.10)
 add_test(NAME gas_cylinder_mach6
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-cylinder-mach3.prm --mach 6 --refinement 4
-                 --end-time 2e-4 --reference 0.4478 --reference-tolerance 0.02
+                 --end-time 2e-4 --reference 0.447 --reference-tolerance 0.02
                  --billig-tolerance 0.05)
+add_test(NAME gas_cylinder_mach3_fine
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-cylinder-mach3.prm --refinement 5
+                 --reference 0.700 --reference-tolerance 0.01
+                 --billig-tolerance 0.10)
+add_test(NAME gas_cylinder_mach6_fine
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-cylinder-mach3.prm --mach 6 --refinement 5
+                 --end-time 2e-4 --reference 0.447 --reference-tolerance 0.01
+                 --billig-tolerance 0.05)
+set_tests_properties(gas_cylinder_mach3_fine gas_cylinder_mach6_fine
+                     PROPERTIES LABELS long PROCESSORS 2)
 # Gmsh import: the same flow on an O-grid mesh read from a .msh file
 # (tests/make_ogrid_msh.py, 12.8k cells, boundary ids named in the .prm).
 add_test(NAME gas_cylinder_gmsh_ogrid
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-cylinder-mach3.prm --ogrid ""
-                 --reference 0.7006 --reference-tolerance 0.01
+                 --reference 0.700 --reference-tolerance 0.01
                  --billig-tolerance 0.10)
 set_tests_properties(gas_cylinder_mach3 gas_cylinder_mach6
                      gas_cylinder_gmsh_ogrid PROPERTIES PROCESSORS 2)
@@ -504,7 +519,7 @@ add_test(NAME gas_cylinder_hllc_switch
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-cylinder-mach3.prm --refinement 4
                  --set Flux=hllc "--set" "Shock switch pressure ratio=2"
-                 --reference 0.7006 --reference-tolerance 0.01
+                 --reference 0.700 --reference-tolerance 0.01
                  --billig-tolerance 0.10)
 set_tests_properties(gas_cylinder_hllc_switch PROPERTIES PROCESSORS 2)
 
@@ -718,11 +733,15 @@ add_test(NAME bad_input_gas_mesh_motion_laplacian_type
 add_test(NAME gas_moving_mesh_gap_closure
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-gap-closure.prm 2 ${TEST_DIR}/check_gap_closure.py)
+add_test(NAME gas_moving_mesh_gap_closure_3d
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_gap_closure_3d.prm 2 ${TEST_DIR}/check_gap_closure.py)
 add_test(NAME gas_mpi_ranks_gap_closure
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
                  "End time=1.1e-4" --ranks=2)
-set_tests_properties(gas_moving_mesh_gap_closure gas_mpi_ranks_gap_closure
+set_tests_properties(gas_moving_mesh_gap_closure gas_moving_mesh_gap_closure_3d
+                     gas_mpi_ranks_gap_closure
                      PROPERTIES PROCESSORS 2)
 add_test(NAME bad_input_gas_gap_closure_smoothstep
          COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm

@@ -19,7 +19,9 @@ centres. Checks:
     shock);
   - Billig (1967), Delta/R = 0.386 exp(4.67/M^2) (an empirical fit with a
     few per cent scatter), within T (relative);
-  - a mesh-converged reference D (finer mesh), within its tolerance.
+  - a reference D, within its tolerance: an independent solver's
+    mesh-converged value (rhoCentralFoam, issue 16: 0.700 at Mach 3, 0.447
+    at Mach 6).
 """
 import argparse
 import csv
@@ -122,7 +124,7 @@ checks.append((f"Billig Delta/R = {billig:.4f}", abs(deviation) <= args.billig_t
                f"deviation {deviation:+.2%} (tolerance {args.billig_tolerance:.0%})"))
 if args.reference is not None:
     deviation = standoff / args.reference - 1
-    checks.append((f"finer-mesh reference Delta/R = {args.reference}",
+    checks.append((f"reference Delta/R = {args.reference}",
                    abs(deviation) <= args.reference_tolerance,
                    f"deviation {deviation:+.2%} (tolerance {args.reference_tolerance:.0%})"))
 for name, ok, detail in checks:

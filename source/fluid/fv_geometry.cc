@@ -173,30 +173,19 @@ cell_centroid (Mesh &mesh, const unsigned int c)
   }
 }
 
+// Metrics of interior face f, or of boundary face f.
 template <int dim>
 inline void
-interior_face (Mesh &mesh, const unsigned int f)
+face_entry (Mesh &mesh, const unsigned int f, const bool boundary)
 {
   constexpr int nfv = 1 << (dim - 1);
-  face_metrics<dim> (mesh.vertex_position.data (),
-                     &mesh.face_vertex[f * nfv],
-                     mesh.face_sign[f],
-                     &mesh.normal[f * dim],
-                     mesh.area[f],
-                     &mesh.face_centroid[f * dim]);
-}
-
-template <int dim>
-inline void
-boundary_face (Mesh &mesh, const unsigned int f)
-{
-  constexpr int nfv = 1 << (dim - 1);
-  face_metrics<dim> (mesh.vertex_position.data (),
-                     &mesh.boundary_face_vertex[f * nfv],
-                     mesh.boundary_face_sign[f],
-                     &mesh.boundary_normal[f * dim],
-                     mesh.boundary_area[f],
-                     &mesh.boundary_face_centroid[f * dim]);
+  face_metrics<dim> (
+      mesh.vertex_position.data (),
+      &(boundary ? mesh.boundary_face_vertex : mesh.face_vertex)[f * nfv],
+      (boundary ? mesh.boundary_face_sign : mesh.face_sign)[f],
+      &(boundary ? mesh.boundary_normal : mesh.normal)[f * dim],
+      (boundary ? mesh.boundary_area : mesh.area)[f],
+      &(boundary ? mesh.boundary_face_centroid : mesh.face_centroid)[f * dim]);
 }
 
 // Least squares: sum of dx dx^T over the neighbours and the boundary face
@@ -238,9 +227,9 @@ metrics_impl (Mesh &mesh, const bool volumes, const double venkat_k)
           venkat_k * venkat_k * venkat_k * std::pow (mesh.volume[c], 3.0 / dim);
     }
   for (unsigned int f = 0; f < mesh.left.size (); ++f)
-    interior_face<dim> (mesh, f);
+    face_entry<dim> (mesh, f, false);
   for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
-    boundary_face<dim> (mesh, f);
+    face_entry<dim> (mesh, f, true);
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
     least_squares<dim> (mesh, i);
 }
@@ -252,9 +241,9 @@ moving_metrics_impl (Mesh &mesh)
   for (const unsigned int c : mesh.moving_cell)
     cell_centroid<dim> (mesh, c);
   for (const unsigned int f : mesh.moving_face)
-    interior_face<dim> (mesh, f);
+    face_entry<dim> (mesh, f, false);
   for (const unsigned int f : mesh.moving_boundary_face)
-    boundary_face<dim> (mesh, f);
+    face_entry<dim> (mesh, f, true);
   for (const unsigned int i : mesh.moving_lsq_cell)
     least_squares<dim> (mesh, i);
 }

@@ -585,7 +585,7 @@ GasMeshMotion<dim>::positions (const double t, std::vector<double> &x) const
     const unsigned int nb = bodies.size ();
     for (unsigned int b = 0; b < nb; ++b)
       poses[b] = bodies[b].pose (t);
-    hold_apart ();
+    hold_apart (poses);
     for (std::size_t v = 0; v < nv; ++v)
     {
       const double *X       = &reference[v * dim];
@@ -636,7 +636,7 @@ GasMeshMotion<dim>::set_body_radii (const std::vector<double> &radii)
 
 template <int dim>
 void
-GasMeshMotion<dim>::hold_apart () const
+GasMeshMotion<dim>::hold_apart (std::vector<Pose> &gas_poses) const
 {
   if (minimum_gap <= 0)
     return;
@@ -650,8 +650,8 @@ GasMeshMotion<dim>::hold_apart () const
         double e[3] = {0, 0, 0}, distance2 = 0;
         for (unsigned int k = 0; k < dim; ++k)
         {
-          e[k] = bodies[c].center[k] + poses[c].d[k] - bodies[b].center[k] -
-                 poses[b].d[k];
+          e[k] = bodies[c].center[k] + gas_poses[c].d[k] - bodies[b].center[k] -
+                 gas_poses[b].d[k];
           distance2 += e[k] * e[k];
         }
         const double distance = std::sqrt (distance2);
@@ -661,8 +661,8 @@ GasMeshMotion<dim>::hold_apart () const
         const double push = 0.5 * (minimum_gap - gap) / distance;
         for (unsigned int k = 0; k < dim; ++k)
         {
-          poses[b].d[k] -= push * e[k];
-          poses[c].d[k] += push * e[k];
+          gas_poses[b].d[k] -= push * e[k];
+          gas_poses[c].d[k] += push * e[k];
         }
       }
 }
@@ -740,13 +740,19 @@ GasMeshMotion<dim>::position_of (const Point<dim> &X, const double t) const
     double r[dim], sum[3] = {0, 0, 0}, total_w = 0;
     for (unsigned int d = 0; d < dim; ++d)
       r[d] = X[d];
-    for (const Body &body : bodies)
+    // The gas's poses (held apart with gap closure).
+    std::vector<Pose> at_t (bodies.size ());
+    for (unsigned int b = 0; b < bodies.size (); ++b)
+      at_t[b] = bodies[b].pose (t);
+    hold_apart (at_t);
+    for (unsigned int b = 0; b < bodies.size (); ++b)
     {
-      const double w = body.weight (r);
+      const Body  &body = bodies[b];
+      const double w    = body.weight (r);
       if (w == 0)
         continue;
       double moved[3];
-      body.map (body.pose (t), r, moved);
+      body.map (at_t[b], r, moved);
       for (unsigned int k = 0; k < dim; ++k)
         sum[k] += w * (moved[k] - r[k]);
       total_w += w;

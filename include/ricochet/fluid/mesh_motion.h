@@ -203,7 +203,7 @@ private:
   /// Gap closure: moves the poses of bodies closer than the minimum gap
   /// apart (the gas's view of them).
   void
-         hold_apart () const;
+         hold_apart (std::vector<Pose> &gas_poses) const;
   double min_jacobian = 0.1, max_aspect = 100;
   /// [body][vertex]: weight of each body's rigid displacement (1 near the
   /// body, 0 far).
