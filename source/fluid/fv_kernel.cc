@@ -385,36 +385,10 @@ residual_impl (Mesh           &mesh,
                double         *residual,
                unsigned long  &fallbacks)
 {
-  // The flux of a face: HLLC blended towards HLLE by the larger shock
-  // weight of its cells (continuous, so round-off stays round-off).
+  // HLLC is blended towards HLLE by the larger shock weight of a face's
+  // cells (continuous, so round-off stays round-off).
   const bool switching = shock_flags && settings.flux == euler::FluxType::hllc;
-  auto       face_flux = [&] (const unsigned int           a,
-                        const unsigned int           b,
-                        const euler::Primitive<dim> &L,
-                        const euler::Primitive<dim> &R,
-                        const double                *n,
-                        double                      *F)
-  {
-    const double w = switching ? std::max (shock_flags[a], shock_flags[b]) : 0.;
-    if (w <= 0)
-      return euler::numerical_flux<dim> (
-          settings.flux, L, R, n, settings.gamma, F);
-    double       G[dim + 2];
-    const double s = euler::numerical_flux<dim> (
-        euler::FluxType::hlle, L, R, n, settings.gamma, G);
-    if (w >= 1)
-    {
-      for (int c = 0; c < dim + 2; ++c)
-        F[c] = G[c];
-      return s;
-    }
-    const double t = euler::numerical_flux<dim> (
-        euler::FluxType::hllc, L, R, n, settings.gamma, F);
-    for (int c = 0; c < dim + 2; ++c)
-      F[c] = (1 - w) * F[c] + w * G[c];
-    return std::max (s, t);
-  };
-  constexpr int nc = dim + 2;
+  constexpr int nc     = dim + 2;
   std::fill (residual, residual + std::size_t (mesh.n_owned) * nc, 0.);
   // Gap closure: the faces of closed cells carry no flux in the face loops
   // (their area is zeroed for the loops and restored below).
@@ -446,108 +420,70 @@ residual_impl (Mesh           &mesh,
                              second,
                              fell_back);
   };
-  if constexpr (!Viscous)
+  // The faces in batches (gather the reconstructed states, one vectorised
+  // Riemann loop, add the viscous fluxes face by face, scatter); a batch
+  // past the last face repeats that face and drops the copies.
+  FaceBatch<dim> batch, hlle_batch;
+  double         weight[face_batch];
+  for (unsigned int f0 = 0; f0 < nf; f0 += face_batch)
   {
-    // Euler: the faces in batches (gather the reconstructed states, one
-    // vectorised Riemann loop, scatter the fluxes); a batch past the last
-    // face repeats that face and drops the copies.
-    FaceBatch<dim> batch, hlle_batch;
-    double         weight[face_batch];
-    for (unsigned int f0 = 0; f0 < nf; f0 += face_batch)
+    const unsigned int nb        = std::min (face_batch, nf - f0);
+    bool               any_shock = false;
+    for (unsigned int b = 0; b < face_batch; ++b)
     {
-      const unsigned int nb        = std::min (face_batch, nf - f0);
-      bool               any_shock = false;
-      for (unsigned int b = 0; b < face_batch; ++b)
-      {
-        const unsigned int f = f0 + std::min (b, nb - 1);
-        const unsigned int l = mesh.left[f], r = mesh.right[f];
-        const double      *xf        = &mesh.face_centroid[f * dim];
-        bool               fell_back = false;
-        const auto         L         = state_at (l, xf, fell_back);
-        const auto         R         = state_at (r, xf, fell_back);
-        fallbacks += fell_back && b < nb;
-        const double s = mesh.moving ? mesh.face_speed[f] : 0.;
-        batch.rho_l[b] = L.rho;
-        batch.p_l[b]   = L.p;
-        batch.rho_r[b] = R.rho;
-        batch.p_r[b]   = R.p;
-        for (int d = 0; d < dim; ++d)
-        {
-          batch.u_l[d][b]    = L.u[d] - s * mesh.normal[f * dim + d];
-          batch.u_r[d][b]    = R.u[d] - s * mesh.normal[f * dim + d];
-          batch.normal[d][b] = mesh.normal[f * dim + d];
-        }
-        weight[b] = switching ? std::max (shock_flags[l], shock_flags[r]) : 0.;
-        any_shock |= weight[b] > 0;
-      }
-      batch_flux<dim> (settings.flux, batch, settings.gamma);
-      if (any_shock)
-      {
-        // The shock switch: HLLE blended in by the weight.
-        hlle_batch = batch;
-        batch_flux<euler::FluxType::hlle> (hlle_batch, settings.gamma);
-        for (unsigned int b = 0; b < face_batch; ++b)
-        {
-          const double w = std::min (weight[b], 1.);
-          if (w <= 0)
-            continue;
-          for (int c = 0; c < nc; ++c)
-            batch.flux[c][b] =
-                w >= 1 ? hlle_batch.flux[c][b]
-                       : (1 - w) * batch.flux[c][b] + w * hlle_batch.flux[c][b];
-          batch.speed[b] = std::max (batch.speed[b], hlle_batch.speed[b]);
-        }
-      }
-      for (unsigned int b = 0; b < nb; ++b)
-      {
-        const unsigned int f = f0 + b;
-        const unsigned int l = mesh.left[f], r = mesh.right[f];
-        const double       A = mesh.area[f];
-        if (mesh.moving)
-        {
-          double F[nc];
-          for (int c = 0; c < nc; ++c)
-            F[c] = batch.flux[c][b];
-          from_face_frame<dim> (F, &mesh.normal[f * dim], mesh.face_speed[f]);
-          for (int c = 0; c < nc; ++c)
-            batch.flux[c][b] = F[c];
-        }
-        if (mesh.left_owned[f])
-        {
-          for (int c = 0; c < nc; ++c)
-            residual[l * nc + c] -= batch.flux[c][b] * A;
-          rate[l] += batch.speed[b] * A;
-        }
-        if (mesh.right_owned[f])
-        {
-          for (int c = 0; c < nc; ++c)
-            residual[r * nc + c] += batch.flux[c][b] * A;
-          rate[r] += batch.speed[b] * A;
-        }
-      }
-    }
-  }
-  else
-    for (unsigned int f = 0; f < nf; ++f)
-    {
+      const unsigned int f = f0 + std::min (b, nb - 1);
       const unsigned int l = mesh.left[f], r = mesh.right[f];
       const double      *xf        = &mesh.face_centroid[f * dim];
-      const double      *n         = &mesh.normal[f * dim];
       bool               fell_back = false;
-      auto               L         = state_at (l, xf, fell_back);
-      auto               R         = state_at (r, xf, fell_back);
-      fallbacks += fell_back;
+      const auto         L         = state_at (l, xf, fell_back);
+      const auto         R         = state_at (r, xf, fell_back);
+      fallbacks += fell_back && b < nb;
       const double s = mesh.moving ? mesh.face_speed[f] : 0.;
+      batch.rho_l[b] = L.rho;
+      batch.p_l[b]   = L.p;
+      batch.rho_r[b] = R.rho;
+      batch.p_r[b]   = R.p;
+      for (int d = 0; d < dim; ++d)
+      {
+        batch.u_l[d][b]    = L.u[d] - s * mesh.normal[f * dim + d];
+        batch.u_r[d][b]    = R.u[d] - s * mesh.normal[f * dim + d];
+        batch.normal[d][b] = mesh.normal[f * dim + d];
+      }
+      weight[b] = switching ? std::max (shock_flags[l], shock_flags[r]) : 0.;
+      any_shock |= weight[b] > 0;
+    }
+    batch_flux<dim> (settings.flux, batch, settings.gamma);
+    if (any_shock)
+    {
+      // The shock switch: HLLE blended in by the weight.
+      hlle_batch = batch;
+      batch_flux<euler::FluxType::hlle> (hlle_batch, settings.gamma);
+      for (unsigned int b = 0; b < face_batch; ++b)
+      {
+        const double w = std::min (weight[b], 1.);
+        if (w <= 0)
+          continue;
+        for (int c = 0; c < nc; ++c)
+          batch.flux[c][b] =
+              w >= 1 ? hlle_batch.flux[c][b]
+                     : (1 - w) * batch.flux[c][b] + w * hlle_batch.flux[c][b];
+        batch.speed[b] = std::max (batch.speed[b], hlle_batch.speed[b]);
+      }
+    }
+    for (unsigned int b = 0; b < nb; ++b)
+    {
+      const unsigned int f = f0 + b;
+      const unsigned int l = mesh.left[f], r = mesh.right[f];
+      const double       A = mesh.area[f];
       if (mesh.moving)
       {
-        to_face_frame<dim> (L.u, n, s);
-        to_face_frame<dim> (R.u, n, s);
+        double F[nc];
+        for (int c = 0; c < nc; ++c)
+          F[c] = batch.flux[c][b];
+        from_face_frame<dim> (F, &mesh.normal[f * dim], mesh.face_speed[f]);
+        for (int c = 0; c < nc; ++c)
+          batch.flux[c][b] = F[c];
       }
-      double F[nc];
-      double speed = face_flux (l, r, L, R, n, F);
-      if (mesh.moving)
-        from_face_frame<dim> (F, n, s);
-      const double A = mesh.area[f];
       if constexpr (Viscous)
       {
         const double *wl = W + l * nc, *wr = W + r * nc;
@@ -573,25 +509,27 @@ residual_impl (Mesh           &mesh,
           gT[j] = 0.5 * (gTl[j] + gTr[j]);
         correct_along<dim> (gT, e, Tr - Tl, distance);
         double       Fv[nc];
-        const double mu =
-            viscous_flux<dim> (settings, u, 0.5 * (Tl + Tr), G, gT, n, Fv);
+        const double mu = viscous_flux<dim> (
+            settings, u, 0.5 * (Tl + Tr), G, gT, &mesh.normal[f * dim], Fv);
         for (int c = 0; c < nc; ++c)
-          F[c] -= Fv[c];
-        speed += 2 * nu_factor * mu / (0.5 * (wl[0] + wr[0])) / distance;
+          batch.flux[c][b] -= Fv[c];
+        batch.speed[b] +=
+            2 * nu_factor * mu / (0.5 * (wl[0] + wr[0])) / distance;
       }
       if (mesh.left_owned[f])
       {
         for (int c = 0; c < nc; ++c)
-          residual[l * nc + c] -= F[c] * A;
-        rate[l] += speed * A;
+          residual[l * nc + c] -= batch.flux[c][b] * A;
+        rate[l] += batch.speed[b] * A;
       }
       if (mesh.right_owned[f])
       {
         for (int c = 0; c < nc; ++c)
-          residual[r * nc + c] += F[c] * A;
-        rate[r] += speed * A;
+          residual[r * nc + c] += batch.flux[c][b] * A;
+        rate[r] += batch.speed[b] * A;
       }
     }
+  }
   const unsigned int nb  = mesh.boundary_cell.size ();
   const double       gam = settings.gamma;
   for (unsigned int f = 0; f < nb; ++f)
