@@ -154,13 +154,6 @@ public:
     return centers;
   }
 
-  /// Rigid body: the number of bodies (else 0).
-  unsigned int
-  n_bodies () const
-  {
-    return type == Type::rigid_body ? bodies.size () : 0;
-  }
-
 private:
   Type                                         type = Type::none;
   std::string                                  displacement_expression;
