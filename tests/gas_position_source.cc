@@ -8,7 +8,8 @@
 // momentum, energy, the hole's step-averaged force); the stage hook is
 // called once per stage at the SSP-RK3 stage times t, t + dt, t + dt/2;
 // advance(stable_step()) takes exactly that step; the step-averaged force
-// is sum_k b_k F_k (1/6, 1/6, 2/3) of the stage forces the hook recorded.
+// is sum_k b_k F_k (1/6, 1/6, 2/3) of the stage forces the hook recorded,
+// and the per-face step forces of the hole sum to it.
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/scene/input.h>
 
@@ -118,6 +119,24 @@ run (const std::string &prm_file, const bool external)
       "step-averaged force = sum b_k F_k of the hook's stage forces",
       worst_average,
       1e-13);
+  // The per-face step forces of the hole (slot 6) sum to its step load.
+  {
+    const auto &force  = gas.step_boundary_force ();
+    const auto &slot   = gas.boundary_face_slot ();
+    double      sum[2] = {0, 0};
+    for (std::size_t f = 0; f < slot.size (); ++f)
+      if (slot[f] == 6)
+        for (unsigned int d = 0; d < 2; ++d)
+          sum[d] += force[f * 2 + d];
+    const auto average =
+        gas.hole_load (0, CompressibleFV<2>::Load::step_average);
+    ricochet_test::check_below (
+        "per-face step forces of the hole sum to its step-averaged load "
+        "(relative)",
+        std::hypot (sum[0] - average[0], sum[1] - average[1]) /
+            std::hypot (average[0], average[1]),
+        1e-13);
+  }
   Run result;
   result.totals = gas.conserved_totals ();
   result.force  = gas.hole_load (0, CompressibleFV<2>::Load::step_average);

@@ -223,6 +223,32 @@ public:
   std::vector<double>
   hole_load (unsigned int h, Load kind = Load::last_stage) const;
 
+  /// Per boundary face of this rank [face][dim]: the step-averaged force
+  /// sum_k b_k t_k A_k the gas exerts on it (what a coupling integrates
+  /// onto the solid surface), with the face's slot, hole and centroid at
+  /// the end of the step (boundary_face_slot, boundary_face_hole,
+  /// flat_mesh().boundary_face_centroid).
+  const std::vector<double> &
+  step_boundary_force () const
+  {
+    return step_force;
+  }
+  const std::vector<unsigned char> &
+  boundary_face_slot () const
+  {
+    return boundary_slot;
+  }
+  const std::vector<unsigned int> &
+  boundary_face_hole () const
+  {
+    return boundary_hole;
+  }
+  const fv::Mesh &
+  flat_mesh () const
+  {
+    return mesh;
+  }
+
   /// Energy the gas has given away through the boundary faces since the
   /// start, the time integral of the energy flux with the stages' weights
   /// (work on moving walls, enthalpy through outlets; negative: received):
