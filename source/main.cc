@@ -104,13 +104,15 @@ main (int argc, char *argv[])
     ParameterHandler prm;
     ricochet::declare_parameters (prm, layout);
     ricochet::parse_input_file (prm, filename);
-    if (layout.gas && layout.dimension == 2)
+    // Gas alone: the gas scene; particles (in gas or not): the scene.
+    const bool gas_only = layout.gas && layout.n_particles == 0;
+    if (gas_only && layout.dimension == 2)
     {
       ricochet::GasScene<2> scene (comm, prm);
       if (!check_only)
         scene.run ();
     }
-    else if (layout.gas)
+    else if (gas_only)
     {
       ricochet::GasScene<3> scene (comm, prm);
       if (!check_only)

@@ -375,8 +375,8 @@ function(ricochet_gas_error_test name edit regex)
                    ${PRM_DIR}/gas-sod.prm "${edit}" "${regex}")
 endfunction()
 ricochet_gas_error_test(gas_with_particles
-                        "s/set Number of particles = 0/set Number of particles = 1/"
-                        "Particles.*Number of particles.*1.*0 with Gas/Model")
+                        "s/set Number of particles = 0/set Number of particles = 1\\n  subsection Particle 0\\n    set Shape = disk\\n  end/"
+                        "a coupled scene .* needs Gas/Domain = channel with holes with one hole per particle")
 ricochet_gas_error_test(gas_cfl "s/set CFL number = 0.5/set CFL number = 1.5/"
                         "Gas.*CFL number.*1.5.*in .0, 1.")
 ricochet_gas_error_test(gas_gamma "s/set Ratio of specific heats = 1.4/set Ratio of specific heats = 0.9/"
@@ -769,3 +769,51 @@ add_test(NAME gas_moving_mesh_quality_stop
          COMMAND ${TEST_DIR}/check_mesh_quality_stop.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-oscillating-cylinder.prm)
 set_tests_properties(gas_moving_mesh_quality_stop PROPERTIES PROCESSORS 2)
+
+# --- Particles in the gas (issue 15): tests/check_coupled.py ---------------
+# Lame: an elastic disk / sphere in gas at rest at 100 MPa settles at
+# u_r = -p R (1 + nu)(1 - 2 nu)/E (plane strain) / -p R (1 - 2 nu)/E within
+# 1 %; the uniform pressure's net force is zero to round-off.
+add_test(NAME coupled_lame_disk
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_lame_2d.prm 1 ${TEST_DIR}/check_coupled.py
+                 "" lame 2 1e8 1e-3 200e9 0.3)
+add_test(NAME coupled_lame_sphere
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_lame_3d.prm 2 ${TEST_DIR}/check_coupled.py
+                 "" lame 3 1e8 1e-3 200e9 0.3)
+set_tests_properties(coupled_lame_sphere PROPERTIES PROCESSORS 2)
+# A disk at 50 m/s through air in a closed box: total momentum to round-off
+# with the load held over each gas step, within 1e-11 with it re-evaluated
+# at every subcycle; no energy created by the transfer; drag slows the disk.
+add_test(NAME coupled_box_momentum_gas_step
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_box_2d.prm 1 ${TEST_DIR}/check_coupled.py
+                 "" conservation 1e-12)
+add_test(NAME coupled_box_momentum_subcycle
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_box_2d.prm 2 ${TEST_DIR}/check_coupled.py
+                 "s/Load exchange = every gas step/Load exchange = every subcycle/"
+                 conservation 1e-11)
+set_tests_properties(coupled_box_momentum_subcycle PROPERTIES PROCESSORS 2)
+# Bad input: a gas hole finer than the particle's surface (its vertices are
+# not points of the particle) and a hole that is not the particle.
+add_test(NAME bad_input_coupled_hole_finer_than_particle
+         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_2d.prm
+                 "0,/Global refinement = 3/s//Global refinement = 2/"
+                 "the gas hole must be a coarsening of the particle's surface mesh")
+add_test(NAME bad_input_coupled_hole_not_particle
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_2d.prm
+                 "s/set Hole radius = 1e-3/set Hole radius = 1.1e-3\\n  set Block size = 4e-3/"
+                 "gas hole 0 .* must be particle 0")
+# Two elastic disks collide head-on inside the gas (gap closure: the gas
+# closes the cells between the touching surfaces and reopens them): the
+# rebound and peak force of the collision in vacuum, gas mass to 1e-12,
+# total energy within 1e-3 of the impact energy.
+add_test(NAME coupled_collision_in_gas
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_collision_2d.prm 1)
+add_test(NAME bad_input_coupled_closed_gap
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
+                 "s/set Closed gap = 2e-4/set Closed gap = 5e-5/"
+                 "Coupling.*Closed gap.*a gap > Minimum gap")

@@ -998,6 +998,17 @@ template <int dim> CompressibleFV<dim>::~CompressibleFV () = default;
 
 template <int dim>
 void
+CompressibleFV<dim>::set_gap_source (GapSource source, const double closed_gap)
+{
+  AssertThrow (mesh.vertex_position.empty (),
+               ExcInternalError ("set_gap_source() must come before "
+                                 "setup()"));
+  gap_source        = std::move (source);
+  source_closed_gap = closed_gap;
+}
+
+template <int dim>
+void
 CompressibleFV<dim>::set_position_source (PositionSource source)
 {
   AssertThrow (mesh.vertex_position.empty (),
@@ -1091,15 +1102,17 @@ CompressibleFV<dim>::close_cells (const std::vector<double> &position)
   // A cell is closed for the step when the gap at its centre at the end
   // of the step is below the closing gap; the same on every rank that
   // holds it (the positions are).
-  constexpr unsigned int nv  = GeometryInfo<dim>::vertices_per_cell;
-  const double           gap = parameters.motion.closing_gap ();
+  constexpr unsigned int nv = GeometryInfo<dim>::vertices_per_cell;
+  const double           gap =
+      gap_source ? source_closed_gap : parameters.motion.closing_gap ();
   for (unsigned int c = 0; c < mesh.n_local; ++c)
   {
     double x[dim] = {};
     for (unsigned int k = 0; k < nv; ++k)
       for (unsigned int d = 0; d < dim; ++d)
         x[d] += position[mesh.cell_vertex[c * nv + k] * dim + d] / nv;
-    mesh.closed[c] = parameters.motion.gap (x) < gap;
+    mesh.closed[c] =
+        (gap_source ? gap_source (x) : parameters.motion.gap (x)) < gap;
   }
   mesh.closed_face.clear ();
   for (unsigned int f = 0; f < mesh.left.size (); ++f)
@@ -1239,7 +1252,9 @@ CompressibleFV<dim>::setup_motion ()
                       parameters.motion.stiffening (),
                       parameters.motion.solver_tolerance ());
   }
-  if (parameters.motion.closes_gaps ())
+  if (gap_source)
+    mesh.closed.assign (mesh.n_local, 0);
+  else if (parameters.motion.closes_gaps ())
   {
     // Gap closure: each body is the hole at its centre.
     std::vector<double> radii;
@@ -1294,8 +1309,9 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   const auto   place = [this] (const double tau) { place_vertices (tau); };
   const double dt    = std::min (max_dt, parameters.cfl / rate_estimate);
   mesh_positions (current_time + dt, new_position);
-  check_mesh_quality (new_position, current_time + dt);
+  // Closed cells first: the quality limits are for the cells that stay open.
   close_cells (new_position);
+  check_mesh_quality (new_position, current_time + dt);
   place (1);
   fv::compute_swept_volumes (mesh, old_position.data ());
   // No-slip walls move with their vertices.
@@ -1394,6 +1410,18 @@ CompressibleFV<dim>::check_mesh_quality (const std::vector<double> &position,
     double       aspect = 1;
     const double jacobian =
         fv::cell_quality (mesh, i, position.data (), aspect);
+    // A closed cell (gap closure) carries no flux for the step: it need
+    // not keep a good shape, only stay valid (positive).
+    if (!mesh.closed.empty () && mesh.closed[i])
+    {
+      if (bad < 0 && !(jacobian > 0))
+      {
+        bad          = i;
+        bad_jacobian = jacobian;
+        bad_aspect   = aspect;
+      }
+      continue;
+    }
     worst  = std::min (worst, jacobian);
     widest = std::max (widest, aspect);
     if (bad < 0 && (jacobian < min_jacobian || aspect > max_aspect))

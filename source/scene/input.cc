@@ -1,5 +1,6 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
+#include <ricochet/coupling/particle_gas_coupling.h>
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/material/solid_material.h>
@@ -47,10 +48,11 @@ declare_layout_entries (ParameterHandler &prm)
       "Model",
       "none",
       Patterns::Selection ("none|compressible finite volume"),
-      "none: no gas. compressible finite volume: the Euler "
-      "equations on the channel/box of this subsection (a "
-      "gas-only study: Number of particles = 0; gas and particles "
-      "do not yet run in one study).");
+      "none: no gas. compressible finite volume: the Euler / "
+      "Navier-Stokes equations on the channel/box of this subsection: "
+      "a gas-only study with Number of particles = 0, else the "
+      "particles sit in the holes of a channel with holes and are "
+      "coupled to the gas (subsection Coupling).");
   prm.leave_subsection ();
   prm.enter_subsection ("Contact");
   prm.declare_entry ("Number of walls",
@@ -90,13 +92,6 @@ read_input_layout (const std::string &filename)
   prm.enter_subsection ("Gas");
   layout.gas = prm.get ("Model") != "none";
   prm.leave_subsection ();
-  AssertThrow (
-      !layout.gas || layout.n_particles == 0,
-      ExcBadParameter ("Particles",
-                       "Number of particles",
-                       std::to_string (layout.n_particles),
-                       "0 with Gas/Model = compressible finite volume "
-                       "(gas-particle coupling is not available yet)"));
   AssertThrow (layout.gas || layout.n_particles > 0,
                ExcBadParameter ("Particles",
                                 "Number of particles",
@@ -121,6 +116,7 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   // The solid module's entries do not depend on the dimension.
   ExplicitSolid<3>::Parameters::declare_parameters (prm);
   CompressibleFV<3>::Parameters::declare_parameters (prm);
+  ParticleGasCoupling<3>::Parameters::declare_parameters (prm);
   prm.enter_subsection ("Particles");
   for (unsigned int p = 0; p < layout.n_particles; ++p)
   {

@@ -71,6 +71,27 @@ Scene<dim>::Scene (MPI_Comm           comm,
   if (simulation.axisymmetric)
     check_axisymmetric_particles ();
 
+  coupled = layout.gas;
+  if (coupled)
+  {
+    AssertThrow (!simulation.axisymmetric,
+                 ExcBadParameter ("Simulation",
+                                  "Two-dimensional model",
+                                  "axisymmetric",
+                                  "plane (the gas has no axisymmetric mode "
+                                  "yet, so coupled scenes are planar 2D or "
+                                  "3D)"));
+    gas_parameters.parse_parameters (prm);
+    AssertThrow (!gas_parameters.motion.moving (),
+                 ExcBadParameter ("Gas/Mesh motion",
+                                  "Type",
+                                  "(not none)",
+                                  "none in a coupled scene: the particles "
+                                  "move the gas mesh (subsection Coupling)"));
+    coupling_parameters.parse_parameters (prm);
+    ParticleGasCoupling<dim>::check_scene (particles, gas_parameters);
+  }
+
   contact_parameters.parse_parameters (prm);
   prm.enter_subsection ("Contact");
   for (unsigned int w = 0; w < layout.n_walls; ++w)
@@ -186,6 +207,33 @@ Scene<dim>::time_series_columns () const
   if (!walls.empty () ||
       (contact_parameters.particle_contact && particles.size () > 1))
     columns.push_back ("max_penetration");
+  if (coupled)
+  {
+    // The gas, the work exchanged and the gas loads on the particles (as
+    // the transfer applied them to the solid's nodes).
+    for (const auto name : {"gas_dt", "subcycles", "gas_mass"})
+      columns.push_back (name);
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back (std::string ("gas_momentum_") + axes[d]);
+    for (const auto name : {"gas_energy",
+                            "gas_boundary_work",
+                            "gas_closed_area",
+                            "external_work",
+                            "transfer_energy_error",
+                            "total_energy_balance_error"})
+      columns.push_back (name);
+    for (unsigned int p = 0; p < particles.size (); ++p)
+    {
+      const std::string pre = "p" + std::to_string (p) + "_gas_";
+      for (unsigned int d = 0; d < dim; ++d)
+        columns.push_back (pre + "force_" + axes[d]);
+      if (dim == 2)
+        columns.push_back (pre + "moment");
+      else
+        for (unsigned int d = 0; d < dim; ++d)
+          columns.push_back (pre + "moment_" + axes[d]);
+    }
+  }
   return columns;
 }
 
@@ -198,9 +246,32 @@ Scene<dim>::energy_balance_error (
   double energy = 0;
   for (const auto &s : states)
     energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
-              s.damping_work;
+              s.damping_work - s.external_work;
   return initial_energy > 0 ? (energy - initial_energy) / initial_energy
                             : energy;
+}
+
+template <int dim>
+double
+Scene<dim>::total_initial_energy () const
+{
+  return initial_energy + initial_gas_energy;
+}
+
+template <int dim>
+double
+Scene<dim>::total_energy_balance_error (
+    const std::vector<ParticleState<dim>> &states) const
+{
+  // Gas + particles + what the gas gave away through the channel's sides
+  // (not the holes: that is the particles' external work) against the
+  // start: the energy the coupling created, relative.
+  double energy = gas->conserved_totals ()[dim + 1] + gas->boundary_work () -
+                  gas->boundary_work (6);
+  for (const auto &s : states)
+    energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
+              s.damping_work;
+  return (energy - total_initial_energy ()) / total_initial_energy ();
 }
 
 template <int dim>
@@ -266,6 +337,26 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
   }
   if (!walls.empty () || pairs)
     row.push_back (solid->max_penetration ());
+  if (coupled)
+  {
+    const auto totals = gas->conserved_totals ();
+    row.push_back (dt);
+    row.push_back (coupling->last_subcycles ());
+    for (unsigned int c = 0; c < dim + 2; ++c)
+      row.push_back (totals[c]);
+    row.push_back (gas->boundary_work ());
+    row.push_back (gas->closed_area ());
+    double external = 0;
+    for (const auto &s : states)
+      external += s.external_work;
+    row.push_back (external);
+    row.push_back (coupling->transfer_energy_error () /
+                   total_initial_energy ());
+    row.push_back (total_energy_balance_error (states));
+    for (unsigned int p = 0; p < particles.size (); ++p)
+      for (const double v : coupling->applied_load (p))
+        row.push_back (v);
+  }
   return row;
 }
 
@@ -326,7 +417,20 @@ Scene<dim>::run ()
     solid->set_walls (contact_parameters, walls);
   if (contact_parameters.particle_contact && particles.size () > 1)
     solid->set_particle_contact (contact_parameters);
+  if (coupled)
+  {
+    gas      = std::make_unique<CompressibleFV<dim>> (comm, gas_parameters);
+    coupling = std::make_unique<ParticleGasCoupling<dim>> (
+        comm, coupling_parameters, particles, *solid, *gas);
+  }
   solid->setup ();
+  if (coupled)
+  {
+    gas->setup ();
+    coupling->setup ();
+    initial_gas_energy = gas->conserved_totals ()[dim + 1];
+    initial_gas_mass   = gas->conserved_totals ()[0];
+  }
   // Only after the meshes are built: an input error found there leaves no
   // output behind.
   if (root)
@@ -368,8 +472,20 @@ Scene<dim>::run ()
           << report.damping_ratio << " of critical): the critical step is "
           << report.critical_step * report.omega_max / 2
           << " of the undamped one\n";
-  pcout << "  " << std::ceil (simulation.end_time / dt)
-        << " steps to t = " << simulation.end_time << " s" << std::endl;
+  if (coupled)
+    pcout << "  gas: " << gas->n_cells () << " cells, "
+          << (gas_parameters.viscosity > 0 ? "Navier-Stokes" : "Euler")
+          << ", CFL " << gas_parameters.cfl
+          << "; the particles move the gas mesh, the gas loads them ("
+          << (coupling_parameters.load_exchange ==
+                      ParticleGasCoupling<
+                          dim>::Parameters::LoadExchange::every_gas_step
+                  ? "held over each gas step"
+                  : "re-evaluated at every solid subcycle")
+          << ")\n";
+  else
+    pcout << "  " << std::ceil (simulation.end_time / dt)
+          << " steps to t = " << simulation.end_time << " s" << std::endl;
 
   auto states    = solid->particle_states ();
   initial_energy = 0;
@@ -381,17 +497,29 @@ Scene<dim>::run ()
   TimeSeriesWriter series (simulation.output_directory + "/timeseries.csv",
                            time_series_columns (),
                            root);
-  double           max_energy_error   = 0;
-  bool             unstable           = false;
-  double           max_energy_created = 0;
-  std::string      instability_message;
-  auto             write_row = [&] (const double step_dt)
+  double           max_energy_error = 0;
+  // Coupled: the largest relative total energy balance error and the gas's
+  // mass change.
+  double      max_total_balance = 0, max_gas_mass_change = 0;
+  double      max_closed_area    = 0;
+  bool        unstable           = false;
+  double      max_energy_created = 0;
+  std::string instability_message;
+  auto        write_row = [&] (const double step_dt)
   {
     states         = solid->particle_states ();
     const auto row = time_series_row (states, step_dt);
     series.write_row (row);
     max_energy_error =
         std::max (max_energy_error, std::abs (energy_balance_error (states)));
+    if (coupled)
+    {
+      max_total_balance = std::max (
+          max_total_balance, std::abs (total_energy_balance_error (states)));
+      max_gas_mass_change = std::max (
+          max_gas_mass_change,
+          std::abs (gas->conserved_totals ()[0] / initial_gas_mass - 1));
+    }
     // Energy created by the scheme: the mechanical energy as a state
     // function (kinetic + elastic strain energy of the current stresses +
     // penalty springs) plus what was dissipated (plastic, friction,
@@ -403,7 +531,7 @@ Scene<dim>::run ()
     for (const auto &st : states)
       created += st.kinetic_energy + st.strain_energy + st.contact_stored +
                  st.plastic_work + st.friction_work + st.damping_work +
-                 st.contact_damping_work - st.wall_work;
+                 st.contact_damping_work - st.wall_work - st.external_work;
     max_energy_created = std::max (max_energy_created, created);
     if (!unstable && initial_energy > 0 && created > 0.05 * initial_energy)
     {
@@ -419,7 +547,7 @@ Scene<dim>::run ()
       instability_message = message.str ();
     }
   };
-  std::vector<std::pair<double, std::string>> pvd;
+  std::vector<std::pair<double, std::string>> pvd, gas_pvd;
   unsigned int                                field_index  = 0;
   auto                                        write_fields = [&] ()
   {
@@ -428,6 +556,16 @@ Scene<dim>::run ()
       solid->write_contact_points (
           simulation.output_directory + "/contact-points-" +
           Utilities::int_to_string (field_index, 4) + ".csv");
+    if (coupled)
+    {
+      // The gas on its moved mesh, same index (gas.pvd / gas.xdmf).
+      const std::string pvtu = gas->write_fields (simulation.output_directory,
+                                                  field_index,
+                                                  simulation.write_vtu,
+                                                  simulation.write_hdf5);
+      if (simulation.write_vtu)
+        gas_pvd.emplace_back (gas->time (), pvtu);
+    }
     pvd.emplace_back (
         solid->time (),
         solid->write_fields (simulation.output_directory, field_index++));
@@ -435,6 +573,11 @@ Scene<dim>::run ()
     {
       std::ofstream out (simulation.output_directory + "/solid.pvd");
       DataOutBase::write_pvd_record (out, pvd);
+      if (!gas_pvd.empty ())
+      {
+        std::ofstream gas_out (simulation.output_directory + "/gas.pvd");
+        DataOutBase::write_pvd_record (gas_out, gas_pvd);
+      }
     }
   };
 
@@ -512,12 +655,29 @@ Scene<dim>::run ()
     return n % simulation.time_series_interval == 0 ||
            t >= simulation.end_time * (1. - 1e-12);
   };
+  // Steps of the time loop: solid steps, or coupled (gas) steps.
+  unsigned long n_loop         = 0;
+  unsigned long next_update    = solid_parameters.time_step_update_interval;
+  auto          sample_contact = [&] (const double step_dt)
+  {
+    if (pair_statistics)
+      pair_statistics->update (solid->time (),
+                               step_dt,
+                               solid->particle_pair_forces (),
+                               solid->particle_pair_areas ());
+    if (statistics)
+      statistics->update (solid->time (),
+                          step_dt,
+                          solid->wall_forces (),
+                          solid->wall_contact_areas ());
+  };
   while (solid->time () < simulation.end_time * (1. - 1e-12))
   {
     // Follow the deformed mesh: compressed cells shorten the critical step.
     const unsigned int update = solid_parameters.time_step_update_interval;
-    if (update > 0 && solid->n_steps () > 0 && solid->n_steps () % update == 0)
+    if (update > 0 && solid->n_steps () >= next_update)
     {
+      next_update = solid->n_steps () + update;
       // Hysteresis: keep the initial step until the deformed mesh needs at
       // least 5 % less (so that mildly deformed studies keep one step).
       const double candidate =
@@ -532,32 +692,37 @@ Scene<dim>::run ()
         reported_dt = dt;
       }
     }
-    const double step_dt = std::min (dt, simulation.end_time - solid->time ());
+    double step_dt = std::min (dt, simulation.end_time - solid->time ());
     try
     {
-      // The time-series row after this step evaluates the strain energy
-      // on current volumes (a failure row in between uses the last ones).
-      if (row_due (solid->n_steps () + 1, solid->time () + step_dt))
-        solid->record_deformation_next_step ();
-      solid->step (step_dt);
+      if (coupled)
+      {
+        // The row after this step evaluates the strain energy on the
+        // volumes of the step's first subcycle.
+        if (row_due (n_loop + 1, solid->time ()))
+          solid->record_deformation_next_step ();
+        step_dt = coupling->advance (
+            simulation.end_time - solid->time (), dt, sample_contact);
+        max_closed_area = std::max (max_closed_area, gas->closed_area ());
+      }
+      else
+      {
+        // The time-series row after this step evaluates the strain energy
+        // on current volumes (a failure row in between uses the last ones).
+        if (row_due (n_loop + 1, solid->time () + step_dt))
+          solid->record_deformation_next_step ();
+        solid->step (step_dt);
+        sample_contact (step_dt);
+      }
     }
     catch (const ExcSolverFailure &failure)
     {
       write_failure (failure.what (), step_dt);
       throw;
     }
-    if (pair_statistics)
-      pair_statistics->update (solid->time (),
-                               step_dt,
-                               solid->particle_pair_forces (),
-                               solid->particle_pair_areas ());
-    if (statistics)
-      statistics->update (solid->time (),
-                          step_dt,
-                          solid->wall_forces (),
-                          solid->wall_contact_areas ());
+    ++n_loop;
     const bool last = solid->time () >= simulation.end_time * (1. - 1e-12);
-    if (row_due (solid->n_steps (), solid->time ()))
+    if (row_due (n_loop, solid->time ()))
       write_row (step_dt);
     if (unstable)
     {
@@ -565,10 +730,9 @@ Scene<dim>::run ()
       AssertThrow (false, ExcSolverFailure (instability_message));
     }
     if (simulation.field_output_interval > 0 &&
-        (solid->n_steps () % simulation.field_output_interval == 0 || last))
+        (n_loop % simulation.field_output_interval == 0 || last))
       write_fields ();
-    progress.update (
-        solid->n_steps (), solid->time (), step_dt, simulation.end_time);
+    progress.update (n_loop, solid->time (), step_dt, simulation.end_time);
   }
 
   const double wall = std::chrono::duration<double> (
@@ -593,6 +757,21 @@ Scene<dim>::run ()
   summary.add ("initial_energy", initial_energy);
   summary.add ("energy_balance_error_max", max_energy_error);
   summary.add ("instability_detected", unstable ? 1. : 0.);
+  if (coupled)
+  {
+    summary.add ("gas_n_cells", double (gas->n_cells ()));
+    summary.add ("gas_n_steps", double (gas->n_steps ()));
+    summary.add ("gas_fallback_faces", double (gas->n_fallbacks ()));
+    summary.add ("max_total_energy_balance_error", max_total_balance);
+    summary.add ("max_relative_gas_mass_change", max_gas_mass_change);
+    summary.add ("max_gas_closed_area", max_closed_area);
+    summary.add ("transfer_energy_error",
+                 coupling->transfer_energy_error () / total_initial_energy ());
+    summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
+    summary.add ("gas_ns_per_cell_stage", gas->ns_per_cell_stage ());
+    summary.add ("transfer_time",
+                 Utilities::MPI::max (coupling->transfer_seconds (), comm));
+  }
   summary.add ("force_filter_time", filter_time);
   summary.add ("max_energy_created",
                initial_energy > 0 ? max_energy_created / initial_energy : 0.);
@@ -618,6 +797,7 @@ Scene<dim>::run ()
     summary.add (pre + "contact_damping_work", states[p].contact_damping_work);
     summary.add (pre + "wall_work", states[p].wall_work);
     summary.add (pre + "damping_work", states[p].damping_work);
+    summary.add (pre + "external_work", states[p].external_work);
     summary.add (pre + "plastic_work", states[p].plastic_work);
     summary.add (pre + "max_equivalent_plastic_strain",
                  states[p].max_plastic_strain);

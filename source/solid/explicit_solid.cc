@@ -195,6 +195,12 @@ ExplicitSolid<dim>::setup ()
   force = 0;
   internal_energy_local.assign (particles.size (), 0.);
   damping_work_local.assign (particles.size (), 0.);
+  external_work_local.assign (particles.size (), 0.);
+  if (surface_load)
+  {
+    external_force.reinit (u);
+    external_force = 0;
+  }
   current_time = 0;
   step_count   = 0;
   u.update_ghost_values ();
@@ -927,6 +933,15 @@ ExplicitSolid<dim>::step (const double dt)
       power += ff[i] * vv[i];
     }
     internal_energy_local[run.particle] -= 0.5 * dt * power;
+    if (surface_load)
+    {
+      // f_ext^n . v^{n+1/2}: the external share of the power above.
+      const double *ee       = external_force.begin ();
+      double        external = 0;
+      for (unsigned int i = run.begin; i < run.end; ++i)
+        external += ee[i] * vv[i];
+      external_work_local[run.particle] += 0.5 * dt * external;
+    }
   }
   u.update_ghost_values ();
   v.update_ghost_values ();
@@ -962,14 +977,31 @@ ExplicitSolid<dim>::step (const double dt)
     contact_time += std::chrono::duration<double> (
                         std::chrono::steady_clock::now () - contact_start)
                         .count ();
+  if (surface_load)
+  {
+    external_force = 0;
+    surface_load (current_time + dt, u, external_force);
+    condense (external_force);
+    external_force.compress (VectorOperation::add);
+  }
   condense (force);
   force.compress (VectorOperation::add);
+  if (surface_load)
+    force += external_force;
 
   // Second half kick, and the work of the new forces over the step.
   double check = 0;
   for (const auto &run : dof_runs)
   {
     double power = 0; // f^{n+1} . v^{n+1/2}
+    if (surface_load)
+    {
+      const double *ee       = external_force.begin ();
+      double        external = 0;
+      for (unsigned int i = run.begin; i < run.end; ++i)
+        external += ee[i] * vv[i];
+      external_work_local[run.particle] += 0.5 * dt * external;
+    }
     for (unsigned int i = run.begin; i < run.end; ++i)
     {
       power += ff[i] * vv[i];
@@ -1063,7 +1095,7 @@ ExplicitSolid<dim>::particle_states () const
   // sum m x (x) x (6), internal energy, contact work, contact stored
   // energy, damping work, work of moving walls, plastic work, elastic
   // strain energy of the current stress.
-  constexpr unsigned int n_sums = 25;
+  constexpr unsigned int n_sums = 26;
   const unsigned int     np     = particles.size ();
   std::vector<double>    sums (n_sums * np, 0.);
   const double          *uu = u.begin ();
@@ -1100,6 +1132,7 @@ ExplicitSolid<dim>::particle_states () const
   {
     sums[n_sums * p + 17] = internal_energy_local[p];
     sums[n_sums * p + 20] = damping_work_local[p];
+    sums[n_sums * p + 25] = external_work_local[p];
     if (contact)
     {
       sums[n_sums * p + 18] = contact->absorbed_work ()[p];
@@ -1188,7 +1221,9 @@ ExplicitSolid<dim>::particle_states () const
     state.kinetic_energy = s[7];
     // The solid accumulates the work of all forces; contact's share is
     // taken out of the strain energy.
-    state.internal_energy      = s[17] - s[18];
+    // (Its external share, the gas's work, too.)
+    state.internal_energy      = s[17] - s[18] + s[25];
+    state.external_work        = s[25];
     state.contact_energy       = s[18];
     state.contact_damping_work = s[24];
     state.friction_work        = s[18] + s[21] - s[19] - s[24];
@@ -1355,6 +1390,30 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
   data_out.build_patches (mapping, parameters.degree);
   return data_out.write_vtu_with_pvtu_record (
       directory + "/", "solid", index, comm, 4);
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::set_surface_load (SurfaceLoad load)
+{
+  AssertThrow (dof_handler.n_dofs () == 0,
+               ExcInternalError ("set_surface_load() must come before "
+                                 "setup()"));
+  surface_load = std::move (load);
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::refresh_surface_load ()
+{
+  if (!surface_load)
+    return;
+  force -= external_force;
+  external_force = 0;
+  surface_load (current_time, u, external_force);
+  condense (external_force);
+  external_force.compress (VectorOperation::add);
+  force += external_force;
 }
 
 template <int dim>
@@ -1645,6 +1704,77 @@ ExplicitSolid<dim>::write_contact_points (const std::string &file_name) const
         out << (c > 0 ? "," : "") << records[r + c];
       out << "\n";
     }
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::mean_motion (std::vector<Tensor<1, dim>> &displacement,
+                                 std::vector<Tensor<1, dim>> &velocity) const
+{
+  const unsigned int  np = particles.size ();
+  std::vector<double> sums (np * (2 * dim + 1), 0.);
+  const double       *uu = u.begin ();
+  const double       *vv = v.begin ();
+  const double       *mm = mass.begin ();
+  for (unsigned int n = 0; n < node_dofs.size (); ++n)
+  {
+    double      *s = &sums[node_particle[n] * (2 * dim + 1)];
+    const double m = mm[node_dofs[n][0]];
+    s[0] += m;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      s[1 + d] += m * uu[node_dofs[n][d]];
+      s[1 + dim + d] += m * vv[node_dofs[n][d]];
+    }
+  }
+  Utilities::MPI::sum (sums, comm, sums);
+  displacement.resize (np);
+  velocity.resize (np);
+  for (unsigned int p = 0; p < np; ++p)
+  {
+    const double *s = &sums[p * (2 * dim + 1)];
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      displacement[p][d] = s[1 + d] / s[0];
+      velocity[p][d]     = s[1 + dim + d] / s[0];
+    }
+  }
+}
+
+template <int dim>
+std::vector<std::vector<double>>
+ExplicitSolid<dim>::load_resultants (const VectorType &nodal_force) const
+{
+  const unsigned int     np     = particles.size ();
+  constexpr unsigned int nm     = dim == 2 ? 1 : 3;
+  const auto             states = particle_states ();
+  std::vector<double>    sums (np * (dim + nm), 0.);
+  const double          *uu = u.begin ();
+  const double          *ff = nodal_force.begin ();
+  for (unsigned int n = 0; n < node_dofs.size (); ++n)
+  {
+    const unsigned int p = node_particle[n];
+    double            *s = &sums[p * (dim + nm)];
+    Tensor<1, 3>       r, f;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      f[d] = ff[node_dofs[n][d]];
+      r[d] = node_position[n][d] + uu[node_dofs[n][d]] - states[p].centroid[d];
+      s[d] += f[d];
+    }
+    const Tensor<1, 3> m = cross_product_3d (r, f);
+    if (dim == 2)
+      s[dim] += m[2];
+    else
+      for (unsigned int d = 0; d < 3; ++d)
+        s[dim + d] += m[d];
+  }
+  Utilities::MPI::sum (sums, comm, sums);
+  std::vector<std::vector<double>> loads (np);
+  for (unsigned int p = 0; p < np; ++p)
+    loads[p].assign (sums.begin () + p * (dim + nm),
+                     sums.begin () + (p + 1) * (dim + nm));
+  return loads;
 }
 
 template <int dim>

@@ -133,6 +133,16 @@ public:
     return reference_position;
   }
 
+  /// Gap closure for a position source: gap(x) is the width of the gas gap
+  /// at the point x (e.g. the sum of its distances to the two nearest
+  /// particle surfaces) where the last position-source call put the
+  /// vertices; cells whose centre lies in a gap narrower than closed_gap at
+  /// the end of a step are closed for it (as with Gas/Mesh motion/Closed
+  /// gap). Call before setup().
+  using GapSource = std::function<double (const double *x)>;
+  void
+  set_gap_source (GapSource source, double closed_gap);
+
   /// Called after each Runge–Kutta stage's residual with the stage index
   /// and time (SSP-RK3: t, t + dt, t + dt / 2): boundary_load (...,
   /// Load::last_stage) is then that stage's load.
@@ -258,6 +268,12 @@ public:
   double
   boundary_work (int slot = -1, int hole = -1) const;
 
+  const Parameters &
+  get_parameters () const
+  {
+    return parameters;
+  }
+
   unsigned int
   n_holes () const
   {
@@ -330,6 +346,8 @@ private:
                                             estimate_first_rate (double max_dt);
   std::unique_ptr<LaplacianMeshMotion<dim>> laplacian;
   PositionSource                            position_source;
+  GapSource                                 gap_source;
+  double                                    source_closed_gap = 0;
   StageHook                                 stage_hook;
   std::vector<double>                       reference_position;
   /// Face speeds of the moving faces that sweep their step volumes in dt

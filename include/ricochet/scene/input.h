@@ -20,7 +20,7 @@ struct InputLayout
   unsigned int             n_particles = 1;
   std::vector<std::string> material_names{"steel"};
   unsigned int             n_walls = 0;
-  /// Gas/Model is not none (a gas-only study for now).
+  /// Gas/Model is not none: a gas study (no particles) or a coupled one.
   bool gas = false;
 };
 

@@ -21,6 +21,7 @@
 #include <ricochet/solid/internal_force_kernel.h>
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -63,6 +64,8 @@ template <int dim> struct ParticleState
   double wall_work = 0;
   /// Work dissipated by mass damping (Solid/Mass damping).
   double damping_work = 0;
+  /// Work done on the particle by the external surface loads (the gas).
+  double external_work = 0;
 };
 
 /// What limits the explicit time step, for the start-up report.
@@ -136,6 +139,53 @@ public:
                  const Parameters                            &parameters,
                  const std::vector<ParticleDescription<dim>> &particles,
                  const std::vector<SolidMaterial>            &materials);
+
+  using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
+
+  /**
+   * External surface loads (e.g. gas tractions): called once per step with
+   * the time at the end of the step, the new displacement u^{n+1} (ghosts
+   * updated, constraints distributed) and a vector laid out like it, zeroed,
+   * into which the source adds nodal forces (owned and ghost entries; the
+   * solid condenses and compresses them). The load enters the step's force
+   * f^{n+1} like the internal and contact forces, and its work
+   * int f_ext . v dt is booked per particle (ParticleState::external_work).
+   */
+  using SurfaceLoad = std::function<void (
+      double time, const VectorType &displacement, VectorType &force)>;
+  /// Sets the external load source (call before setup()).
+  void
+  set_surface_load (SurfaceLoad load);
+
+  /// Re-evaluates the external load at the current time and state and
+  /// makes it the force of the current step, f^n (e.g. when the gas has
+  /// taken a step): the next step's first half kick then applies the new
+  /// load, so that a load held over several steps gives exactly its
+  /// impulse. Collective.
+  void
+  refresh_surface_load ();
+
+  /// The external nodal forces of the last step (condensed, owned entries).
+  const VectorType &
+  external_forces () const
+  {
+    return external_force;
+  }
+
+  /**
+   * Per particle, the resultant of a nodal force vector laid out like the
+   * displacement: the force (dim components), then its moment about the
+   * particle's current centroid (2D: 1 component, 3D: 3), the nodes at
+   * their current positions (collective).
+   */
+  std::vector<std::vector<double>>
+  load_resultants (const VectorType &nodal_force) const;
+
+  /// Per particle, the mass-weighted mean displacement and velocity of its
+  /// nodes (the centroid's motion; collective, one pass over the nodes).
+  void
+  mean_motion (std::vector<dealii::Tensor<1, dim>> &displacement,
+               std::vector<dealii::Tensor<1, dim>> &velocity) const;
 
   /// Adds rigid walls (call before setup()).
   void
@@ -346,8 +396,6 @@ public:
   particle_extents () const;
 
 private:
-  using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
-
   void
   setup_constraint_tables ();
   void
@@ -435,6 +483,11 @@ private:
   std::vector<double> internal_energy_local;
   /// Per particle: work dissipated by mass damping (this rank).
   std::vector<double> damping_work_local;
+  /// External surface loads: the source, the nodal forces of the last step
+  /// and their work per particle (this rank).
+  SurfaceLoad         surface_load;
+  VectorType          external_force;
+  std::vector<double> external_work_local;
 
   double        current_time = 0;
   unsigned long step_count   = 0;

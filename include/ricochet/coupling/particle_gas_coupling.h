@@ -1,0 +1,239 @@
+#ifndef ricochet_coupling_particle_gas_coupling_h
+#define ricochet_coupling_particle_gas_coupling_h
+
+#include <deal.II/base/mpi_remote_point_evaluation.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <ricochet/fluid/compressible_fv.h>
+#include <ricochet/geometry/particle_description.h>
+#include <ricochet/solid/explicit_solid.h>
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * Two-way coupling of finite-element particles with the ALE gas (issue 15):
+ * the interface maps between the particles' surfaces and the gas holes
+ * around them, the transfer of loads and motion, and the subcycling.
+ *
+ * Geometry. Particle p sits in gas hole p (a channel with holes whose
+ * centres and radii are the particles'). Every gas vertex on hole p is a
+ * point of particle p's reference surface (the gas hole is a coarsening of
+ * the particle's surface mesh, checked: a vertex the solid does not hold is
+ * an error), found once in the reference configuration with deal.II's
+ * RemotePointEvaluation; the solid and the gas are each partitioned on their
+ * own.
+ *
+ * Motion (solid -> gas). A gas vertex at X moves by x = X + sum_p w_p(X)
+ * u_p(xi_p(X)) / max(1, sum_p w_p): u_p the particle's displacement at xi_p,
+ * the point where the ray from its centre through X meets the gas hole's
+ * (reference) surface, and w_p 1 within the rigid zone (Rigid zone ratio x
+ * radius), 0 beyond the blend zone, linear between. On the hole, x is the
+ * particle's surface point itself. At the start of a gas step of size dt
+ * the surface is predicted at its end, u + dt v, and the gas's stages
+ * interpolate linearly between the two (CompressibleFV::advance).
+ *
+ * Loads (gas -> solid). The gas's step-averaged force on each hole face,
+ * sum_k b_k F_k (the impulse the gas cells received), is split equally to
+ * the face's vertices (the face centroid is their mean, so the moment is
+ * kept) and integrated into the solid's nodes with the transpose of the
+ * displacement map, f_i = sum_v N_i(xi_v) F_v: per particle the solid gets
+ * exactly the force and moment the gas exerts. Load exchange `every gas
+ * step` holds these nodal forces over the subcycles (momentum exchanged to
+ * round-off); `every subcycle` holds each face's pressure and shear stress
+ * and re-evaluates the force on the face's current area and normal
+ * (Nanson: the face's vertices where the solid has moved them) at every
+ * subcycle.
+ *
+ * Time. One gas step (its CFL step), then the solid subcycles through it
+ * with equal steps no larger than its own stable step.
+ *
+ * Touching particles (Minimum gap > 0). The gas cannot follow two surfaces
+ * into contact. Where two particles' centre spheres (the particle's
+ * centroid motion, its radius) come closer than the minimum gap, the gas
+ * sees both shifted apart along their line of centres by the shortfall
+ * (an offset o_p added to every displacement of particle p in the motion
+ * map), and the cells whose centre lies in a gap narrower than the closed
+ * gap (the sum of its distances to the two nearest centre spheres) are
+ * closed (CompressibleFV::set_gap_source): they keep their mass, momentum
+ * and energy, carry no flux and load no surface, and reopen when the gap
+ * widens. The loads still go to the particles' surfaces through the
+ * reference map.
+ */
+template <int dim> class ParticleGasCoupling
+{
+public:
+  struct Parameters
+  {
+    enum class LoadExchange
+    {
+      every_subcycle,
+      every_gas_step
+    };
+    LoadExchange load_exchange = LoadExchange::every_subcycle;
+    /// Radii of the rigid and the blend zone of the gas mesh motion, in
+    /// particle radii.
+    double rigid_zone_ratio = 1.5, blend_zone_ratio = 4;
+    /// Gap closure [m]: particles closer than the minimum gap are held that
+    /// far apart in the gas (their gas images are shifted apart along the
+    /// line of centres), and the gas cells in gaps narrower than the closed
+    /// gap are closed (0: off).
+    double minimum_gap = 0, closed_gap = 0;
+
+    static void
+    declare_parameters (dealii::ParameterHandler &prm);
+    void
+    parse_parameters (dealii::ParameterHandler &prm);
+  };
+
+  /// Registers the coupling with both sides (before their setup()): the
+  /// gas's vertex positions come from the particles, the solid's surface
+  /// loads from the gas.
+  ParticleGasCoupling (MPI_Comm                                     comm,
+                       const Parameters                            &parameters,
+                       const std::vector<ParticleDescription<dim>> &particles,
+                       ExplicitSolid<dim>                          &solid,
+                       CompressibleFV<dim>                         &gas);
+
+  /// Fails with ExcInputError unless the gas is a channel with one hole
+  /// per particle and hole p is ball particle p (centre and radius): what a
+  /// parameter file can be checked for before any work.
+  static void
+  check_scene (const std::vector<ParticleDescription<dim>>    &particles,
+               const typename CompressibleFV<dim>::Parameters &gas);
+
+  /// Checks the scene, builds the maps (after both setup()s). Throws
+  /// ExcInputError naming what does not fit (a gas hole vertex that is not
+  /// a point of its particle's surface).
+  void
+  setup ();
+
+  /// One coupled step: a gas step (at most max_dt), then the solid's
+  /// subcycles to the same time, equal steps of at most solid_step, each
+  /// followed by after_solid_step(h) if given. Returns the step taken.
+  double
+  advance (double                                max_dt,
+           double                                solid_step,
+           const std::function<void (double h)> &after_solid_step = {});
+
+  /// Solid steps of the last coupled step.
+  unsigned int
+  last_subcycles () const
+  {
+    return n_subcycles;
+  }
+
+  /// Per particle: force (dim) and moment about the particle's current
+  /// centroid (2D: 1, 3D: 3 components) that the transfer applied to the
+  /// solid's nodes at the last solid step, and the gas's step-averaged
+  /// force and moment on the hole about the same point (collective).
+  std::vector<double>
+  applied_load (unsigned int particle) const;
+  std::vector<double>
+  gas_load (unsigned int particle) const;
+
+  /// Work the gas did on the particles as the solid books it (sum of
+  /// ParticleState::external_work) minus the work the gas gave away through
+  /// the holes (CompressibleFV::boundary_work of the holes): the energy the
+  /// transfer created (collective).
+  double
+  transfer_energy_error () const;
+
+  /// Wall time [s] spent in the transfer (maps, loads, positions).
+  double
+  transfer_seconds () const
+  {
+    return transfer_time;
+  }
+
+private:
+  using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
+
+  /// The gas vertex positions at time t (CompressibleFV position source).
+  void
+  gas_positions (double t, std::vector<double> &position);
+  /// The solid's surface load at a solid step (ExplicitSolid surface load).
+  void
+  surface_load (double time, const VectorType &u, VectorType &force);
+  /// The solid's local dof indices and shape values at the points a map
+  /// hands to this rank, [point][cell dof], built on the map's first use.
+  struct PointTable
+  {
+    bool                      built  = false;
+    unsigned int              n_dofs = 0;
+    std::vector<unsigned int> component, local_dof;
+    std::vector<double>       shape;
+    void
+    build (const typename dealii::Utilities::MPI::RemotePointEvaluation<
+               dim>::CellData        &cells,
+           const ExplicitSolid<dim> &solid);
+  };
+  PointTable motion_table, load_table;
+  /// RemotePointEvaluation's work vectors, kept between calls.
+  std::vector<dealii::Tensor<1, dim>> evaluation_output, evaluation_buffer;
+  /// Values of `field` at the points of `rpe` (its evaluate_and_process).
+  void
+  evaluate (const dealii::Utilities::MPI::RemotePointEvaluation<dim> &rpe,
+            PointTable                                               &table,
+            const VectorType                                         &field,
+            std::vector<dealii::Tensor<1, dim>>                      &values);
+  /// Adds sum_v N_i(xi_v) F_v into `force` (process_and_evaluate).
+  void
+  integrate (const std::vector<dealii::Tensor<1, dim>> &point_force,
+             VectorType                                &force);
+  /// The face forces of the current step on the positions `x_face_vertex`
+  /// (every subcycle) or as the gas gave them, split to the face vertices.
+  void
+  vertex_forces (const std::vector<dealii::Tensor<1, dim>> *current);
+
+  MPI_Comm                              comm;
+  Parameters                            parameters;
+  std::vector<ParticleDescription<dim>> particles;
+  ExplicitSolid<dim>                   &solid;
+  CompressibleFV<dim>                  &gas;
+
+  /// Gas vertices the motion moves, with their body, weight and point on the
+  /// body's surface (xi), for the motion map.
+  struct MovingVertex
+  {
+    unsigned int vertex, particle;
+    double       weight;
+  };
+  std::vector<MovingVertex>                          moving;
+  std::vector<double>                                vertex_weight_sum;
+  dealii::Utilities::MPI::RemotePointEvaluation<dim> motion_map;
+  std::vector<dealii::Tensor<1, dim>>                motion_values;
+  /// Per particle: the gas's offset (gap closure) and the centre of its
+  /// centre sphere in the gas, from the last gas_positions call.
+  std::vector<dealii::Tensor<1, dim>> gas_offset, particle_u, particle_v;
+  std::vector<dealii::Point<dim>>     gas_center;
+  /// The gap at x between the two nearest centre spheres in the gas.
+  double
+  gap (const double *x) const;
+
+  /// Local gas boundary faces on holes, their particle, and one point per
+  /// (face, vertex) for the load map.
+  std::vector<unsigned int>                          hole_face, face_particle;
+  dealii::Utilities::MPI::RemotePointEvaluation<dim> load_map;
+  std::vector<dealii::Tensor<1, dim>>                load_values, point_force;
+  /// Per hole face: the gas's raw area vector at the end of the step and
+  /// its pressure part p (F = p A + s) and shear s.
+  std::vector<dealii::Tensor<1, dim>> face_area, face_shear;
+  std::vector<double>                 face_pressure;
+  /// Nodal forces of the held load (every gas step).
+  VectorType held_force, predicted;
+  bool       held_valid = false;
+  /// setup() has built the maps.
+  bool                      mapped        = false;
+  unsigned int              n_subcycles   = 0;
+  double                    transfer_time = 0;
+};
+} // namespace ricochet
+
+#endif

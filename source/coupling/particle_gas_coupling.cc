@@ -1,0 +1,811 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/base/parameters.h>
+#include <ricochet/coupling/particle_gas_coupling.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_accessor.h>
+#include <deal.II/fe/fe.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace ricochet
+{
+using namespace dealii;
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::Parameters::declare_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Coupling");
+  prm.declare_entry (
+      "Load exchange",
+      "every subcycle",
+      Patterns::Selection ("every subcycle|every gas step"),
+      "How the gas loads the particles within a gas step. every subcycle: "
+      "each gas face's pressure and shear stress are held and the force is "
+      "re-evaluated on the face's current area and normal at every solid "
+      "step. every gas step: the gas's step-averaged face forces are held "
+      "over the step (the momentum exchanged balances to round-off).");
+  prm.declare_entry ("Rigid zone ratio",
+                     "1.5",
+                     Patterns::Double (1.),
+                     "Gas mesh motion: the gas vertices within this many "
+                     "particle radii of a particle's centre move with its "
+                     "surface (the cells there keep their shape).");
+  prm.declare_entry ("Blend zone ratio",
+                     "4",
+                     Patterns::Double (1.),
+                     "Gas mesh motion: beyond this many particle radii the "
+                     "gas mesh stays; between the rigid and the blend zone "
+                     "the surface displacement is blended out linearly. "
+                     "Must exceed the Rigid zone ratio.");
+  prm.declare_entry ("Minimum gap",
+                     "0",
+                     Patterns::Double (0.),
+                     "Gap closure [m] for particles that touch: the gas "
+                     "holds the particles' surfaces at least this far "
+                     "apart (shifting their gas images apart along the "
+                     "line of centres). 0: off (particles must then not "
+                     "come close: the gas cells between them would fold).");
+  prm.declare_entry ("Closed gap",
+                     "0",
+                     Patterns::Double (0.),
+                     "Gap closure [m]: gas cells in a gap narrower than "
+                     "this are closed (no flux; they keep their mass, "
+                     "momentum and energy and reopen when the gap widens). "
+                     "Must exceed the Minimum gap when that is set.");
+  prm.leave_subsection ();
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::Parameters::parse_parameters (ParameterHandler &prm)
+{
+  prm.enter_subsection ("Coupling");
+  load_exchange    = prm.get ("Load exchange") == "every gas step"
+                         ? LoadExchange::every_gas_step
+                         : LoadExchange::every_subcycle;
+  rigid_zone_ratio = prm.get_double ("Rigid zone ratio");
+  blend_zone_ratio = prm.get_double ("Blend zone ratio");
+  minimum_gap      = prm.get_double ("Minimum gap");
+  closed_gap       = prm.get_double ("Closed gap");
+  AssertThrow (minimum_gap == 0 || closed_gap > minimum_gap,
+               ExcBadParameter ("Coupling",
+                                "Closed gap",
+                                prm.get ("Closed gap"),
+                                "a gap > Minimum gap (" +
+                                    prm.get ("Minimum gap") + ")"));
+  AssertThrow (blend_zone_ratio > rigid_zone_ratio,
+               ExcBadParameter ("Coupling",
+                                "Blend zone ratio",
+                                prm.get ("Blend zone ratio"),
+                                "more than the Rigid zone ratio (" +
+                                    prm.get ("Rigid zone ratio") + ")"));
+  prm.leave_subsection ();
+}
+
+template <int dim>
+ParticleGasCoupling<dim>::ParticleGasCoupling (
+    MPI_Comm                                     comm,
+    const Parameters                            &parameters,
+    const std::vector<ParticleDescription<dim>> &particles,
+    ExplicitSolid<dim>                          &solid,
+    CompressibleFV<dim>                         &gas)
+    : comm (comm), parameters (parameters), particles (particles),
+      solid (solid), gas (gas), motion_map (1e-6, true), load_map (1e-6, true)
+{
+  gas.set_position_source ([this] (const double t, std::vector<double> &x)
+                           { gas_positions (t, x); });
+  if (parameters.minimum_gap > 0)
+    gas.set_gap_source ([this] (const double *x) { return gap (x); },
+                        parameters.closed_gap);
+  solid.set_surface_load (
+      [this] (const double t, const VectorType &u, VectorType &f)
+      { surface_load (t, u, f); });
+}
+
+namespace
+{
+// Raw area vector of a gas face from its vertices (2D: the segment turned
+// by -90 degrees; 3D: half the cross product of the diagonals, exact for a
+// bilinear quadrilateral); only ratios and directions relative to the same
+// function's value elsewhere are used.
+template <int dim>
+Tensor<1, dim>
+raw_area (const Tensor<1, dim> *x)
+{
+  Tensor<1, dim> a;
+  if constexpr (dim == 2)
+  {
+    a[0] = x[1][1] - x[0][1];
+    a[1] = x[0][0] - x[1][0];
+  }
+  else
+  {
+    const Tensor<1, 3> d1 = x[3] - x[0], d2 = x[2] - x[1];
+    a = 0.5 * cross_product_3d (d1, d2);
+  }
+  return a;
+}
+
+// The consistent nodal area vectors int N_k (x_s x x_t) ds dt of a gas
+// face with vertices x (their sum is raw_area): a uniform pressure p on
+// the face is the nodal forces p w_k, with the face's exact force and
+// moment (int x x p n da = sum_k x_k x p w_k). 2D: half the area each; 3D:
+// 2 x 2 Gauss points, exact for the bilinear quadrilateral.
+template <int dim>
+void
+consistent_weights (const Tensor<1, dim> *x, Tensor<1, dim> *w)
+{
+  if constexpr (dim == 2)
+    w[0] = w[1] = 0.5 * raw_area<2> (x);
+  else
+  {
+    for (unsigned int k = 0; k < 4; ++k)
+      w[k] = Tensor<1, 3> ();
+    const double g[2] = {0.5 - 0.5 / std::sqrt (3.),
+                         0.5 + 0.5 / std::sqrt (3.)};
+    for (const double s : g)
+      for (const double t : g)
+      {
+        const Tensor<1, 3> xs = (1 - t) * (x[1] - x[0]) + t * (x[3] - x[2]);
+        const Tensor<1, 3> xt = (1 - s) * (x[2] - x[0]) + s * (x[3] - x[1]);
+        const Tensor<1, 3> n  = 0.25 * cross_product_3d (xs, xt);
+        w[0] += (1 - s) * (1 - t) * n;
+        w[1] += s * (1 - t) * n;
+        w[2] += (1 - s) * t * n;
+        w[3] += s * t * n;
+      }
+  }
+}
+
+// Where the ray from c along the unit direction e meets the face with
+// vertices x (deal.II order; 2D a segment, 3D a bilinear quadrilateral):
+// the distance along the ray, or -1 if it misses the face.
+template <int dim>
+double
+ray_face_distance (const Point<dim>     &c,
+                   const Tensor<1, dim> &e,
+                   const Point<dim>     *x)
+{
+  if constexpr (dim == 2)
+  {
+    // c + l e = x0 + s (x1 - x0).
+    const Tensor<1, 2> a = x[1] - x[0], b = x[0] - c;
+    const double       det = e[0] * (-a[1]) - e[1] * (-a[0]);
+    if (std::abs (det) < 1e-300)
+      return -1;
+    const double l = (b[0] * (-a[1]) - b[1] * (-a[0])) / det;
+    const double s = (e[0] * b[1] - e[1] * b[0]) / det;
+    return (s >= -1e-12 && s <= 1 + 1e-12 && l > 0) ? l : -1.;
+  }
+  else
+  {
+    // Newton on B(s, t) - c - l e = 0.
+    double s = 0.5, t = 0.5, l = (0.25 * (x[0] + x[1] + x[2] + x[3]) - c) * e;
+    // Only faces facing the ray (their centre within 60 degrees of it).
+    if (l < 0.5 * (0.25 * (x[0] + x[1] + x[2] + x[3]) - c).norm ())
+      return -1;
+    bool converged = false;
+    for (unsigned int it = 0; it < 30 && !converged; ++it)
+    {
+      const Tensor<1, 3> B = (1 - s) * (1 - t) * x[0] + s * (1 - t) * x[1] +
+                             (1 - s) * t * x[2] + s * t * x[3] - c - l * e;
+      const Tensor<1, 3> Bs = (1 - t) * (x[1] - x[0]) + t * (x[3] - x[2]);
+      const Tensor<1, 3> Bt = (1 - s) * (x[2] - x[0]) + s * (x[3] - x[1]);
+      Tensor<2, 3>       J;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        J[d][0] = Bs[d];
+        J[d][1] = Bt[d];
+        J[d][2] = -e[d];
+      }
+      if (std::abs (determinant (J)) < 1e-300)
+        return -1;
+      const Tensor<1, 3> step = invert (J) * B;
+      s -= step[0];
+      t -= step[1];
+      l -= step[2];
+      converged = std::abs (step[0]) + std::abs (step[1]) < 1e-13 &&
+                  std::abs (step[2]) < 1e-13 * std::abs (l);
+    }
+    return (converged && s >= -1e-9 && s <= 1 + 1e-9 && t >= -1e-9 &&
+            t <= 1 + 1e-9 && l > 0)
+               ? l
+               : -1.;
+  }
+}
+} // namespace
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::check_scene (
+    const std::vector<ParticleDescription<dim>>    &particles,
+    const typename CompressibleFV<dim>::Parameters &gp)
+{
+  const unsigned int np = particles.size ();
+  const unsigned int n_holes =
+      gp.channel_with_holes ? gp.hole_centers.size () : 0;
+  AssertThrow (
+      n_holes == np,
+      ExcInputError ("a coupled scene (particles with Gas/Model = "
+                     "compressible finite volume) needs Gas/Domain = "
+                     "channel with holes with one hole per particle (hole p "
+                     "around particle p): " +
+                     std::to_string (np) + " particle(s), " +
+                     std::to_string (n_holes) + " hole(s)"));
+  for (unsigned int p = 0; p < np; ++p)
+  {
+    const auto  &particle = particles[p];
+    const double R        = particle.radius;
+    AssertThrow (particle.shape == ParticleDescription<dim>::Shape::ball,
+                 ExcInputError ("a coupled scene needs ball particles (a "
+                                "disk or sphere in its hole); particle " +
+                                std::to_string (p) + " is not"));
+    const double hole_r = gp.hole_radii[p];
+    if (particle.center.distance (gp.hole_centers[p]) > 1e-9 * R ||
+        std::abs (hole_r - R) > 1e-9 * R)
+    {
+      std::ostringstream message;
+      message << "gas hole " << p << " (center " << gp.hole_centers[p]
+              << ", radius " << hole_r << ") must be particle " << p
+              << " (center " << particle.center << ", radius " << R
+              << "): set Gas/Hole centers and Hole radius to the "
+                 "particles'";
+      AssertThrow (false, ExcInputError (message.str ()));
+    }
+  }
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::setup ()
+{
+  const unsigned int np = particles.size ();
+  check_scene (particles, gas.get_parameters ());
+
+  // The hole faces of this rank and their vertices.
+  const auto &mesh = gas.flat_mesh ();
+  const auto &hole = gas.boundary_face_hole ();
+  const auto &slot = gas.boundary_face_slot ();
+  // Slot 6: a hole (boundary id 6 + h is hole h).
+  auto        on_a_hole = [&] (const unsigned int f) { return slot[f] == 6; };
+  const auto &X         = gas.reference_positions ();
+  constexpr unsigned int nfv             = 1 << (dim - 1);
+  const unsigned int     n_v             = X.size () / dim;
+  auto                   reference_point = [&] (const unsigned int v)
+  {
+    Point<dim> x;
+    for (unsigned int d = 0; d < dim; ++d)
+      x[d] = X[v * dim + d];
+    return x;
+  };
+  hole_face.clear ();
+  face_particle.clear ();
+  std::vector<Point<dim>> load_points;
+  // Every hole face's reference vertices, gathered on all ranks (the rays
+  // of the motion map meet them).
+  std::vector<double> local_faces;
+  for (unsigned int f = 0; f < hole.size (); ++f)
+    if (on_a_hole (f))
+    {
+      hole_face.push_back (f);
+      face_particle.push_back (hole[f]);
+      local_faces.push_back (hole[f]);
+      for (unsigned int k = 0; k < nfv; ++k)
+      {
+        const auto x = reference_point (mesh.boundary_face_vertex[f * nfv + k]);
+        load_points.push_back (x);
+        for (unsigned int d = 0; d < dim; ++d)
+          local_faces.push_back (x[d]);
+      }
+    }
+  std::vector<std::vector<Point<dim>>> faces_of (np);
+  for (const auto &chunk : Utilities::MPI::all_gather (comm, local_faces))
+    for (std::size_t i = 0; i < chunk.size (); i += 1 + nfv * dim)
+      for (unsigned int k = 0; k < nfv; ++k)
+      {
+        Point<dim> x;
+        for (unsigned int d = 0; d < dim; ++d)
+          x[d] = chunk[i + 1 + k * dim + d];
+        faces_of[unsigned (chunk[i])].push_back (x);
+      }
+
+  // The motion map: every vertex within a blend zone, the weight of its
+  // body and the point where the ray from the body's centre meets the
+  // hole surface (a hole vertex: itself).
+  std::vector<unsigned char> on_hole (n_v, 0);
+  for (const unsigned int f : hole_face)
+    for (unsigned int k = 0; k < nfv; ++k)
+      on_hole[mesh.boundary_face_vertex[f * nfv + k]] = 1;
+  std::vector<unsigned char> on_other_boundary (n_v, 0);
+  for (unsigned int f = 0; f < hole.size (); ++f)
+    if (!on_a_hole (f))
+      for (unsigned int k = 0; k < nfv; ++k)
+        on_other_boundary[mesh.boundary_face_vertex[f * nfv + k]] = 1;
+  moving.clear ();
+  vertex_weight_sum.assign (n_v, 0.);
+  std::vector<Point<dim>> motion_points;
+  for (unsigned int v = 0; v < n_v; ++v)
+  {
+    const Point<dim> x       = reference_point (v);
+    unsigned int     n_rigid = 0;
+    for (unsigned int p = 0; p < np; ++p)
+    {
+      const double R  = particles[p].radius;
+      const double r  = x.distance (particles[p].center);
+      const double r1 = parameters.rigid_zone_ratio * R,
+                   r2 = parameters.blend_zone_ratio * R;
+      if (r >= r2)
+        continue;
+      const double w = r <= r1 ? 1. : (r2 - r) / (r2 - r1);
+      n_rigid += (r <= r1);
+      if (on_other_boundary[v] && !on_hole[v])
+      {
+        std::ostringstream message;
+        message << "the gas boundary vertex at (" << x
+                << ") lies within the blend zone of particle " << p
+                << " (Coupling/Blend zone ratio x radius = " << r2
+                << " m) and would be moved: keep the channel's walls "
+                   "farther from the particles or lower the ratio";
+        AssertThrow (false, ExcInputError (message.str ()));
+      }
+      Point<dim> xi = x;
+      if (!on_hole[v])
+      {
+        const Tensor<1, dim> e = (x - particles[p].center) / r;
+        double               l = -1;
+        for (std::size_t i = 0; i < faces_of[p].size () && l < 0; i += nfv)
+          l = ray_face_distance<dim> (particles[p].center, e, &faces_of[p][i]);
+        AssertThrow (l > 0,
+                     ExcInternalError ("a ray from a particle's centre "
+                                       "missed its gas hole"));
+        xi = particles[p].center + l * e;
+      }
+      moving.push_back ({v, p, w});
+      vertex_weight_sum[v] += w;
+      motion_points.push_back (xi);
+    }
+    if (n_rigid > 1)
+    {
+      std::ostringstream message;
+      message << "the gas vertex at (" << x
+              << ") lies in the rigid zones of two particles: lower "
+                 "Coupling/Rigid zone ratio (now "
+              << parameters.rigid_zone_ratio << ")";
+      AssertThrow (false, ExcInputError (message.str ()));
+    }
+  }
+
+  motion_map.reinit (
+      motion_points, solid.get_triangulation (), solid.get_mapping ());
+  load_map.reinit (
+      load_points, solid.get_triangulation (), solid.get_mapping ());
+  auto check_found =
+      [&] (const auto &rpe, const std::vector<Point<dim>> &points)
+  {
+    unsigned int missing = numbers::invalid_unsigned_int;
+    for (unsigned int i = 0; i < points.size (); ++i)
+      if (!rpe.point_found (i))
+      {
+        missing = i;
+        break;
+      }
+    const bool all =
+        Utilities::MPI::min (missing == numbers::invalid_unsigned_int ? 1 : 0,
+                             comm) == 1;
+    if (all)
+      return;
+    std::ostringstream message;
+    message << "the particles' surfaces do not hold every gas vertex on "
+               "their holes";
+    if (missing != numbers::invalid_unsigned_int)
+      message << " (e.g. (" << points[missing] << "))";
+    message << ": the gas hole must be a coarsening of the particle's "
+               "surface mesh (Gas/Global refinement at most the "
+               "particle's Global refinement, and the same ball topology)";
+    AssertThrow (false, ExcInputError (message.str ()));
+  };
+  check_found (motion_map, motion_points);
+  check_found (load_map, load_points);
+
+  const std::size_t n_faces = hole_face.size ();
+  face_area.resize (n_faces);
+  face_shear.resize (n_faces);
+  face_pressure.assign (n_faces, 0.);
+  point_force.assign (load_points.size (), Tensor<1, dim> ());
+  held_force.reinit (solid.displacement ());
+  predicted.reinit (solid.displacement ());
+  mapped = true;
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::PointTable::build (
+    const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData &cells,
+    const ExplicitSolid<dim> &solid)
+{
+  // The map's points never change (reference configuration): the local
+  // dof indices and shape values at each point are computed once.
+  const auto        &dof_handler = solid.get_dof_handler ();
+  const auto        &fe          = dof_handler.get_fe ();
+  const auto        &part = *solid.displacement ().get_partitioner ();
+  const unsigned int nd   = fe.n_dofs_per_cell ();
+  n_dofs                  = nd;
+  component.resize (nd);
+  for (unsigned int i = 0; i < nd; ++i)
+    component[i] = fe.system_to_component_index (i).first;
+  const unsigned int n_points = cells.reference_point_ptrs.empty ()
+                                    ? 0
+                                    : cells.reference_point_ptrs.back ();
+  local_dof.resize (std::size_t (n_points) * nd);
+  shape.resize (std::size_t (n_points) * nd);
+  std::vector<types::global_dof_index> dofs (nd);
+  for (unsigned int c = 0; c < cells.cells.size (); ++c)
+  {
+    const typename DoFHandler<dim>::active_cell_iterator cell (
+        &solid.get_triangulation (),
+        cells.cells[c].first,
+        cells.cells[c].second,
+        &dof_handler);
+    cell->get_dof_indices (dofs);
+    for (unsigned int q = cells.reference_point_ptrs[c];
+         q < cells.reference_point_ptrs[c + 1];
+         ++q)
+      for (unsigned int i = 0; i < nd; ++i)
+      {
+        local_dof[std::size_t (q) * nd + i] = part.global_to_local (dofs[i]);
+        shape[std::size_t (q) * nd + i]     = fe.base_element (0).shape_value (
+            fe.system_to_component_index (i).second,
+            cells.reference_point_values[q]);
+      }
+  }
+  built = true;
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::evaluate (
+    const Utilities::MPI::RemotePointEvaluation<dim> &rpe,
+    PointTable                                       &table,
+    const VectorType                                 &field,
+    std::vector<Tensor<1, dim>>                      &values)
+{
+  rpe.template evaluate_and_process<Tensor<1, dim>> (
+      evaluation_output,
+      evaluation_buffer,
+      [&] (const ArrayView<Tensor<1, dim>> &result,
+           const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData
+               &cells)
+      {
+        if (!table.built)
+          table.build (cells, solid);
+        const unsigned int nd = table.n_dofs;
+        for (unsigned int q = 0; q < result.size (); ++q)
+        {
+          Tensor<1, dim> value;
+          for (unsigned int i = 0; i < nd; ++i)
+          {
+            const std::size_t k = std::size_t (q) * nd + i;
+            value[table.component[i]] +=
+                field.local_element (table.local_dof[k]) * table.shape[k];
+          }
+          result[q] = value;
+        }
+      });
+  const auto &ptr = rpe.get_point_ptrs ();
+  values.resize (ptr.size () - 1);
+  for (unsigned int i = 0; i + 1 < ptr.size (); ++i)
+    values[i] = evaluation_output[ptr[i]];
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::integrate (const std::vector<Tensor<1, dim>> &forces,
+                                     VectorType                        &force)
+{
+  load_map.template process_and_evaluate<Tensor<1, dim>> (
+      forces,
+      evaluation_buffer,
+      [&] (const ArrayView<const Tensor<1, dim>> &values,
+           const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData
+               &cells)
+      {
+        if (!load_table.built)
+          load_table.build (cells, solid);
+        const unsigned int nd = load_table.n_dofs;
+        for (unsigned int q = 0; q < values.size (); ++q)
+          for (unsigned int i = 0; i < nd; ++i)
+          {
+            const std::size_t k = std::size_t (q) * nd + i;
+            force.local_element (load_table.local_dof[k]) +=
+                values[q][load_table.component[i]] * load_table.shape[k];
+          }
+      });
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::gas_positions (const double         t,
+                                         std::vector<double> &position)
+{
+  // The gas asks during its own setup (t = 0, before the maps exist): the
+  // particles are then where the reference mesh has them.
+  if (!mapped)
+  {
+    position = gas.reference_positions ();
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now ();
+  // The surface predicted at t from the solid's state now: u + (t - t_s) v.
+  const double tau = t - solid.time ();
+  predicted        = solid.displacement ();
+  if (tau != 0)
+    predicted.add (tau, solid.velocity ());
+  predicted.update_ghost_values ();
+  evaluate (motion_map, motion_table, predicted, motion_values);
+  // Gap closure: the particles' centre spheres at t, shifted apart in the
+  // gas where they come closer than the minimum gap (a few sweeps settle
+  // several particles; every rank computes the same).
+  const unsigned int np = particles.size ();
+  solid.mean_motion (particle_u, particle_v);
+  gas_offset.assign (np, Tensor<1, dim> ());
+  gas_center.resize (np);
+  for (unsigned int p = 0; p < np; ++p)
+    gas_center[p] = particles[p].center + particle_u[p] + tau * particle_v[p];
+  if (parameters.minimum_gap > 0)
+    for (unsigned int sweep = 0; sweep < 4; ++sweep)
+      for (unsigned int p = 0; p < np; ++p)
+        for (unsigned int q = p + 1; q < np; ++q)
+        {
+          Tensor<1, dim> e =
+              (gas_center[q] + gas_offset[q]) - (gas_center[p] + gas_offset[p]);
+          const double distance = e.norm ();
+          const double shortfall =
+              parameters.minimum_gap -
+              (distance - particles[p].radius - particles[q].radius);
+          if (shortfall <= 0)
+            continue;
+          e /= distance;
+          gas_offset[p] -= 0.5 * shortfall * e;
+          gas_offset[q] += 0.5 * shortfall * e;
+        }
+  for (unsigned int p = 0; p < np; ++p)
+    gas_center[p] += gas_offset[p];
+  position = gas.reference_positions ();
+  for (std::size_t i = 0; i < moving.size (); ++i)
+  {
+    const auto &m = moving[i];
+    motion_values[i] += gas_offset[m.particle];
+    const double scale = m.weight / std::max (1., vertex_weight_sum[m.vertex]);
+    for (unsigned int d = 0; d < dim; ++d)
+      position[m.vertex * dim + d] += scale * motion_values[i][d];
+  }
+  transfer_time +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
+}
+
+template <int dim>
+double
+ParticleGasCoupling<dim>::gap (const double *x) const
+{
+  // The sum of x's distances to the two nearest centre spheres.
+  double first = std::numeric_limits<double>::max (), second = first;
+  for (unsigned int p = 0; p < particles.size (); ++p)
+  {
+    double r2 = 0;
+    for (unsigned int d = 0; d < dim; ++d)
+      r2 += (x[d] - gas_center[p][d]) * (x[d] - gas_center[p][d]);
+    const double distance = std::max (0., std::sqrt (r2) - particles[p].radius);
+    if (distance < first)
+    {
+      second = first;
+      first  = distance;
+    }
+    else if (distance < second)
+      second = distance;
+  }
+  return first + second;
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::vertex_forces (
+    const std::vector<Tensor<1, dim>> *current)
+{
+  constexpr unsigned int nfv  = 1 << (dim - 1);
+  const auto            &mesh = gas.flat_mesh ();
+  Tensor<1, dim>         x[nfv], weight[nfv];
+  for (std::size_t i = 0; i < hole_face.size (); ++i)
+  {
+    // The face where the solid has moved it (every subcycle) or where the
+    // gas ended its step.
+    for (unsigned int k = 0; k < nfv; ++k)
+      if (current)
+        x[k] = (*current)[i * nfv + k];
+      else
+        for (unsigned int d = 0; d < dim; ++d)
+          x[k][d] =
+              mesh.vertex_position
+                  [mesh.boundary_face_vertex[hole_face[i] * nfv + k] * dim + d];
+    consistent_weights<dim> (x, weight);
+    // The held pressure on the face (consistent nodal forces int N_v n da)
+    // and the held shear stress (equal shares), on that face's area.
+    Tensor<1, dim> area;
+    for (unsigned int k = 0; k < nfv; ++k)
+      area += weight[k];
+    const Tensor<1, dim> shear =
+        face_shear[i] * (area.norm () / face_area[i].norm ()) / double (nfv);
+    for (unsigned int k = 0; k < nfv; ++k)
+      point_force[i * nfv + k] = face_pressure[i] * weight[k] + shear;
+  }
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::surface_load (const double,
+                                        const VectorType &u,
+                                        VectorType       &force)
+{
+  const auto start = std::chrono::steady_clock::now ();
+  if (parameters.load_exchange == Parameters::LoadExchange::every_gas_step)
+  {
+    if (!held_valid)
+    {
+      held_force = 0;
+      vertex_forces (nullptr);
+      integrate (point_force, held_force);
+      held_valid = true;
+    }
+    // The owned and ghost entries as integrated (the solid compresses).
+    force += held_force;
+  }
+  else
+  {
+    evaluate (load_map, load_table, u, load_values);
+    constexpr unsigned int nfv  = 1 << (dim - 1);
+    const auto            &mesh = gas.flat_mesh ();
+    const auto            &X    = gas.reference_positions ();
+    for (std::size_t i = 0; i < hole_face.size (); ++i)
+      for (unsigned int k = 0; k < nfv; ++k)
+      {
+        const unsigned int v =
+            mesh.boundary_face_vertex[hole_face[i] * nfv + k];
+        for (unsigned int d = 0; d < dim; ++d)
+          load_values[i * nfv + k][d] += X[v * dim + d];
+      }
+    vertex_forces (&load_values);
+    integrate (point_force, force);
+  }
+  transfer_time +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
+}
+
+template <int dim>
+double
+ParticleGasCoupling<dim>::advance (
+    const double                          max_dt,
+    const double                          solid_step,
+    const std::function<void (double h)> &after_solid_step)
+{
+  const double dt = gas.advance (max_dt);
+
+  // The gas's face forces of this step, as pressure and shear on its
+  // geometry at the end of the step.
+  {
+    constexpr unsigned int nfv  = 1 << (dim - 1);
+    const auto            &mesh = gas.flat_mesh ();
+    for (std::size_t i = 0; i < hole_face.size (); ++i)
+    {
+      Tensor<1, dim> x[nfv], F;
+      for (unsigned int k = 0; k < nfv; ++k)
+        for (unsigned int d = 0; d < dim; ++d)
+          x[k][d] =
+              mesh.vertex_position
+                  [mesh.boundary_face_vertex[hole_face[i] * nfv + k] * dim + d];
+      const double *f = &gas.step_boundary_force ()[hole_face[i] * dim];
+      for (unsigned int d = 0; d < dim; ++d)
+        F[d] = f[d];
+      Tensor<1, dim> w[nfv];
+      consistent_weights<dim> (x, w);
+      face_area[i] = Tensor<1, dim> ();
+      for (unsigned int k = 0; k < nfv; ++k)
+        face_area[i] += w[k];
+      face_pressure[i] = F * face_area[i] / face_area[i].norm_square ();
+      face_shear[i]    = F - face_pressure[i] * face_area[i];
+    }
+  }
+  held_valid = false;
+
+  // Subcycles: equal steps, none larger than the solid's stable step.
+  n_subcycles =
+      std::max (1u, unsigned (std::ceil (dt / solid_step * (1 - 1e-12))));
+  // The new load is the force at the start of the subcycles too (the
+  // solid's f^n), so that a held load gives exactly the gas's impulse.
+  solid.refresh_surface_load ();
+  const double t_end = gas.time ();
+  for (unsigned int k = 0; k < n_subcycles; ++k)
+  {
+    const double h =
+        k + 1 < n_subcycles ? dt / n_subcycles : t_end - solid.time ();
+    solid.step (h);
+    if (after_solid_step)
+      after_solid_step (h);
+  }
+  return dt;
+}
+
+template <int dim>
+std::vector<double>
+ParticleGasCoupling<dim>::applied_load (const unsigned int particle) const
+{
+  return solid.load_resultants (solid.external_forces ())[particle];
+}
+
+template <int dim>
+std::vector<double>
+ParticleGasCoupling<dim>::gas_load (const unsigned int particle) const
+{
+  // The gas's step-averaged force on the hole and the moment of its
+  // pressure and shear on the hole's faces (bilinear in 3D) where the gas
+  // ended the step, about the particle's centroid.
+  constexpr unsigned int nm  = dim == 2 ? 1 : 3;
+  constexpr unsigned int nfv = 1 << (dim - 1);
+  std::vector<double>    load (dim + nm, 0.);
+  const auto             states = solid.particle_states ();
+  const Point<dim>       c      = states[particle].centroid;
+  const auto            &mesh   = gas.flat_mesh ();
+  Tensor<1, dim>         x[nfv], w[nfv];
+  for (std::size_t i = 0; i < hole_face.size (); ++i)
+    if (face_particle[i] == particle)
+    {
+      for (unsigned int k = 0; k < nfv; ++k)
+        for (unsigned int d = 0; d < dim; ++d)
+          x[k][d] =
+              mesh.vertex_position
+                  [mesh.boundary_face_vertex[hole_face[i] * nfv + k] * dim + d];
+      consistent_weights<dim> (x, w);
+      for (unsigned int k = 0; k < nfv; ++k)
+      {
+        const Tensor<1, dim> F =
+            face_pressure[i] * w[k] + face_shear[i] / double (nfv);
+        Tensor<1, 3> r3, F3;
+        for (unsigned int d = 0; d < dim; ++d)
+        {
+          load[d] += F[d];
+          r3[d] = x[k][d] - c[d];
+          F3[d] = F[d];
+        }
+        const Tensor<1, 3> m = cross_product_3d (r3, F3);
+        if (dim == 2)
+          load[dim] += m[2];
+        else
+          for (unsigned int d = 0; d < 3; ++d)
+            load[dim + d] += m[d];
+      }
+    }
+  Utilities::MPI::sum (load, comm, load);
+  return load;
+}
+
+template <int dim>
+double
+ParticleGasCoupling<dim>::transfer_energy_error () const
+{
+  double received = 0;
+  for (const auto &s : solid.particle_states ())
+    received += s.external_work;
+  double given = 0;
+  for (unsigned int p = 0; p < particles.size (); ++p)
+    given += gas.boundary_work (6, p); // slot 6: the holes
+  return received - given;
+}
+
+template class ParticleGasCoupling<2>;
+template class ParticleGasCoupling<3>;
+} // namespace ricochet

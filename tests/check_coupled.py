@@ -1,0 +1,110 @@
+#!/usr/bin/python3
+"""check_coupled.py OUT MODE [ARGS]
+
+Checks of a coupled particle-gas study (issue 15) from its summary.json and
+timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
+
+  lame DIM P R E NU
+      An elastic disk (DIM = 2, plane strain) or sphere (DIM = 3) of radius
+      R in gas at rest at pressure P, its breathing damped out: its extent
+      along every axis changes by 2 u_r, the Lame solution u_r = -P R (1 +
+      nu)(1 - 2 nu)/E (2D) or -P R (1 - 2 nu)/E (3D), within 1 %; the gas's
+      net force on it (a uniform pressure on a closed surface) is zero to
+      round-off (1e-12 of P times its projected area A) over the first
+      quarter of the run and within 1e-10 after it (the waves the breathing
+      sends out come back from the box, symmetric only to the gas mesh's
+      symmetry), and its final speed is below 1e-12 P A t / m (what 1e-12
+      of the force would give it over the run t); the gas keeps its mass to
+      1e-12.
+  conservation TOL
+      A particle moving through gas in a closed box before any wave reaches
+      the walls: the total momentum (particles + gas) stays within TOL of
+      its start relative to the particles' initial momentum, the transfer
+      creates no energy (|work the solid received - work the gas gave| <=
+      1e-6 of the particles' initial kinetic energy), the gas keeps its mass
+      to 1e-12, and the gas slows the particle (final speed below the
+      initial one by more than 1e-6 of it)."""
+import csv
+import json
+import math
+import os
+import sys
+
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, here)
+from check_tools import run_checks  # noqa: E402
+
+out, mode = sys.argv[1], sys.argv[2]
+summary = json.load(open(os.path.join(out, "summary.json")))
+rows = list(csv.DictReader(open(os.path.join(out, "timeseries.csv"))))
+if len(rows) < 3:
+    sys.exit(f"FAIL: {out}/timeseries.csv has {len(rows)} rows")
+
+
+def col(row, name):
+    if name not in row:
+        sys.exit(f"FAIL: timeseries.csv has no column '{name}'")
+    return float(row[name])
+
+
+def key(name):
+    if name not in summary:
+        sys.exit(f"FAIL: summary.json has no '{name}'")
+    return float(summary[name])
+
+
+axes = "xyz"
+checks = []
+if mode == "lame":
+    dim, P, R, E, nu = (int(sys.argv[3]), *map(float, sys.argv[4:8]))
+    u_r = -P * R * ((1 + nu) * (1 - 2 * nu) if dim == 2 else (1 - 2 * nu)) / E
+    for d in range(dim):
+        change = key(f"p0_final_extent_{axes[d]}") - 2 * R
+        checks.append((f"extent change along {axes[d]} / 2 u_r (Lame)",
+                       change / (2 * u_r), 1.0, 0.01))
+    area = 2 * R if dim == 2 else math.pi * R * R
+    t = key("end_time")
+
+    def net(r):
+        return math.sqrt(sum(col(r, f"p0_gas_force_{axes[d]}") ** 2
+                             for d in range(dim)))
+    early = max(net(r) for r in rows if col(r, "time") <= 0.25 * t)
+    checks.append(("largest net gas force, first quarter / (P x area)",
+                   early / (P * area), 0.0, 1e-12))
+    checks.append(("largest net gas force / (P x area)",
+                   max(net(r) for r in rows) / (P * area), 0.0, 1e-10))
+    mass = key("p0_mass")
+    checks.append(("final speed / (1e-12 P A t / m)",
+                   key("p0_final_speed") / (1e-12 * P * area * t / mass),
+                   0.0, 1.0))
+    checks.append(("gas mass change", key("max_relative_gas_mass_change"),
+                   0.0, 1e-12))
+elif mode == "conservation":
+    tol = float(sys.argv[3])
+    dim = int(key("dimension"))
+    p0 = [col(rows[0], f"momentum_{axes[d]}") for d in range(dim)]
+    scale = math.sqrt(sum(p * p for p in p0))
+    for d in range(dim):
+        start = col(rows[0], f"momentum_{axes[d]}") + \
+            col(rows[0], f"gas_momentum_{axes[d]}")
+        drift = max(abs(col(r, f"momentum_{axes[d]}") +
+                        col(r, f"gas_momentum_{axes[d]}") - start)
+                    for r in rows)
+        checks.append((f"total momentum {axes[d]} drift / initial |P|",
+                       drift / scale, 0.0, tol))
+    ke0 = col(rows[0], "total_kinetic_energy")
+    total0 = col(rows[0], "total_energy") + col(rows[0], "gas_energy")
+    transfer = max(abs(col(r, "transfer_energy_error")) for r in rows)
+    checks.append(("transfer energy error / initial kinetic energy",
+                   transfer * total0 / ke0, 0.0, 1e-6))
+    checks.append(("gas mass change", key("max_relative_gas_mass_change"),
+                   0.0, 1e-12))
+    v0 = math.sqrt(sum(key(f"p0_initial_v{axes[d]}") ** 2
+                       for d in range(dim)))
+    slowed = (v0 - key("p0_final_speed")) / v0
+    print(f"relative speed loss (drag) {slowed:.6g}")
+    checks.append(("the gas slows the particle (1: speed loss > 1e-6)",
+                   1.0 if slowed > 1e-6 else 0.0, 1.0, 0.0))
+else:
+    sys.exit(f"FAIL: unknown mode {mode}")
+run_checks(checks)

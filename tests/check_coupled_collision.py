@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""check_coupled_collision.py RICOCHET PRM RANKS
+
+Two elastic particles collide head-on inside the gas (issue 15, item 5):
+PRM is a coupled study with Coupling/Minimum gap and Closed gap (the gas
+closes the cells between the touching surfaces and reopens them). It runs
+on RANKS ranks, and once more without the gas (Gas/Model = none), and
+checks:
+
+  1. the collision in air at 1 bar is the collision in vacuum: the pair's
+     normal rebound ratio within 0.01 and its filtered peak force within 2 %
+     (the gas's impulse over the run is below 1e-3 of the particles'
+     momentum);
+  2. gap closure happened and undid itself: some gas cells were closed
+     (max_gas_closed_area > 0) and none is at the end (the last row's
+     gas_closed_area is 0);
+  3. the gas keeps its mass to 1e-12 through closing and reopening, and the
+     total energy (gas + particles + contact) balances within 1e-3 of the
+     particles' initial kinetic energy.
+
+A failed run, a missing key or column or a NaN fails."""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, here)
+from check_tools import run_checks, write_study  # noqa: E402
+
+exe, prm, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
+           OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+
+
+def run(name, entries):
+    d = tempfile.mkdtemp()
+    study = os.path.join(d, "study.prm")
+    write_study(prm, study, dict(entries, **{"Output directory": os.path.join(d, "out")}))
+    cmd = (["mpirun", "-np", str(ranks)] if ranks > 1 else []) + [exe, study]
+    r = subprocess.run(cmd, cwd=d, env=env, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"FAIL: the {name} run failed:\n{r.stdout}\n{r.stderr}")
+    out = os.path.join(d, "out")
+    return (json.load(open(os.path.join(out, "summary.json"))),
+            list(csv.DictReader(open(os.path.join(out, "timeseries.csv")))))
+
+
+def key(s, name):
+    if name not in s:
+        sys.exit(f"FAIL: summary.json has no '{name}'")
+    return float(s[name])
+
+
+def col(r, name):
+    if name not in r:
+        sys.exit(f"FAIL: timeseries.csv has no column '{name}'")
+    return float(r[name])
+
+
+gas, rows = run("coupled", {})
+vacuum, _ = run("vacuum", {"Gas/Model": "none"})
+pair = "pair0_1_"
+checks = [
+    ("rebound ratio in gas - in vacuum",
+     key(gas, pair + "normal_rebound_ratio") -
+     key(vacuum, pair + "normal_rebound_ratio"), 0.0, 0.01),
+    ("filtered peak force in gas / in vacuum",
+     key(gas, pair + "peak_normal_force_filtered") /
+     key(vacuum, pair + "peak_normal_force_filtered"), 1.0, 0.02),
+    ("gas cells closed during the contact (1: max closed area > 0)",
+     1.0 if key(gas, "max_gas_closed_area") > 0 else 0.0, 1.0, 0.0),
+    ("closed area at the end", col(rows[-1], "gas_closed_area"), 0.0, 0.0),
+    ("gas mass change", key(gas, "max_relative_gas_mass_change"), 0.0, 1e-12),
+]
+ke0 = col(rows[0], "total_kinetic_energy")
+total0 = col(rows[0], "total_energy") + col(rows[0], "gas_energy")
+balance = max(abs(col(r, "total_energy_balance_error")) for r in rows)
+checks.append(("total energy balance error / initial kinetic energy",
+               balance * total0 / ke0, 0.0, 1e-3))
+print(f"rebound ratio {key(gas, pair + 'normal_rebound_ratio'):.6g} in gas, "
+      f"{key(vacuum, pair + 'normal_rebound_ratio'):.6g} in vacuum; contact "
+      f"{1e6 * key(gas, pair + 'contact_duration'):.4g} us; gas steps "
+      f"{key(gas, 'gas_n_steps'):.0f}, solid steps {key(gas, 'n_steps'):.0f}")
+run_checks(checks)
