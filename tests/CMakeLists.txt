@@ -817,3 +817,14 @@ add_test(NAME bad_input_coupled_closed_gap
          COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
                  "s/set Closed gap = 2e-4/set Closed gap = 5e-5/"
                  "Coupling.*Closed gap.*a gap > Minimum gap")
+# Added mass: a particle as light as the gas stays stable because the gas
+# step is limited (ratio 0.1); one ten times lighter is stopped with a
+# message naming the cause.
+add_test(NAME coupled_added_mass_limited
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_added_mass.prm 1 ${TEST_DIR}/check_coupled.py
+                 "" added-mass 0.1)
+add_test(NAME bad_input_coupled_light_particle
+         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_added_mass.prm
+                 "s/set Density = 100$/set Density = 10/"
+                 "particle 0 .* is lighter than the gas it carries along")

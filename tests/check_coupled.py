@@ -23,7 +23,13 @@ timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
       creates no energy (|work the solid received - work the gas gave| <=
       1e-6 of the particles' initial kinetic energy), the gas keeps its mass
       to 1e-12, and the gas slows the particle (final speed below the
-      initial one by more than 1e-6 of it)."""
+      initial one by more than 1e-6 of it).
+  added-mass LIMIT
+      A particle as light as the gas: the coupling's gas-step limit keeps
+      the added-mass ratio within 1.1 LIMIT (max_added_mass_ratio), some
+      gas steps were shortened, and the run is stable: solid energy balance
+      and energy created by the scheme both within 1e-2 of the initial
+      energy."""
 import csv
 import json
 import math
@@ -105,6 +111,18 @@ elif mode == "conservation":
     print(f"relative speed loss (drag) {slowed:.6g}")
     checks.append(("the gas slows the particle (1: speed loss > 1e-6)",
                    1.0 if slowed > 1e-6 else 0.0, 1.0, 0.0))
+elif mode == "added-mass":
+    limit = float(sys.argv[3])
+        # In [0, 1.1]: the limit uses the impedance before the step.
+    checks.append(("largest added-mass ratio / limit, within [0, 1.1]",
+                   key("max_added_mass_ratio") / limit, 0.55, 0.55))
+    checks.append(("gas steps shortened by the limit (1: some)",
+                   1.0 if key("gas_steps_limited_by_added_mass") > 0 else 0.0,
+                   1.0, 0.0))
+    checks.append(("solid energy balance error", key("energy_balance_error_max"),
+                   0.0, 1e-2))
+    checks.append(("energy created (instability detector)",
+                   key("max_energy_created"), 0.0, 1e-2))
 else:
     sys.exit(f"FAIL: unknown mode {mode}")
 run_checks(checks)

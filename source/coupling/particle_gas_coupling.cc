@@ -42,6 +42,18 @@ ParticleGasCoupling<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "gas mesh stays; between the rigid and the blend zone "
                      "the surface displacement is blended out linearly. "
                      "Must exceed the Rigid zone ratio.");
+  prm.declare_entry (
+      "Maximum added-mass ratio",
+      "0.1",
+      Patterns::Double (0.),
+      "The gas step is limited so that the added-mass ratio rho_f c_f dt / "
+      "(rho_s h_s) (gas impedance next to the particles, gas step, "
+      "particle density, its smallest cell) stays below this: too large "
+      "and the explicit load exchange is unstable (a light particle in "
+      "dense gas; measured on a soft disk, rho_s = rho_f, E = 1 GPa: "
+      "unstable at 0.2 and 0.29, stable at 0.1 and 0.14; a steel-stiff "
+      "one was stable at 0.29). Steel in air: about 1e-4 (never limits). A "
+      "step that ends above 1.5 times it stops the run.");
   prm.declare_entry ("Minimum gap",
                      "0",
                      Patterns::Double (0.),
@@ -65,13 +77,14 @@ void
 ParticleGasCoupling<dim>::Parameters::parse_parameters (ParameterHandler &prm)
 {
   prm.enter_subsection ("Coupling");
-  load_exchange    = prm.get ("Load exchange") == "every gas step"
-                         ? LoadExchange::every_gas_step
-                         : LoadExchange::every_subcycle;
-  rigid_zone_ratio = prm.get_double ("Rigid zone ratio");
-  blend_zone_ratio = prm.get_double ("Blend zone ratio");
-  minimum_gap      = prm.get_double ("Minimum gap");
-  closed_gap       = prm.get_double ("Closed gap");
+  load_exchange            = prm.get ("Load exchange") == "every gas step"
+                                 ? LoadExchange::every_gas_step
+                                 : LoadExchange::every_subcycle;
+  rigid_zone_ratio         = prm.get_double ("Rigid zone ratio");
+  blend_zone_ratio         = prm.get_double ("Blend zone ratio");
+  minimum_gap              = prm.get_double ("Minimum gap");
+  maximum_added_mass_ratio = prm.get_double ("Maximum added-mass ratio");
+  closed_gap               = prm.get_double ("Closed gap");
   AssertThrow (minimum_gap == 0 || closed_gap > minimum_gap,
                ExcBadParameter ("Coupling",
                                 "Closed gap",
@@ -92,10 +105,12 @@ ParticleGasCoupling<dim>::ParticleGasCoupling (
     MPI_Comm                                     comm,
     const Parameters                            &parameters,
     const std::vector<ParticleDescription<dim>> &particles,
+    const std::vector<double>                   &densities,
     ExplicitSolid<dim>                          &solid,
     CompressibleFV<dim>                         &gas)
     : comm (comm), parameters (parameters), particles (particles),
-      solid (solid), gas (gas), motion_map (1e-6, true), load_map (1e-6, true)
+      solid (solid), gas (gas), motion_map (1e-6, true), load_map (1e-6, true),
+      particle_density (densities)
 {
   gas.set_position_source ([this] (const double t, std::vector<double> &x)
                            { gas_positions (t, x); });
@@ -266,6 +281,15 @@ ParticleGasCoupling<dim>::setup ()
 {
   const unsigned int np = particles.size ();
   check_scene (particles, gas.get_parameters ());
+  // Each particle's smallest cell size (the added-mass ratio).
+  particle_cell_size.assign (np, std::numeric_limits<double>::max ());
+  for (const auto &cell : solid.get_triangulation ().active_cell_iterators ())
+    if (cell->is_locally_owned ())
+      particle_cell_size[cell->material_id ()] =
+          std::min (particle_cell_size[cell->material_id ()],
+                    cell->minimum_vertex_distance ());
+  Utilities::MPI::min (particle_cell_size, comm, particle_cell_size);
+  check_body_added_mass (gas.max_boundary_impedance_and_density (6)[1]);
 
   // The hole faces of this rank and their vertices.
   const auto &mesh = gas.flat_mesh ();
@@ -426,15 +450,15 @@ template <int dim>
 void
 ParticleGasCoupling<dim>::PointTable::build (
     const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData &cells,
-    const ExplicitSolid<dim> &solid)
+    const ExplicitSolid<dim>                                            &solid)
 {
   // The map's points never change (reference configuration): the local
   // dof indices and shape values at each point are computed once.
   const auto        &dof_handler = solid.get_dof_handler ();
   const auto        &fe          = dof_handler.get_fe ();
-  const auto        &part = *solid.displacement ().get_partitioner ();
-  const unsigned int nd   = fe.n_dofs_per_cell ();
-  n_dofs                  = nd;
+  const auto        &part        = *solid.displacement ().get_partitioner ();
+  const unsigned int nd          = fe.n_dofs_per_cell ();
+  n_dofs                         = nd;
   component.resize (nd);
   for (unsigned int i = 0; i < nd; ++i)
     component[i] = fe.system_to_component_index (i).first;
@@ -687,13 +711,103 @@ ParticleGasCoupling<dim>::surface_load (const double,
 }
 
 template <int dim>
+void
+ParticleGasCoupling<dim>::check_body_added_mass (const double gas_density) const
+{
+  const double near[2] = {0., gas_density};
+  // The body's added mass: a particle much lighter than the gas it
+  // carries along (added-mass coefficient 1 for a cylinder, 1/2 for a
+  // sphere) makes a staggered explicit exchange unstable at any step;
+  // stopped above twice the particle's density (measured limits in
+  // doc/validation.md).
+  const double coefficient = dim == 2 ? 1. : 0.5;
+  for (unsigned int p = 0; p < particles.size (); ++p)
+    if (coefficient * near[1] > 2 * particle_density[p])
+    {
+      std::ostringstream message;
+      message << "particle " << p << " (density " << particle_density[p]
+              << " kg/m^3) is lighter than the gas it carries along: the "
+                 "added-mass ratio C_a rho_f / rho_s = "
+              << coefficient * near[1] / particle_density[p]
+              << " exceeds 2 (gas density next to it " << near[1]
+              << " kg/m^3, C_a = " << coefficient << " for a "
+              << (dim == 2 ? "cylinder" : "sphere")
+              << ") at t = " << gas.time ()
+              << " s. The explicit (staggered) load exchange is unstable "
+                 "for such light particles at any time step (measured on a "
+                 "steel-stiff disk: stable at rho_s = rho_f with the gas "
+                 "step limited by Coupling/Maximum added-mass ratio, "
+                 "blown up at rho_s = 0.1 rho_f); they need an implicit "
+                 "coupling, which Ricochet does not have.";
+      AssertThrow (false, ExcInputError (message.str ()));
+    }
+}
+
+template <int dim>
 double
 ParticleGasCoupling<dim>::advance (
     const double                          max_dt,
     const double                          solid_step,
     const std::function<void (double h)> &after_solid_step)
 {
-  const double dt = gas.advance (max_dt);
+  // The gas step is limited so that the added-mass ratio (below) stays
+  // under its maximum: a light particle in dense gas makes the run take
+  // smaller gas steps instead of going unstable.
+  double step_limit = max_dt;
+  {
+    const auto   near      = gas.max_boundary_impedance_and_density (6);
+    const double impedance = near[0];
+    check_body_added_mass (near[1]);
+    for (unsigned int p = 0; p < particles.size () && impedance > 0; ++p)
+      step_limit =
+          std::min (step_limit,
+                    parameters.maximum_added_mass_ratio * particle_density[p] *
+                        particle_cell_size[p] / impedance);
+  }
+  added_mass_limited = step_limit < max_dt && step_limit < gas.stable_step ();
+  const double dt    = gas.advance (step_limit);
+
+  // Added mass: the gas a surface node pushes in one step, rho_f c_f dt
+  // per unit area, against the node's rho_s h_s. The explicit exchange
+  // amplifies the node's motion above about 0.5 (light particles in dense
+  // gas): stop before it blows up, saying so.
+  {
+    const double impedance = gas.max_boundary_impedance_and_density (6)[0];
+    last_added_mass_ratio  = 0;
+    unsigned int worst     = 0;
+    for (unsigned int p = 0; p < particles.size (); ++p)
+    {
+      const double ratio =
+          impedance * dt / (particle_density[p] * particle_cell_size[p]);
+      if (ratio > last_added_mass_ratio)
+      {
+        last_added_mass_ratio = ratio;
+        worst                 = p;
+      }
+    }
+    // The impedance of the step's end: a jump (a shock arriving) can
+    // still take the ratio far over the limit within one step.
+    if (last_added_mass_ratio > 1.5 * parameters.maximum_added_mass_ratio)
+    {
+      std::ostringstream message;
+      message << "the added-mass ratio rho_f c_f dt / (rho_s h_s) of "
+                 "particle "
+              << worst << " reached " << last_added_mass_ratio
+              << " at t = " << gas.time () << " s (gas impedance " << impedance
+              << " kg/m^2/s, gas step " << dt << " s, particle density "
+              << particle_density[worst] << " kg/m^3, smallest cell "
+              << particle_cell_size[worst]
+              << " m), above Coupling/Maximum added-mass ratio = "
+              << parameters.maximum_added_mass_ratio
+              << ": a particle this light in gas this dense makes the "
+                 "explicit load exchange unstable, and the gas step "
+                 "limited to keep the ratio below the maximum was not "
+                 "enough (the gas next to the particle changed too "
+                 "quickly within the step). Lower Gas/CFL number or "
+                 "Coupling/Maximum added-mass ratio.";
+      AssertThrow (false, ExcSolverFailure (message.str ()));
+    }
+  }
 
   // The gas's face forces of this step, as pressure and shear on its
   // geometry at the end of the step.

@@ -1123,6 +1123,29 @@ CompressibleFV<dim>::close_cells (const std::vector<double> &position)
 }
 
 template <int dim>
+std::array<double, 2>
+CompressibleFV<dim>::max_boundary_impedance_and_density (
+    const unsigned int slot) const
+{
+  constexpr unsigned int nc      = dim + 2;
+  const double           gamma   = parameters.gamma;
+  double                 largest = 0, densest = 0;
+  for (unsigned int f = 0; f < boundary_slot.size (); ++f)
+    if (boundary_slot[f] == slot)
+    {
+      const double *u   = &U[std::size_t (mesh.boundary_cell[f]) * nc];
+      double        ke2 = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        ke2 += u[1 + d] * u[1 + d];
+      const double p = (gamma - 1) * (u[dim + 1] - 0.5 * ke2 / u[0]);
+      largest        = std::max (largest, std::sqrt (gamma * p * u[0]));
+      densest        = std::max (densest, u[0]);
+    }
+  return {Utilities::MPI::max (largest, comm),
+          Utilities::MPI::max (densest, comm)};
+}
+
+template <int dim>
 double
 CompressibleFV<dim>::closed_area () const
 {

@@ -419,9 +419,12 @@ Scene<dim>::run ()
     solid->set_particle_contact (contact_parameters);
   if (coupled)
   {
-    gas      = std::make_unique<CompressibleFV<dim>> (comm, gas_parameters);
+    gas = std::make_unique<CompressibleFV<dim>> (comm, gas_parameters);
+    std::vector<double> densities;
+    for (const auto &m : particle_materials)
+      densities.push_back (m.density);
     coupling = std::make_unique<ParticleGasCoupling<dim>> (
-        comm, coupling_parameters, particles, *solid, *gas);
+        comm, coupling_parameters, particles, densities, *solid, *gas);
   }
   solid->setup ();
   if (coupled)
@@ -500,12 +503,14 @@ Scene<dim>::run ()
   double           max_energy_error = 0;
   // Coupled: the largest relative total energy balance error and the gas's
   // mass change.
-  double      max_total_balance = 0, max_gas_mass_change = 0;
-  double      max_closed_area    = 0;
-  bool        unstable           = false;
-  double      max_energy_created = 0;
-  std::string instability_message;
-  auto        write_row = [&] (const double step_dt)
+  double max_total_balance = 0, max_gas_mass_change = 0;
+  double max_closed_area = 0, max_added_mass = 0;
+  // Gas steps shortened by the coupling's added-mass limit.
+  unsigned long added_mass_steps   = 0;
+  bool          unstable           = false;
+  double        max_energy_created = 0;
+  std::string   instability_message;
+  auto          write_row = [&] (const double step_dt)
   {
     states         = solid->particle_states ();
     const auto row = time_series_row (states, step_dt);
@@ -704,6 +709,9 @@ Scene<dim>::run ()
         step_dt = coupling->advance (
             simulation.end_time - solid->time (), dt, sample_contact);
         max_closed_area = std::max (max_closed_area, gas->closed_area ());
+        max_added_mass =
+            std::max (max_added_mass, coupling->added_mass_ratio ());
+        added_mass_steps += coupling->step_limited_by_added_mass ();
       }
       else
       {
@@ -769,6 +777,13 @@ Scene<dim>::run ()
                  coupling->transfer_energy_error () / total_initial_energy ());
     summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
     summary.add ("gas_ns_per_cell_stage", gas->ns_per_cell_stage ());
+    summary.add ("max_added_mass_ratio", max_added_mass);
+    summary.add ("gas_steps_limited_by_added_mass", double (added_mass_steps));
+    if (added_mass_steps > 0)
+      pcout << "  the added-mass limit (Coupling/Maximum added-mass ratio = "
+            << coupling_parameters.maximum_added_mass_ratio << ") shortened "
+            << added_mass_steps << " of " << gas->n_steps ()
+            << " gas steps (a light particle in dense gas)\n";
     summary.add ("transfer_time",
                  Utilities::MPI::max (coupling->transfer_seconds (), comm));
   }

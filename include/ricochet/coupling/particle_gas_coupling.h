@@ -85,6 +85,8 @@ public:
     /// line of centres), and the gas cells in gaps narrower than the closed
     /// gap are closed (0: off).
     double minimum_gap = 0, closed_gap = 0;
+    /// The largest added-mass ratio a run may reach (added_mass_ratio()).
+    double maximum_added_mass_ratio = 0.1;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -98,6 +100,7 @@ public:
   ParticleGasCoupling (MPI_Comm                                     comm,
                        const Parameters                            &parameters,
                        const std::vector<ParticleDescription<dim>> &particles,
+                       const std::vector<double>                   &densities,
                        ExplicitSolid<dim>                          &solid,
                        CompressibleFV<dim>                         &gas);
 
@@ -145,6 +148,26 @@ public:
   double
   transfer_energy_error () const;
 
+  /// The largest added-mass ratio rho_f c_f dt / (rho_s h_s) of the last
+  /// gas step over the particles: the gas's impedance next to the holes,
+  /// the gas step, the particle's density and smallest cell size (how much
+  /// the gas a surface node pushes in one step weighs against the node).
+  /// The explicit exchange is unstable above about 0.1-0.2 (light particles
+  /// in dense gas): advance() limits the gas step to keep the ratio below
+  /// Maximum added-mass ratio, and stops if a step still ends above 1.5
+  /// times it.
+  double
+  added_mass_ratio () const
+  {
+    return last_added_mass_ratio;
+  }
+  /// The last gas step was shortened by the added-mass limit.
+  bool
+  step_limited_by_added_mass () const
+  {
+    return added_mass_limited;
+  }
+
   /// Wall time [s] spent in the transfer (maps, loads, positions).
   double
   transfer_seconds () const
@@ -171,7 +194,7 @@ private:
     std::vector<double>       shape;
     void
     build (const typename dealii::Utilities::MPI::RemotePointEvaluation<
-               dim>::CellData        &cells,
+               dim>::CellData       &cells,
            const ExplicitSolid<dim> &solid);
   };
   PointTable motion_table, load_table;
@@ -213,6 +236,14 @@ private:
   /// centre sphere in the gas, from the last gas_positions call.
   std::vector<dealii::Tensor<1, dim>> gas_offset, particle_u, particle_v;
   std::vector<dealii::Point<dim>>     gas_center;
+  /// Per particle: density and smallest cell size (added-mass ratio).
+  std::vector<double> particle_density, particle_cell_size;
+  double              last_added_mass_ratio = 0;
+  bool                added_mass_limited    = false;
+  /// Fails (ExcInputError) when a particle is more than twice lighter than
+  /// C_a times the gas density next to it (the body's added mass).
+  void
+  check_body_added_mass (double gas_density) const;
   /// The gap at x between the two nearest centre spheres in the gas.
   double
   gap (const double *x) const;
@@ -230,9 +261,9 @@ private:
   VectorType held_force, predicted;
   bool       held_valid = false;
   /// setup() has built the maps.
-  bool                      mapped        = false;
-  unsigned int              n_subcycles   = 0;
-  double                    transfer_time = 0;
+  bool         mapped        = false;
+  unsigned int n_subcycles   = 0;
+  double       transfer_time = 0;
 };
 } // namespace ricochet
 

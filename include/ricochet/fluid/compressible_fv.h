@@ -171,6 +171,12 @@ public:
   double
   closed_area () const;
 
+  /// The largest acoustic impedance rho c and the largest density of the
+  /// cells next to the boundary faces of `slot` (a hole: 6; all holes) on
+  /// all ranks: what the added-mass ratios of a coupling need (collective).
+  std::array<double, 2>
+  max_boundary_impedance_and_density (unsigned int slot) const;
+
   /// Moving mesh: the fraction of the cells the motion moves (those with
   /// a moving vertex; collective).
   double
