@@ -828,3 +828,7 @@ add_test(NAME bad_input_coupled_light_particle
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_added_mass.prm
                  "s/set Density = 100$/set Density = 10/"
                  "particle 0 .* is lighter than the gas it carries along")
+add_test(NAME coupled_collision_in_gas_3d
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_collision_3d.prm 2)
+set_tests_properties(coupled_collision_in_gas_3d PROPERTIES PROCESSORS 2 LABELS long)
