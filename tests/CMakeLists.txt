@@ -832,3 +832,12 @@ add_test(NAME coupled_collision_in_gas_3d
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_collision_3d.prm 2)
 set_tests_properties(coupled_collision_in_gas_3d PROPERTIES PROCESSORS 2 LABELS long)
+# Conservative transfer: with the load held over each gas step, each disk's
+# nodal force equals the gas's hole force to round-off, and the moments
+# agree to 1e-6 of |F| R (the solid's nodes and the gas's faces differ by the
+# surface prediction), in the coupled collision's cross-flow before contact.
+add_test(NAME coupled_transfer_force_moment
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/coupled-collision.prm 1 ${TEST_DIR}/check_coupled.py
+                 "s/set Load exchange = every subcycle/set Load exchange = every gas step/; s/set End time = 2.5e-5/set End time = 8e-6/; s/set Time series interval = 20/set Time series interval = 1/"
+                 transfer 1e-3)

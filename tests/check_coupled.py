@@ -24,6 +24,12 @@ timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
       1e-6 of the particles' initial kinetic energy), the gas keeps its mass
       to 1e-12, and the gas slows the particle (final speed below the
       initial one by more than 1e-6 of it).
+  transfer R
+      Load held over each gas step: per particle, the force applied to the
+      solid's nodes equals the gas's hole force to 1e-12 of its largest
+      value at every row, and the moments (about the centroid) agree to
+      1e-6 of max |F| R (the nodes are where the solid is, the gas faces
+      where the gas put them: apart by the surface prediction's error).
   added-mass LIMIT
       A particle as light as the gas: the coupling's gas-step limit keeps
       the added-mass ratio within 1.1 LIMIT (max_added_mass_ratio), some
@@ -111,6 +117,34 @@ elif mode == "conservation":
     print(f"relative speed loss (drag) {slowed:.6g}")
     checks.append(("the gas slows the particle (1: speed loss > 1e-6)",
                    1.0 if slowed > 1e-6 else 0.0, 1.0, 0.0))
+elif mode == "transfer":
+    # Held load (every gas step): the force the solid's nodes get equals
+    # the gas's step-averaged hole force to round-off; the moment (nodes
+    # where the solid is, gas faces where the gas ended the step: they
+    # differ by the surface prediction's error) to 1e-6 of |F| R.
+    R = float(sys.argv[3])
+    dim = int(key("dimension"))
+    n = int(key("n_particles"))
+    nm = 1 if dim == 2 else 3
+    for p in range(n):
+        names = [f"force_{axes[d]}" for d in range(dim)] + \
+            (["moment"] if dim == 2 else [f"moment_{a}" for a in axes])
+        scale = max(math.sqrt(sum(col(r, f"p{p}_gas_side_force_{axes[d]}")
+                                  ** 2 for d in range(dim))) for r in rows)
+        if not scale > 0:
+            sys.exit(f"FAIL: particle {p} felt no gas force")
+        df = max(abs(col(r, f"p{p}_gas_{c}") - col(r, f"p{p}_gas_side_{c}"))
+                 for r in rows[1:] for c in names[:dim])
+        dm = max(abs(col(r, f"p{p}_gas_{c}") - col(r, f"p{p}_gas_side_{c}"))
+                 for r in rows[1:] for c in names[dim:])
+        checks.append((f"particle {p}: applied - gas force / max |F|",
+                       df / scale, 0.0, 1e-12))
+        checks.append((f"particle {p}: applied - gas moment / (max |F| R)",
+                       dm / (scale * R), 0.0, 1e-6))
+        mmax = max(abs(col(r, f"p{p}_gas_side_{c}")) for r in rows
+                   for c in names[dim:])
+        print(f"particle {p}: largest gas moment / (max |F| R) "
+              f"{mmax / (scale * R):.3g}")
 elif mode == "added-mass":
     limit = float(sys.argv[3])
         # In [0, 1.1]: the limit uses the impedance before the step.

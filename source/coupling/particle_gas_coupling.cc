@@ -865,45 +865,25 @@ template <int dim>
 std::vector<double>
 ParticleGasCoupling<dim>::gas_load (const unsigned int particle) const
 {
-  // The gas's step-averaged force on the hole and the moment of its
-  // pressure and shear on the hole's faces (bilinear in 3D) where the gas
-  // ended the step, about the particle's centroid.
-  constexpr unsigned int nm  = dim == 2 ? 1 : 3;
-  constexpr unsigned int nfv = 1 << (dim - 1);
-  std::vector<double>    load (dim + nm, 0.);
-  const auto             states = solid.particle_states ();
-  const Point<dim>       c      = states[particle].centroid;
-  const auto            &mesh   = gas.flat_mesh ();
-  Tensor<1, dim>         x[nfv], w[nfv];
-  for (std::size_t i = 0; i < hole_face.size (); ++i)
-    if (face_particle[i] == particle)
-    {
-      for (unsigned int k = 0; k < nfv; ++k)
-        for (unsigned int d = 0; d < dim; ++d)
-          x[k][d] =
-              mesh.vertex_position
-                  [mesh.boundary_face_vertex[hole_face[i] * nfv + k] * dim + d];
-      consistent_weights<dim> (x, w);
-      for (unsigned int k = 0; k < nfv; ++k)
-      {
-        const Tensor<1, dim> F =
-            face_pressure[i] * w[k] + face_shear[i] / double (nfv);
-        Tensor<1, 3> r3, F3;
-        for (unsigned int d = 0; d < dim; ++d)
-        {
-          load[d] += F[d];
-          r3[d] = x[k][d] - c[d];
-          F3[d] = F[d];
-        }
-        const Tensor<1, 3> m = cross_product_3d (r3, F3);
-        if (dim == 2)
-          load[dim] += m[2];
-        else
-          for (unsigned int d = 0; d < 3; ++d)
-            load[dim + d] += m[d];
-      }
-    }
-  Utilities::MPI::sum (load, comm, load);
+  // The gas's own account (CompressibleFV::hole_load, step-averaged: each
+  // face's force at its centroid, the moment about the hole's centre at
+  // t = 0), moved to the particle's centroid: M_c = M_0 - (c - c_0) x F.
+  auto load = gas.hole_load (particle, CompressibleFV<dim>::Load::step_average);
+  const auto           states = solid.particle_states ();
+  const Tensor<1, dim> shift =
+      states[particle].centroid - particles[particle].center;
+  Tensor<1, 3> r, F;
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    r[d] = shift[d];
+    F[d] = load[d];
+  }
+  const Tensor<1, 3> m = cross_product_3d (r, F);
+  if (dim == 2)
+    load[dim] -= m[2];
+  else
+    for (unsigned int d = 0; d < 3; ++d)
+      load[dim + d] -= m[d];
   return load;
 }
 

@@ -222,17 +222,21 @@ Scene<dim>::time_series_columns () const
                             "transfer_energy_error",
                             "total_energy_balance_error"})
       columns.push_back (name);
+    // Per particle: the load as the transfer applied it to the solid's
+    // nodes (gas_), and as the gas integrated it on the hole (gas_side_),
+    // both about the particle's centroid.
     for (unsigned int p = 0; p < particles.size (); ++p)
-    {
-      const std::string pre = "p" + std::to_string (p) + "_gas_";
-      for (unsigned int d = 0; d < dim; ++d)
-        columns.push_back (pre + "force_" + axes[d]);
-      if (dim == 2)
-        columns.push_back (pre + "moment");
-      else
+      for (const std::string side : {"_gas_", "_gas_side_"})
+      {
+        const std::string pre = "p" + std::to_string (p) + side;
         for (unsigned int d = 0; d < dim; ++d)
-          columns.push_back (pre + "moment_" + axes[d]);
-    }
+          columns.push_back (pre + "force_" + axes[d]);
+        if (dim == 2)
+          columns.push_back (pre + "moment");
+        else
+          for (unsigned int d = 0; d < dim; ++d)
+            columns.push_back (pre + "moment_" + axes[d]);
+      }
   }
   return columns;
 }
@@ -354,8 +358,12 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
                    total_initial_energy ());
     row.push_back (total_energy_balance_error (states));
     for (unsigned int p = 0; p < particles.size (); ++p)
+    {
       for (const double v : coupling->applied_load (p))
         row.push_back (v);
+      for (const double v : coupling->gas_load (p))
+        row.push_back (v);
+    }
   }
   return row;
 }

@@ -134,8 +134,9 @@ public:
 
   /// Per particle: force (dim) and moment about the particle's current
   /// centroid (2D: 1, 3D: 3 components) that the transfer applied to the
-  /// solid's nodes at the last solid step, and the gas's step-averaged
-  /// force and moment on the hole about the same point (collective).
+  /// solid's nodes at the last solid step, and the gas's own step-averaged
+  /// hole load (CompressibleFV::hole_load: face forces at the face
+  /// centroids) about the same point (collective).
   std::vector<double>
   applied_load (unsigned int particle) const;
   std::vector<double>
