@@ -618,22 +618,15 @@ double
 ParticleGasCoupling<dim>::gap (const double *x) const
 {
   // The sum of x's distances to the two nearest centre spheres.
-  double first = std::numeric_limits<double>::max (), second = first;
-  for (unsigned int p = 0; p < particles.size (); ++p)
-  {
-    double r2 = 0;
-    for (unsigned int d = 0; d < dim; ++d)
-      r2 += (x[d] - gas_center[p][d]) * (x[d] - gas_center[p][d]);
-    const double distance = std::max (0., std::sqrt (r2) - particles[p].radius);
-    if (distance < first)
-    {
-      second = first;
-      first  = distance;
-    }
-    else if (distance < second)
-      second = distance;
-  }
-  return first + second;
+  return two_nearest_gap (
+      particles.size (),
+      [&] (const unsigned int p)
+      {
+        double r2 = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          r2 += (x[d] - gas_center[p][d]) * (x[d] - gas_center[p][d]);
+        return std::max (0., std::sqrt (r2) - particles[p].radius);
+      });
 }
 
 template <int dim>

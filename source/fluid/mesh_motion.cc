@@ -672,27 +672,20 @@ double
 GasMeshMotion<dim>::gap (const double *x) const
 {
   // The two smallest distances to the bodies' gas surfaces.
-  double first = std::numeric_limits<double>::infinity (), second = first;
   if (minimum_gap <= 0)
-    return first;
-  for (unsigned int b = 0; b < bodies.size (); ++b)
-  {
-    double r2 = 0;
-    for (unsigned int k = 0; k < dim; ++k)
-    {
-      const double dx = x[k] - bodies[b].center[k] - poses[b].d[k];
-      r2 += dx * dx;
-    }
-    const double distance = std::sqrt (r2) - bodies[b].radius;
-    if (distance < first)
-    {
-      second = first;
-      first  = distance;
-    }
-    else if (distance < second)
-      second = distance;
-  }
-  return first + second;
+    return std::numeric_limits<double>::infinity ();
+  return two_nearest_gap (bodies.size (),
+                          [&] (const unsigned int b)
+                          {
+                            double r2 = 0;
+                            for (unsigned int k = 0; k < dim; ++k)
+                            {
+                              const double dx =
+                                  x[k] - bodies[b].center[k] - poses[b].d[k];
+                              r2 += dx * dx;
+                            }
+                            return std::sqrt (r2) - bodies[b].radius;
+                          });
 }
 
 template <int dim>

@@ -933,15 +933,8 @@ ExplicitSolid<dim>::step (const double dt)
       power += ff[i] * vv[i];
     }
     internal_energy_local[run.particle] -= 0.5 * dt * power;
-    if (surface_load)
-    {
-      // f_ext^n . v^{n+1/2}: the external share of the power above.
-      const double *ee       = external_force.begin ();
-      double        external = 0;
-      for (unsigned int i = run.begin; i < run.end; ++i)
-        external += ee[i] * vv[i];
-      external_work_local[run.particle] += 0.5 * dt * external;
-    }
+    // f_ext^n . v^{n+1/2}: the external share of the power above.
+    add_external_work (run, dt);
   }
   u.update_ghost_values ();
   v.update_ghost_values ();
@@ -994,14 +987,7 @@ ExplicitSolid<dim>::step (const double dt)
   for (const auto &run : dof_runs)
   {
     double power = 0; // f^{n+1} . v^{n+1/2}
-    if (surface_load)
-    {
-      const double *ee       = external_force.begin ();
-      double        external = 0;
-      for (unsigned int i = run.begin; i < run.end; ++i)
-        external += ee[i] * vv[i];
-      external_work_local[run.particle] += 0.5 * dt * external;
-    }
+    add_external_work (run, dt);
     for (unsigned int i = run.begin; i < run.end; ++i)
     {
       power += ff[i] * vv[i];
@@ -1400,6 +1386,21 @@ ExplicitSolid<dim>::set_surface_load (SurfaceLoad load)
                ExcInternalError ("set_surface_load() must come before "
                                  "setup()"));
   surface_load = std::move (load);
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::add_external_work (const DofRun &run, const double dt)
+{
+  // Half a step of the external load's power on the half-step velocity.
+  if (!surface_load)
+    return;
+  const double *ee       = external_force.begin ();
+  const double *vv       = v.begin ();
+  double        external = 0;
+  for (unsigned int i = run.begin; i < run.end; ++i)
+    external += ee[i] * vv[i];
+  external_work_local[run.particle] += 0.5 * dt * external;
 }
 
 template <int dim>

@@ -4,12 +4,37 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace ricochet
 {
+/**
+ * Gap closure: the gap at a point between the two nearest of n bodies, the
+ * sum of the two smallest distances distance(b) from the point to body b's
+ * surface (b < n); infinity with fewer than two bodies.
+ */
+template <typename Distance>
+double
+two_nearest_gap (const unsigned int n, const Distance &distance)
+{
+  double first = std::numeric_limits<double>::infinity (), second = first;
+  for (unsigned int b = 0; b < n; ++b)
+  {
+    const double d = distance (b);
+    if (d < first)
+    {
+      second = first;
+      first  = d;
+    }
+    else if (d < second)
+      second = d;
+  }
+  return first + second;
+}
+
 /**
  * Prescribed motion of the gas mesh's vertices (ALE with a fixed topology,
  * issue 14): positions x(X, t) of every vertex from its reference position

@@ -478,6 +478,10 @@ private:
     unsigned int begin, end, particle;
   };
   std::vector<DofRun> dof_runs;
+  /// Books 0.5 dt f_ext . v over the run's dofs (velocity Verlet's share
+  /// of the external load's work in one half step).
+  void
+  add_external_work (const DofRun &run, double dt);
 
   // Work of the internal forces, accumulated on this rank per particle.
   std::vector<double> internal_energy_local;
