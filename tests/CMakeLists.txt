@@ -841,3 +841,7 @@ add_test(NAME coupled_transfer_force_moment
                  ${PRM_DIR}/coupled-collision.prm 1 ${TEST_DIR}/check_coupled.py
                  "s/set Load exchange = every subcycle/set Load exchange = every gas step/; s/set End time = 2.5e-5/set End time = 8e-6/; s/set Time series interval = 20/set Time series interval = 1/"
                  transfer 1e-3)
+add_test(NAME bad_input_gas_holes_from_particles_without_particles
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
+                 "s/set Hole centers = -0.02, 0; 0.02, 0/set Hole centers = particles/"
+                 "Hole centers.*particles.*needs particles")

@@ -143,7 +143,10 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "0, 0, 0",
                      Patterns::Anything (),
                      "[m]: one point (plate with hole) or several separated "
-                     "by ';' (channel with holes), e.g. '-2e-3, 0; 2e-3, 0'.");
+                     "by ';' (channel with holes), e.g. '-2e-3, 0; 2e-3, 0'. "
+                     "particles (a coupled channel with holes): one hole at "
+                     "each particle, of its radius (Hole radius is then "
+                     "not used).");
   prm.declare_entry ("Block size",
                      "0",
                      Patterns::Double (0),
@@ -352,8 +355,14 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
   }
   channel_with_holes = prm.get ("Domain") == "channel with holes";
   hole_centers.clear ();
+  hole_radii.clear ();
+  holes_from_particles =
+      channel_with_holes &&
+      Utilities::trim (prm.get ("Hole centers")) == "particles";
   for (const auto &text :
-       Utilities::split_string_list (prm.get ("Hole centers"), ';'))
+       holes_from_particles
+           ? std::vector<std::string> ()
+           : Utilities::split_string_list (prm.get ("Hole centers"), ';'))
   {
     const auto values = Utilities::split_string_list (text);
     Point<dim> c;
@@ -374,17 +383,19 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                          "points of dim coordinates separated by ';'");
     hole_centers.push_back (c);
   }
-  parameters::require (!hole_centers.empty () &&
-                           (!plate_with_hole || hole_centers.size () == 1),
+  parameters::require (holes_from_particles ||
+                           (!hole_centers.empty () &&
+                            (!plate_with_hole || hole_centers.size () == 1)),
                        where,
                        "Hole centers",
                        prm.get ("Hole centers"),
                        "one point for a plate with hole, one or more for a "
                        "channel with holes");
-  hole_center = hole_centers[0];
-  hole_radii.clear ();
-  for (const auto &r :
-       Utilities::split_string_list (prm.get ("Hole radius"), ','))
+  if (!holes_from_particles)
+    hole_center = hole_centers[0];
+  for (const auto &r : holes_from_particles ? std::vector<std::string> ()
+                                            : Utilities::split_string_list (
+                                                  prm.get ("Hole radius"), ','))
   {
     const double value = Utilities::string_to_double (r);
     parameters::require (
@@ -392,17 +403,19 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
     hole_radii.push_back (value);
   }
   parameters::require (
-      hole_radii.size () == 1 ||
+      holes_from_particles || hole_radii.size () == 1 ||
           (channel_with_holes && hole_radii.size () == hole_centers.size ()),
       where,
       "Hole radius",
       prm.get ("Hole radius"),
       "one radius, or one per hole centre (channel with "
       "holes)");
-  hole_radii.resize (hole_centers.size (), hole_radii[0]);
+  if (!holes_from_particles)
+    hole_radii.resize (hole_centers.size (), hole_radii[0]);
   global_refinement = prm.get_integer ("Global refinement");
   block_size        = prm.get_double ("Block size");
-  if (block_size == 0)
+  // (Holes from particles: the scene sets the default once it has them.)
+  if (block_size == 0 && !holes_from_particles)
     block_size = 4 * *std::max_element (hole_radii.begin (), hole_radii.end ());
   if (plate_with_hole)
   {

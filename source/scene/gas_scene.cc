@@ -22,6 +22,13 @@ GasScene<dim>::GasScene (MPI_Comm comm, ParameterHandler &prm)
 {
   simulation.parse_parameters (prm);
   gas_parameters.parse_parameters (prm);
+  AssertThrow (!gas_parameters.holes_from_particles,
+               ExcBadParameter ("Gas",
+                                "Hole centers",
+                                "particles",
+                                "hole centres (points separated by ';'): "
+                                "'particles' needs particles (a coupled "
+                                "study)"));
 }
 
 template <int dim>

@@ -9,6 +9,7 @@
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/tria.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -82,6 +83,19 @@ Scene<dim>::Scene (MPI_Comm           comm,
                                   "yet, so coupled scenes are planar 2D or "
                                   "3D)"));
     gas_parameters.parse_parameters (prm);
+    if (gas_parameters.holes_from_particles)
+    {
+      // Gas/Hole centers = particles: hole p at particle p.
+      for (const auto &particle : particles)
+      {
+        gas_parameters.hole_centers.push_back (particle.center);
+        gas_parameters.hole_radii.push_back (particle.radius);
+      }
+      if (gas_parameters.block_size == 0)
+        gas_parameters.block_size =
+            4 * *std::max_element (gas_parameters.hole_radii.begin (),
+                                   gas_parameters.hole_radii.end ());
+    }
     AssertThrow (!gas_parameters.motion.moving (),
                  ExcBadParameter ("Gas/Mesh motion",
                                   "Type",

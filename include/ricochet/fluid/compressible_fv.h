@@ -55,7 +55,10 @@ public:
     std::map<unsigned int, unsigned int> boundary_ids;
     dealii::Point<dim>                   hole_center;
     /// A channel/box with holes at block centres, one radius per hole.
-    bool                            channel_with_holes = false;
+    bool channel_with_holes = false;
+    /// Hole centers = particles: the coupled scene puts one hole at each
+    /// particle (its centre and radius) before setup.
+    bool                            holes_from_particles = false;
     std::vector<dealii::Point<dim>> hole_centers;
     std::vector<double>             hole_radii;
     double                          block_size        = 0;
