@@ -109,8 +109,8 @@ ParticleGasCoupling<dim>::ParticleGasCoupling (
     ExplicitSolid<dim>                          &solid,
     CompressibleFV<dim>                         &gas)
     : comm (comm), parameters (parameters), particles (particles),
-      solid (solid), gas (gas), motion_map (1e-6, true), load_map (1e-6, true),
-      particle_density (densities)
+      solid (solid), gas (gas), motion_map (1e-6, true),
+      particle_density (densities), load_map (1e-6, true)
 {
   gas.set_position_source ([this] (const double t, std::vector<double> &x)
                            { gas_positions (t, x); });
@@ -124,30 +124,8 @@ ParticleGasCoupling<dim>::ParticleGasCoupling (
 
 namespace
 {
-// Raw area vector of a gas face from its vertices (2D: the segment turned
-// by -90 degrees; 3D: half the cross product of the diagonals, exact for a
-// bilinear quadrilateral); only ratios and directions relative to the same
-// function's value elsewhere are used.
-template <int dim>
-Tensor<1, dim>
-raw_area (const Tensor<1, dim> *x)
-{
-  Tensor<1, dim> a;
-  if constexpr (dim == 2)
-  {
-    a[0] = x[1][1] - x[0][1];
-    a[1] = x[0][0] - x[1][0];
-  }
-  else
-  {
-    const Tensor<1, 3> d1 = x[3] - x[0], d2 = x[2] - x[1];
-    a = 0.5 * cross_product_3d (d1, d2);
-  }
-  return a;
-}
-
 // The consistent nodal area vectors int N_k (x_s x x_t) ds dt of a gas
-// face with vertices x (their sum is raw_area): a uniform pressure p on
+// face with vertices x (their sum is its area vector): a uniform pressure p on
 // the face is the nodal forces p w_k, with the face's exact force and
 // moment (int x x p n da = sum_k x_k x p w_k). 2D: half the area each; 3D:
 // 2 x 2 Gauss points, exact for the bilinear quadrilateral.
@@ -156,7 +134,11 @@ void
 consistent_weights (const Tensor<1, dim> *x, Tensor<1, dim> *w)
 {
   if constexpr (dim == 2)
-    w[0] = w[1] = 0.5 * raw_area<2> (x);
+  {
+    // The segment turned by -90 degrees, half to each end.
+    w[0][0] = w[1][0] = 0.5 * (x[1][1] - x[0][1]);
+    w[0][1] = w[1][1] = 0.5 * (x[0][0] - x[1][0]);
+  }
   else
   {
     for (unsigned int k = 0; k < 4; ++k)
@@ -308,7 +290,7 @@ ParticleGasCoupling<dim>::setup ()
     return x;
   };
   hole_face.clear ();
-  face_particle.clear ();
+
   std::vector<Point<dim>> load_points;
   // Every hole face's reference vertices, gathered on all ranks (the rays
   // of the motion map meet them).
@@ -317,7 +299,7 @@ ParticleGasCoupling<dim>::setup ()
     if (on_a_hole (f))
     {
       hole_face.push_back (f);
-      face_particle.push_back (hole[f]);
+
       local_faces.push_back (hole[f]);
       for (unsigned int k = 0; k < nfv; ++k)
       {

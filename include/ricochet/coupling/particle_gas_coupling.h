@@ -249,9 +249,9 @@ private:
   double
   gap (const double *x) const;
 
-  /// Local gas boundary faces on holes, their particle, and one point per
-  /// (face, vertex) for the load map.
-  std::vector<unsigned int>                          hole_face, face_particle;
+  /// Local gas boundary faces on holes (one load-map point per face
+  /// vertex).
+  std::vector<unsigned int>                          hole_face;
   dealii::Utilities::MPI::RemotePointEvaluation<dim> load_map;
   std::vector<dealii::Tensor<1, dim>>                load_values, point_force;
   /// Per hole face: the gas's raw area vector at the end of the step and
