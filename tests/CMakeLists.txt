@@ -636,6 +636,40 @@ add_test(NAME gas_toro_3_shock_exits
                  ${PRM_DIR}/gas-sod.prm toro3-exit 100,200,400,800
                  --max-error 4e-4 --min-order 0.5)
 
+# The gas extremes (issue 16 item 5; label `extremes`, part of the default
+# set: about 1 min in all). Strong blasts (pressure ratios 1e3, 1e6, 1e10)
+# leave through every boundary type: positive, energy balanced by the
+# boundary fluxes (the walls failed at 1e6 and 1e10 before the limiter kept
+# wall-face states above half the cell's: seen). A Mach 20 stream against a
+# wall (the reflected shock of pressure ratio 674; measured L1(rho)
+# 1.71e-1 at 400 cells, order 0.97: a start-up error at the wall and
+# post-shock noise of the slow shock dominate) and two rarefactions that
+# open a vacuum (5x the speeds of the 123 problem; 6.73e-3 at 800 cells)
+# against their exact solutions. A Mach 20 cylinder with the default
+# scheme (HLLC, shock switch, Barth–Jespersen): positive, symmetric to
+# 1e-2 (measured 2.3e-6), stand-off within 5 % of Billig (measured -3.2 %).
+# Seen to fail: 'Shock switch layers = 0' (the carbuncle: asymmetry 8.5e-2).
+add_test(NAME gas_extremes_shock_exits
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas_extremes.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm 1e3,1e6,1e10
+                 "transmissive,subsonic outflow,slip wall,symmetry,no-slip wall,supersonic inflow,subsonic inflow")
+add_test(NAME gas_extremes_reflect_mach20
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm reflect-mach20 100,200,400
+                 --max-error 0.19 --min-order 0.8)
+add_test(NAME gas_extremes_vacuum
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm vacuum 100,200,400,800
+                 --max-error 7.4e-3 --min-order 0.7)
+add_test(NAME gas_extremes_mach20_cylinder
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-cylinder-mach3.prm --mach 20 --refinement 3
+                 --ranks 1 --end-time 6e-5 --set Flux=hllc
+                 --set Limiter=barth-jespersen --billig-tolerance 0.05)
+set_tests_properties(gas_extremes_shock_exits gas_extremes_reflect_mach20
+                     gas_extremes_vacuum gas_extremes_mach20_cylinder
+                     PROPERTIES LABELS extremes)
+
 # Contact forces readable at the reference study's speeds (issue 13): the
 # normal contact damping makes sampled and filtered peaks agree within 5 %
 # in the six axisymmetric reference collisions at the 3D safety factor 0.8,

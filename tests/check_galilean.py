@@ -32,7 +32,7 @@ import numpy as np
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import run_checks, write_study  # noqa: E402
+from check_tools import command, run_checks, write_study  # noqa: E402
 
 exe, prm, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
 tolerance = 0.01
@@ -78,7 +78,7 @@ def run(directory, changes):
     os.makedirs(directory)
     study = os.path.join(directory, "study.prm")
     write_study(prm, study, dict(edits, **changes, **{"Output directory": directory}))
-    r = subprocess.run(["mpirun", "-np", str(ranks), exe, study], capture_output=True,
+    r = subprocess.run(command(exe, study, ranks), capture_output=True,
                        text=True, env=env)
     print(r.stdout[-400:])
     if r.returncode != 0:

@@ -33,7 +33,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import command, write_study  # noqa: E402
 
 mode, exe, prm = sys.argv[1:4]
 # --momentum-tolerance=T (closed-box): the bound on the momentum of the
@@ -62,7 +62,7 @@ def run(np, directory):
             check=True)
     write_study(prm, study, dict(edits, **mesh, **{"Output directory": directory,
                                                    "Field output interval": "0"}))
-    result = subprocess.run(["mpirun", "-np", str(np), exe, study],
+    result = subprocess.run(command(exe, study, np),
                             capture_output=True, text=True, env=env)
     print(result.stdout[-600:])
     if result.returncode != 0:

@@ -10,7 +10,9 @@ L1 error, the observed order between successive meshes, the smallest
 density and pressure and the positivity fallbacks. CASE: sod or 123 (the
 states of PRM), or toro1 ... toro5, toro3-exit (Toro's Table 4.1: the initial states,
 the interface position and the end time are written into a copy of PRM;
-PRM's left and right boundaries must be transmissive), or piston-push /
+PRM's left and right boundaries must be transmissive), reflect-mach20 (a
+Mach 20 stream against the slip wall at x = 1) and vacuum (two
+rarefactions that open a vacuum; Toro 4.6), or piston-push /
 piston-pull (the right wall moves at -0.5 / +0.5 into / away from gas at
 rest on a moving mesh; issue 14).
 
@@ -28,7 +30,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import command, write_study  # noqa: E402
 
 CASES = {  # (rho, u, p) left, right; gamma; x0; t
     "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 1.4, 0.5, 0.2),
@@ -48,6 +50,15 @@ CASES = {  # (rho, u, p) left, right; gamma; x0; t
     # still inside [0, 1] at t = 0.035 (from 0.8 the contact and the right
     # shock have left through the boundary by then).
     "toro5": ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 1.4, 0.4, 0.035),
+    # The gas extremes (issue 16 item 5). Gas at Mach 20 (u = 20 c) runs
+    # into the slip wall at x = 1: in the wall's frame it meets its mirror
+    # image, so the reflected shock (pressure ratio 674) is the Riemann
+    # problem (rho, u, p) | (rho, -u, p) at x0 = 1.
+    "reflect-mach20": ((1.0, 20 * math.sqrt(1.4), 1.0), (1.0, -20 * math.sqrt(1.4), 1.0),
+                       1.4, 1.0, 0.1),
+    # Two rarefactions that open a vacuum (u = -+10 at c = 0.75: five times
+    # the 123 problem's speeds; the vacuum spans [0.25, 0.75] at t = 0.04).
+    "vacuum": ((1.0, -10.0, 0.4), (1.0, 10.0, 0.4), 1.4, 0.5, 0.04),
     # A piston (the right end wall, x = 1 + V t) pushed into gas at rest
     # (V < 0: a shock runs ahead of it) or withdrawn (V > 0: a
     # rarefaction). In the frame of the wall the gas meets its mirror image,
@@ -61,10 +72,14 @@ PISTON_SPEED = {"piston-push": -0.5, "piston-pull": 0.5}
 
 
 def exact_solver(left, right, gamma):
-    """Star pressure and velocity by Newton iteration on p (Toro 4.5)."""
+    """Star pressure and velocity by Newton iteration on p (Toro 4.5); p* =
+    0 and u* = None when the two rarefactions open a vacuum between them
+    (Toro 4.6: pressure positivity condition violated)."""
     rl, ul, pl = left
     rr, ur, pr = right
     cl, cr = math.sqrt(gamma * pl / rl), math.sqrt(gamma * pr / rr)
+    if 2 * (cl + cr) / (gamma - 1) <= ur - ul:
+        return 0.0, None
 
     def f(p, rk, pk, ck):
         if p > pk:  # shock
@@ -93,8 +108,20 @@ def exact_solver(left, right, gamma):
 
 
 def sample(left, right, gamma, p_star, u_star, s):
-    """Density at x/t = s (Toro 4.5.1)."""
+    """Density at x/t = s (Toro 4.5.1; with u_star None the vacuum of
+    Toro 4.6.3 between the two rarefactions)."""
     g = gamma
+    if u_star is None:
+        rows = ((left, 1), (right, -1))
+        for (rk, uk, pk), sign in rows:
+            ck = math.sqrt(g * pk / rk)
+            head, tail = uk - sign * ck, uk + sign * 2 * ck / (g - 1)
+            if sign * (s - head) <= 0:
+                return rk
+            if sign * (s - tail) < 0:
+                return rk * (2 / (g + 1) + sign * (g - 1) / ((g + 1) * ck) * (uk - s)) \
+                    ** (2 / (g - 1))
+        return 0.0
     if s <= u_star:
         rk, uk, pk = left
         sign = 1
@@ -136,7 +163,8 @@ def main():
     args = parser.parse_args()
     left, right, gamma, x0, t = CASES[args.case]
     p_star, u_star = exact_solver(left, right, gamma)
-    print(f"{args.case}: exact p* = {p_star:.6g}, u* = {u_star:.6g}")
+    print(f"{args.case}: exact p* = {p_star:.6g}, u* = "
+          + ("(vacuum)" if u_star is None else f"{u_star:.6g}"))
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
     errors, bad = [], 0
@@ -160,7 +188,9 @@ def main():
                              "Gas/Mesh motion/Type": "function",
                              "Gas/Mesh motion/Displacement":
                                  f"x * ({speed}) * t; 0" + ("; 0" if args.dimension == 3 else "")})
-            if args.case.startswith("toro"):
+            if args.case.startswith("reflect"):
+                tube["Gas/Boundary right/Type"] = "slip wall"
+            if args.case.startswith(("toro", "reflect", "vacuum")):
                 state = [f"x < {x0} ? {a} : {b}" for a, b in zip(left, right)]
                 tube.update({"Initial density": state[0], "Initial pressure": state[2],
                              "Initial velocity": state[1] + ("; 0" if args.dimension == 2
@@ -169,7 +199,7 @@ def main():
             write_study(args.prm, prm, dict(tube, **{
                 "Output directory": directory, "Flux": args.flux, "Order": args.order,
                 "Limiter": args.limiter}))
-            run = subprocess.run(["mpirun", "-np", str(args.np), args.exe, prm],
+            run = subprocess.run(command(args.exe, prm, args.np),
                                  capture_output=True, text=True, env=env)
             if run.returncode != 0:
                 print(run.stdout, run.stderr)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""check_sphere_drag.py RICOCHET NP MACH TOLERANCE   (issue 15, item 6)
+"""check_sphere_drag.py RICOCHET NP MACH TOLERANCE [NAME=VALUE ...]   (issue 15)
 
 Steady drag of a fixed sphere at Re = 300 against the DNS of Nagata et al.
 2020 (J. Fluid Mech. 904, Table 3, fine grid: C_D = 1.458 at M = 2, 0.6644
@@ -7,7 +7,8 @@ at M = 0.3; shared/references/coupling.md). Runs
 parameter_files/gas-sphere-drag.prm (M = 2) on NP ranks; MACH 0.3 turns it
 into the subsonic case (subsonic inflow and outflow at the free-stream
 total and static pressure, slip side walls 10 D apart, 2 blocks ahead, the
-viscosity rescaled to Re = 300, 150 us = 16 D/U). C_D = force_hole1_x /
+viscosity rescaled to Re = 300, 150 us = 16 D/U, Gas/Low Mach correction
+on). C_D = force_hole1_x /
 (1/2 rho U^2 pi R^2), averaged over the last 20 % of the run, must lie
 within TOLERANCE (relative) of Nagata's, and the run must have settled:
 the mean over the last 10 % within 1 % of the mean over the 10 % before.
@@ -27,6 +28,8 @@ from check_tools import write_study  # noqa: E402
 
 NAGATA = {2.0: 1.458, 0.3: 0.6644}
 exe, np, mach, tolerance = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
+# Further entries NAME=VALUE (e.g. 'Gas/Low Mach correction=true').
+settings = dict(a.split("=", 1) for a in sys.argv[5:])
 if mach not in NAGATA:
     sys.exit(f"FAIL: no reference at M = {mach} (have {sorted(NAGATA)})")
 GAMMA, GAS_CONSTANT, P, T, D = 1.4, 287.05, 1e5, 300., 1e-3
@@ -48,12 +51,16 @@ if mach < 1:
         "Gas/Boundary right/Type": "subsonic outflow",
         "Gas/Boundary right/Pressure": P,
         "Simulation/End time": 1.5e-4,
+        # Without it the upwind flux's O(1/M) dissipation adds to the
+        # viscosity: C_D 0.851 instead of 0.750 (doc/validation.md).
+        "Gas/Low Mach correction": "true",
     })
     for side in ("bottom", "top", "front", "back"):
         edits[f"Gas/Boundary {side}/Type"] = "slip wall"
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 with tempfile.TemporaryDirectory() as out:
+    edits.update(settings)
     edits["Simulation/Output directory"] = os.path.join(out, "output")
     prm = os.path.join(out, "study.prm")
     write_study(os.path.join(top, "parameter_files", "gas-sphere-drag.prm"), prm, edits)

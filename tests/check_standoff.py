@@ -32,7 +32,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import command, write_study  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("exe")
@@ -81,7 +81,7 @@ with tempfile.TemporaryDirectory() as tmp:
         "Output directory": directory,
         "Initial velocity": f"{u_inf!r}; 0",
         "Velocity": f"{u_inf!r}, 0"})
-    run = subprocess.run(["mpirun", "-np", str(args.ranks), args.exe, study],
+    run = subprocess.run(command(args.exe, study, args.ranks),
                          capture_output=True, text=True, env=env)
     if run.returncode != 0:
         print(run.stdout, run.stderr)

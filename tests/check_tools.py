@@ -1,5 +1,6 @@
 """Shared by the tests/check_*.py scripts: run (name, measured, reference,
 tolerance) checks, print each, and exit non-zero if any fails."""
+import os
 import sys
 
 
@@ -66,3 +67,13 @@ def insert_entry(lines, path, value):
     new.append(f"{'  ' * len(sections)}set {name} = {value}")
     new += [f"{'  ' * (depth + k)}end" for k in reversed(range(len(missing)))]
     return lines[:end] + new + lines[end:]
+
+
+def command(exe, study, ranks):
+    """The command line that runs `study` on `ranks` MPI ranks: mpirun for
+    more than one, else the executable alone (an MPI singleton; mpirun's
+    start-up costs about as much as a small 1D study)."""
+    ranks = int(ranks)
+    if os.path.exists(exe):  # a relative path runs from anywhere
+        exe = os.path.abspath(exe)
+    return (["mpirun", "-np", str(ranks)] if ranks > 1 else []) + [exe, study]

@@ -85,6 +85,27 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
       "strong shocks (an asymmetric bow shock too far from a blunt body; 2 "
       "removes it at the Mach 3 cylinder) and keeps HLLC's sharp contacts "
       "and shear layers elsewhere. Below 1: HLLC everywhere.");
+  prm.declare_entry (
+      "Shock switch layers",
+      "1",
+      Patterns::Integer (0, 3),
+      "With the shock switch: HLLE is also blended in this many cell "
+      "layers beyond the cells it flags (each layer: a cell takes the "
+      "largest weight of its neighbours). At Mach 20 the carbuncle grows "
+      "in the layer just behind the flagged cells: 0 leaves a blunt "
+      "body's shock layer 8.5 % asymmetric, 1 symmetric to 2e-6.");
+  prm.declare_entry (
+      "Low Mach correction",
+      "false",
+      Patterns::Bool (),
+      "Order 2: the jump between the two reconstructed face velocities is "
+      "scaled by z = min(1, max(M_L, M_R)), the face's Mach number "
+      "(Thornber, Mosedale, Drikakis, Youngs, Williams 2008, J. Comput. "
+      "Phys. 227: 4873). Upwind fluxes dissipate like O(1/M) too much in "
+      "low-Mach flow (the pressure jumps they keep scale with M, not M^2), "
+      "which acts as extra viscosity: a sphere at M = 0.3, Re = 300 takes "
+      "a drag too high. Unchanged at and above Mach 1 (shocks). Turn it on "
+      "for subsonic viscous flow (drag, wakes, boundary layers).");
   GasMeshMotion<dim>::declare_parameters (prm);
   prm.declare_entry ("Order",
                      "2",
@@ -286,6 +307,8 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                                          : euler::FluxType::hllc;
   order               = prm.get_integer ("Order");
   shock_switch_ratio  = prm.get_double ("Shock switch pressure ratio");
+  low_mach_correction = prm.get_bool ("Low Mach correction");
+  shock_switch_layers = prm.get_integer ("Shock switch layers");
   const std::string l = prm.get ("Limiter");
   limiter             = l == "venkatakrishnan" ? fv::Limiter::venkatakrishnan
                         : l == "minmod"        ? fv::Limiter::minmod
@@ -554,6 +577,7 @@ CompressibleFV<dim>::CompressibleFV (MPI_Comm          comm,
   settings.gamma                 = parameters.gamma;
   settings.gas_constant          = parameters.gas_constant;
   settings.shock_switch_ratio    = parameters.shock_switch_ratio;
+  settings.low_mach_correction   = parameters.low_mach_correction;
   settings.viscous               = parameters.viscosity > 0;
   settings.viscosity_law         = parameters.viscosity_law;
   settings.viscosity             = parameters.viscosity;
@@ -713,6 +737,8 @@ CompressibleFV<dim>::build_geometry ()
     limiter_factor.reinit (blocked (*cells, nc, comm));
   if (uses_shock_switch ())
     shock_flags.reinit (cells);
+  if (uses_shock_switch () && parameters.shock_switch_layers > 0)
+    wide_flags.reinit (cells);
 
   mesh = fv::Mesh ();
   boundary_slot.clear ();
@@ -954,6 +980,13 @@ CompressibleFV<dim>::evaluate_residual ()
   {
     fv::compute_shock_flags (mesh, settings, w, shock_flags.begin ());
     shock_flags.update_ghost_values ();
+    for (unsigned int layer = 0; layer < parameters.shock_switch_layers;
+         ++layer)
+    {
+      fv::widen_shock_flags (mesh, shock_flags.begin (), wide_flags.begin ());
+      wide_flags.update_ghost_values ();
+      shock_flags.swap (wide_flags);
+    }
   }
   if (settings.second_order || settings.viscous)
   {
@@ -981,13 +1014,43 @@ template <int dim>
 void
 CompressibleFV<dim>::report_failure (const int local_cell) const
 {
-  constexpr unsigned int nc = dim + 2;
-  std::ostringstream     where;
+  constexpr unsigned int nc           = dim + 2;
+  static const char     *type_names[] = {"transmissive",
+                                         "slip wall",
+                                         "symmetry",
+                                         "no-slip wall",
+                                         "supersonic inflow",
+                                         "subsonic inflow",
+                                         "subsonic outflow"};
+  // What the cell is and touches: the facts that tell the causes apart.
+  std::ostringstream where;
+  bool               finite = true, at_boundary = false;
   if (local_cell >= 0)
+  {
+    const double rho = W.local_element (local_cell * nc);
+    const double p   = W.local_element (local_cell * nc + nc - 1);
+    finite           = std::isfinite (rho) && std::isfinite (p);
     where << "cell at (" << local_cells[local_cell]->center ()
-          << ") has rho = " << W.local_element (local_cell * nc)
-          << ", p = " << W.local_element (local_cell * nc + nc - 1);
-  const auto         all = Utilities::MPI::all_gather (comm, where.str ());
+          << ") has rho = " << rho << ", p = " << p;
+    for (unsigned int k = mesh.boundary_start[local_cell];
+         k < mesh.boundary_start[local_cell + 1];
+         ++k)
+    {
+      const unsigned int f    = mesh.boundary_of_cell[k];
+      const unsigned int slot = boundary_slot[f];
+      where << (at_boundary ? ", " : "; it touches the boundary ")
+            << boundary_names ()[std::min<std::size_t> (
+                   slot, boundary_names ().size () - 1)]
+            << " ("
+            << type_names[static_cast<int> (
+                   mesh.conditions[mesh.boundary_condition[f]].type)]
+            << ")";
+      at_boundary = true;
+    }
+  }
+  const auto all          = Utilities::MPI::all_gather (comm, where.str ());
+  const bool any_boundary = Utilities::MPI::max (at_boundary ? 1 : 0, comm) > 0;
+  const bool all_finite   = Utilities::MPI::min (finite ? 1 : 0, comm) > 0;
   std::ostringstream message;
   message << "the gas solution lost positivity at step " << step_count
           << ", t = " << current_time << " s: ";
@@ -997,7 +1060,27 @@ CompressibleFV<dim>::report_failure (const int local_cell) const
       message << w;
       break;
     }
-  message << ". Lower 'CFL number' or use 'Flux = hlle' (subsection Gas).";
+  message << ". The face states were positive (the reconstruction falls "
+             "back to first order where one is not); the cell's update "
+             "took more mass or energy than it held. ";
+  if (!all_finite)
+    message << "A value is not finite: look for an input that overflows "
+               "(boundary data, a viscosity or state many orders from the "
+               "rest) or a mesh cell that collapsed. ";
+  if (any_boundary)
+    message << "The cell is at a boundary: check that boundary's data "
+               "against the flow arriving there (an outflow pressure or an "
+               "inflow state far from the interior's), or make it "
+               "transmissive to see whether it is the cause. ";
+  if (mesh.moving)
+    message << "The mesh moves: check its quality in the time series "
+               "(min_scaled_jacobian) and the mesh motion's speed against "
+               "the gas's. ";
+  message << "Otherwise lower 'CFL number' (the second-order update is "
+             "positive for CFL <= 0.5 in 1D and about 0.5 / dim on skewed "
+             "cells) or run 'Order = 1' to confirm that the reconstruction "
+             "is the cause (subsection Gas); a case that fails at CFL 0.25 "
+             "is a solver defect worth reporting with its .prm.";
   AssertThrow (false, ExcSolverFailure (message.str ()));
 }
 
@@ -1058,12 +1141,14 @@ CompressibleFV<dim>::set_gap_source (GapSource source, const double closed_gap)
 
 template <int dim>
 void
-CompressibleFV<dim>::set_position_source (PositionSource source)
+CompressibleFV<dim>::set_position_source (PositionSource   source,
+                                          MovingVertexTest moves)
 {
   AssertThrow (mesh.vertex_position.empty (),
                ExcInternalError ("set_position_source() must come before "
                                  "setup()"));
   position_source = std::move (source);
+  source_moves    = std::move (moves);
 }
 
 template <int dim>
@@ -1309,10 +1394,22 @@ CompressibleFV<dim>::setup_motion ()
   parameters.motion.initialize (mesh.vertex_position,
                                 on_boundary,
                                 std::vector<double> (on_boundary.size (), h));
-  fv::set_moving_vertices (
-      mesh,
-      position_source ? std::vector<unsigned char> (on_boundary.size (), 1)
-                      : parameters.motion.moving_vertices ());
+  if (position_source)
+  {
+    // The vertices the source may move (all without a test).
+    std::vector<unsigned char> moves (on_boundary.size (), 1);
+    if (source_moves)
+      for (std::size_t v = 0; v < moves.size (); ++v)
+      {
+        Point<dim> x;
+        for (unsigned int d = 0; d < dim; ++d)
+          x[d] = mesh.vertex_position[v * dim + d];
+        moves[v] = source_moves (x);
+      }
+    fv::set_moving_vertices (mesh, moves);
+  }
+  else
+    fv::set_moving_vertices (mesh, parameters.motion.moving_vertices ());
   if (parameters.motion.laplacian ())
   {
     laplacian = std::make_unique<LaplacianMeshMotion<dim>> ();

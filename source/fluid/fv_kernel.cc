@@ -144,25 +144,38 @@ gradients_impl (const Mesh     &mesh,
     // gradient and its interior face takes a post-shock state: negative
     // pressure in Toro's test 3 as the shock leaves). Walls mirror the
     // reconstructed state, so the flux through them stays consistent; they
-    // keep the unlimited extrapolation (limiting there costs accuracy, e.g.
-    // the rarefaction behind a receding piston).
+    // are not bounded by the neighbours (that costs accuracy, e.g. the
+    // rarefaction behind a receding piston) but only kept positive: the
+    // density and pressure at a wall face stay above half the cell's
+    // (else a strong shock arriving at a wall gives the cell ahead of it a
+    // gradient that extrapolates to a negative wall state; the face then
+    // fell back to first order while the other face kept the post-shock
+    // value, and the cell lost positivity: pressure ratio 1e6 at a wall).
+    double wall_down[nc];
+    for (int c = 0; c < nc; ++c)
+      wall_down[c] = 0;
     for (unsigned int k = mesh.boundary_start[i];
          k < mesh.boundary_start[i + 1];
          ++k)
     {
       const unsigned int f = mesh.boundary_of_cell[k];
       const Boundary type  = mesh.conditions[mesh.boundary_condition[f]].type;
-      if (type == Boundary::slip_wall || type == Boundary::symmetry ||
-          type == Boundary::no_slip_wall)
-        continue;
+      const bool     wall  = type == Boundary::slip_wall ||
+                        type == Boundary::symmetry ||
+                        type == Boundary::no_slip_wall;
       const double *xf = &mesh.boundary_face_centroid[f * dim];
       for (int c = 0; c < nc; ++c)
       {
         double delta = 0;
         for (int d = 0; d < dim; ++d)
           delta += g[c * dim + d] * (xf[d] - xi[d]);
-        up[c]   = std::max (up[c], delta);
-        down[c] = std::min (down[c], delta);
+        if (wall)
+          wall_down[c] = std::min (wall_down[c], delta);
+        else
+        {
+          up[c]   = std::max (up[c], delta);
+          down[c] = std::min (down[c], delta);
+        }
       }
     }
     const double range = settings.limiter == Limiter::minmod ? 0.5 : 1.;
@@ -171,10 +184,12 @@ gradients_impl (const Mesh     &mesh,
       const double below = range * (q_min[c] - wi[c]);
       const double above = range * (q_max[c] - wi[c]);
       // (Venkatakrishnan's function exceeds 1 for small changes: capped.)
-      const double phi = std::min (
+      double phi = std::min (
           1.,
           std::min (limit (settings.limiter, up[c], below, above, eps2),
                     limit (settings.limiter, down[c], below, above, eps2)));
+      if ((c == 0 || c == nc - 1) && wall_down[c] < -0.5 * wi[c])
+        phi = std::min (phi, -0.5 * wi[c] / wall_down[c]);
       if (phi_out)
         phi_out[c] = phi;
       else
@@ -401,6 +416,36 @@ batch_flux (const euler::FluxType type,
   }
 }
 
+/// Thornber et al. (2008), eq. (15): the face velocities of face b become
+/// (u_L + u_R)/2 -+ z (u_R - u_L)/2 with z = min(1, max(M_L, M_R)) in the
+/// face's frame, so that the upwind dissipation of the velocity jump
+/// scales with the Mach number (density and pressure stay: positivity).
+template <int dim>
+inline void
+scale_velocity_jump (FaceBatch<dim>    &batch,
+                     const unsigned int b,
+                     const double       gamma)
+{
+  double qL = 0, qR = 0;
+  for (int d = 0; d < dim; ++d)
+  {
+    qL += batch.u_l[d][b] * batch.u_l[d][b];
+    qR += batch.u_r[d][b] * batch.u_r[d][b];
+  }
+  const double M2L = qL * batch.rho_l[b] / (gamma * batch.p_l[b]);
+  const double M2R = qR * batch.rho_r[b] / (gamma * batch.p_r[b]);
+  const double z   = std::min (1., std::sqrt (std::max (M2L, M2R)));
+  if (z >= 1)
+    return;
+  for (int d = 0; d < dim; ++d)
+  {
+    const double mean = 0.5 * (batch.u_l[d][b] + batch.u_r[d][b]);
+    const double half = 0.5 * z * (batch.u_r[d][b] - batch.u_l[d][b]);
+    batch.u_l[d][b]   = mean - half;
+    batch.u_r[d][b]   = mean + half;
+  }
+}
+
 template <int dim, bool Viscous>
 double
 residual_impl (Mesh           &mesh,
@@ -430,9 +475,10 @@ residual_impl (Mesh           &mesh,
   // Per owned cell: sum of |lambda| A over its faces (time step).
   std::vector<double> &rate = mesh.rate;
   std::fill (rate.begin (), rate.end (), 0.);
-  const bool         second = settings.second_order;
-  const unsigned int nf     = mesh.left.size ();
-  const double       R_gas  = settings.gas_constant;
+  const bool         second   = settings.second_order;
+  const bool         low_mach = second && settings.low_mach_correction;
+  const unsigned int nf       = mesh.left.size ();
+  const double       R_gas    = settings.gas_constant;
   // Viscous diffusivity bound max(4/3, gamma/Pr) mu / rho, per mu / rho.
   const double nu_factor =
       std::max (4. / 3., settings.gamma / settings.prandtl);
@@ -476,6 +522,8 @@ residual_impl (Mesh           &mesh,
         batch.u_r[d][b]    = R.u[d] - s * mesh.normal[f * dim + d];
         batch.normal[d][b] = mesh.normal[f * dim + d];
       }
+      if (low_mach)
+        scale_velocity_jump<dim> (batch, b, settings.gamma);
       weight[b] = switching ? std::max (shock_flags[l], shock_flags[r]) : 0.;
       any_shock |= weight[b] > 0;
     }
@@ -795,6 +843,20 @@ compute_shock_flags (const Mesh     &mesh,
     // 0 up to half the ratio's excess, 1 from the ratio on, linear between.
     const double excess = settings.shock_switch_ratio - 1;
     flags[i] = std::clamp (2 * (high / low - 1) / excess - 1, 0., 1.);
+  }
+}
+
+void
+widen_shock_flags (const Mesh &mesh, const double *flags, double *wide)
+{
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    double w = flags[i];
+    for (unsigned int k = mesh.neighbour_start[i];
+         k < mesh.neighbour_start[i + 1];
+         ++k)
+      w = std::max (w, flags[mesh.neighbour[k]]);
+    wide[i] = w;
   }
 }
 

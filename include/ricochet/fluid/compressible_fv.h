@@ -38,14 +38,16 @@ template <int dim> class CompressibleFV
 public:
   struct Parameters
   {
-    double          gamma              = 1.4;
-    double          gas_constant       = 287.05;
-    euler::FluxType flux               = euler::FluxType::hllc;
-    double          shock_switch_ratio = 0;
-    unsigned int    order              = 2;
-    fv::Limiter     limiter            = fv::Limiter::barth_jespersen;
-    unsigned int    runge_kutta        = 3;
-    double          cfl                = 0.5;
+    double          gamma               = 1.4;
+    double          gas_constant        = 287.05;
+    euler::FluxType flux                = euler::FluxType::hllc;
+    double          shock_switch_ratio  = 0;
+    bool            low_mach_correction = false;
+    unsigned int    shock_switch_layers = 0;
+    unsigned int    order               = 2;
+    fv::Limiter     limiter             = fv::Limiter::barth_jespersen;
+    unsigned int    runge_kutta         = 3;
+    double          cfl                 = 0.5;
     /// A plate with a circular hole (2D) instead of a plain channel.
     bool plate_with_hole = false;
     /// A Gmsh .msh mesh instead (physical ids of its boundary lines /
@@ -127,9 +129,14 @@ public:
   /// step with t + dt; the stages interpolate linearly.
   using PositionSource =
       std::function<void (double t, std::vector<double> &position)>;
-  /// Sets the source; call before setup(). Every vertex may then move.
+  /// Which vertices a source may move, from their position at t = 0; the
+  /// others keep it (their cells keep their metrics: no work for them).
+  using MovingVertexTest = std::function<bool (const dealii::Point<dim> &)>;
+  /// Sets the source; call before setup(). Without a test every vertex
+  /// may move.
   void
-  set_position_source (PositionSource source);
+  set_position_source (PositionSource   source,
+                       MovingVertexTest moves = MovingVertexTest ());
   /// The local vertices at t = 0 [vertex][dim] (the order of the
   /// positions a source fills; after setup()).
   const std::vector<double> &
@@ -371,6 +378,7 @@ private:
                                             estimate_first_rate (double max_dt);
   std::unique_ptr<LaplacianMeshMotion<dim>> laplacian;
   PositionSource                            position_source;
+  MovingVertexTest                          source_moves;
   GapSource                                 gap_source;
   double                                    source_closed_gap = 0;
   StageHook                                 stage_hook;
@@ -403,6 +411,8 @@ private:
   Vector W, gradient, limiter_factor;
   /// HLLC shock switch: 1 per flagged cell (owned and ghosts).
   Vector shock_flags;
+  /// Scratch of the widened shock weights (Shock switch layers > 0).
+  Vector wide_flags;
   /// Slot of each boundary face of mesh and the hole it belongs to (for
   /// the loads).
   std::vector<unsigned char> boundary_slot;

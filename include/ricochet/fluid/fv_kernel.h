@@ -154,6 +154,10 @@ struct Settings
   /// this factor or more use HLLE, blended in from half its excess (the
   /// carbuncle fix); below 1: never.
   double shock_switch_ratio = 0;
+  /// Second order: scale the jump of the reconstructed face velocities by
+  /// the local Mach number (Thornber et al. 2008), which removes the O(1/M)
+  /// excess dissipation of upwind fluxes in low-Mach flow.
+  bool low_mach_correction = false;
   /// Specific gas constant R: T = p / (rho R).
   double gas_constant = 287.05;
   /// Navier–Stokes: viscous and heat fluxes (needs second_order, whose
@@ -191,6 +195,11 @@ compute_shock_flags (const Mesh     &mesh,
                      const Settings &settings,
                      const double   *W,
                      double         *flags);
+
+/// One more layer of shock weights: each owned cell takes the largest
+/// weight of itself and its neighbours (flags with ghosts up to date).
+void
+widen_shock_flags (const Mesh &mesh, const double *flags, double *wide);
 
 /// Least-squares gradients of the primitive variables of the owned cells
 /// (second order only) and their limiter factors: multiplied into the
