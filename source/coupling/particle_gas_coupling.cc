@@ -127,8 +127,18 @@ ParticleGasCoupling<dim>::ParticleGasCoupling (
       solid (solid), gas (gas), motion_map (1e-6, true),
       particle_density (densities), load_map (1e-6, true)
 {
-  gas.set_position_source ([this] (const double t, std::vector<double> &x)
-                           { gas_positions (t, x); });
+  // Only the vertices in a blend zone move (the rest of the gas mesh keeps
+  // its metrics): the rule of the motion map (setup).
+  gas.set_position_source (
+      [this] (const double t, std::vector<double> &x) { gas_positions (t, x); },
+      [this] (const Point<dim> &x)
+      {
+        for (const auto &particle : this->particles)
+          if (x.distance (particle.center) <
+              this->parameters.blend_zone_ratio * particle.radius)
+            return true;
+        return false;
+      });
   if (parameters.minimum_gap > 0)
     gas.set_gap_source ([this] (const double *x) { return gap (x); },
                         parameters.closed_gap);
@@ -432,6 +442,11 @@ ParticleGasCoupling<dim>::setup ()
   };
   check_found (motion_map, motion_points);
   check_found (load_map, load_points);
+  if (Utilities::MPI::n_mpi_processes (comm) == 1)
+  {
+    make_local (motion_map, motion_table);
+    make_local (load_map, load_table);
+  }
 
   const std::size_t n_faces = hole_face.size ();
   face_area.resize (n_faces);
@@ -489,12 +504,65 @@ ParticleGasCoupling<dim>::PointTable::build (
 
 template <int dim>
 void
+ParticleGasCoupling<dim>::make_local (
+    const Utilities::MPI::RemotePointEvaluation<dim> &rpe, PointTable &table)
+{
+  // Evaluate each point's own table row through the map once: the map's
+  // permutation from its evaluation order to its point order.
+  std::vector<double> rows, buffer;
+  rpe.template evaluate_and_process<double> (
+      rows,
+      buffer,
+      [&] (const ArrayView<double> &result,
+           const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData
+               &cells)
+      {
+        if (!table.built)
+          table.build (cells, solid);
+        for (unsigned int q = 0; q < result.size (); ++q)
+          result[q] = q;
+      });
+  const auto &ptr = rpe.get_point_ptrs ();
+  table.row_of_point.resize (ptr.size () - 1);
+  for (unsigned int i = 0; i + 1 < ptr.size (); ++i)
+  {
+    AssertThrow (ptr[i + 1] == ptr[i] + 1,
+                 ExcInternalError ("a transfer point in more than one cell "
+                                   "(the maps are built unique)"));
+    table.row_of_point[i] = static_cast<unsigned int> (rows[ptr[i]]);
+  }
+  table.point_of_row.resize (table.row_of_point.size ());
+  for (unsigned int i = 0; i < table.row_of_point.size (); ++i)
+    table.point_of_row[table.row_of_point[i]] = i;
+}
+
+template <int dim>
+void
 ParticleGasCoupling<dim>::evaluate (
     const Utilities::MPI::RemotePointEvaluation<dim> &rpe,
     PointTable                                       &table,
     const VectorType                                 &field,
     std::vector<Tensor<1, dim>>                      &values)
 {
+  if (!table.row_of_point.empty ())
+  {
+    // One rank: every point is local, no communication.
+    const unsigned int nd = table.n_dofs;
+    values.resize (table.row_of_point.size ());
+    for (std::size_t i = 0; i < values.size (); ++i)
+    {
+      const std::size_t q = table.row_of_point[i];
+      Tensor<1, dim>    value;
+      for (unsigned int j = 0; j < nd; ++j)
+      {
+        const std::size_t k = q * nd + j;
+        value[table.component[j]] +=
+            field.local_element (table.local_dof[k]) * table.shape[k];
+      }
+      values[i] = value;
+    }
+    return;
+  }
   rpe.template evaluate_and_process<Tensor<1, dim>> (
       evaluation_output,
       evaluation_buffer,
@@ -528,6 +596,24 @@ void
 ParticleGasCoupling<dim>::integrate (const std::vector<Tensor<1, dim>> &forces,
                                      VectorType                        &force)
 {
+  if (!load_table.row_of_point.empty ())
+  {
+    // One rank: every point is local, no communication (rows in the
+    // map's evaluation order: the same sums as through the map).
+    const unsigned int nd = load_table.n_dofs;
+    AssertDimension (forces.size (), load_table.point_of_row.size ());
+    for (std::size_t q = 0; q < forces.size (); ++q)
+    {
+      const std::size_t i = load_table.point_of_row[q];
+      for (unsigned int j = 0; j < nd; ++j)
+      {
+        const std::size_t k = q * nd + j;
+        force.local_element (load_table.local_dof[k]) +=
+            forces[i][load_table.component[j]] * load_table.shape[k];
+      }
+    }
+    return;
+  }
   load_map.template process_and_evaluate<Tensor<1, dim>> (
       forces,
       evaluation_buffer,
@@ -865,21 +951,22 @@ ParticleGasCoupling<dim>::advance (
 }
 
 template <int dim>
-std::vector<double>
-ParticleGasCoupling<dim>::applied_load (const unsigned int particle) const
+std::vector<std::vector<double>>
+ParticleGasCoupling<dim>::applied_loads () const
 {
-  return solid.load_resultants (solid.external_forces ())[particle];
+  return solid.load_resultants (solid.external_forces ());
 }
 
 template <int dim>
 std::vector<double>
-ParticleGasCoupling<dim>::gas_load (const unsigned int particle) const
+ParticleGasCoupling<dim>::gas_load (
+    const unsigned int                     particle,
+    const std::vector<ParticleState<dim>> &states) const
 {
   // The gas's own account (CompressibleFV::hole_load, step-averaged: each
   // face's force at its centroid, the moment about the hole's centre at
   // t = 0), moved to the particle's centroid: M_c = M_0 - (c - c_0) x F.
   auto load = gas.hole_load (particle, CompressibleFV<dim>::Load::step_average);
-  const auto           states = solid.particle_states ();
   const Tensor<1, dim> shift =
       states[particle].centroid - particles[particle].center;
   Tensor<1, 3> r, F;
@@ -899,10 +986,11 @@ ParticleGasCoupling<dim>::gas_load (const unsigned int particle) const
 
 template <int dim>
 double
-ParticleGasCoupling<dim>::transfer_energy_error () const
+ParticleGasCoupling<dim>::transfer_energy_error (
+    const std::vector<ParticleState<dim>> &states) const
 {
   double received = 0;
-  for (const auto &s : solid.particle_states ())
+  for (const auto &s : states)
     received += s.external_work;
   double given = 0;
   for (unsigned int p = 0; p < particles.size (); ++p)

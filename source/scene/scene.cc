@@ -368,14 +368,15 @@ Scene<dim>::time_series_row (const std::vector<ParticleState<dim>> &states,
     for (const auto &s : states)
       external += s.external_work;
     row.push_back (external);
-    row.push_back (coupling->transfer_energy_error () /
+    row.push_back (coupling->transfer_energy_error (states) /
                    total_initial_energy ());
     row.push_back (total_energy_balance_error (states));
+    const auto applied = coupling->applied_loads ();
     for (unsigned int p = 0; p < particles.size (); ++p)
     {
-      for (const double v : coupling->applied_load (p))
+      for (const double v : applied[p])
         row.push_back (v);
-      for (const double v : coupling->gas_load (p))
+      for (const double v : coupling->gas_load (p, states))
         row.push_back (v);
     }
   }
@@ -800,7 +801,8 @@ Scene<dim>::run ()
     summary.add ("max_relative_gas_mass_change", max_gas_mass_change);
     summary.add ("max_gas_closed_area", max_closed_area);
     summary.add ("transfer_energy_error",
-                 coupling->transfer_energy_error () / total_initial_energy ());
+                 coupling->transfer_energy_error (states) /
+                     total_initial_energy ());
     summary.add ("min_scaled_jacobian", gas->mesh_quality ().first);
     summary.add ("gas_ns_per_cell_stage", gas->ns_per_cell_stage ());
     summary.add ("max_added_mass_ratio", max_added_mass);

@@ -142,20 +142,22 @@ public:
 
   /// Per particle: force (dim) and moment about the particle's current
   /// centroid (2D: 1, 3D: 3 components) that the transfer applied to the
-  /// solid's nodes at the last solid step, and the gas's own step-averaged
-  /// hole load (CompressibleFV::hole_load: face forces at the face
-  /// centroids) about the same point (collective).
+  /// solid's nodes at the last solid step (all particles in one collective
+  /// pass), and the gas's own step-averaged hole load
+  /// (CompressibleFV::hole_load: face forces at the face centroids) about
+  /// the same point; `states` are the solid's current particle states.
+  std::vector<std::vector<double>>
+  applied_loads () const;
   std::vector<double>
-  applied_load (unsigned int particle) const;
-  std::vector<double>
-  gas_load (unsigned int particle) const;
+  gas_load (unsigned int                           particle,
+            const std::vector<ParticleState<dim>> &states) const;
 
   /// Work the gas did on the particles as the solid books it (sum of
-  /// ParticleState::external_work) minus the work the gas gave away through
-  /// the holes (CompressibleFV::boundary_work of the holes): the energy the
-  /// transfer created (collective).
+  /// ParticleState::external_work of the current `states`) minus the work
+  /// the gas gave away through the holes (CompressibleFV::boundary_work of
+  /// the holes): the energy the transfer created (collective).
   double
-  transfer_energy_error () const;
+  transfer_energy_error (const std::vector<ParticleState<dim>> &states) const;
 
   /// The largest added-mass ratio rho_f c_f dt / (rho_s h_s) of the last
   /// gas step over the particles: the gas's impedance next to the holes,
@@ -213,11 +215,20 @@ private:
     unsigned int              n_dofs = 0;
     std::vector<unsigned int> component, local_dof;
     std::vector<double>       shape;
+    /// One rank: the table row of each point of the map (in the map's
+    /// point order), so that evaluation and integration bypass
+    /// RemotePointEvaluation's communication, which allocates its buffers
+    /// at every call (empty on several ranks).
+    std::vector<unsigned int> row_of_point, point_of_row;
     void
     build (const typename dealii::Utilities::MPI::RemotePointEvaluation<
                dim>::CellData       &cells,
            const ExplicitSolid<dim> &solid);
   };
+  /// On one rank: builds `table` and its row_of_point for `rpe`.
+  void
+  make_local (const dealii::Utilities::MPI::RemotePointEvaluation<dim> &rpe,
+              PointTable                                               &table);
   PointTable motion_table, load_table;
   /// RemotePointEvaluation's work vectors, kept between calls.
   std::vector<dealii::Tensor<1, dim>> evaluation_output, evaluation_buffer;
