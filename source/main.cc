@@ -1,6 +1,5 @@
 // ricochet: parameter-file driven collisions of deformable particles.
 #include <ricochet/base/parameter_reference.h>
-#include <ricochet/scene/gas_scene.h>
 #include <ricochet/scene/input.h>
 #include <ricochet/scene/scene.h>
 
@@ -104,21 +103,8 @@ main (int argc, char *argv[])
     ParameterHandler prm;
     ricochet::declare_parameters (prm, layout);
     ricochet::parse_input_file (prm, filename);
-    // Gas alone: the gas scene; particles (in gas or not): the scene.
-    const bool gas_only = layout.gas && layout.n_particles == 0;
-    if (gas_only && layout.dimension == 2)
-    {
-      ricochet::GasScene<2> scene (comm, prm);
-      if (!check_only)
-        scene.run ();
-    }
-    else if (gas_only)
-    {
-      ricochet::GasScene<3> scene (comm, prm);
-      if (!check_only)
-        scene.run ();
-    }
-    else if (layout.dimension == 2)
+    // One scene for every study: particles, gas or both.
+    if (layout.dimension == 2)
     {
       ricochet::Scene<2> scene (comm, prm, layout);
       if (!check_only)

@@ -412,6 +412,14 @@ add_test(NAME gas_sod_first_order
                  --max-error 9.3e-3 --min-order 0.5)
 # Smooth flow: second order in L1 (issue: >= 1.8; measured 2.29 with the
 # Venkatakrishnan limiter between 64^2 and 128^2 cells).
+# The low-Mach correction (Gas/Low Mach correction, Thornber et al. 2008)
+# on a stationary isentropic vortex at Mach 0.055 against the exact steady
+# state after one core revolution: with it, L1(u) / u_max <= 4e-3 (measured
+# 1.45e-3) and >= 99 % of the kinetic energy kept (99.79 %), and at least 4x
+# less error than without (7.3x). tests/check_low_mach_vortex.py, 30 s.
+add_test(NAME gas_low_mach_vortex
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_low_mach_vortex.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-low-mach-vortex.prm)
 add_test(NAME gas_vortex_order
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_vortex.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-isentropic-vortex.prm 32,64,128 --min-order 1.8)
@@ -823,6 +831,11 @@ add_test(NAME bad_input_gas_mesh_motion_blend_reaches_wall
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
                         "s/subsection Gas/subsection Gas\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.0025\\n  set Hole radius = 0.001\\n  subsection Mesh motion\\n    set Type = rigid body\\n    set Body center = 0.5, 0.0025\\n    set Rigid radius = 0.0015\\n    set Blend radius = 0.3\\n  end/"
                         "boundary vertex at .* lies between the Rigid radius and the Blend radius")
+# The gas's failure report: a one-row piston channel stretched at up to
+# 40,000 m/s stops with a message naming the step, cell, state, boundaries
+# and face speed, after writing the failed state (tests/check_gas_failure.sh).
+add_test(NAME gas_failure_report
+         COMMAND ${TEST_DIR}/check_gas_failure.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-piston.prm)
 # The mesh-quality monitor stops a moving mesh that would fold a cell,
 # naming it, after writing the last good state (tests/check_mesh_quality_stop.sh).
 add_test(NAME gas_moving_mesh_quality_stop
@@ -950,6 +963,17 @@ foreach(material elastic j2)
                    ${TEST_DIR}/references/coupled_study_${material}.csv)
   set_tests_properties(coupled_study_regression_${material} PROPERTIES PROCESSORS 2)
 endforeach()
+# Gas/Box margins (the box built around the particles): a count that does
+# not fit the dimension, and margins together with corners, are refused
+# naming the entry (parameter_files/coupled-collision.prm sets margins).
+add_test(NAME bad_input_gas_box_margins_count
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/coupled-collision.prm
+                 "s/set Box margins = 1, 1, 1, 1/set Box margins = 1, 1, 1/"
+                 "Box margins.*4 whole numbers of blocks")
+add_test(NAME bad_input_gas_box_margins_and_corners
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/coupled-collision.prm
+                 "s/set Box margins = 1, 1, 1, 1/set Box margins = 1, 1, 1, 1\\n  set Lower corner = -0.008, -0.006/"
+                 "either the margins or the corners")
 add_test(NAME bad_input_gas_holes_from_particles_without_particles
          COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
                  "s/set Hole centers = -0.02, 0; 0.02, 0/set Hole centers = particles/"

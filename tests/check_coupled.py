@@ -93,7 +93,7 @@ if mode == "lame":
     checks.append(("final speed / (1e-12 P A t / m)",
                    key("p0_final_speed") / (1e-12 * P * area * t / mass),
                    0.0, 1.0))
-    checks.append(("gas mass change", key("max_relative_gas_mass_change"),
+    checks.append(("gas mass change", key("gas_max_relative_mass_change"),
                    0.0, 1e-12))
     # The work the gas does on its boundary: P dV with dV the volume the
     # particle gives up (two-way), or none when the gas does not see the
@@ -129,7 +129,7 @@ elif mode == "conservation":
     transfer = max(abs(col(r, "transfer_energy_error")) for r in rows)
     checks.append(("transfer energy error / initial kinetic energy",
                    transfer * total0 / ke0, 0.0, 1e-6))
-    checks.append(("gas mass change", key("max_relative_gas_mass_change"),
+    checks.append(("gas mass change", key("gas_max_relative_mass_change"),
                    0.0, 1e-12))
     v0 = math.sqrt(sum(key(f"p0_initial_v{axes[d]}") ** 2
                        for d in range(dim)))

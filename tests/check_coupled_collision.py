@@ -12,7 +12,7 @@ checks:
      (the gas's impulse over the run is below 1e-3 of the particles'
      momentum);
   2. gap closure happened and undid itself: some gas cells were closed
-     (max_gas_closed_area > 0) and none is at the end (the last row's
+     (gas_max_closed_area > 0) and none is at the end (the last row's
      gas_closed_area is 0);
   3. the gas keeps its mass to 1e-12 through closing and reopening, and the
      total energy (gas + particles + contact) balances within 1e-3 of the
@@ -72,9 +72,9 @@ checks = [
      key(gas, pair + "peak_normal_force_filtered") /
      key(vacuum, pair + "peak_normal_force_filtered"), 1.0, 0.02),
     ("gas cells closed during the contact (1: max closed area > 0)",
-     1.0 if key(gas, "max_gas_closed_area") > 0 else 0.0, 1.0, 0.0),
+     1.0 if key(gas, "gas_max_closed_area") > 0 else 0.0, 1.0, 0.0),
     ("closed area at the end", col(rows[-1], "gas_closed_area"), 0.0, 0.0),
-    ("gas mass change", key(gas, "max_relative_gas_mass_change"), 0.0, 1e-12),
+    ("gas mass change", key(gas, "gas_max_relative_mass_change"), 0.0, 1e-12),
 ]
 ke0 = col(rows[0], "total_kinetic_energy")
 total0 = col(rows[0], "total_energy") + col(rows[0], "gas_energy")

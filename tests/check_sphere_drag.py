@@ -60,15 +60,18 @@ if mach < 1:
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 with tempfile.TemporaryDirectory() as out:
-    edits.update(settings)
+    # An 'Simulation/Output directory' given on the command line keeps the
+    # run's output (for long runs watched while they go).
     edits["Simulation/Output directory"] = os.path.join(out, "output")
+    edits.update(settings)
     prm = os.path.join(out, "study.prm")
     write_study(os.path.join(top, "parameter_files", "gas-sphere-drag.prm"), prm, edits)
     run = subprocess.run(["mpirun", "-np", np, exe, prm], capture_output=True, text=True,
                          env=env)
     if run.returncode != 0:
         sys.exit(f"FAIL: the run failed\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
-    rows = list(csv.DictReader(open(os.path.join(out, "output", "timeseries.csv"))))
+    series = os.path.join(edits["Simulation/Output directory"], "timeseries.csv")
+    rows = list(csv.DictReader(open(series)))
 if len(rows) < 20 or "force_hole1_x" not in rows[0]:
     sys.exit("FAIL: timeseries.csv has too few rows or no column force_hole1_x")
 q = 0.5 * rho * u * u * math.pi * (D / 2) ** 2

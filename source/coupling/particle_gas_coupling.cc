@@ -133,9 +133,8 @@ ParticleGasCoupling<dim>::ParticleGasCoupling (
       [this] (const double t, std::vector<double> &x) { gas_positions (t, x); },
       [this] (const Point<dim> &x)
       {
-        for (const auto &particle : this->particles)
-          if (x.distance (particle.center) <
-              this->parameters.blend_zone_ratio * particle.radius)
+        for (unsigned int p = 0; p < this->particles.size (); ++p)
+          if (blend_weight (x, p) >= 0)
             return true;
         return false;
       });
@@ -145,6 +144,20 @@ ParticleGasCoupling<dim>::ParticleGasCoupling (
   solid.set_surface_load (
       [this] (const double t, const VectorType &u, VectorType &f)
       { surface_load (t, u, f); });
+}
+
+template <int dim>
+double
+ParticleGasCoupling<dim>::blend_weight (const Point<dim>  &x,
+                                        const unsigned int p) const
+{
+  const double R  = particles[p].radius;
+  const double r  = x.distance (particles[p].center);
+  const double r1 = parameters.rigid_zone_ratio * R,
+               r2 = parameters.blend_zone_ratio * R;
+  if (r >= r2)
+    return -1;
+  return r <= r1 ? 1. : (r2 - r) / (r2 - r1);
 }
 
 namespace
@@ -366,20 +379,18 @@ ParticleGasCoupling<dim>::setup ()
     unsigned int     n_rigid = 0;
     for (unsigned int p = 0; p < np; ++p)
     {
-      const double R  = particles[p].radius;
-      const double r  = x.distance (particles[p].center);
-      const double r1 = parameters.rigid_zone_ratio * R,
-                   r2 = parameters.blend_zone_ratio * R;
-      if (r >= r2)
+      const double w = blend_weight (x, p);
+      if (w < 0)
         continue;
-      const double w = r <= r1 ? 1. : (r2 - r) / (r2 - r1);
-      n_rigid += (r <= r1);
+      const double r = x.distance (particles[p].center);
+      n_rigid += (w == 1.);
       if (on_other_boundary[v] && !on_hole[v])
       {
         std::ostringstream message;
         message << "the gas boundary vertex at (" << x
                 << ") lies within the blend zone of particle " << p
-                << " (Coupling/Blend zone ratio x radius = " << r2
+                << " (Coupling/Blend zone ratio x radius = "
+                << parameters.blend_zone_ratio * particles[p].radius
                 << " m) and would be moved: keep the channel's walls "
                    "farther from the particles or lower the ratio";
         AssertThrow (false, ExcInputError (message.str ()));

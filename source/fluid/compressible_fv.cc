@@ -173,6 +173,17 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      Patterns::Double (0),
                      "Channel with holes: edge of the cubic blocks [m]; 0: "
                      "four hole radii.");
+  prm.declare_entry (
+      "Box margins",
+      "",
+      Patterns::Anything (),
+      "Channel with holes: build the box around the holes instead of "
+      "giving its corners: whole blocks beyond the blocks of the holes on "
+      "each side, 'left, right, bottom, top' (2D) or 'left, right, bottom, "
+      "top, front, back' (3D), e.g. '1, 3, 1, 1' (with Hole centers = "
+      "particles: a box around the particles). Empty: Lower corner and "
+      "Upper corner give the box; with margins they must keep their "
+      "defaults.");
   prm.declare_entry ("Hole grading",
                      "1",
                      Patterns::Double (1),
@@ -290,6 +301,28 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
 
 template <int dim>
 void
+CompressibleFV<dim>::Parameters::place_box_around_holes ()
+{
+  if (box_margins.empty () || hole_centers.empty ())
+    return;
+  // The box: every hole's block (the hole at its centre) and the margins'
+  // blocks beyond them; make_channel_with_holes checks that the holes sit
+  // on one lattice of blocks.
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    double low = hole_centers[0][d], high = hole_centers[0][d];
+    for (const auto &c : hole_centers)
+    {
+      low  = std::min (low, c[d]);
+      high = std::max (high, c[d]);
+    }
+    lower[d] = low - (0.5 + box_margins[2 * d]) * block_size;
+    upper[d] = high + (0.5 + box_margins[2 * d + 1]) * block_size;
+  }
+}
+
+template <int dim>
+void
 CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
 {
   const std::string where = "Gas";
@@ -322,9 +355,28 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                        "CFL number",
                        prm.get ("CFL number"),
                        "a number in (0, 1]");
-  lower = Point<dim> (parameters::get_vector<dim> (prm, where, "Lower corner"));
-  upper = Point<dim> (parameters::get_vector<dim> (prm, where, "Upper corner"));
-  for (unsigned int d = 0; d < dim; ++d)
+  // With Box margins the corners come from the holes (below) and must not
+  // be given: they keep their declared defaults.
+  const bool corners_given =
+      Utilities::trim (prm.get ("Lower corner")) != "0, 0, 0" ||
+      Utilities::trim (prm.get ("Upper corner")) != "1, 0.1, 0.1";
+  const bool box_from_margins =
+      !Utilities::trim (prm.get ("Box margins")).empty ();
+  parameters::require (!(box_from_margins && corners_given),
+                       where,
+                       "Box margins",
+                       prm.get ("Box margins"),
+                       "either the margins or the corners: with Box margins "
+                       "the box is built around the holes, so Lower corner "
+                       "and Upper corner must not be set");
+  if (!box_from_margins)
+  {
+    lower =
+        Point<dim> (parameters::get_vector<dim> (prm, where, "Lower corner"));
+    upper =
+        Point<dim> (parameters::get_vector<dim> (prm, where, "Upper corner"));
+  }
+  for (unsigned int d = 0; d < dim && !box_from_margins; ++d)
     parameters::require (upper[d] > lower[d],
                          where,
                          "Upper corner",
@@ -449,6 +501,36 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
   // (Holes from particles: the scene sets the default once it has them.)
   if (block_size == 0 && !holes_from_particles)
     block_size = 4 * *std::max_element (hole_radii.begin (), hole_radii.end ());
+  box_margins.clear ();
+  const std::string margins = Utilities::trim (prm.get ("Box margins"));
+  if (!margins.empty ())
+  {
+    const auto values = Utilities::split_string_list (margins);
+    bool       ok     = values.size () == 2 * dim;
+    for (const auto &v : values)
+      try
+      {
+        std::size_t end = 0;
+        const int   n   = std::stoi (v, &end);
+        ok              = ok && n >= 0 && end == v.size ();
+        box_margins.push_back (n);
+      }
+      catch (...)
+      {
+        ok = false;
+      }
+    parameters::require (ok && channel_with_holes,
+                         where,
+                         "Box margins",
+                         margins,
+                         std::to_string (2 * dim) +
+                             " whole numbers of blocks >= 0 (left, right, "
+                             "bottom, top" +
+                             (dim == 3 ? ", front, back" : "") +
+                             ") with Domain = channel with holes");
+    if (!holes_from_particles)
+      place_box_around_holes ();
+  }
   if (plate_with_hole)
   {
     AssertThrow (dim == 2,
@@ -1030,8 +1112,12 @@ CompressibleFV<dim>::report_failure (const int local_cell) const
     const double rho = W.local_element (local_cell * nc);
     const double p   = W.local_element (local_cell * nc + nc - 1);
     finite           = std::isfinite (rho) && std::isfinite (p);
-    where << "cell at (" << local_cells[local_cell]->center ()
-          << ") has rho = " << rho << ", p = " << p;
+    // Where the cell is now (the metrics follow a moving mesh; the
+    // triangulation's vertices only when fields are written).
+    Point<dim> centroid;
+    for (unsigned int d = 0; d < dim; ++d)
+      centroid[d] = mesh.centroid[local_cell * dim + d];
+    where << "cell at (" << centroid << ") has rho = " << rho << ", p = " << p;
     for (unsigned int k = mesh.boundary_start[local_cell];
          k < mesh.boundary_start[local_cell + 1];
          ++k)
@@ -1046,6 +1132,56 @@ CompressibleFV<dim>::report_failure (const int local_cell) const
                    mesh.conditions[mesh.boundary_condition[f]].type)]
             << ")";
       at_boundary = true;
+    }
+    if (mesh.moving)
+    {
+      // How fast the cell's faces move, and whether one of its boundary
+      // faces pulls away from the gas faster than the gas can follow: the
+      // gas's escape speed into vacuum is u_n + 2 c / (gamma - 1) (Toro
+      // 4.6), so such a wall opens a vacuum, which no positive update
+      // follows. The gas state is its neighbours' (its own is the failed
+      // one).
+      double face_speed = 0, escape = 0, pull = 0;
+      auto   escape_speed = [&] (const unsigned int j)
+      {
+        const double r = W.local_element (j * nc),
+                     q = W.local_element (j * nc + nc - 1);
+        if (!(r > 0 && q > 0))
+          return;
+        double u2 = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          u2 += W.local_element (j * nc + 1 + d) *
+                W.local_element (j * nc + 1 + d);
+        escape =
+            std::max (escape,
+                      std::sqrt (u2) + 2 * std::sqrt (settings.gamma * q / r) /
+                                           (settings.gamma - 1));
+      };
+      for (unsigned int f = 0; f < mesh.left.size (); ++f)
+        if (int (mesh.left[f]) == local_cell ||
+            int (mesh.right[f]) == local_cell)
+        {
+          face_speed = std::max (face_speed, std::abs (mesh.face_speed[f]));
+          escape_speed (int (mesh.left[f]) == local_cell ? mesh.right[f]
+                                                         : mesh.left[f]);
+        }
+      for (unsigned int k = mesh.boundary_start[local_cell];
+           k < mesh.boundary_start[local_cell + 1];
+           ++k)
+      {
+        // Along the outward normal: > 0 moves away from the gas.
+        const double w = mesh.boundary_speed[mesh.boundary_of_cell[k]];
+        face_speed     = std::max (face_speed, std::abs (w));
+        pull           = std::max (pull, w);
+      }
+      where << "; its faces move at up to " << face_speed << " m/s";
+      if (escape > 0 && pull > escape)
+        where << ", and its boundary pulls away from the gas at " << pull
+              << " m/s, faster than the gas can follow (escape speed u + 2 "
+                 "c / (gamma - 1) = "
+              << escape
+              << " m/s next to it): the wall opens a vacuum, which the "
+                 "update cannot follow; slow the wall down";
     }
   }
   const auto all          = Utilities::MPI::all_gather (comm, where.str ());
@@ -1073,9 +1209,9 @@ CompressibleFV<dim>::report_failure (const int local_cell) const
                "inflow state far from the interior's), or make it "
                "transmissive to see whether it is the cause. ";
   if (mesh.moving)
-    message << "The mesh moves: check its quality in the time series "
-               "(min_scaled_jacobian) and the mesh motion's speed against "
-               "the gas's. ";
+    message << "The mesh moves: check its quality in summary.json "
+               "(min_scaled_jacobian; gas_min_scaled_jacobian with "
+               "particles) and the mesh motion's speed against the gas's. ";
   message << "Otherwise lower 'CFL number' (the second-order update is "
              "positive for CFL <= 0.5 in 1D and about 0.5 / dim on skewed "
              "cells) or run 'Order = 1' to confirm that the reconstruction "

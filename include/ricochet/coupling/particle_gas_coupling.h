@@ -204,6 +204,11 @@ private:
   /// The gas vertex positions at time t (CompressibleFV position source).
   void
   gas_positions (double t, std::vector<double> &position);
+  /// Weight of particle p's motion at the gas point x (reference
+  /// positions): 1 in its rigid zone, falling linearly to 0 at the edge of
+  /// its blend zone; negative outside it (x does not follow particle p).
+  double
+  blend_weight (const dealii::Point<dim> &x, unsigned int p) const;
   /// The solid's surface load at a solid step (ExplicitSolid surface load).
   void
   surface_load (double time, const VectorType &u, VectorType &force);

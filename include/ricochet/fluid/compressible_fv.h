@@ -64,6 +64,16 @@ public:
     std::vector<dealii::Point<dim>> hole_centers;
     std::vector<double>             hole_radii;
     double                          block_size = 0;
+    /// Channel with holes, 'Box margins' given: whole blocks beyond the
+    /// holes' blocks on each side (left, right, bottom, top, front, back);
+    /// place_box_around_holes() then sets lower and upper.
+    std::vector<unsigned int> box_margins;
+    /// Lower and upper corner from the hole centres, the block size and
+    /// the box margins (no-op without margins); called once the hole
+    /// centres are known (at parse time, or by a coupled scene after it
+    /// placed the holes at the particles).
+    void
+    place_box_around_holes ();
     /// Channel with holes: radial growth of the O-grid cells (1: uniform).
     double       hole_grading      = 1;
     unsigned int global_refinement = 3;

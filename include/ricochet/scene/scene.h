@@ -1,14 +1,12 @@
 #ifndef ricochet_scene_scene_h
 #define ricochet_scene_scene_h
 
-#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
 
-#include <ricochet/coupling/particle_gas_coupling.h>
-#include <ricochet/fluid/compressible_fv.h>
-#include <ricochet/postprocess/output_writers.h>
+#include <ricochet/scene/coupling_part.h>
+#include <ricochet/scene/gas_part.h>
 #include <ricochet/scene/input.h>
-#include <ricochet/solid/explicit_solid.h>
+#include <ricochet/scene/solid_part.h>
 
 #include <memory>
 #include <string>
@@ -17,11 +15,15 @@
 namespace ricochet
 {
 /**
- * One study: reads and validates the whole parameter file in the
- * constructor (no work is done on bad input), builds the modules the scene
- * needs and runs the time loop in run(): the particles alone, or (Gas/Model
- * not none) the particles in the gas, coupled by ParticleGasCoupling: one
- * gas step, the solid subcycling through it.
+ * One study. The constructor reads and validates the whole parameter file
+ * (no work is done on bad input) and creates only the parts the study
+ * needs: particles (SolidPart), gas (GasPart) and, when both are there,
+ * their coupling (CouplingPart). run() is the one time loop of every study:
+ * one step is a solid step (particles alone), a gas step (gas alone) or a
+ * coupled step (one gas step, the solid subcycling through it); the output
+ * layer writes step, time and dt and lets every part add its columns, its
+ * fields and its summary entries; a failure of any part writes the failed
+ * state of all of them.
  */
 template <int dim> class Scene
 {
@@ -34,59 +36,21 @@ public:
   void
   run ();
 
-  /// Access for tests that drive a scene directly.
-  ExplicitSolid<dim> &
-  solid_model ()
-  {
-    return *solid;
-  }
-
 private:
-  std::vector<std::string>
-  time_series_columns () const;
-  /// Fails unless every particle is a body of revolution about the x axis
-  /// moving along it (axisymmetric scenes).
-  void
-  check_axisymmetric_particles () const;
-  std::vector<double>
-  time_series_row (const std::vector<ParticleState<dim>> &states,
-                   double                                 dt) const;
-  /// (kinetic + internal + contact - initial) / initial energy.
+  /// Time and step count of the study (the solid's when there are
+  /// particles: in a coupled scene the gas steps are the loop's).
   double
-  energy_balance_error (const std::vector<ParticleState<dim>> &states) const;
-  /// Coupled scenes: initial energy of particles and gas, and the
-  /// relative error of the total energy (gas + particles + the work the
-  /// gas gave away through the channel's sides).
-  double
-  total_initial_energy () const;
-  double
-  total_energy_balance_error (
-      const std::vector<ParticleState<dim>> &states) const;
-  /// FE mass (and for balls moment of inertia) of every particle against
-  /// the body it models, relative; prints the largest of each.
-  void
-  report_body_errors (const std::vector<ParticleState<dim>> &states,
-                      std::vector<double>                   &mass_error,
-                      std::vector<double> &inertia_error) const;
+  time () const;
+  unsigned long
+  n_steps () const;
+  std::vector<ScenePart *>
+  parts () const;
 
-  MPI_Comm                                comm;
-  dealii::ConditionalOStream              pcout;
-  SimulationParameters                    simulation;
-  typename ExplicitSolid<dim>::Parameters solid_parameters;
-  std::vector<ParticleDescription<dim>>   particles;
-  std::vector<SolidMaterial>              particle_materials;
-  ContactParameters                       contact_parameters;
-  std::vector<RigidWall<dim>>             walls;
-  std::unique_ptr<ExplicitSolid<dim>>     solid;
-  double                                  initial_energy = 0;
-  /// Coupled scenes: the gas and the coupling.
-  bool                                          coupled = false;
-  typename CompressibleFV<dim>::Parameters      gas_parameters;
-  typename ParticleGasCoupling<dim>::Parameters coupling_parameters;
-  std::unique_ptr<CompressibleFV<dim>>          gas;
-  std::unique_ptr<ParticleGasCoupling<dim>>     coupling;
-  /// Gas energy at t = 0 (coupled scenes).
-  double initial_gas_energy = 0, initial_gas_mass = 0;
+  MPI_Comm                           comm;
+  SimulationParameters               simulation;
+  std::unique_ptr<SolidPart<dim>>    solid;
+  std::unique_ptr<GasPart<dim>>      gas;
+  std::unique_ptr<CouplingPart<dim>> coupling;
 };
 } // namespace ricochet
 

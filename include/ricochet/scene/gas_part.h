@@ -1,0 +1,105 @@
+#ifndef ricochet_scene_gas_part_h
+#define ricochet_scene_gas_part_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <ricochet/fluid/compressible_fv.h>
+#include <ricochet/geometry/particle_description.h>
+#include <ricochet/scene/input.h>
+#include <ricochet/scene/scene_part.h>
+
+#include <array>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * The gas of a study: its input (subsection Gas, read and checked in the
+ * constructor), the finite-volume solver and the gas's output: conserved
+ * totals, boundary work, closed-cell area, positivity fallbacks and the
+ * loads on the reported boundaries and the holes; summary entries of the
+ * conservation and the mesh. With particles in the study (a coupled scene)
+ * every column and summary key carries the prefix gas_ (gas_mass,
+ * gas_n_steps, ...); alone it has none (mass, n_steps, force_hole1_x).
+ */
+template <int dim> class GasPart : public ScenePart
+{
+public:
+  /// `particles`: the study's particles (nullptr: a gas-only study), which
+  /// `Gas/Hole centers = particles` places the holes at.
+  GasPart (MPI_Comm                                     comm,
+           dealii::ParameterHandler                    &prm,
+           const SimulationParameters                  &simulation,
+           const std::vector<ParticleDescription<dim>> *particles);
+
+  const typename CompressibleFV<dim>::Parameters &
+  parameters () const
+  {
+    return gas_parameters;
+  }
+
+  /// Builds the solver; setup() follows (after a coupling registered).
+  void
+  build ();
+  void
+  setup ();
+  /// After setup(): the initial totals; the opening line on `log` when the
+  /// gas is alone (a coupled scene's is the coupling's).
+  void
+  start (std::ostream &log);
+
+  CompressibleFV<dim> &
+  gas ()
+  {
+    return *model;
+  }
+  const CompressibleFV<dim> &
+  gas () const
+  {
+    return *model;
+  }
+
+  /// Books the gas step `dt` just taken (smallest step, closed area).
+  void
+  after_step (double dt);
+
+  void
+  add_columns (std::vector<std::string> &columns) const override;
+  void
+  add_row (std::vector<double> &row) override;
+  void
+  write_fields (const std::string &directory, unsigned int index) override;
+  /// cells.csv: every cell's centroid, rho, u, p (the last good state: the
+  /// gas keeps it when a step fails).
+  void
+  write_failure_state (const std::string &directory) override;
+  void
+  add_summary (Summary &summary) const override;
+  void
+  report (std::ostream &out) const override;
+
+  /// cells.csv at the end of a run.
+  void
+  write_cells (const std::string &directory) const;
+
+private:
+  MPI_Comm                                 comm;
+  SimulationParameters                     simulation;
+  std::string                              prefix;
+  typename CompressibleFV<dim>::Parameters gas_parameters;
+  std::unique_ptr<CompressibleFV<dim>>     model;
+  std::array<double, dim + 2>              initial{};
+  double                                   max_mass_change   = 0;
+  double                                   max_energy_change = 0;
+  double                                   max_balance_error = 0;
+  double                                   max_closed_area   = 0;
+  double                                   max_volume_error  = 0;
+  double min_dt = std::numeric_limits<double>::max ();
+  std::vector<std::pair<double, std::string>> pvd;
+};
+} // namespace ricochet
+
+#endif

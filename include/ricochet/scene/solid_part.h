@@ -1,0 +1,156 @@
+#ifndef ricochet_scene_solid_part_h
+#define ricochet_scene_solid_part_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <ricochet/contact/contact_types.h>
+#include <ricochet/geometry/particle_description.h>
+#include <ricochet/material/solid_material.h>
+#include <ricochet/postprocess/contact_statistics.h>
+#include <ricochet/scene/input.h>
+#include <ricochet/scene/scene_part.h>
+#include <ricochet/solid/explicit_solid.h>
+#include <ricochet/solid/step_control.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * The particles of a study: their input (materials, particles, walls,
+ * contact; read and checked in the constructor, before any work), the FE
+ * solid with its contact, the solid's time-step policy and energy-creation
+ * monitor (solid/step_control.h), the collision statistics and the
+ * particles' output (columns p<i>_..., totals, contact forces; summary
+ * entries per particle and per contact pair).
+ */
+template <int dim> class SolidPart : public ScenePart
+{
+public:
+  SolidPart (MPI_Comm                    comm,
+             dealii::ParameterHandler   &prm,
+             const InputLayout          &layout,
+             const SimulationParameters &simulation);
+
+  const std::vector<ParticleDescription<dim>> &
+  particles () const
+  {
+    return descriptions;
+  }
+  /// Density of every particle's material.
+  std::vector<double>
+  densities () const;
+
+  /// Builds the solid and its contact; setup() follows (after a coupling
+  /// registered with the solid).
+  void
+  build ();
+  void
+  setup ();
+  /// After setup(): the time step, the opening lines on `log` (`coupled`:
+  /// the step count is the gas's to say), the initial states and energy.
+  void
+  start (std::ostream &log, bool coupled);
+
+  ExplicitSolid<dim> &
+  solid ()
+  {
+    return *model;
+  }
+  const ExplicitSolid<dim> &
+  solid () const
+  {
+    return *model;
+  }
+
+  /// The solid step to take next (SolidStepControl).
+  double
+  next_step (std::ostream &log)
+  {
+    return step_control->next_step (*model, log);
+  }
+  /// Books the contact forces of the solid step just taken.
+  void
+  sample_contact (double step);
+
+  /// The particle states of the last row.
+  const std::vector<ParticleState<dim>> &
+  states () const
+  {
+    return current_states;
+  }
+  double
+  initial_energy () const
+  {
+    return energy_at_start;
+  }
+  /// The scheme created energy (set by the last row; EnergyCreationMonitor).
+  bool
+  unstable () const
+  {
+    return monitor->unstable ();
+  }
+  const std::string &
+  instability () const
+  {
+    return monitor->message ();
+  }
+
+  void
+  add_columns (std::vector<std::string> &columns) const override;
+  void
+  add_row (std::vector<double> &row) override;
+  void
+  write_fields (const std::string &directory, unsigned int index) override;
+  void
+  add_summary (Summary &summary) const override;
+  void
+  report (std::ostream &out) const override;
+
+private:
+  /// Fails unless every particle is a body of revolution about the x axis
+  /// moving along it (axisymmetric scenes).
+  void
+  check_axisymmetric_particles () const;
+  /// (kinetic + internal + contact - initial) / initial energy.
+  double
+  energy_balance_error () const;
+  /// FE mass (and for balls moment of inertia) of every particle against
+  /// the body it models, relative; prints the largest of each.
+  void
+  report_body_errors (std::ostream &log);
+  bool
+  has_pairs () const
+  {
+    return contact_parameters.particle_contact && descriptions.size () > 1;
+  }
+
+  MPI_Comm                                comm;
+  SimulationParameters                    simulation;
+  typename ExplicitSolid<dim>::Parameters solid_parameters;
+  std::vector<ParticleDescription<dim>>   descriptions;
+  std::vector<SolidMaterial>              materials;
+  ContactParameters                       contact_parameters;
+  std::vector<RigidWall<dim>>             walls;
+  std::unique_ptr<ExplicitSolid<dim>>     model;
+
+  TimeStepReport<dim>                       step_report;
+  std::optional<SolidStepControl<dim>>      step_control;
+  std::optional<EnergyCreationMonitor<dim>> monitor;
+  double                                    energy_at_start = 0;
+  double                                    filter_time     = 0;
+  std::vector<ParticleState<dim>>           initial_states, current_states;
+  std::vector<double>                       mass_error, inertia_error;
+  double                                    max_energy_error = 0;
+  /// Particle-wall pairs [particle * n_walls + wall] and particle pairs
+  /// p < q [p * n + q].
+  std::unique_ptr<ContactStatistics<dim>>     wall_statistics;
+  std::unique_ptr<ContactStatistics<dim>>     pair_statistics;
+  std::vector<std::pair<double, std::string>> pvd;
+};
+} // namespace ricochet
+
+#endif

@@ -1,0 +1,203 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/scene/coupling_part.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ricochet
+{
+using namespace dealii;
+
+template <int dim>
+CouplingPart<dim>::CouplingPart (MPI_Comm                    comm,
+                                 ParameterHandler           &prm,
+                                 const SimulationParameters &simulation,
+                                 SolidPart<dim>             &solid,
+                                 GasPart<dim>               &gas)
+    : comm (comm), solid (solid), gas (gas)
+{
+  AssertThrow (!simulation.axisymmetric,
+               ExcBadParameter ("Simulation",
+                                "Two-dimensional model",
+                                "axisymmetric",
+                                "plane (the gas has no axisymmetric mode "
+                                "yet, so coupled scenes are planar 2D or "
+                                "3D)"));
+  AssertThrow (!gas.parameters ().motion.moving (),
+               ExcBadParameter ("Gas/Mesh motion",
+                                "Type",
+                                "(not none)",
+                                "none in a coupled scene: the particles "
+                                "move the gas mesh (subsection Coupling)"));
+  coupling_parameters.parse_parameters (prm);
+  ParticleGasCoupling<dim>::check_scene (solid.particles (), gas.parameters ());
+}
+
+template <int dim>
+void
+CouplingPart<dim>::build ()
+{
+  coupling = std::make_unique<ParticleGasCoupling<dim>> (comm,
+                                                         coupling_parameters,
+                                                         solid.particles (),
+                                                         solid.densities (),
+                                                         solid.solid (),
+                                                         gas.gas ());
+}
+
+template <int dim>
+void
+CouplingPart<dim>::setup ()
+{
+  coupling->setup ();
+}
+
+template <int dim>
+void
+CouplingPart<dim>::start (std::ostream &log)
+{
+  initial_energy =
+      solid.initial_energy () + gas.gas ().conserved_totals ()[dim + 1];
+  using P = typename ParticleGasCoupling<dim>::Parameters;
+  log << "  gas: " << gas.gas ().n_cells () << " cells, "
+      << (gas.parameters ().viscosity > 0 ? "Navier-Stokes" : "Euler")
+      << ", CFL " << gas.parameters ().cfl
+      << (coupling_parameters.mode == P::Mode::one_way
+              ? "; one-way: the particles' translations move the gas "
+                "mesh (not their deformation), the gas loads them ("
+              : "; the particles move the gas mesh, the gas loads them (")
+      << (coupling_parameters.load_exchange == P::LoadExchange::every_gas_step
+              ? "held over each gas step"
+              : "re-evaluated at every solid subcycle")
+      << ")\n";
+}
+
+template <int dim>
+double
+CouplingPart<dim>::advance (
+    const double                          max_dt,
+    const double                          solid_step,
+    const std::function<void (double h)> &after_solid_step)
+{
+  const double dt = coupling->advance (max_dt, solid_step, after_solid_step);
+  max_added_mass  = std::max (max_added_mass, coupling->added_mass_ratio ());
+  added_mass_steps += coupling->step_limited_by_added_mass ();
+  return dt;
+}
+
+template <int dim>
+double
+CouplingPart<dim>::total_energy_balance_error () const
+{
+  // Gas + particles + what the gas gave away through the channel's sides
+  // (not the holes: that is the particles' external work) against the
+  // start: the energy the coupling created, relative.
+  const auto &g = gas.gas ();
+  double      energy =
+      g.conserved_totals ()[dim + 1] + g.boundary_work () - g.boundary_work (6);
+  for (const auto &s : solid.states ())
+    energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
+              s.damping_work;
+  return (energy - initial_energy) / initial_energy;
+}
+
+template <int dim>
+void
+CouplingPart<dim>::add_columns (std::vector<std::string> &columns) const
+{
+  for (const auto name : {"subcycles",
+                          "external_work",
+                          "transfer_energy_error",
+                          "total_energy_balance_error"})
+    columns.push_back (name);
+  // Per particle: the load as the transfer applied it to the solid's
+  // nodes (gas_), and as the gas integrated it on the hole (gas_side_),
+  // both about the particle's centroid.
+  for (unsigned int p = 0; p < solid.particles ().size (); ++p)
+    for (const std::string side : {"_gas_", "_gas_side_"})
+    {
+      const std::string pre = "p" + std::to_string (p) + side;
+      for (unsigned int d = 0; d < dim; ++d)
+        columns.push_back (pre + "force_" + axis_names[d]);
+      if (dim == 2)
+        columns.push_back (pre + "moment");
+      else
+        for (unsigned int d = 0; d < dim; ++d)
+          columns.push_back (pre + "moment_" + axis_names[d]);
+    }
+}
+
+template <int dim>
+void
+CouplingPart<dim>::add_row (std::vector<double> &row)
+{
+  // The solid's part of the row came first: its states are current.
+  const auto &states = solid.states ();
+  row.push_back (coupling->last_subcycles ());
+  double external = 0;
+  for (const auto &s : states)
+    external += s.external_work;
+  row.push_back (external);
+  row.push_back (coupling->transfer_energy_error (states) / initial_energy);
+  const double balance = total_energy_balance_error ();
+  max_total_balance    = std::max (max_total_balance, std::abs (balance));
+  row.push_back (balance);
+  const auto applied = coupling->applied_loads ();
+  for (unsigned int p = 0; p < states.size (); ++p)
+  {
+    for (const double v : applied[p])
+      row.push_back (v);
+    for (const double v : coupling->gas_load (p, states))
+      row.push_back (v);
+  }
+}
+
+template <int dim>
+void
+CouplingPart<dim>::add_summary (Summary &summary) const
+{
+  summary.add ("max_total_energy_balance_error", max_total_balance);
+  summary.add ("transfer_energy_error",
+               coupling->transfer_energy_error (solid.states ()) /
+                   initial_energy);
+  summary.add ("max_added_mass_ratio", max_added_mass);
+  summary.add ("gas_steps_limited_by_added_mass", double (added_mass_steps));
+  summary.add ("transfer_time",
+               Utilities::MPI::max (coupling->transfer_seconds (), comm));
+  // The cost split of the coupled step [s, largest over the ranks]:
+  // solid (contact excluded), contact, gas (its mesh motion excluded),
+  // mesh motion (the vertex positions excluded: the transfer has them),
+  // transfer.
+  const auto  &g       = gas.gas ();
+  const double contact = solid.solid ().contact_seconds ();
+  summary.add (
+      "coupled_solid_time",
+      Utilities::MPI::max (coupling->solid_seconds () - contact, comm));
+  summary.add ("coupled_contact_time", Utilities::MPI::max (contact, comm));
+  summary.add ("coupled_gas_time",
+               Utilities::MPI::max (
+                   g.step_wall_seconds () - g.mesh_motion_seconds (), comm));
+  summary.add ("coupled_mesh_motion_time",
+               Utilities::MPI::max (g.mesh_motion_seconds () -
+                                        coupling->position_seconds (),
+                                    comm));
+}
+
+template <int dim>
+void
+CouplingPart<dim>::report (std::ostream &out) const
+{
+  if (added_mass_steps > 0)
+    out << "  the added-mass limit (Coupling/Maximum added-mass ratio = "
+        << coupling_parameters.maximum_added_mass_ratio << ") shortened "
+        << added_mass_steps << " of " << gas.gas ().n_steps ()
+        << " gas steps (a light particle in dense gas)\n";
+  out << "  largest total energy balance error (gas + particles) "
+      << max_total_balance << " (relative)\n";
+}
+
+template class CouplingPart<2>;
+template class CouplingPart<3>;
+} // namespace ricochet

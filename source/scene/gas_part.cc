@@ -1,0 +1,252 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/scene/gas_part.h>
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace ricochet
+{
+using namespace dealii;
+
+template <int dim>
+GasPart<dim>::GasPart (MPI_Comm                                     comm,
+                       ParameterHandler                            &prm,
+                       const SimulationParameters                  &simulation,
+                       const std::vector<ParticleDescription<dim>> *particles)
+    : comm (comm), simulation (simulation), prefix (particles ? "gas_" : "")
+{
+  gas_parameters.parse_parameters (prm);
+  if (!gas_parameters.holes_from_particles)
+    return;
+  AssertThrow (particles != nullptr,
+               ExcBadParameter ("Gas",
+                                "Hole centers",
+                                "particles",
+                                "hole centres (points separated by ';'): "
+                                "'particles' needs particles (a coupled "
+                                "study)"));
+  // Gas/Hole centers = particles: hole p at particle p, with its radius.
+  for (const auto &particle : *particles)
+  {
+    gas_parameters.hole_centers.push_back (particle.center);
+    gas_parameters.hole_radii.push_back (particle.radius);
+  }
+  if (gas_parameters.block_size == 0)
+    gas_parameters.block_size =
+        4 * *std::max_element (gas_parameters.hole_radii.begin (),
+                               gas_parameters.hole_radii.end ());
+  gas_parameters.place_box_around_holes ();
+}
+
+template <int dim>
+void
+GasPart<dim>::build ()
+{
+  model = std::make_unique<CompressibleFV<dim>> (comm, gas_parameters);
+}
+
+template <int dim>
+void
+GasPart<dim>::setup ()
+{
+  model->setup ();
+}
+
+template <int dim>
+void
+GasPart<dim>::start (std::ostream &log)
+{
+  initial = model->conserved_totals ();
+  if (!prefix.empty ())
+    return;
+  log << "Ricochet gas: " << dim << "D, " << model->n_cells () << " cells, "
+      << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s), order "
+      << gas_parameters.order << ", " << gas_parameters.runge_kutta
+      << "-stage SSP Runge-Kutta, CFL " << gas_parameters.cfl << ", "
+      << (gas_parameters.viscosity > 0
+              ? std::string ("Navier-Stokes (") +
+                    (gas_parameters.viscosity_law ==
+                             fv::ViscosityLaw::sutherland
+                         ? "Sutherland, "
+                         : "constant ") +
+                    "viscosity " + std::to_string (gas_parameters.viscosity) +
+                    " Pa s, Prandtl " +
+                    std::to_string (gas_parameters.prandtl) + ")"
+              : std::string ("Euler (inviscid)"))
+      << std::endl;
+}
+
+template <int dim>
+void
+GasPart<dim>::after_step (const double dt)
+{
+  min_dt          = std::min (min_dt, dt);
+  max_closed_area = std::max (max_closed_area, model->closed_area ());
+}
+
+template <int dim>
+void
+GasPart<dim>::add_columns (std::vector<std::string> &columns) const
+{
+  columns.push_back (prefix + "mass");
+  for (unsigned int d = 0; d < dim; ++d)
+    columns.push_back (prefix + "momentum_" + axis_names[d]);
+  columns.push_back (prefix + "energy");
+  // Energy the gas gave away through its boundaries (work on moving walls
+  // and holes, enthalpy through open ends): energy + boundary_work stays
+  // constant.
+  columns.push_back (prefix + "boundary_work");
+  // Gap closure: the area of the closed cells' walls.
+  columns.push_back (prefix + "closed_area");
+  columns.push_back (prefix + "fallback_faces");
+  // Gas loads on the reported boundaries and on every hole of a channel
+  // with holes (at the start of the step): force, then moment.
+  auto load_columns = [&] (const std::string &name)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back (prefix + "force_" + name + "_" + axis_names[d]);
+    if (dim == 2)
+      columns.push_back (prefix + "moment_" + name);
+    else
+      for (unsigned int d = 0; d < dim; ++d)
+        columns.push_back (prefix + "moment_" + name + "_" + axis_names[d]);
+  };
+  const auto &names = CompressibleFV<dim>::boundary_names ();
+  for (const auto slot : gas_parameters.force_slots)
+    load_columns (names[slot]);
+  for (unsigned int h = 0; h < model->n_holes (); ++h)
+    load_columns ("hole" + std::to_string (h + 1));
+}
+
+template <int dim>
+void
+GasPart<dim>::add_row (std::vector<double> &row)
+{
+  const auto totals = model->conserved_totals ();
+  for (const auto t : totals)
+    row.push_back (t);
+  const double work = model->boundary_work ();
+  row.push_back (work);
+  const double closed = model->closed_area ();
+  max_closed_area     = std::max (max_closed_area, closed);
+  row.push_back (closed);
+  row.push_back (double (model->n_fallbacks ()));
+  for (const auto slot : gas_parameters.force_slots)
+    for (const double v : model->boundary_load (slot))
+      row.push_back (v);
+  for (unsigned int h = 0; h < model->n_holes (); ++h)
+    for (const double v : model->hole_load (h))
+      row.push_back (v);
+  max_volume_error  = std::max (max_volume_error, model->volume_error ());
+  max_mass_change   = std::max (max_mass_change,
+                              std::abs (totals[0] - initial[0]) / initial[0]);
+  max_energy_change = std::max (max_energy_change,
+                                std::abs (totals[dim + 1] - initial[dim + 1]) /
+                                    initial[dim + 1]);
+  max_balance_error = std::max (
+      max_balance_error,
+      std::abs (totals[dim + 1] + work - initial[dim + 1]) / initial[dim + 1]);
+}
+
+template <int dim>
+void
+GasPart<dim>::write_fields (const std::string &directory,
+                            const unsigned int index)
+{
+  // The gas on its (moved) mesh: gas.pvd and/or gas.xdmf.
+  const std::string pvtu = model->write_fields (
+      directory, index, simulation.write_vtu, simulation.write_hdf5);
+  if (!simulation.write_vtu)
+    return;
+  pvd.emplace_back (model->time (), pvtu);
+  if (Utilities::MPI::this_mpi_process (comm) == 0)
+  {
+    std::ofstream out (directory + "/gas.pvd");
+    DataOutBase::write_pvd_record (out, pvd);
+  }
+}
+
+template <int dim>
+void
+GasPart<dim>::write_cells (const std::string &directory) const
+{
+  model->write_cells_csv (directory + "/cells.csv");
+}
+
+template <int dim>
+void
+GasPart<dim>::write_failure_state (const std::string &directory)
+{
+  write_cells (directory);
+}
+
+template <int dim>
+void
+GasPart<dim>::add_summary (Summary &summary) const
+{
+  auto add = [&] (const std::string &key, const double value)
+  { summary.add (prefix + key, value); };
+  const auto totals = model->conserved_totals ();
+  add ("n_cells", double (model->n_cells ()));
+  add ("n_steps", double (model->n_steps ()));
+  add ("min_time_step", min_dt);
+  add ("initial_mass", initial[0]);
+  add ("final_mass", totals[0]);
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    add (std::string ("initial_momentum_") + axis_names[d], initial[1 + d]);
+    add (std::string ("final_momentum_") + axis_names[d], totals[1 + d]);
+  }
+  add ("initial_energy", initial[dim + 1]);
+  add ("final_energy", totals[dim + 1]);
+  add ("max_relative_mass_change", max_mass_change);
+  add ("max_relative_energy_change", max_energy_change);
+  add ("max_relative_energy_balance_error", max_balance_error);
+  add ("boundary_work", model->boundary_work ());
+  add ("max_mesh_volume_error", max_volume_error);
+  add ("moving_cell_fraction", model->moving_cell_fraction ());
+  const auto cost = model->mesh_motion_solver_cost ();
+  add ("mesh_motion_solves", cost[0]);
+  add ("mesh_motion_cg_iterations", cost[1]);
+  add ("mesh_motion_solve_seconds", cost[2]);
+  add ("max_closed_area", max_closed_area);
+  add ("min_scaled_jacobian", model->mesh_quality ().first);
+  add ("max_aspect_ratio", model->mesh_quality ().second);
+  add ("fallback_faces", double (model->n_fallbacks ()));
+  const auto &names = CompressibleFV<dim>::boundary_names ();
+  for (const auto slot : gas_parameters.force_slots)
+  {
+    const auto load = model->boundary_load (slot);
+    for (unsigned int d = 0; d < dim; ++d)
+      add ("final_force_" + names[slot] + "_" + axis_names[d], load[d]);
+  }
+  for (unsigned int h = 0; h < model->n_holes (); ++h)
+  {
+    const auto load = model->hole_load (h);
+    for (unsigned int d = 0; d < dim; ++d)
+      add ("final_force_hole" + std::to_string (h + 1) + "_" + axis_names[d],
+           load[d]);
+  }
+  add ("ns_per_cell_stage", model->ns_per_cell_stage ());
+}
+
+template <int dim>
+void
+GasPart<dim>::report (std::ostream &out) const
+{
+  out << "  gas: " << model->n_steps () << " steps, "
+      << model->ns_per_cell_stage ()
+      << " ns per cell and Runge-Kutta stage; the second-order "
+         "reconstruction fell back to first order at "
+      << model->n_fallbacks () << " face evaluations (positivity)\n"
+      << "  relative change of total gas mass " << max_mass_change
+      << ", of total gas energy " << max_energy_change << "\n";
+}
+
+template class GasPart<2>;
+template class GasPart<3>;
+} // namespace ricochet

@@ -1,0 +1,607 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/geometry/particle_mesh.h>
+#include <ricochet/scene/solid_part.h>
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace ricochet
+{
+using namespace dealii;
+
+template <int dim>
+SolidPart<dim>::SolidPart (MPI_Comm                    comm,
+                           ParameterHandler           &prm,
+                           const InputLayout          &layout,
+                           const SimulationParameters &simulation)
+    : comm (comm), simulation (simulation)
+{
+  solid_parameters.parse_parameters (prm);
+  solid_parameters.axisymmetric = simulation.axisymmetric;
+
+  std::map<std::string, SolidMaterial> by_name;
+  prm.enter_subsection ("Materials");
+  for (const auto &name : layout.material_names)
+  {
+    prm.enter_subsection (name);
+    SolidMaterial material;
+    material.name = name;
+    material.parse_parameters (prm, "Materials/" + name);
+    by_name[name] = material;
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+
+  prm.enter_subsection ("Particles");
+  descriptions.resize (layout.n_particles);
+  for (unsigned int p = 0; p < layout.n_particles; ++p)
+  {
+    const std::string where = "Particles/Particle " + std::to_string (p);
+    prm.enter_subsection ("Particle " + std::to_string (p));
+    descriptions[p].parse_parameters (prm, where);
+    const auto  m = by_name.find (descriptions[p].material);
+    std::string names;
+    for (const auto &n : layout.material_names)
+      names += (names.empty () ? "" : ", ") + n;
+    AssertThrow (m != by_name.end (),
+                 ExcBadParameter (where,
+                                  "Material",
+                                  descriptions[p].material,
+                                  "one of the names in Materials/Names (" +
+                                      names + ")"));
+    materials.push_back (m->second);
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+
+  check_no_initial_overlap (descriptions);
+  if (simulation.axisymmetric)
+    check_axisymmetric_particles ();
+
+  contact_parameters.parse_parameters (prm);
+  prm.enter_subsection ("Contact");
+  for (unsigned int w = 0; w < layout.n_walls; ++w)
+  {
+    const std::string where = "Contact/Wall " + std::to_string (w);
+    prm.enter_subsection ("Wall " + std::to_string (w));
+    RigidWall<dim> wall;
+    wall.parse_parameters (prm, where);
+    AssertThrow (!simulation.axisymmetric ||
+                     std::abs (wall.normal[dim - 1]) < 1e-12,
+                 ExcBadParameter (where,
+                                  "Normal",
+                                  prm.get ("Normal"),
+                                  "a normal along the axis (y component 0) "
+                                  "in an axisymmetric scene"));
+    wall.parse_friction (prm, where, contact_parameters);
+    walls.push_back (wall);
+    prm.leave_subsection ();
+    // No particle may start inside a wall.
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+    {
+      const double distance =
+          distance_above_plane (descriptions[p], wall.point, wall.normal);
+      std::ostringstream message;
+      message << "particle " << p << " starts inside wall " << w
+              << ": its lowest point is " << -distance
+              << " m behind the plane (subsection " << where
+              << ", entries Point and Normal)";
+      AssertThrow (distance >= 0, ExcInputError (message.str ()));
+    }
+  }
+  prm.leave_subsection ();
+}
+
+template <int dim>
+void
+SolidPart<dim>::check_axisymmetric_particles () const
+{
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+  {
+    const auto       &particle = descriptions[p];
+    const std::string where    = "Particles/Particle " + std::to_string (p);
+    auto              fail     = [&] (const std::string &entry,
+                     const double       value,
+                     const std::string &expected)
+    {
+      AssertThrow (false,
+                   ExcBadParameter (where,
+                                    entry,
+                                    std::to_string (value),
+                                    expected +
+                                        " in an axisymmetric scene (x is "
+                                        "the axis, y the radius)"));
+    };
+    if (particle.center[dim - 1] != 0)
+      fail ("Center", particle.center[dim - 1], "a center on the axis (y = 0)");
+    if (particle.velocity[dim - 1] != 0)
+      fail ("Velocity",
+            particle.velocity[dim - 1],
+            "a velocity along the axis (y component 0)");
+    if (particle.angular_velocity.norm () != 0)
+      fail ("Angular velocity",
+            particle.angular_velocity.norm (),
+            "no spin (0, 0, 0)");
+    if (particle.local_refinement_direction[dim - 1] != 0)
+      fail ("Local refinement direction",
+            particle.local_refinement_direction[dim - 1],
+            "a direction along the axis (y component 0)");
+  }
+}
+
+template <int dim>
+std::vector<double>
+SolidPart<dim>::densities () const
+{
+  std::vector<double> result;
+  for (const auto &m : materials)
+    result.push_back (m.density);
+  return result;
+}
+
+template <int dim>
+void
+SolidPart<dim>::build ()
+{
+  model = std::make_unique<ExplicitSolid<dim>> (
+      comm, solid_parameters, descriptions, materials);
+  if (!walls.empty ())
+    model->set_walls (contact_parameters, walls);
+  if (has_pairs ())
+    model->set_particle_contact (contact_parameters);
+}
+
+template <int dim>
+void
+SolidPart<dim>::setup ()
+{
+  model->setup ();
+}
+
+template <int dim>
+void
+SolidPart<dim>::start (std::ostream &log, const bool coupled)
+{
+  step_report     = model->compute_time_step ();
+  const double dt = step_report.step ();
+  step_control.emplace (dt,
+                        solid_parameters.safety_factor,
+                        solid_parameters.time_step_update_interval);
+  const auto &report = step_report;
+  log << "Ricochet: " << dim << "D"
+      << (simulation.axisymmetric ? " axisymmetric" : "") << ", "
+      << descriptions.size () << " particle(s), " << model->n_cells ()
+      << " cells, " << model->n_dofs () << " dofs, Q" << solid_parameters.degree
+      << ", " << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s)\n"
+      << "  time step " << dt << " s = " << report.safety_factor
+      << " x critical " << report.critical_step
+      << " s (2/omega_max, omega_max = " << report.omega_max << " rad/s)\n"
+      << "  elements: stiffest in particle " << report.particle << " at ("
+      << report.location << "), smallest vertex distance "
+      << report.min_vertex_distance << " m, P-wave speed " << report.wave_speed
+      << " m/s: omega_elements = " << report.omega_elements << " rad/s\n";
+  if (report.omega_penalty > 0)
+    // Penalty contact (k = factor E* / h) adds a surface node on its
+    // spring, omega_penalty = sqrt(k / m_node); omega_max holds both. Stated
+    // as information: with the default factor the penalty sets the step by
+    // design (shallow penetration), and the trade is the user's to make.
+    log << "  contact penalty (Contact/Penalty factor = "
+        << contact_parameters.penalty_factor
+        << "): omega_penalty = " << report.omega_penalty << " rad/s, "
+        << report.omega_penalty / report.omega_elements
+        << " x omega_elements, so the step is "
+        << report.omega_elements / report.omega_max
+        << " of what the elements alone allow; a smaller factor gives a "
+           "larger step and deeper penetration (max_penetration in "
+           "timeseries.csv)\n";
+  if (report.omega_penalty > 0 && report.damping_ratio > 0)
+    log << "  normal contact damping (Contact/Normal damping ratio = "
+        << report.damping_ratio << " of critical): the critical step is "
+        << report.critical_step * report.omega_max / 2
+        << " of the undamped one\n";
+  if (!coupled)
+    log << "  " << std::ceil (simulation.end_time / dt)
+        << " steps to t = " << simulation.end_time << " s" << std::endl;
+
+  current_states  = model->particle_states ();
+  energy_at_start = 0;
+  for (const auto &s : current_states)
+    energy_at_start += s.kinetic_energy + s.internal_energy;
+  initial_states = current_states;
+  monitor.emplace (energy_at_start);
+  report_body_errors (log);
+
+  // Time constant of the contact-force filter: 100 initial steps unless
+  // given (the ringing of surface nodes on their penalty springs has a
+  // period of that order; it shrinks with the mesh like the step).
+  filter_time = contact_parameters.force_filter_time >= 0
+                    ? contact_parameters.force_filter_time
+                    : 100 * dt;
+  if (!walls.empty ())
+  {
+    std::vector<Tensor<1, dim>> normals;
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+      for (const auto &wall : walls)
+        normals.push_back (wall.normal);
+    wall_statistics =
+        std::make_unique<ContactStatistics<dim>> (normals, filter_time);
+  }
+  // Pair normal: from q's centre to p's at t = 0.
+  const unsigned int np = descriptions.size ();
+  if (has_pairs ())
+  {
+    std::vector<Tensor<1, dim>> normals (np * np);
+    for (unsigned int p = 0; p < np; ++p)
+      for (unsigned int q = 0; q < np; ++q)
+        if (p != q)
+        {
+          normals[p * np + q] = descriptions[p].center - descriptions[q].center;
+          normals[p * np + q] /= normals[p * np + q].norm ();
+        }
+    pair_statistics =
+        std::make_unique<ContactStatistics<dim>> (normals, filter_time);
+  }
+}
+
+template <int dim>
+void
+SolidPart<dim>::sample_contact (const double step)
+{
+  if (pair_statistics)
+    pair_statistics->update (model->time (),
+                             step,
+                             model->particle_pair_forces (),
+                             model->particle_pair_areas ());
+  if (wall_statistics)
+    wall_statistics->update (model->time (),
+                             step,
+                             model->wall_forces (),
+                             model->wall_contact_areas ());
+}
+
+template <int dim>
+void
+SolidPart<dim>::report_body_errors (std::ostream &log)
+{
+  // The FE mass against the body each mesh models (masses are integrated
+  // over the curved reference geometry, ExplicitSolid::setup_mass), and for
+  // balls the moment of inertia about the centre (z in 2D, the mean of the
+  // diagonal in 3D): lumped masses sit at the nodes, so it converges at
+  // second order in the cell size (Q1: +4.7 % at 2 global refinements of a
+  // sphere, +1.2 % at 3; Q2: 4e-5).
+  const auto &states = current_states;
+  mass_error.assign (descriptions.size (), 0.);
+  inertia_error.assign (descriptions.size (), 0.);
+  double largest_mass = -1, largest_inertia = -1;
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+  {
+    const double body = materials[p].density *
+                        descriptions[p].body_volume (simulation.axisymmetric);
+    if (body <= 0)
+      continue;
+    mass_error[p] = states[p].mass / body - 1;
+    largest_mass  = std::max (largest_mass, std::abs (mass_error[p]));
+    if (descriptions[p].shape != ParticleDescription<dim>::Shape::ball)
+      continue;
+    const double R2    = descriptions[p].radius * descriptions[p].radius;
+    const bool   disk  = dim == 2 && !simulation.axisymmetric;
+    const double exact = (disk ? 0.5 : 0.4) * body * R2;
+    const double fe =
+        dim == 2 ? states[p].inertia[2][2] : trace (states[p].inertia) / 3;
+    inertia_error[p] = fe / exact - 1;
+    largest_inertia  = std::max (largest_inertia, std::abs (inertia_error[p]));
+  }
+  if (largest_mass >= 0)
+    log << "  FE masses within " << largest_mass
+        << " (relative) of the modelled bodies";
+  if (largest_inertia >= 0)
+    log << "; moments of inertia of balls within " << largest_inertia
+        << " (lumped at the nodes: second order in the cell size)";
+  if (largest_mass >= 0)
+    log << std::endl;
+}
+
+template <int dim>
+double
+SolidPart<dim>::energy_balance_error () const
+{
+  // Relative to the initial energy; absolute when that is zero.
+  double energy = 0;
+  for (const auto &s : current_states)
+    energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
+              s.damping_work - s.external_work;
+  return energy_at_start > 0 ? (energy - energy_at_start) / energy_at_start
+                             : energy;
+}
+
+template <int dim>
+void
+SolidPart<dim>::add_columns (std::vector<std::string> &columns) const
+{
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+  {
+    const std::string pre = "p" + std::to_string (p) + "_";
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back (pre + axis_names[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      columns.push_back (pre + "v" + axis_names[d]);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      columns.push_back (pre + "w" + axis_names[d]);
+    columns.push_back (pre + "kinetic_energy");
+    columns.push_back (pre + "internal_energy");
+    columns.push_back (pre + "contact_energy");
+    columns.push_back (pre + "plastic_work");
+  }
+  for (const auto name : {"total_kinetic_energy",
+                          "total_internal_energy",
+                          "total_energy",
+                          "total_damping_work",
+                          "energy_balance_error"})
+    columns.push_back (name);
+  for (unsigned int d = 0; d < dim; ++d)
+    columns.push_back (std::string ("momentum_") + axis_names[d]);
+  for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+    columns.push_back (std::string ("angular_momentum_") + axis_names[d]);
+  columns.push_back ("max_von_mises_stress");
+  for (unsigned int w = 0; w < walls.size (); ++w)
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+      for (const auto part : {"_normal_force", "_tangential_force"})
+        columns.push_back ("wall" + std::to_string (w) + "_p" +
+                           std::to_string (p) + part);
+  if (has_pairs ())
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+      for (unsigned int q = p + 1; q < descriptions.size (); ++q)
+        columns.push_back ("pair" + std::to_string (p) + "_" +
+                           std::to_string (q) + "_force");
+  if (!walls.empty () || has_pairs ())
+    columns.push_back ("max_penetration");
+}
+
+template <int dim>
+void
+SolidPart<dim>::add_row (std::vector<double> &row)
+{
+  current_states        = model->particle_states ();
+  const auto    &states = current_states;
+  double         ke = 0, ie = 0, damping = 0;
+  Tensor<1, dim> momentum;
+  Tensor<1, 3>   angular;
+  for (const auto &s : states)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      row.push_back (s.centroid[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      row.push_back (s.velocity[d]);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      row.push_back (s.angular_velocity[d]);
+    row.push_back (s.kinetic_energy);
+    row.push_back (s.internal_energy);
+    row.push_back (s.contact_energy);
+    row.push_back (s.plastic_work);
+    ke += s.kinetic_energy;
+    ie += s.internal_energy;
+    damping += s.damping_work;
+    momentum += s.mass * s.velocity;
+    angular += s.angular_momentum;
+  }
+  row.push_back (ke);
+  row.push_back (ie);
+  row.push_back (ke + ie);
+  row.push_back (damping);
+  const double balance = energy_balance_error ();
+  row.push_back (balance);
+  max_energy_error = std::max (max_energy_error, std::abs (balance));
+  for (unsigned int d = 0; d < dim; ++d)
+    row.push_back (momentum[d]);
+  for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+    row.push_back (angular[d]);
+  row.push_back (model->max_von_mises_stress ());
+  if (!walls.empty ())
+  {
+    const auto forces = model->wall_forces ();
+    for (unsigned int w = 0; w < walls.size (); ++w)
+      for (unsigned int p = 0; p < descriptions.size (); ++p)
+      {
+        const auto  &f      = forces[p * walls.size () + w];
+        const double normal = f * walls[w].normal;
+        row.push_back (normal);
+        row.push_back ((f - normal * walls[w].normal).norm ());
+      }
+  }
+  if (has_pairs ())
+  {
+    const unsigned int np     = descriptions.size ();
+    const auto         forces = model->particle_pair_forces ();
+    for (unsigned int p = 0; p < np; ++p)
+      for (unsigned int q = p + 1; q < np; ++q)
+        row.push_back (forces[p * np + q].norm ());
+  }
+  if (!walls.empty () || has_pairs ())
+    row.push_back (model->max_penetration ());
+  monitor->update (states, model->n_steps (), model->time ());
+}
+
+template <int dim>
+void
+SolidPart<dim>::write_fields (const std::string &directory,
+                              const unsigned int index)
+{
+  if (!walls.empty () || has_pairs ())
+    model->write_contact_points (directory + "/contact-points-" +
+                                 Utilities::int_to_string (index, 4) + ".csv");
+  pvd.emplace_back (model->time (), model->write_fields (directory, index));
+  if (Utilities::MPI::this_mpi_process (comm) == 0)
+  {
+    std::ofstream out (directory + "/solid.pvd");
+    DataOutBase::write_pvd_record (out, pvd);
+  }
+}
+
+template <int dim>
+void
+SolidPart<dim>::add_summary (Summary &summary) const
+{
+  const auto &states = current_states;
+  summary.add ("axisymmetric", simulation.axisymmetric ? 1. : 0.);
+  summary.add ("n_particles", double (descriptions.size ()));
+  summary.add ("n_cells", double (model->n_cells ()));
+  summary.add ("n_dofs", double (model->n_dofs ()));
+  summary.add ("fe_degree", double (solid_parameters.degree));
+  summary.add ("time_step", step_control->current_step ());
+  summary.add ("critical_time_step", step_report.critical_step);
+  summary.add ("min_time_step", step_control->min_step ());
+  summary.add ("n_steps", double (model->n_steps ()));
+  summary.add ("solid_kernel_time",
+               Utilities::MPI::max (model->kernel_seconds (), comm));
+  summary.add ("initial_energy", energy_at_start);
+  summary.add ("energy_balance_error_max", max_energy_error);
+  summary.add ("instability_detected", unstable () ? 1. : 0.);
+  summary.add ("force_filter_time", filter_time);
+  summary.add ("max_energy_created", monitor->max_relative_creation ());
+  const auto extents = model->particle_extents ();
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+  {
+    const std::string pre = "p" + std::to_string (p) + "_";
+    summary.add (pre + "mass", states[p].mass);
+    summary.add (pre + "mass_error", mass_error[p]);
+    summary.add (pre + "inertia_error", inertia_error[p]);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "final_extent_" + axis_names[d], extents[p][d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "initial_v" + axis_names[d],
+                   initial_states[p].velocity[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "final_v" + axis_names[d], states[p].velocity[d]);
+    summary.add (pre + "final_speed", states[p].velocity.norm ());
+    summary.add (pre + "final_kinetic_energy", states[p].kinetic_energy);
+    summary.add (pre + "final_internal_energy", states[p].internal_energy);
+    summary.add (pre + "final_contact_energy", states[p].contact_energy);
+    summary.add (pre + "friction_work", states[p].friction_work);
+    summary.add (pre + "contact_damping_work", states[p].contact_damping_work);
+    summary.add (pre + "wall_work", states[p].wall_work);
+    summary.add (pre + "damping_work", states[p].damping_work);
+    summary.add (pre + "external_work", states[p].external_work);
+    summary.add (pre + "plastic_work", states[p].plastic_work);
+    summary.add (pre + "max_equivalent_plastic_strain",
+                 states[p].max_plastic_strain);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      summary.add (pre + "inertia_" + axis_names[d] + axis_names[d],
+                   states[p].inertia[d][d]);
+    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
+      summary.add (pre + "final_w" + axis_names[d],
+                   states[p].angular_velocity[d]);
+    summary.add (pre + "rebound_ratio",
+                 states[p].velocity.norm () /
+                     initial_states[p].velocity.norm ());
+  }
+  // Collision statistics of a pair; the relative normal velocity before and
+  // after is taken from the initial and final states, which holds for a
+  // free-flight scene with one collision per pair.
+  auto add_pair = [&] (const std::string                           &pre,
+                       const typename ContactStatistics<dim>::Pair &pair,
+                       const double                                 vn_before,
+                       const double                                 vn_after)
+  {
+    summary.add (pre + "contact_start", pair.start);
+    summary.add (pre + "contact_end", pair.end);
+    summary.add (pre + "contact_duration", pair.duration ());
+    summary.add (pre + "peak_normal_force", pair.peak_force);
+    summary.add (pre + "peak_normal_force_filtered", pair.peak_filtered_force);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "peak_force_direction_" + axis_names[d],
+                   pair.peak_direction[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "peak_filtered_force_direction_" + axis_names[d],
+                   pair.peak_filtered_direction[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      summary.add (pre + "impulse_" + axis_names[d], pair.impulse[d]);
+    summary.add (pre + "max_contact_area", pair.max_area);
+    summary.add (pre + "normal_rebound_ratio",
+                 vn_before != 0 ? -vn_after / vn_before : 0.);
+    summary.add (pre + "in_contact_at_end", pair.in_contact ? 1. : 0.);
+  };
+  const unsigned int np = descriptions.size ();
+  for (unsigned int p = 0; pair_statistics && p < np; ++p)
+    for (unsigned int q = p + 1; q < np; ++q)
+    {
+      const auto &pair = pair_statistics->pairs ()[p * np + q];
+      add_pair ("pair" + std::to_string (p) + "_" + std::to_string (q) + "_",
+                pair,
+                (initial_states[p].velocity - initial_states[q].velocity) *
+                    pair.normal,
+                (states[p].velocity - states[q].velocity) * pair.normal);
+    }
+  for (unsigned int p = 0; wall_statistics && p < np; ++p)
+    for (unsigned int w = 0; w < walls.size (); ++w)
+      add_pair ("wall" + std::to_string (w) + "_p" + std::to_string (p) + "_",
+                wall_statistics->pairs ()[p * walls.size () + w],
+                initial_states[p].velocity * walls[w].normal,
+                states[p].velocity * walls[w].normal);
+}
+
+template <int dim>
+void
+SolidPart<dim>::report (std::ostream &out) const
+{
+  const auto &states = current_states;
+  out << "  solid: " << model->n_steps () << " steps, "
+      << 1e9 * Utilities::MPI::max (model->kernel_seconds (), comm) /
+             (double (model->n_steps ()) * model->n_cells () /
+              Utilities::MPI::n_mpi_processes (comm))
+      << " ns per element-step in the solid kernel\n";
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+    out << "  particle " << p << ": speed "
+        << initial_states[p].velocity.norm () << " -> "
+        << states[p].velocity.norm () << " m/s, kinetic energy "
+        << states[p].kinetic_energy << " J, plastic work "
+        << states[p].plastic_work << " J, internal energy "
+        << states[p].internal_energy << " J\n";
+  // The collisions: every particle pair that touched.
+  const unsigned int np = descriptions.size ();
+  for (unsigned int p = 0; pair_statistics && p < np; ++p)
+    for (unsigned int q = p + 1; q < np; ++q)
+    {
+      const auto &pair = pair_statistics->pairs ()[p * np + q];
+      if (pair.start < 0)
+        continue;
+      const double before =
+          (initial_states[p].velocity - initial_states[q].velocity) *
+          pair.normal;
+      const double after =
+          (states[p].velocity - states[q].velocity) * pair.normal;
+      out << "  collision of particles " << p << " and " << q << " ("
+          << materials[p].name << ", " << materials[q].name
+          << "): rebound ratio " << (before != 0 ? -after / before : 0.)
+          << ", peak force " << pair.peak_filtered_force
+          << " N (filtered; sampled " << pair.peak_force << " N), contact "
+          << 1e6 * pair.duration () << " us, largest plastic strain "
+          << std::max (states[p].max_plastic_strain,
+                       states[q].max_plastic_strain)
+          << (pair.in_contact ? " (still in contact)" : "") << "\n";
+      if (pair.in_contact && before != 0)
+        out << "WARNING: contact pair " << p << "_" << q
+            << " still touches at the end time: its rebound ratios are not "
+               "final values (increase Simulation/End time)\n";
+    }
+  for (unsigned int p = 0; wall_statistics && p < np; ++p)
+    for (unsigned int w = 0; w < walls.size (); ++w)
+    {
+      const auto &pair = wall_statistics->pairs ()[p * walls.size () + w];
+      if (pair.in_contact && initial_states[p].velocity * walls[w].normal != 0)
+        out << "WARNING: particle " << p << " still touches wall " << w
+            << " at the end time: its rebound ratios are not final values "
+               "(increase Simulation/End time)\n";
+    }
+  out << "  largest energy balance error " << max_energy_error
+      << " (relative)\n";
+}
+
+template class SolidPart<2>;
+template class SolidPart<3>;
+} // namespace ricochet
