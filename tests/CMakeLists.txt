@@ -856,6 +856,27 @@ add_test(NAME coupled_lame_sphere
                  ${TEST_DIR}/inputs/coupled_lame_3d.prm 2 ${TEST_DIR}/check_coupled.py
                  "" lame 3 1e8 1e-3 200e9 0.3)
 set_tests_properties(coupled_lame_sphere PROPERTIES PROCESSORS 2)
+# The same disk in a gas mesh read from Gmsh (Domain = gmsh, Hole centers =
+# particles): tests/inputs/lame_ogrid.msh is `tests/make_ogrid_msh.py
+# lame_ogrid.msh --radius 1e-3 --half-width 0.01 --angular 8 --radial 6
+# --first-cell 4e-4` (48 cells), refined twice on the particle's circle
+# (fit_holes_to_spheres), on 2 ranks. Same checks; refined on straight chords instead,
+# the hole loses area and the P dV work is 0.866 (fails the 2 %).
+set(GMSH_LAME_EDIT "s#set Domain = channel with holes#set Domain = gmsh\\n  set Mesh file = ${TEST_DIR}/inputs/lame_ogrid.msh\\n  set Boundary ids = left: 1; right: 2; bottom: 3; top: 4; hole: 5#; s/set Hole centers = 0, 0/set Hole centers = particles/; /Domain = gmsh/,$ s/Global refinement = 3/Global refinement = 2/")
+add_test(NAME coupled_lame_disk_gmsh
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_lame_2d.prm 2 ${TEST_DIR}/check_coupled.py
+                 "${GMSH_LAME_EDIT}" lame 2 1e8 1e-3 200e9 0.3)
+set_tests_properties(coupled_lame_disk_gmsh PROPERTIES PROCESSORS 2)
+# A Gmsh hole that is not the particle's surface, or one hole id too many.
+add_test(NAME bad_input_coupled_gmsh_hole_not_on_particle
+         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_2d.prm
+                 "${GMSH_LAME_EDIT}; s/set Center = 0, 0/set Center = 1e-4, 0/"
+                 "hole of boundary id 5 .hole 0. must lie on the sphere of particle 0 .center 0.0001 0, radius 0.001., but its vertices are 0.0009 to 0.0011")
+add_test(NAME bad_input_coupled_gmsh_hole_count
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_2d.prm
+                 "${GMSH_LAME_EDIT}; s/hole: 5/hole: 5, 7/"
+                 "or gmsh with Hole centers = particles, with one hole per particle .hole p around particle p.: 1 particle.s., 2 hole.s.")
 # One-way (Coupling/Mode): the disk is loaded as before (Lame within 1 %) but
 # the gas does not see it shrink: no work on the gas boundary (the two-way
 # runs above check that work is P dV within 2 %).

@@ -262,16 +262,20 @@ ParticleGasCoupling<dim>::check_scene (
     const typename CompressibleFV<dim>::Parameters &gp)
 {
   const unsigned int np = particles.size ();
-  const unsigned int n_holes =
-      gp.channel_with_holes ? gp.hole_centers.size () : 0;
-  AssertThrow (
-      n_holes == np,
-      ExcInputError ("a coupled scene (particles with Gas/Model = "
-                     "compressible finite volume) needs Gas/Domain = "
-                     "channel with holes with one hole per particle (hole p "
-                     "around particle p): " +
-                     std::to_string (np) + " particle(s), " +
-                     std::to_string (n_holes) + " hole(s)"));
+  // A Gmsh mesh's holes are checked against the particles when it is read
+  // (fit_holes_to_spheres): they must be Hole centers = particles.
+  const bool         gmsh    = gp.gmsh && gp.holes_from_particles;
+  const unsigned int n_holes = gp.channel_with_holes ? gp.hole_centers.size ()
+                               : gmsh                ? gp.hole_ids.size ()
+                                                     : 0;
+  AssertThrow (n_holes == np,
+               ExcInputError ("a coupled scene (particles with Gas/Model = "
+                              "compressible finite volume) needs Gas/Domain = "
+                              "channel with holes, or gmsh with Hole centers = "
+                              "particles, with one hole per particle (hole p "
+                              "around particle p): " +
+                              std::to_string (np) + " particle(s), " +
+                              std::to_string (n_holes) + " hole(s)"));
   for (unsigned int p = 0; p < np; ++p)
   {
     const auto  &particle = particles[p];

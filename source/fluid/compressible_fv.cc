@@ -159,15 +159,21 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "Domain = gmsh: which boundary ids (Gmsh physical ids) "
                      "form each boundary name, 'name: id, id; name: id'. "
                      "Every boundary face's id must be listed; several ids "
-                     "may share a name (e.g. all holes).");
+                     "may share a name (e.g. all holes). With Hole centers "
+                     "= particles (a coupled scene), the ids under hole "
+                     "are the particles' holes in order: the first id is "
+                     "the surface of particle 0, the next of particle 1, "
+                     "...");
   prm.declare_entry ("Hole centers",
                      "0, 0, 0",
                      Patterns::Anything (),
                      "[m]: one point (plate with hole) or several separated "
                      "by ';' (channel with holes), e.g. '-2e-3, 0; 2e-3, 0'. "
-                     "particles (a coupled channel with holes): one hole at "
-                     "each particle, of its radius (Hole radius is then "
-                     "not used).");
+                     "particles (a coupled channel with holes or gmsh "
+                     "domain): one hole at each particle, of its radius "
+                     "(Hole radius is then not used); with gmsh the mesh "
+                     "file holds the holes (Boundary ids) and their "
+                     "surfaces are refined on the particles' spheres.");
   prm.declare_entry ("Block size",
                      "0",
                      Patterns::Double (0),
@@ -403,6 +409,7 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                          "the path of a readable Gmsh .msh file (Domain = "
                          "gmsh)");
   boundary_ids.clear ();
+  hole_ids.clear ();
   for (const auto &group :
        Utilities::split_string_list (prm.get ("Boundary ids"), ';'))
   {
@@ -434,13 +441,15 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                            prm.get ("Boundary ids"),
                            "non-negative integer ids, each under one name");
       boundary_ids[value] = slot_name - boundary_names ().begin ();
+      if (boundary_ids[value] == 6)
+        hole_ids.push_back (value);
     }
   }
   channel_with_holes = prm.get ("Domain") == "channel with holes";
   hole_centers.clear ();
   hole_radii.clear ();
   holes_from_particles =
-      channel_with_holes &&
+      (channel_with_holes || gmsh) &&
       Utilities::trim (prm.get ("Hole centers")) == "particles";
   for (const auto &text :
        holes_from_particles
@@ -718,6 +727,13 @@ CompressibleFV<dim>::setup ()
                                 "> (subsection Gas, Mesh file)"));
     grid_in.read_msh (file);
     triangulation.set_all_manifold_ids (numbers::flat_manifold_id);
+    // Holes around particles: refined on the particles' spheres.
+    if (parameters.holes_from_particles)
+      fit_holes_to_spheres (triangulation,
+                            parameters.hole_ids,
+                            parameters.hole_centers,
+                            parameters.hole_radii,
+                            "Gas/Mesh file " + parameters.mesh_file);
     triangulation.refine_global (parameters.global_refinement);
   }
   else
@@ -934,9 +950,16 @@ CompressibleFV<dim>::build_geometry ()
           slot = id == 4 ? 6 : id > 4 ? id - 1 : id;
         else
           slot = std::min (id, 6u);
-        // Hole h of a channel with holes has the id 6 + h.
-        const unsigned int nearest =
-            parameters.channel_with_holes && id >= 6 ? id - 6 : 0;
+        // Hole h of a channel with holes has the id 6 + h; of a Gmsh mesh
+        // the h-th id named hole.
+        unsigned int nearest = 0;
+        if (parameters.channel_with_holes && id >= 6)
+          nearest = id - 6;
+        else if (parameters.gmsh && slot == 6)
+          nearest = std::find (parameters.hole_ids.begin (),
+                               parameters.hole_ids.end (),
+                               id) -
+                    parameters.hole_ids.begin ();
         boundary_hole.push_back (nearest);
         mesh.boundary_condition.push_back (slot);
         boundary_slot.push_back (slot);

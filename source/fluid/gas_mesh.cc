@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -248,6 +249,80 @@ grade_hole_blocks (Triangulation<dim>            &triangulation,
       }
     }
 }
+
+template <int dim>
+void
+fit_holes_to_spheres (Triangulation<dim>              &triangulation,
+                      const std::vector<unsigned int> &ids,
+                      const std::vector<Point<dim>>   &centers,
+                      const std::vector<double>       &radii,
+                      const std::string               &source)
+{
+  if (ids.size () != centers.size () || radii.size () != centers.size ())
+  {
+    std::ostringstream message;
+    message << source << ": Gas/Boundary ids names " << ids.size ()
+            << " hole id(s) ('hole: ...'), the scene has " << centers.size ()
+            << " particle(s): list one hole id per particle, in the "
+               "particles' order";
+    AssertThrow (false, ExcInputError (message.str ()));
+  }
+  // Every rank holds the whole coarse mesh: the same check everywhere.
+  const unsigned int  n = ids.size ();
+  std::vector<double> nearest (n, std::numeric_limits<double>::max ()),
+      farthest (n, 0.);
+  for (const auto &cell : triangulation.cell_iterators_on_level (0))
+    for (const auto f : cell->face_indices ())
+    {
+      const auto face = cell->face (f);
+      if (!face->at_boundary ())
+        continue;
+      const auto it =
+          std::find (ids.begin (), ids.end (), face->boundary_id ());
+      if (it == ids.end ())
+        continue;
+      const unsigned int h = it - ids.begin ();
+      for (const auto v : face->vertex_indices ())
+      {
+        const double r = face->vertex (v).distance (centers[h]);
+        nearest[h]     = std::min (nearest[h], r);
+        farthest[h]    = std::max (farthest[h], r);
+      }
+      face->set_all_manifold_ids (10 + h);
+    }
+  for (unsigned int h = 0; h < n; ++h)
+  {
+    const double tolerance = 1e-6 * radii[h];
+    if (farthest[h] == 0 || std::abs (nearest[h] - radii[h]) > tolerance ||
+        std::abs (farthest[h] - radii[h]) > tolerance)
+    {
+      std::ostringstream message;
+      message << source << ": the hole of boundary id " << ids[h] << " (hole "
+              << h << ") must lie on the sphere of particle " << h
+              << " (center " << centers[h] << ", radius " << radii[h] << ")";
+      if (farthest[h] == 0)
+        message << ", but no boundary face has that id";
+      else
+        message << ", but its vertices are " << nearest[h] << " to "
+                << farthest[h] << " from that center";
+      AssertThrow (false, ExcInputError (message.str ()));
+    }
+    triangulation.set_manifold (10 + h, SphericalManifold<dim> (centers[h]));
+  }
+}
+
+template void
+fit_holes_to_spheres (Triangulation<2> &,
+                      const std::vector<unsigned int> &,
+                      const std::vector<Point<2>> &,
+                      const std::vector<double> &,
+                      const std::string &);
+template void
+fit_holes_to_spheres (Triangulation<3> &,
+                      const std::vector<unsigned int> &,
+                      const std::vector<Point<3>> &,
+                      const std::vector<double> &,
+                      const std::string &);
 
 template void
 grade_hole_blocks (Triangulation<2> &,

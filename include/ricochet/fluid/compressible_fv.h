@@ -55,7 +55,10 @@ public:
     bool                                 gmsh = false;
     std::string                          mesh_file;
     std::map<unsigned int, unsigned int> boundary_ids;
-    dealii::Point<dim>                   hole_center;
+    /// The ids named 'hole' in the order given: with Hole centers =
+    /// particles, hole h (around particle h) is the id hole_ids[h].
+    std::vector<unsigned int> hole_ids;
+    dealii::Point<dim>        hole_center;
     /// A channel/box with holes at block centres, one radius per hole.
     bool channel_with_holes = false;
     /// Hole centers = particles: the coupled scene puts one hole at each
@@ -319,7 +322,10 @@ public:
   unsigned int
   n_holes () const
   {
-    return parameters.channel_with_holes ? parameters.hole_centers.size () : 0;
+    return parameters.channel_with_holes ||
+                   (parameters.gmsh && parameters.holes_from_particles)
+               ? parameters.hole_centers.size ()
+               : 0;
   }
 
   /// Totals over the domain: mass, momentum (dim), total energy.

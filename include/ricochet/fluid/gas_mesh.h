@@ -4,6 +4,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/grid/tria.h>
 
+#include <string>
 #include <vector>
 
 namespace ricochet
@@ -51,6 +52,24 @@ grade_hole_blocks (dealii::Triangulation<dim>            &triangulation,
                    const std::vector<dealii::Point<dim>> &centers,
                    const std::vector<double>             &radii,
                    double                                 grading);
+
+/**
+ * A read (Gmsh) coarse mesh whose holes are the surfaces of given spheres:
+ * the boundary faces of id ids[h] must have every vertex on the sphere of
+ * radii[h] around centers[h] (to 1e-6 radii), else ExcInputError names the
+ * id, the sphere and the distances found (an id without faces, or a count
+ * of ids other than of spheres, is an error too). Those faces then get a
+ * spherical manifold (id 10 + h), so that refinement puts the new hole
+ * vertices on the sphere (the particle's surface) rather than on its
+ * chords. `source` names the file in the messages.
+ */
+template <int dim>
+void
+fit_holes_to_spheres (dealii::Triangulation<dim>            &triangulation,
+                      const std::vector<unsigned int>       &ids,
+                      const std::vector<dealii::Point<dim>> &centers,
+                      const std::vector<double>             &radii,
+                      const std::string                     &source);
 } // namespace ricochet
 
 #endif
