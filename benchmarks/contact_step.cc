@@ -5,6 +5,7 @@
 // forces per step is printed beside the number of boundary faces. The
 // contact zone holds a fixed fraction of the faces, so the per-face cost
 // stays flat when the search grows like n log n.
+#include <ricochet/contact/penalty_contact.h>
 #include <ricochet/solid/explicit_solid.h>
 
 #include <deal.II/base/mpi.h>
@@ -41,8 +42,15 @@ main (int argc, char *argv[])
   ExplicitSolid<3>::Parameters parameters;
   ExplicitSolid<3>             solid (
       MPI_COMM_WORLD, parameters, particles, std::vector<SolidMaterial> (2));
-  ContactParameters contact_parameters;
-  solid.set_particle_contact (contact_parameters);
+  const auto penalty =
+      std::make_shared<PenaltyContact<3>> (MPI_COMM_WORLD,
+                                           ContactParameters (),
+                                           std::vector<RigidWall<3>> (),
+                                           true,
+                                           2,
+                                           parameters.degree,
+                                           false);
+  solid.add_surface_load (penalty);
   solid.setup ();
   // A tiny step keeps the pressed spheres in their initial overlap (the
   // contact cost does not depend on the step size).
@@ -57,7 +65,7 @@ main (int argc, char *argv[])
   const double kernel = Utilities::MPI::max (
       solid.kernel_seconds () - before_kernel, MPI_COMM_WORLD);
   const unsigned int faces = solid.n_boundary_faces ();
-  const auto         areas = solid.particle_pair_areas ();
+  const auto         areas = penalty->particle_pair_areas ();
   if (Utilities::MPI::this_mpi_process (MPI_COMM_WORLD) == 0)
     std::cout << "  " << std::setw (7) << faces << " boundary faces  "
               << std::setw (8) << solid.n_cells () << " cells  "

@@ -141,9 +141,9 @@ ParticleGasCoupling<dim>::ParticleGasCoupling (
   if (parameters.minimum_gap > 0)
     gas.set_gap_source ([this] (const double *x) { return gap (x); },
                         parameters.closed_gap);
-  solid.set_surface_load (
+  solid.add_surface_load (std::make_shared<TractionFunction<dim>> (
       [this] (const double t, const VectorType &u, VectorType &f)
-      { surface_load (t, u, f); });
+      { surface_load (t, u, f); }));
 }
 
 template <int dim>

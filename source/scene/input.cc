@@ -1,5 +1,6 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
+#include <ricochet/contact/contact_types.h>
 #include <ricochet/coupling/particle_gas_coupling.h>
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/geometry/particle_description.h>

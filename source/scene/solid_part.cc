@@ -151,10 +151,18 @@ SolidPart<dim>::build ()
 {
   model = std::make_unique<ExplicitSolid<dim>> (
       comm, solid_parameters, descriptions, materials);
-  if (!walls.empty ())
-    model->set_walls (contact_parameters, walls);
-  if (has_pairs ())
-    model->set_particle_contact (contact_parameters);
+  // Contact is a surface load of the solid, like the gas's tractions.
+  if (!walls.empty () || has_pairs ())
+  {
+    contact = std::make_shared<PenaltyContact<dim>> (comm,
+                                                     contact_parameters,
+                                                     walls,
+                                                     has_pairs (),
+                                                     descriptions.size (),
+                                                     solid_parameters.degree,
+                                                     simulation.axisymmetric);
+    model->add_surface_load (contact);
+  }
 }
 
 template <int dim>
@@ -256,13 +264,13 @@ SolidPart<dim>::sample_contact (const double step)
   if (pair_statistics)
     pair_statistics->update (model->time (),
                              step,
-                             model->particle_pair_forces (),
-                             model->particle_pair_areas ());
+                             contact->particle_pair_forces (),
+                             contact->particle_pair_areas ());
   if (wall_statistics)
     wall_statistics->update (model->time (),
                              step,
-                             model->wall_forces (),
-                             model->wall_contact_areas ());
+                             contact->wall_forces (),
+                             contact->wall_contact_areas ());
 }
 
 template <int dim>
@@ -404,7 +412,7 @@ SolidPart<dim>::add_row (std::vector<double> &row)
   row.push_back (model->max_von_mises_stress ());
   if (!walls.empty ())
   {
-    const auto forces = model->wall_forces ();
+    const auto forces = contact->wall_forces ();
     for (unsigned int w = 0; w < walls.size (); ++w)
       for (unsigned int p = 0; p < descriptions.size (); ++p)
       {
@@ -417,13 +425,13 @@ SolidPart<dim>::add_row (std::vector<double> &row)
   if (has_pairs ())
   {
     const unsigned int np     = descriptions.size ();
-    const auto         forces = model->particle_pair_forces ();
+    const auto         forces = contact->particle_pair_forces ();
     for (unsigned int p = 0; p < np; ++p)
       for (unsigned int q = p + 1; q < np; ++q)
         row.push_back (forces[p * np + q].norm ());
   }
   if (!walls.empty () || has_pairs ())
-    row.push_back (model->max_penetration ());
+    row.push_back (contact->max_penetration ());
   monitor->update (states, model->n_steps (), model->time ());
 }
 
@@ -433,8 +441,9 @@ SolidPart<dim>::write_fields (const std::string &directory,
                               const unsigned int index)
 {
   if (!walls.empty () || has_pairs ())
-    model->write_contact_points (directory + "/contact-points-" +
-                                 Utilities::int_to_string (index, 4) + ".csv");
+    contact->write_contact_points (directory + "/contact-points-" +
+                                   Utilities::int_to_string (index, 4) +
+                                   ".csv");
   pvd.emplace_back (model->time (), model->write_fields (directory, index));
   if (Utilities::MPI::this_mpi_process (comm) == 0)
   {

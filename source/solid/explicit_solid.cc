@@ -154,7 +154,7 @@ ExplicitSolid<dim>::setup ()
   setup_kernel_data ();
   setup_mass ();
   setup_node_tables ();
-  if (!walls.empty () || particle_contact_enabled)
+  if (has_springs)
     setup_surface_points ();
 
   // Rigid-body initial velocity of every particle, at the owned nodes.
@@ -196,7 +196,7 @@ ExplicitSolid<dim>::setup ()
   internal_energy_local.assign (particles.size (), 0.);
   damping_work_local.assign (particles.size (), 0.);
   external_work_local.assign (particles.size (), 0.);
-  if (surface_load)
+  if (has_tractions)
   {
     external_force.reinit (u);
     external_force = 0;
@@ -760,18 +760,20 @@ ExplicitSolid<dim>::compute_time_step () const
   // Penalty springs of the surface nodes: omega_a^2 = K_a / m_a. The bound
   // omega^2 <= omega_elements^2 + omega_penalty^2 holds for the sum of the
   // two stiffnesses (Weyl); the penalty is counted as if always in contact.
+  // Each load says how its springs count (SurfaceLoad::
+  // spring_frequency_multiplier: 2 where they join two moving surfaces).
+  double multiplier = 0;
+  for (const auto &load : surface_loads)
+    multiplier = std::max (multiplier, load->spring_frequency_multiplier ());
   double omega_penalty_squared = 0;
-  if (contact || particle_contact)
+  if (multiplier > 0)
     for (unsigned int i = 0; i < penalty_stiffness.locally_owned_size (); ++i)
       omega_penalty_squared = std::max (omega_penalty_squared,
                                         penalty_stiffness.local_element (i) *
                                             inverse_mass.local_element (i));
   omega_penalty_squared = Utilities::MPI::max (omega_penalty_squared, comm);
-  // Between two particles the penalty spring joins two moving nodes:
-  // omega^2 = k (1/m_a + 1/m_b) <= 2 max_a K_a/m_a. (Without this factor the
-  // two-sphere study at 23k cells went unstable: energy error 8 %.)
-  if (particle_contact)
-    omega_penalty_squared *= 2;
+  if (multiplier != 1)
+    omega_penalty_squared *= multiplier;
   report.omega_elements = out.value;
   report.omega_penalty  = std::sqrt (omega_penalty_squared);
   report.omega_max = std::sqrt (out.value * out.value + omega_penalty_squared);
@@ -874,11 +876,8 @@ double
 ExplicitSolid<dim>::contact_damping_ratio () const
 {
   double ratio = 0;
-  if (particle_contact)
-    ratio = contact_parameters.normal_damping_ratio;
-  if (contact)
-    for (const auto &wall : walls)
-      ratio = std::max (ratio, wall.friction.normal_damping_ratio);
+  for (const auto &load : surface_loads)
+    ratio = std::max (ratio, load->damping_ratio ());
   return ratio;
 }
 
@@ -960,26 +959,27 @@ ExplicitSolid<dim>::step (const double dt)
   kernel_time +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
+  // Surface loads: contact straight into the step's force, tractions into
+  // their own vector (their work is booked below).
+  const typename SurfaceLoad<dim>::State state{
+      current_time + dt, dt, reference_position, u, v};
   const auto contact_start = std::chrono::steady_clock::now ();
-  if (contact)
-    contact->add_forces (
-        reference_position.begin (), uu, vv, current_time + dt, dt, ff);
-  if (particle_contact)
-    particle_contact->add_forces (reference_position.begin (), uu, vv, dt, ff);
-  if (contact || particle_contact)
+  bool       self_booked   = false;
+  for (const auto &load : surface_loads)
+    if (load->books_own_energy ())
+    {
+      load->add_forces (state, force);
+      self_booked = true;
+    }
+  if (self_booked)
     contact_time += std::chrono::duration<double> (
                         std::chrono::steady_clock::now () - contact_start)
                         .count ();
-  if (surface_load)
-  {
-    external_force = 0;
-    surface_load (current_time + dt, u, external_force);
-    condense (external_force);
-    external_force.compress (VectorOperation::add);
-  }
+  if (has_tractions)
+    evaluate_tractions (state);
   condense (force);
   force.compress (VectorOperation::add);
-  if (surface_load)
+  if (has_tractions)
     force += external_force;
 
   // Second half kick, and the work of the new forces over the step.
@@ -1119,19 +1119,15 @@ ExplicitSolid<dim>::particle_states () const
     sums[n_sums * p + 17] = internal_energy_local[p];
     sums[n_sums * p + 20] = damping_work_local[p];
     sums[n_sums * p + 25] = external_work_local[p];
-    if (contact)
-    {
-      sums[n_sums * p + 18] = contact->absorbed_work ()[p];
-      sums[n_sums * p + 19] = contact->stored_energy ()[p];
-      sums[n_sums * p + 21] = contact->wall_work ()[p];
-      sums[n_sums * p + 24] = contact->damping_work ()[p];
-    }
-    if (particle_contact)
-    {
-      sums[n_sums * p + 18] += particle_contact->absorbed_work ()[p];
-      sums[n_sums * p + 19] += particle_contact->stored_energy ()[p];
-      sums[n_sums * p + 24] += particle_contact->damping_work ()[p];
-    }
+    for (const auto &load : surface_loads)
+      if (load->books_own_energy ())
+      {
+        const auto e = load->energy (p);
+        sums[n_sums * p + 18] += e.absorbed;
+        sums[n_sums * p + 19] += e.stored;
+        sums[n_sums * p + 21] += e.boundary_work;
+        sums[n_sums * p + 24] += e.damping;
+      }
   }
   // Plastic work and the largest equivalent plastic strain per particle.
   std::vector<double>    max_strain (np, 0.);
@@ -1380,12 +1376,31 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
 
 template <int dim>
 void
-ExplicitSolid<dim>::set_surface_load (SurfaceLoad load)
+ExplicitSolid<dim>::add_surface_load (std::shared_ptr<SurfaceLoad<dim>> load)
 {
   AssertThrow (dof_handler.n_dofs () == 0,
-               ExcInternalError ("set_surface_load() must come before "
+               ExcInternalError ("add_surface_load() must come before "
                                  "setup()"));
-  surface_load = std::move (load);
+  AssertThrow (load->penalty_factor () <= 0 || !has_springs,
+               ExcInternalError ("one surface load with penalty springs "
+                                 "(the solid builds its surface points "
+                                 "with that load's penalty factor)"));
+  has_tractions = has_tractions || !load->books_own_energy ();
+  has_springs   = has_springs || load->penalty_factor () > 0;
+  surface_loads.push_back (std::move (load));
+}
+
+template <int dim>
+void
+ExplicitSolid<dim>::evaluate_tractions (
+    const typename SurfaceLoad<dim>::State &state)
+{
+  external_force = 0;
+  for (const auto &load : surface_loads)
+    if (!load->books_own_energy ())
+      load->add_forces (state, external_force);
+  condense (external_force);
+  external_force.compress (VectorOperation::add);
 }
 
 template <int dim>
@@ -1393,7 +1408,7 @@ void
 ExplicitSolid<dim>::add_external_work (const DofRun &run, const double dt)
 {
   // Half a step of the external load's power on the half-step velocity.
-  if (!surface_load)
+  if (!has_tractions)
     return;
   const double *ee       = external_force.begin ();
   const double *vv       = v.begin ();
@@ -1407,29 +1422,21 @@ template <int dim>
 void
 ExplicitSolid<dim>::refresh_surface_load ()
 {
-  if (!surface_load)
+  if (!has_tractions)
     return;
   force -= external_force;
-  external_force = 0;
-  surface_load (current_time, u, external_force);
-  condense (external_force);
-  external_force.compress (VectorOperation::add);
+  evaluate_tractions ({current_time, 0., reference_position, u, v});
   force += external_force;
-}
-
-template <int dim>
-void
-ExplicitSolid<dim>::set_walls (const ContactParameters           &parameters_,
-                               const std::vector<RigidWall<dim>> &walls_)
-{
-  contact_parameters = parameters_;
-  walls              = walls_;
 }
 
 template <int dim>
 void
 ExplicitSolid<dim>::setup_surface_points ()
 {
+  // The penalty factor of the (one) load with springs.
+  double penalty_factor = 0;
+  for (const auto &load : surface_loads)
+    penalty_factor = std::max (penalty_factor, load->penalty_factor ());
   // Gauss points of every boundary face of the owned cells, with the shape
   // values of the face's nodes and the reference area weights.
   const unsigned int    degree = parameters.degree;
@@ -1494,7 +1501,7 @@ ExplicitSolid<dim>::setup_surface_points ()
           for (unsigned int q = 0; q < quadrature.size (); ++q)
             area += face_values.JxW (q);
           const double h = dim == 3 ? std::sqrt (area) : area;
-          const double k = contact_parameters.penalty_factor * e_star / h;
+          const double k = penalty_factor * e_star / h;
           // The face's own parametrisation (FE_Q<dim-1> over its nodes):
           // check it reproduces the face, and orient its normal outward.
           normals.reinit (cell, f);
@@ -1585,126 +1592,9 @@ ExplicitSolid<dim>::setup_surface_points ()
     faces.mass_per_area.push_back (
         lightest (&faces.dof_index[std::size_t (f) * nn * dim]));
   faces.max_size = Utilities::MPI::max (faces.max_size, comm);
-  surface_points = std::move (points);
-  if (!walls.empty ())
-  {
-    contact = std::make_unique<WallContact<dim>> (walls, particles.size ());
-    contact->initialize (SurfacePoints (surface_points));
-  }
-  if (particle_contact_enabled && particles.size () > 1)
-  {
-    particle_contact = std::make_unique<ParticleContact<dim>> (
-        contact_parameters, particles.size (), parameters.degree, comm);
-    particle_contact->initialize (surface_points, std::move (faces));
-  }
-}
-
-template <int dim>
-void
-ExplicitSolid<dim>::set_particle_contact (const ContactParameters &parameters_)
-{
-  contact_parameters       = parameters_;
-  particle_contact_enabled = true;
-}
-
-namespace
-{
-// Sum of per-rank force vectors over all ranks (collective).
-// The radial components of ring forces cancel around the axis: only the
-// axial part of an axisymmetric force is a force on the body.
-template <int dim>
-std::vector<Tensor<1, dim>>
-sum_over_ranks (const std::vector<Tensor<1, dim>> &local,
-                MPI_Comm                           comm,
-                const bool                         axisymmetric)
-{
-  std::vector<double> flat;
-  for (const auto &f : local)
-    for (unsigned int d = 0; d < dim; ++d)
-      flat.push_back (f[d]);
-  Utilities::MPI::sum (flat, comm, flat);
-  std::vector<Tensor<1, dim>> result (local.size ());
-  for (unsigned int i = 0; i < result.size (); ++i)
-    for (unsigned int d = 0; d < dim; ++d)
-      result[i][d] = axisymmetric && d == dim - 1 ? 0. : flat[i * dim + d];
-  return result;
-}
-
-std::vector<double>
-sum_over_ranks (std::vector<double> values, MPI_Comm comm)
-{
-  Utilities::MPI::sum (values, comm, values);
-  return values;
-}
-} // namespace
-
-template <int dim>
-std::vector<Tensor<1, dim>>
-ExplicitSolid<dim>::particle_pair_forces () const
-{
-  return particle_contact ? sum_over_ranks (particle_contact->pair_forces (),
-                                            comm,
-                                            parameters.axisymmetric)
-                          : std::vector<Tensor<1, dim>> ();
-}
-
-template <int dim>
-std::vector<double>
-ExplicitSolid<dim>::particle_pair_areas () const
-{
-  return particle_contact
-             ? sum_over_ranks (particle_contact->pair_areas (), comm)
-             : std::vector<double> ();
-}
-
-template <int dim>
-std::vector<Tensor<1, dim>>
-ExplicitSolid<dim>::wall_forces () const
-{
-  return contact ? sum_over_ranks (
-                       contact->wall_forces (), comm, parameters.axisymmetric)
-                 : std::vector<Tensor<1, dim>> ();
-}
-
-template <int dim>
-std::vector<double>
-ExplicitSolid<dim>::wall_contact_areas () const
-{
-  return contact ? sum_over_ranks (contact->contact_areas (), comm)
-                 : std::vector<double> ();
-}
-
-template <int dim>
-void
-ExplicitSolid<dim>::write_contact_points (const std::string &file_name) const
-{
-  std::vector<double> local;
-  if (contact)
-    local = contact->active_points ();
-  if (particle_contact)
-    local.insert (local.end (),
-                  particle_contact->active_points ().begin (),
-                  particle_contact->active_points ().end ());
-  const auto all = Utilities::MPI::gather (comm, local, 0);
-  if (Utilities::MPI::this_mpi_process (comm) != 0)
-    return;
-  std::ofstream out (file_name);
-  AssertThrow (out.good (),
-               ExcInputError ("cannot write the file <" + file_name + ">"));
-  const char *axes[3] = {"x", "y", "z"};
-  out << "body,other";
-  for (unsigned int d = 0; d < dim; ++d)
-    out << "," << axes[d];
-  out << ",gap,pressure,tangential_traction\n";
-  out << std::setprecision (12);
-  const unsigned int size = contact_point_record_size (dim);
-  for (const auto &records : all)
-    for (std::size_t r = 0; r + size <= records.size (); r += size)
-    {
-      for (unsigned int c = 0; c < size; ++c)
-        out << (c > 0 ? "," : "") << records[r + c];
-      out << "\n";
-    }
+  for (const auto &load : surface_loads)
+    if (load->penalty_factor () > 0)
+      load->initialize (points, faces);
 }
 
 template <int dim>
@@ -1817,16 +1707,6 @@ ExplicitSolid<dim>::n_boundary_faces () const
       for (const auto f : cell->face_indices ())
         local += cell->at_boundary (f);
   return Utilities::MPI::sum (local, comm);
-}
-
-template <int dim>
-double
-ExplicitSolid<dim>::max_penetration () const
-{
-  return Utilities::MPI::max (
-      std::max (contact ? contact->max_penetration () : 0.,
-                particle_contact ? particle_contact->max_penetration () : 0.),
-      comm);
 }
 
 template class ExplicitSolid<2>;

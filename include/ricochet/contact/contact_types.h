@@ -68,36 +68,6 @@ template <int dim> struct RigidWall
                   const ContactParameters  &contact);
 };
 
-/**
- * Quadrature points on the particles' boundary faces, as flat arrays: the
- * solid builds them once from its mesh (total Lagrangian: shape values and
- * reference area weights never change).
- */
-struct SurfacePoints
-{
-  unsigned int dim            = 0;
-  unsigned int nodes_per_face = 0;
-  /// [point][node][component]: local index of the node's dof.
-  std::vector<unsigned int> dof_index;
-  /// [point][node]: face shape value at the point.
-  std::vector<double> shape;
-  /// [point]: reference area weight (quadrature weight x reference area).
-  std::vector<double> weight;
-  /// [point]: normal penalty stiffness per unit area [Pa/m].
-  std::vector<double> stiffness;
-  /// [point]: lumped mass per unit area of the surface layer [kg/m^2], the
-  /// smallest m_a / A_a of the point's nodes (A_a: the node's share of the
-  /// surface); sets the normal damping.
-  std::vector<double> mass_per_area;
-  /// [point]: particle id.
-  std::vector<unsigned int> particle;
-
-  unsigned int
-  size () const
-  {
-    return weight.size ();
-  }
-};
 } // namespace ricochet
 
 #endif

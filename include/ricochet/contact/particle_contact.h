@@ -7,36 +7,13 @@
 #include <deal.II/fe/fe_q.h>
 
 #include <ricochet/contact/contact_types.h>
+#include <ricochet/solid/surface_load.h>
 
 #include <array>
 #include <vector>
 
 namespace ricochet
 {
-/// The boundary faces of the particles on this rank, as flat arrays.
-struct SurfaceFaces
-{
-  unsigned int nodes_per_face = 0;
-  /// [face][node][component]: local index of the node's dof.
-  std::vector<unsigned int> dof_index;
-  /// [face]: particle id, penalty stiffness per unit area, and the sign
-  /// that turns the parametric normal d1 x d2 into the outward normal.
-  std::vector<unsigned int> particle;
-  std::vector<double>       stiffness;
-  std::vector<double>       orientation;
-  /// [face]: mass per unit area of the surface layer (as
-  /// SurfacePoints::mass_per_area, smallest over the face's nodes).
-  std::vector<double> mass_per_area;
-  /// Largest face diameter over all ranks (search margin).
-  double max_size = 0;
-
-  unsigned int
-  size () const
-  {
-    return particle.size ();
-  }
-};
-
 /**
  * Element-to-element penalty contact between the surfaces of different
  * particles. Every surface quadrature point of particle p near particle q

@@ -5,6 +5,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <ricochet/contact/contact_types.h>
+#include <ricochet/solid/surface_load.h>
 
 #include <vector>
 

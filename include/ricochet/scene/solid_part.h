@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <ricochet/contact/contact_types.h>
+#include <ricochet/contact/penalty_contact.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/material/solid_material.h>
 #include <ricochet/postprocess/contact_statistics.h>
@@ -136,6 +137,8 @@ private:
   ContactParameters                       contact_parameters;
   std::vector<RigidWall<dim>>             walls;
   std::unique_ptr<ExplicitSolid<dim>>     model;
+  /// Walls and particle pairs (null without either): a load of model.
+  std::shared_ptr<PenaltyContact<dim>> contact;
 
   TimeStepReport<dim>                       step_report;
   std::optional<SolidStepControl<dim>>      step_control;

@@ -14,11 +14,10 @@
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/vector.h>
 
-#include <ricochet/contact/particle_contact.h>
-#include <ricochet/contact/wall_contact.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/material/solid_material.h>
 #include <ricochet/solid/internal_force_kernel.h>
+#include <ricochet/solid/surface_load.h>
 
 #include <array>
 #include <functional>
@@ -143,21 +142,16 @@ public:
   using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
 
   /**
-   * External surface loads (e.g. gas tractions): called once per step with
-   * the time at the end of the step, the new displacement u^{n+1} (ghosts
-   * updated, constraints distributed) and a vector laid out like it, zeroed,
-   * into which the source adds nodal forces (owned and ghost entries; the
-   * solid condenses and compresses them). The load enters the step's force
-   * f^{n+1} like the internal and contact forces, and its work
-   * int f_ext . v dt is booked per particle (ParticleState::external_work).
+   * Adds a load on the particles' surfaces (call before setup()): contact
+   * (PenaltyContact) and gas tractions both come in through this slot
+   * (SurfaceLoad says how each is booked). Loads are evaluated in the
+   * order they were added.
    */
-  using SurfaceLoad = std::function<void (
-      double time, const VectorType &displacement, VectorType &force)>;
-  /// Sets the external load source (call before setup()).
   void
-  set_surface_load (SurfaceLoad load);
+  add_surface_load (std::shared_ptr<SurfaceLoad<dim>> load);
 
-  /// Re-evaluates the external load at the current time and state and
+  /// Re-evaluates the traction loads (those the solid books: not contact)
+  /// at the current time and state and
   /// makes it the force of the current step, f^n (e.g. when the gas has
   /// taken a step): the next step's first half kick then applies the new
   /// load, so that a load held over several steps gives exactly its
@@ -165,7 +159,8 @@ public:
   void
   refresh_surface_load ();
 
-  /// The external nodal forces of the last step (condensed, owned entries).
+  /// The traction loads' nodal forces of the last step (condensed, owned
+  /// entries).
   const VectorType &
   external_forces () const
   {
@@ -186,43 +181,6 @@ public:
   void
   mean_motion (std::vector<dealii::Tensor<1, dim>> &displacement,
                std::vector<dealii::Tensor<1, dim>> &velocity) const;
-
-  /// Adds rigid walls (call before setup()).
-  void
-  set_walls (const ContactParameters           &parameters,
-             const std::vector<RigidWall<dim>> &walls);
-
-  /// Enables penalty contact between the particles (call before setup()).
-  void
-  set_particle_contact (const ContactParameters &parameters);
-
-  /// Force of particle q on particle p at the last step,
-  /// [p * n_particles + q] (collective).
-  std::vector<dealii::Tensor<1, dim>>
-  particle_pair_forces () const;
-
-  /// Contact area of each particle pair at the last step (collective).
-  std::vector<double>
-  particle_pair_areas () const;
-
-  /// Force of each wall on each particle at the last step,
-  /// [particle * n_walls + wall] (collective).
-  std::vector<dealii::Tensor<1, dim>>
-  wall_forces () const;
-
-  /// Contact area of each particle-wall pair at the last step (collective).
-  std::vector<double>
-  wall_contact_areas () const;
-
-  /// Deepest penetration into any wall at the last step (collective).
-  double
-  max_penetration () const;
-
-  unsigned int
-  n_walls () const
-  {
-    return contact ? contact->n_walls () : 0;
-  }
 
   /// Mesh, dofs, lumped mass, flat kernel data; velocities from the
   /// particles' rigid motion.
@@ -271,12 +229,6 @@ public:
   /// particle id; returns the name of the .pvtu record (collective).
   std::string
   write_fields (const std::string &directory, unsigned int index) const;
-
-  /// Writes the active contact points of the last step (walls and
-  /// particle pairs) to a CSV file on rank 0 (collective); see
-  /// contact_point_record_size for the columns.
-  void
-  write_contact_points (const std::string &file_name) const;
 
   /// Largest von Mises stress over all quadrature points (collective).
   double
@@ -378,7 +330,8 @@ public:
     return kernel_time;
   }
 
-  /// Time spent in contact search and forces (walls and particle pairs).
+  /// Time spent in the loads that book their own energy (contact search
+  /// and forces: walls and particle pairs).
   double
   contact_seconds () const
   {
@@ -439,12 +392,11 @@ private:
   /// Lumped penalty stiffness of the surface nodes, laid out like u.
   VectorType penalty_stiffness;
 
-  ContactParameters                     contact_parameters;
-  std::vector<RigidWall<dim>>           walls;
-  std::unique_ptr<WallContact<dim>>     contact;
-  bool                                  particle_contact_enabled = false;
-  std::unique_ptr<ParticleContact<dim>> particle_contact;
-  SurfacePoints                         surface_points;
+  /// The surface loads (add_surface_load), and whether any is a traction
+  /// the solid books (gets external_force) or has penalty springs.
+  std::vector<std::shared_ptr<SurfaceLoad<dim>>> surface_loads;
+  bool                                           has_tractions = false;
+  bool                                           has_springs   = false;
 
   // Hanging-node constraints on local storage: slave[i] =
   // sum_j weight[j] * value[master[j]], j in [master_start[i],
@@ -482,14 +434,16 @@ private:
   /// of the external load's work in one half step).
   void
   add_external_work (const DofRun &run, double dt);
+  /// external_force = the traction loads at `state` (condensed, summed).
+  void
+  evaluate_tractions (const typename SurfaceLoad<dim>::State &state);
 
   // Work of the internal forces, accumulated on this rank per particle.
   std::vector<double> internal_energy_local;
   /// Per particle: work dissipated by mass damping (this rank).
   std::vector<double> damping_work_local;
-  /// External surface loads: the source, the nodal forces of the last step
-  /// and their work per particle (this rank).
-  SurfaceLoad         surface_load;
+  /// Traction loads: their nodal forces of the last step and their work
+  /// per particle (this rank).
   VectorType          external_force;
   std::vector<double> external_work_local;
 
@@ -504,7 +458,7 @@ private:
   /// vertex distance at the current displacement.
   double
   largest_wave_rate () const;
-  /// The largest Contact/Normal damping ratio of the active contacts.
+  /// The largest damping ratio of the surface loads' springs.
   double
   contact_damping_ratio () const;
   /// Critical step with the contact damper (compute_time_step).

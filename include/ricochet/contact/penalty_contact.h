@@ -1,0 +1,124 @@
+#ifndef ricochet_contact_penalty_contact_h
+#define ricochet_contact_penalty_contact_h
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/tensor.h>
+
+#include <ricochet/contact/contact_types.h>
+#include <ricochet/contact/particle_contact.h>
+#include <ricochet/contact/wall_contact.h>
+#include <ricochet/solid/surface_load.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * All penalty contact of a scene as one surface load of the solid
+ * (SurfaceLoad): the particles against rigid walls (WallContact) and
+ * against each other (ParticleContact), built on the solid's surface
+ * points when the solid initializes its loads. It books its own energy
+ * (penalty, friction, damping, moving walls' work), gives the solid the
+ * penalty springs' share of the stable step, and reports what it measured:
+ * forces and areas per particle pair and per particle-wall pair, the
+ * deepest penetration and the active contact points (summed or gathered
+ * over ranks: the query functions are collective).
+ */
+template <int dim> class PenaltyContact : public SurfaceLoad<dim>
+{
+public:
+  using typename SurfaceLoad<dim>::State;
+  using typename SurfaceLoad<dim>::VectorType;
+  using typename SurfaceLoad<dim>::Energy;
+
+  /// Walls (may be empty) and, with `between_particles`, contact between
+  /// the particles (only with two or more). `axisymmetric`: forces are
+  /// those of rings, only their axial part is reported.
+  PenaltyContact (MPI_Comm                           comm,
+                  const ContactParameters           &parameters,
+                  const std::vector<RigidWall<dim>> &walls,
+                  bool                               between_particles,
+                  unsigned int                       n_particles,
+                  unsigned int                       degree,
+                  bool                               axisymmetric);
+
+  void
+  add_forces (const State &state, VectorType &force) override;
+
+  bool
+  books_own_energy () const override
+  {
+    return true;
+  }
+
+  Energy
+  energy (unsigned int particle) const override;
+
+  double
+  penalty_factor () const override
+  {
+    return parameters.penalty_factor;
+  }
+
+  void
+  initialize (const SurfacePoints &points, const SurfaceFaces &faces) override;
+
+  double
+  spring_frequency_multiplier () const override;
+
+  double
+  damping_ratio () const override;
+
+  unsigned int
+  n_walls () const
+  {
+    return walls.size ();
+  }
+
+  /// Force of particle q on particle p at the last step, [p * n_particles
+  /// + q] (empty without particle contact; collective).
+  std::vector<dealii::Tensor<1, dim>>
+  particle_pair_forces () const;
+
+  /// Contact area of each particle pair at the last step (collective).
+  std::vector<double>
+  particle_pair_areas () const;
+
+  /// Force of each wall on each particle at the last step, [particle *
+  /// n_walls + wall] (empty without walls; collective).
+  std::vector<dealii::Tensor<1, dim>>
+  wall_forces () const;
+
+  /// Contact area of each particle-wall pair at the last step (collective).
+  std::vector<double>
+  wall_contact_areas () const;
+
+  /// Deepest penetration into any wall or particle at the last step
+  /// (collective).
+  double
+  max_penetration () const;
+
+  /// Writes the active contact points of the last step (walls and
+  /// particle pairs) as CSV on rank 0 (collective); see
+  /// contact_point_record_size for the columns.
+  void
+  write_contact_points (const std::string &file_name) const;
+
+private:
+  MPI_Comm                    comm;
+  ContactParameters           parameters;
+  std::vector<RigidWall<dim>> walls;
+  bool                        between_particles;
+  unsigned int                n_particles;
+  unsigned int                degree;
+  bool                        axisymmetric;
+  /// The solid's surface points (ParticleContact refers to them).
+  SurfacePoints                         points;
+  std::unique_ptr<WallContact<dim>>     wall_contact;
+  std::unique_ptr<ParticleContact<dim>> particle_contact;
+};
+} // namespace ricochet
+
+#endif

@@ -1,0 +1,216 @@
+#include <ricochet/base/exceptions.h>
+#include <ricochet/contact/penalty_contact.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+
+namespace ricochet
+{
+using namespace dealii;
+
+namespace
+{
+// Sum of per-rank force vectors over all ranks. The radial components of
+// ring forces cancel around the axis: only the axial part of an
+// axisymmetric force is a force on the body.
+template <int dim>
+std::vector<Tensor<1, dim>>
+sum_over_ranks (const std::vector<Tensor<1, dim>> &local,
+                MPI_Comm                           comm,
+                const bool                         axisymmetric)
+{
+  std::vector<double> flat;
+  for (const auto &f : local)
+    for (unsigned int d = 0; d < dim; ++d)
+      flat.push_back (f[d]);
+  Utilities::MPI::sum (flat, comm, flat);
+  std::vector<Tensor<1, dim>> result (local.size ());
+  for (unsigned int i = 0; i < result.size (); ++i)
+    for (unsigned int d = 0; d < dim; ++d)
+      result[i][d] = axisymmetric && d == dim - 1 ? 0. : flat[i * dim + d];
+  return result;
+}
+
+std::vector<double>
+sum_over_ranks (std::vector<double> values, MPI_Comm comm)
+{
+  Utilities::MPI::sum (values, comm, values);
+  return values;
+}
+} // namespace
+
+template <int dim>
+PenaltyContact<dim>::PenaltyContact (MPI_Comm                 comm,
+                                     const ContactParameters &parameters,
+                                     const std::vector<RigidWall<dim>> &walls,
+                                     const bool         between_particles,
+                                     const unsigned int n_particles,
+                                     const unsigned int degree,
+                                     const bool         axisymmetric)
+    : comm (comm), parameters (parameters), walls (walls),
+      between_particles (between_particles), n_particles (n_particles),
+      degree (degree), axisymmetric (axisymmetric)
+{
+}
+
+template <int dim>
+void
+PenaltyContact<dim>::initialize (const SurfacePoints &surface_points,
+                                 const SurfaceFaces  &faces)
+{
+  points = surface_points;
+  if (!walls.empty ())
+  {
+    wall_contact = std::make_unique<WallContact<dim>> (walls, n_particles);
+    wall_contact->initialize (SurfacePoints (points));
+  }
+  // Particle pairs need two particles.
+  if (between_particles && n_particles > 1)
+  {
+    particle_contact = std::make_unique<ParticleContact<dim>> (
+        parameters, n_particles, degree, comm);
+    particle_contact->initialize (points, SurfaceFaces (faces));
+  }
+}
+
+template <int dim>
+void
+PenaltyContact<dim>::add_forces (const State &state, VectorType &force)
+{
+  const double *X  = state.reference_position.begin ();
+  const double *u  = state.displacement.begin ();
+  const double *v  = state.velocity.begin ();
+  double       *ff = force.begin ();
+  if (wall_contact)
+    wall_contact->add_forces (X, u, v, state.time, state.dt, ff);
+  if (particle_contact)
+    particle_contact->add_forces (X, u, v, state.dt, ff);
+}
+
+template <int dim>
+typename PenaltyContact<dim>::Energy
+PenaltyContact<dim>::energy (const unsigned int p) const
+{
+  Energy e;
+  if (wall_contact)
+  {
+    e.absorbed      = wall_contact->absorbed_work ()[p];
+    e.stored        = wall_contact->stored_energy ()[p];
+    e.boundary_work = wall_contact->wall_work ()[p];
+    e.damping       = wall_contact->damping_work ()[p];
+  }
+  if (particle_contact)
+  {
+    e.absorbed += particle_contact->absorbed_work ()[p];
+    e.stored += particle_contact->stored_energy ()[p];
+    e.damping += particle_contact->damping_work ()[p];
+  }
+  return e;
+}
+
+template <int dim>
+double
+PenaltyContact<dim>::spring_frequency_multiplier () const
+{
+  // Between two particles the penalty spring joins two moving nodes:
+  // omega^2 = k (1/m_a + 1/m_b) <= 2 max_a K_a/m_a. (Without this factor the
+  // two-sphere study at 23k cells went unstable: energy error 8 %.)
+  return particle_contact ? 2. : wall_contact ? 1. : 0.;
+}
+
+template <int dim>
+double
+PenaltyContact<dim>::damping_ratio () const
+{
+  double ratio = 0;
+  if (particle_contact)
+    ratio = parameters.normal_damping_ratio;
+  if (wall_contact)
+    for (const auto &wall : walls)
+      ratio = std::max (ratio, wall.friction.normal_damping_ratio);
+  return ratio;
+}
+
+template <int dim>
+std::vector<Tensor<1, dim>>
+PenaltyContact<dim>::particle_pair_forces () const
+{
+  return particle_contact ? sum_over_ranks (particle_contact->pair_forces (),
+                                            comm,
+                                            axisymmetric)
+                          : std::vector<Tensor<1, dim>> ();
+}
+
+template <int dim>
+std::vector<double>
+PenaltyContact<dim>::particle_pair_areas () const
+{
+  return particle_contact
+             ? sum_over_ranks (particle_contact->pair_areas (), comm)
+             : std::vector<double> ();
+}
+
+template <int dim>
+std::vector<Tensor<1, dim>>
+PenaltyContact<dim>::wall_forces () const
+{
+  return wall_contact
+             ? sum_over_ranks (wall_contact->wall_forces (), comm, axisymmetric)
+             : std::vector<Tensor<1, dim>> ();
+}
+
+template <int dim>
+std::vector<double>
+PenaltyContact<dim>::wall_contact_areas () const
+{
+  return wall_contact ? sum_over_ranks (wall_contact->contact_areas (), comm)
+                      : std::vector<double> ();
+}
+
+template <int dim>
+double
+PenaltyContact<dim>::max_penetration () const
+{
+  return Utilities::MPI::max (
+      std::max (wall_contact ? wall_contact->max_penetration () : 0.,
+                particle_contact ? particle_contact->max_penetration () : 0.),
+      comm);
+}
+
+template <int dim>
+void
+PenaltyContact<dim>::write_contact_points (const std::string &file_name) const
+{
+  std::vector<double> local;
+  if (wall_contact)
+    local = wall_contact->active_points ();
+  if (particle_contact)
+    local.insert (local.end (),
+                  particle_contact->active_points ().begin (),
+                  particle_contact->active_points ().end ());
+  const auto all = Utilities::MPI::gather (comm, local, 0);
+  if (Utilities::MPI::this_mpi_process (comm) != 0)
+    return;
+  std::ofstream out (file_name);
+  AssertThrow (out.good (),
+               ExcInputError ("cannot write the file <" + file_name + ">"));
+  const char *axes[3] = {"x", "y", "z"};
+  out << "body,other";
+  for (unsigned int d = 0; d < dim; ++d)
+    out << "," << axes[d];
+  out << ",gap,pressure,tangential_traction\n";
+  out << std::setprecision (12);
+  const unsigned int size = contact_point_record_size (dim);
+  for (const auto &records : all)
+    for (std::size_t r = 0; r + size <= records.size (); r += size)
+    {
+      for (unsigned int c = 0; c < size; ++c)
+        out << (c > 0 ? "," : "") << records[r + c];
+      out << "\n";
+    }
+}
+
+template class PenaltyContact<2>;
+template class PenaltyContact<3>;
+} // namespace ricochet
