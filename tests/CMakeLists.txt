@@ -674,8 +674,16 @@ add_test(NAME gas_extremes_mach20_cylinder
                  ${PRM_DIR}/gas-cylinder-mach3.prm --mach 20 --refinement 3
                  --ranks 1 --end-time 6e-5 --set Flux=hllc
                  --set Limiter=barth-jespersen --billig-tolerance 0.05)
+# A gas step that collapses (a near vacuum in a Navier-Stokes run: its
+# viscous limit shrinks with the density) is warned about once, naming the
+# limiting cell and the cause; the inviscid vacuum above gives no warning
+# (tests/check_gas_step_warning.sh, 10 s). Seen to fail: viscosity 1e-3
+# (the step falls only 30x: no warning).
+add_test(NAME gas_extremes_step_collapse_warning
+         COMMAND ${TEST_DIR}/check_gas_step_warning.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-123.prm)
 set_tests_properties(gas_extremes_shock_exits gas_extremes_reflect_mach20
                      gas_extremes_vacuum gas_extremes_mach20_cylinder
+                     gas_extremes_step_collapse_warning
                      PROPERTIES LABELS extremes)
 
 # Contact forces readable at the reference study's speeds (issue 13): the

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""check_sphere_drag.py RICOCHET NP MACH TOLERANCE [NAME=VALUE ...]   (issue 15)
+"""check_sphere_drag.py RICOCHET NP MACH TOLERANCE [--window-du=W] [--series=CSV]
+                     [NAME=VALUE ...]   (issue 15)
 
 Steady drag of a fixed sphere at Re = 300 against the DNS of Nagata et al.
 2020 (J. Fluid Mech. 904, Table 3, fine grid: C_D = 1.458 at M = 2, 0.6644
@@ -12,6 +13,13 @@ on). C_D = force_hole1_x /
 (1/2 rho U^2 pi R^2), averaged over the last 20 % of the run, must lie
 within TOLERANCE (relative) of Nagata's, and the run must have settled:
 the mean over the last 10 % within 1 % of the mean over the 10 % before.
+--window-du=W: average instead over the last W convective times D/U of
+the run, and call it settled when the means over the two halves of that
+window agree within 1 % (for an unsteady wake: at Re 300 the sphere sheds
+at St ~0.137, a period of ~7.3 D/U, so W = 14.6 holds two periods, and
+windows shorter than a period measure the shedding, not the drift).
+--series=CSV: check that time series (e.g. of a long run watched while it
+went, kept with Simulation/Output directory) instead of running the study.
 A failed run, a missing column or a NaN fails.
 """
 import csv
@@ -28,8 +36,13 @@ from check_tools import write_study  # noqa: E402
 
 NAGATA = {2.0: 1.458, 0.3: 0.6644}
 exe, np, mach, tolerance = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
+options = {a.split("=", 1)[0]: a.split("=", 1)[1] for a in sys.argv[5:] if a.startswith("--")}
+unknown = set(options) - {"--window-du", "--series"}
+if unknown:
+    sys.exit(f"FAIL: unknown option(s) {sorted(unknown)}")
+window_du = float(options["--window-du"]) if "--window-du" in options else None
 # Further entries NAME=VALUE (e.g. 'Gas/Low Mach correction=true').
-settings = dict(a.split("=", 1) for a in sys.argv[5:])
+settings = dict(a.split("=", 1) for a in sys.argv[5:] if not a.startswith("--"))
 if mach not in NAGATA:
     sys.exit(f"FAIL: no reference at M = {mach} (have {sorted(NAGATA)})")
 GAMMA, GAS_CONSTANT, P, T, D = 1.4, 287.05, 1e5, 300., 1e-3
@@ -59,7 +72,8 @@ if mach < 1:
         edits[f"Gas/Boundary {side}/Type"] = "slip wall"
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
-with tempfile.TemporaryDirectory() as out:
+def run_study(out):
+    """Runs the study in OUT; returns its time series' rows."""
     # An 'Simulation/Output directory' given on the command line keeps the
     # run's output (for long runs watched while they go).
     edits["Simulation/Output directory"] = os.path.join(out, "output")
@@ -71,7 +85,14 @@ with tempfile.TemporaryDirectory() as out:
     if run.returncode != 0:
         sys.exit(f"FAIL: the run failed\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
     series = os.path.join(edits["Simulation/Output directory"], "timeseries.csv")
-    rows = list(csv.DictReader(open(series)))
+    return list(csv.DictReader(open(series)))
+
+
+if "--series" in options:
+    rows = list(csv.DictReader(open(options["--series"])))
+else:
+    with tempfile.TemporaryDirectory() as out:
+        rows = run_study(out)
 if len(rows) < 20 or "force_hole1_x" not in rows[0]:
     sys.exit("FAIL: timeseries.csv has too few rows or no column force_hole1_x")
 q = 0.5 * rho * u * u * math.pi * (D / 2) ** 2
@@ -90,11 +111,21 @@ def mean(start, end):
     return area / (pts[-1][0] - pts[0][0])
 
 
-value, last, before = mean(0.8, 1.0), mean(0.9, 1.0), mean(0.8, 0.9)
+if window_du is None:
+    value, last, before = mean(0.8, 1.0), mean(0.9, 1.0), mean(0.8, 0.9)
+    over, halves = "the last 20 %", "last 10 % against the 10 % before"
+else:
+    w = window_du * D / u / t[-1]  # the window as a fraction of the run
+    if not 0 < w < 1:
+        sys.exit(f"FAIL: the run ({t[-1] * u / D:.1f} D/U) is not longer than the "
+                 f"window of {window_du} D/U")
+    value, last, before = mean(1 - w, 1.0), mean(1 - w / 2, 1.0), mean(1 - w, 1 - w / 2)
+    over = f"the last {window_du:g} D/U of {t[-1] * u / D:.1f}"
+    halves = f"last {window_du / 2:g} D/U against the {window_du / 2:g} before"
 bad = 0
 for name, measured, reference, tol in (
-        (f"C_D at M {mach}, Re 300 (mean over the last 20 %)", value, NAGATA[mach], tolerance),
-        ("settled: last 10 % against the 10 % before", last, before, 0.01)):
+        (f"C_D at M {mach}, Re 300 (mean over {over})", value, NAGATA[mach], tolerance),
+        (f"settled: {halves}", last, before, 0.01)):
     deviation = measured / reference - 1
     ok = abs(deviation) <= tol
     bad += not ok

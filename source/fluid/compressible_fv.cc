@@ -1439,9 +1439,75 @@ CompressibleFV<dim>::max_boundary_impedance_and_density (
 }
 
 template <int dim>
+std::string
+CompressibleFV<dim>::step_limit_report () const
+{
+  // The limiting cell of this rank, then the lowest rank holding the
+  // global one writes the sentence.
+  double       local = -1;
+  unsigned int cell  = 0;
+  for (unsigned int i = 0; i < mesh.n_owned && i < mesh.rate.size (); ++i)
+    if (mesh.rate[i] / mesh.volume[i] > local)
+    {
+      local = mesh.rate[i] / mesh.volume[i];
+      cell  = i;
+    }
+  const double       global  = Utilities::MPI::max (local, comm);
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes (comm);
+  const unsigned int root    = Utilities::MPI::min (
+      local == global && local >= 0 ? Utilities::MPI::this_mpi_process (comm)
+                                    : n_ranks,
+      comm);
+  std::string text;
+  if (root < n_ranks && Utilities::MPI::this_mpi_process (comm) == root)
+  {
+    constexpr unsigned int nc      = dim + 2;
+    const double          *u       = &U[std::size_t (cell) * nc];
+    const double           rho     = u[0];
+    double                 kinetic = 0, speed2 = 0;
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      kinetic += 0.5 * u[1 + d] * u[1 + d] / rho;
+      speed2 += u[1 + d] * u[1 + d] / (rho * rho);
+    }
+    const double p = (parameters.gamma - 1) * (u[dim + 1] - kinetic);
+    const double c = std::sqrt (std::max (0., parameters.gamma * p / rho));
+    const double h = std::pow (mesh.volume[cell], 1. / dim);
+    const double T = p / (rho * parameters.gas_constant);
+    const double nu =
+        settings.viscous
+            ? std::max (4. / 3., parameters.gamma / parameters.prandtl) *
+                  settings.viscosity_at (T) / rho
+            : 0.;
+    const double       acoustic = h / (std::sqrt (speed2) + c);
+    const double       viscous  = nu > 0 ? h * h / (2 * dim * nu) : 0;
+    std::ostringstream out;
+    out << "the step is set at (";
+    for (unsigned int d = 0; d < dim; ++d)
+      out << (d ? ", " : "") << mesh.centroid[cell * dim + d];
+    out << "): rho = " << rho << ", |u| = " << std::sqrt (speed2)
+        << ", c = " << c << ", p = " << p << ", cell size " << h
+        << "; acoustic step h/(|u| + c) = " << acoustic;
+    if (nu > 0)
+      out << ", viscous step h^2/(2 dim nu) = " << viscous << " (nu = " << nu
+          << " m^2/s)";
+    if (nu > 0 && viscous < acoustic)
+      out << ": the viscous limit, which grows as 1/rho: a near-vacuum "
+             "cell of a Navier-Stokes run";
+    text = out.str ();
+  }
+  return root < n_ranks ? Utilities::MPI::broadcast (comm, text, root)
+                        : std::string ();
+}
+
+template <int dim>
 double
 CompressibleFV<dim>::closed_area () const
 {
+  // Without gap closure (the same on every rank) no cell closes: skip the
+  // reduction, which a scene calls every gas step.
+  if (mesh.closed.empty ())
+    return 0;
   double area = 0;
   for (unsigned int k = 0; k < mesh.closed_face.size (); ++k)
   {

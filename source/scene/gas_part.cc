@@ -82,8 +82,21 @@ GasPart<dim>::start (std::ostream &log)
 
 template <int dim>
 void
-GasPart<dim>::after_step (const double dt)
+GasPart<dim>::after_step (const double dt, std::ostream &log)
 {
+  // A step that collapses (a near-vacuum cell of a viscous run, a
+  // shrinking cell) makes the run's end unreachable without an error:
+  // say once where and why.
+  if (first_dt == 0)
+    first_dt = dt;
+  if (!warned_small_step && dt < 1e-2 * first_dt)
+  {
+    warned_small_step       = true;
+    const std::string where = model->step_limit_report ();
+    log << "WARNING: the gas step fell to " << dt << " s, below 1e-2 of the "
+        << "first step (" << first_dt << " s), at t = " << model->time ()
+        << " s; " << where << "\n";
+  }
   min_dt          = std::min (min_dt, dt);
   max_closed_area = std::max (max_closed_area, model->closed_area ());
 }

@@ -156,13 +156,15 @@ Scene<dim>::run ()
       if (coupling)
       {
         const double solid_step = solid->next_step (log);
-        dt                      = std::min (solid_step, left);
+        // The step a failure inside advance() reports (the gas step is not
+        // known until advance() returns; it holds subcycles of solid_step).
+        dt = std::min (solid_step, left);
         // The row after this step evaluates the strain energy on the
         // volumes of the step's first subcycle.
         if (row_due (n_loop + 1, time ()))
           solid->solid ().record_deformation_next_step ();
         dt = coupling->advance (left, solid_step, sample_contact);
-        gas->after_step (dt);
+        gas->after_step (dt, log);
       }
       else if (solid)
       {
@@ -177,7 +179,7 @@ Scene<dim>::run ()
       else
       {
         dt = gas->gas ().advance (left);
-        gas->after_step (dt);
+        gas->after_step (dt, log);
       }
     }
     catch (const ExcSolverFailure &failure)

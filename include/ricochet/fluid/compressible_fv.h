@@ -328,6 +328,14 @@ public:
                : 0;
   }
 
+  /// The owned cell with the largest rate (sum_f |lambda_f| A_f + the
+  /// viscous part) / V of the last residual evaluation, i.e. the cell that
+  /// sets the step: its centroid, state and the acoustic h / (|u| + c) and
+  /// viscous h^2 / (2 dim nu) step estimates, as a sentence for a warning
+  /// (collective; the same text on every rank).
+  std::string
+  step_limit_report () const;
+
   /// Totals over the domain: mass, momentum (dim), total energy.
   std::array<double, dim + 2>
   conserved_totals () const;

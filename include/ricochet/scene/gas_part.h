@@ -62,9 +62,10 @@ public:
     return *model;
   }
 
-  /// Books the gas step `dt` just taken (smallest step, closed area).
+  /// Books the gas step `dt` just taken (smallest step, closed area) and
+  /// warns once on `log` when the step collapses below 1e-2 of the first.
   void
-  after_step (double dt);
+  after_step (double dt, std::ostream &log);
 
   void
   add_columns (std::vector<std::string> &columns) const override;
@@ -98,6 +99,9 @@ private:
   double                                   max_closed_area   = 0;
   double                                   max_volume_error  = 0;
   double min_dt = std::numeric_limits<double>::max ();
+  /// The first step, and whether the collapse warning was given.
+  double                                      first_dt          = 0;
+  bool                                        warned_small_step = false;
   std::vector<std::pair<double, std::string>> pvd;
 };
 } // namespace ricochet
