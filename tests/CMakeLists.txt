@@ -376,7 +376,7 @@ function(ricochet_gas_error_test name edit regex)
 endfunction()
 ricochet_gas_error_test(gas_with_particles
                         "s/set Number of particles = 0/set Number of particles = 1\\n  subsection Particle 0\\n    set Shape = disk\\n  end/"
-                        "a coupled scene .* needs Gas/Domain = channel with holes with one hole per particle")
+                        "a coupled scene .* needs Gas/Domain = channel with holes, or gmsh with Hole centers = particles, with one hole per particle")
 ricochet_gas_error_test(gas_cfl "s/set CFL number = 0.5/set CFL number = 1.5/"
                         "Gas.*CFL number.*1.5.*in .0, 1.")
 ricochet_gas_error_test(gas_gamma "s/set Ratio of specific heats = 1.4/set Ratio of specific heats = 0.9/"
@@ -674,6 +674,17 @@ add_test(NAME gas_extremes_mach20_cylinder
                  ${PRM_DIR}/gas-cylinder-mach3.prm --mach 20 --refinement 3
                  --ranks 1 --end-time 6e-5 --set Flux=hllc
                  --set Limiter=barth-jespersen --billig-tolerance 0.05)
+# Twenty times the 123 problem's speeds (Mach 53 each side, t = 0.01): the
+# second-order update next to the vacuum loses positivity (step 27 at 200
+# cells, with HLLC or HLLE, at CFL 0.25 too) and the step is taken again
+# with those cells at first order (Gas/Positivity retries). Measured L1(rho)
+# 4.29e-2 / 3.84e-2 / 3.30e-2 / 2.64e-2 at 100-800 cells (order 0.32 at the
+# finest; Order 1: 9.54e-2 ... 2.86e-2). Seen to fail: Positivity retries =
+# 0 stops at step 27.
+add_test(NAME gas_extremes_vacuum_strong
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-sod.prm vacuum-strong 100,200,400,800
+                 --max-error 2.8e-2 --min-order 0.25)
 # A gas step that collapses (a near vacuum in a Navier-Stokes run: its
 # viscous limit shrinks with the density) is warned about once, naming the
 # limiting cell and the cause; the inviscid vacuum above gives no warning
@@ -683,7 +694,7 @@ add_test(NAME gas_extremes_step_collapse_warning
          COMMAND ${TEST_DIR}/check_gas_step_warning.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-123.prm)
 set_tests_properties(gas_extremes_shock_exits gas_extremes_reflect_mach20
                      gas_extremes_vacuum gas_extremes_mach20_cylinder
-                     gas_extremes_step_collapse_warning
+                     gas_extremes_step_collapse_warning gas_extremes_vacuum_strong
                      PROPERTIES LABELS extremes)
 
 # Contact forces readable at the reference study's speeds (issue 13): the
@@ -840,8 +851,10 @@ add_test(NAME bad_input_gas_mesh_motion_blend_reaches_wall
                         "s/subsection Gas/subsection Gas\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.0025\\n  set Hole radius = 0.001\\n  subsection Mesh motion\\n    set Type = rigid body\\n    set Body center = 0.5, 0.0025\\n    set Rigid radius = 0.0015\\n    set Blend radius = 0.3\\n  end/"
                         "boundary vertex at .* lies between the Rigid radius and the Blend radius")
 # The gas's failure report: a one-row piston channel stretched at up to
-# 40,000 m/s stops with a message naming the step, cell, state, boundaries
-# and face speed, after writing the failed state (tests/check_gas_failure.sh).
+# 40,000 m/s stops (with Gas/Positivity retries = 0) with a message naming
+# the step, cell, state, boundaries and face speed, after writing the
+# failed state; with the default retries it completes, mass kept to 1e-12
+# (tests/check_gas_failure.sh).
 add_test(NAME gas_failure_report
          COMMAND ${TEST_DIR}/check_gas_failure.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-piston.prm)
 # The mesh-quality monitor stops a moving mesh that would fold a cell,

@@ -59,6 +59,11 @@ CASES = {  # (rho, u, p) left, right; gamma; x0; t
     # Two rarefactions that open a vacuum (u = -+10 at c = 0.75: five times
     # the 123 problem's speeds; the vacuum spans [0.25, 0.75] at t = 0.04).
     "vacuum": ((1.0, -10.0, 0.4), (1.0, 10.0, 0.4), 1.4, 0.5, 0.04),
+    # Twenty times the 123 problem's speeds (Mach 53 each side): the
+    # kinetic energy dwarfs the internal, and the second-order update of
+    # the cells next to the vacuum loses positivity unless retried at first
+    # order (Gas/Positivity retries); the heads leave [0, 1] at t = 0.0122.
+    "vacuum-strong": ((1.0, -40.0, 0.4), (1.0, 40.0, 0.4), 1.4, 0.5, 0.01),
     # A piston (the right end wall, x = 1 + V t) pushed into gas at rest
     # (V < 0: a shock runs ahead of it) or withdrawn (V > 0: a
     # rarefaction). In the frame of the wall the gas meets its mirror image,

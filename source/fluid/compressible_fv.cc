@@ -121,6 +121,17 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "3",
                      Patterns::Integer (2, 3),
                      "SSP Runge–Kutta of 2 or 3 stages (Shu & Osher).");
+  prm.declare_entry (
+      "Positivity retries",
+      "3",
+      Patterns::Integer (0, 20),
+      "Order 2: a step whose update leaves a cell with "
+      "density or pressure <= 0 is taken again with the troubled cells and "
+      "their neighbours reconstructed at first order (which is positive), "
+      "up to this many times, each time adding the cells that failed; then "
+      "the run stops with the failure report. 0: stop at once. Steps and "
+      "cells retried are reported (summary: first_order_retries, "
+      "first_order_cells).");
   prm.declare_entry ("CFL number",
                      "0.5",
                      Patterns::Double (),
@@ -355,7 +366,8 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                                                : fv::Limiter::barth_jespersen;
   runge_kutta         = prm.get_integer ("Runge-Kutta stages");
   motion.parse_parameters (prm);
-  cfl = prm.get_double ("CFL number");
+  positivity_retries = prm.get_integer ("Positivity retries");
+  cfl                = prm.get_double ("CFL number");
   parameters::require (cfl > 0 && cfl <= 1,
                        where,
                        "CFL number",
@@ -1079,7 +1091,16 @@ CompressibleFV<dim>::evaluate_residual ()
     if (!(w[i * nc] > 0 && w[i * nc + nc - 1] > 0))
       bad = i;
   if (Utilities::MPI::max (bad >= 0 ? 1 : 0, comm) > 0)
+  {
+    if (retry_allowed)
+    {
+      for (unsigned int i = 0; i < mesh.n_owned; ++i)
+        if (!(w[i * nc] > 0 && w[i * nc + nc - 1] > 0))
+          mark_first_order (i);
+      throw RetryStep ();
+    }
     report_failure (bad);
+  }
   W.update_ghost_values ();
   if (uses_shock_switch ())
   {
@@ -1097,6 +1118,17 @@ CompressibleFV<dim>::evaluate_residual ()
   {
     fv::compute_gradients (
         mesh, settings, w, gradient.begin (), limiter_factor.begin ());
+    // A retried step: first order in the troubled cells (the viscous
+    // fluxes keep their gradients; the limiter factor drops them).
+    for (const unsigned int i : first_order_cells)
+      if (settings.viscous)
+        std::fill (limiter_factor.begin () + std::size_t (i) * nc,
+                   limiter_factor.begin () + std::size_t (i + 1) * nc,
+                   0.);
+      else
+        std::fill (gradient.begin () + std::size_t (i) * nc * dim,
+                   gradient.begin () + std::size_t (i + 1) * nc * dim,
+                   0.);
     gradient.update_ghost_values ();
     if (settings.viscous)
       limiter_factor.update_ghost_values ();
@@ -1212,7 +1244,12 @@ CompressibleFV<dim>::report_failure (const int local_cell) const
   const bool all_finite   = Utilities::MPI::min (finite ? 1 : 0, comm) > 0;
   std::ostringstream message;
   message << "the gas solution lost positivity at step " << step_count
-          << ", t = " << current_time << " s: ";
+          << ", t = " << current_time << " s";
+  if (!first_order_cells.empty ())
+    message << " (after " << parameters.positivity_retries
+            << " retries of the step with troubled cells at first order, "
+               "Gas/Positivity retries)";
+  message << ": ";
   for (const auto &w : all)
     if (!w.empty ())
     {
@@ -1260,26 +1297,62 @@ CompressibleFV<dim>::advance (const double max_dt)
   const auto              start  = std::chrono::steady_clock::now ();
   std::copy (U.begin (), U.end (), U0.begin ());
   double dt = 0, largest = 0;
-  for (unsigned int stage = 0; stage < stages; ++stage)
-  {
-    const double rate = evaluate_residual ();
-    add_stage_loads (stage);
-    if (stage == 0)
-      dt = std::min (max_dt, parameters.cfl / Utilities::MPI::max (rate, comm));
-    largest = std::max (largest, rate);
-    if (stage_hook)
-      stage_hook (stage, current_time + tau[stage] * dt);
-    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  // A step that loses positivity at second order is taken again from U^n
+  // with its troubled cells at first order (Positivity retries): the
+  // check at the start of stages 1, 2 and after the last stage throws
+  // RetryStep. (A state that is bad at the start of a step is reported.)
+  const bool may_retry =
+      settings.second_order && parameters.positivity_retries > 0;
+  for (unsigned int attempt = 0;; ++attempt)
+    try
     {
-      const double factor = dt / mesh.volume[i];
-      for (unsigned int c = 0; c < nc; ++c)
+      largest = 0;
+      for (unsigned int stage = 0; stage < stages; ++stage)
       {
-        const std::size_t k = std::size_t (i) * nc + c;
-        U[k] =
-            a[stage] * U0[k] + (1 - a[stage]) * (U[k] + factor * residual[k]);
+        retry_allowed =
+            may_retry && stage > 0 && attempt < parameters.positivity_retries;
+        const double rate = evaluate_residual ();
+        add_stage_loads (stage);
+        if (stage == 0)
+          dt = std::min (max_dt,
+                         parameters.cfl / Utilities::MPI::max (rate, comm));
+        largest = std::max (largest, rate);
+        if (stage_hook)
+          stage_hook (stage, current_time + tau[stage] * dt);
+        for (unsigned int i = 0; i < mesh.n_owned; ++i)
+        {
+          const double factor = dt / mesh.volume[i];
+          for (unsigned int c = 0; c < nc; ++c)
+          {
+            const std::size_t k = std::size_t (i) * nc + c;
+            U[k]                = a[stage] * U0[k] +
+                   (1 - a[stage]) * (U[k] + factor * residual[k]);
+          }
+        }
       }
+      retry_allowed = false;
+      if (may_retry && mark_non_positive_cells ())
+      {
+        if (attempt < parameters.positivity_retries)
+          throw RetryStep ();
+        // Retries exhausted: report the state the step left.
+        fv::compute_primitive (mesh, settings, U.data (), W.begin ());
+        int bad = -1;
+        for (unsigned int i = 0; i < mesh.n_owned && bad < 0; ++i)
+          if (!(W.local_element (i * nc) > 0 &&
+                W.local_element (i * nc + nc - 1) > 0))
+            bad = i;
+        report_failure (bad);
+      }
+      break;
     }
-  }
+    catch (const RetryStep &)
+    {
+      std::copy (U0.begin (), U0.end (), U.begin ());
+      retried_step = true;
+    }
+  retry_allowed = false;
+  finish_retries ();
   // The next step's estimate (stable_step).
   rate_estimate = Utilities::MPI::max (largest, comm);
   return finish_step (dt, stages, start);
@@ -1436,6 +1509,70 @@ CompressibleFV<dim>::max_boundary_impedance_and_density (
     }
   return {Utilities::MPI::max (largest, comm),
           Utilities::MPI::max (densest, comm)};
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::mark_first_order (const unsigned int cell)
+{
+  // The cell and its owned neighbours (a ghost neighbour that fails is
+  // marked by its owner in the next attempt).
+  if (first_order_flag.size () != mesh.n_owned)
+    first_order_flag.assign (mesh.n_owned, 0);
+  auto mark = [&] (const unsigned int i)
+  {
+    if (i < mesh.n_owned && !first_order_flag[i])
+    {
+      first_order_flag[i] = 1;
+      first_order_cells.push_back (i);
+    }
+  };
+  mark (cell);
+  for (unsigned int k = mesh.neighbour_start[cell];
+       k < mesh.neighbour_start[cell + 1];
+       ++k)
+    mark (mesh.neighbour[k]);
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::finish_retries ()
+{
+  // After a step: count a retried step and its first-order cells, clear
+  // the marks (they hold for one step).
+  if (!retried_step)
+    return;
+  ++retried_steps;
+  retried_cells +=
+      Utilities::MPI::sum ((unsigned long)(first_order_cells.size ()), comm);
+  for (const unsigned int i : first_order_cells)
+    first_order_flag[i] = 0;
+  first_order_cells.clear ();
+  retried_step = false;
+}
+
+template <int dim>
+bool
+CompressibleFV<dim>::mark_non_positive_cells ()
+{
+  // The conserved state after the last stage: rho > 0 and p > 0 (and
+  // finite), as compute_primitive will require at the next step.
+  constexpr unsigned int nc  = dim + 2;
+  bool                   any = false;
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    const double *u       = &U[std::size_t (i) * nc];
+    double        kinetic = 0;
+    for (unsigned int d = 0; d < dim; ++d)
+      kinetic += 0.5 * u[1 + d] * u[1 + d] / u[0];
+    const double p = (parameters.gamma - 1) * (u[dim + 1] - kinetic);
+    if (!(u[0] > 0 && p > 0))
+    {
+      mark_first_order (i);
+      any = true;
+    }
+  }
+  return Utilities::MPI::max (any ? 1 : 0, comm) > 0;
 }
 
 template <int dim>
@@ -1733,39 +1870,75 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   add_motion ();
   double largest  = 0;
   int    inverted = -1;
-  for (unsigned int stage = 0; stage < stages; ++stage)
-  {
-    // The geometry at the stage's time (at tau = 0 that of the step's
-    // start, current already).
-    motion_start = std::chrono::steady_clock::now ();
-    place (tau[stage]);
-    if (tau[stage] > 0)
-      fv::update_moving_metrics (mesh);
-    // Each face moves at the speed that sweeps its step volume.
-    set_face_speeds (dt);
-    add_motion ();
-    largest = std::max (largest, evaluate_residual ());
-    add_stage_loads (stage);
-    if (stage_hook)
-      stage_hook (stage, current_time + tau[stage] * dt);
-    // Shu–Osher form for the extensive variables V U and the volume.
-    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  // A step that loses positivity is taken again from U^n on the step's
+  // starting geometry with its troubled cells at first order (as advance).
+  const bool may_retry =
+      settings.second_order && parameters.positivity_retries > 0;
+  for (unsigned int attempt = 0;; ++attempt)
+    try
     {
-      const double V = mesh.volume[i];
-      const double Vk =
-          a[stage] * volume0[i] + (1 - a[stage]) * (V + mesh.cell_swept[i]);
-      if (!(Vk > 0) && inverted < 0)
-        inverted = i;
-      for (unsigned int c = 0; c < nc; ++c)
+      largest  = 0;
+      inverted = -1;
+      for (unsigned int stage = 0; stage < stages; ++stage)
       {
-        const std::size_t k = std::size_t (i) * nc + c;
-        U[k]                = (a[stage] * volume0[i] * U0[k] +
-                (1 - a[stage]) * (V * U[k] + dt * residual[k])) /
-               Vk;
+        // The geometry at the stage's time (at tau = 0 that of the step's
+        // start, current already).
+        motion_start = std::chrono::steady_clock::now ();
+        place (tau[stage]);
+        if (tau[stage] > 0)
+          fv::update_moving_metrics (mesh);
+        // Each face moves at the speed that sweeps its step volume.
+        set_face_speeds (dt);
+        add_motion ();
+        retry_allowed =
+            may_retry && stage > 0 && attempt < parameters.positivity_retries;
+        largest = std::max (largest, evaluate_residual ());
+        add_stage_loads (stage);
+        if (stage_hook)
+          stage_hook (stage, current_time + tau[stage] * dt);
+        // Shu–Osher form for the extensive variables V U and the volume.
+        for (unsigned int i = 0; i < mesh.n_owned; ++i)
+        {
+          const double V = mesh.volume[i];
+          const double Vk =
+              a[stage] * volume0[i] + (1 - a[stage]) * (V + mesh.cell_swept[i]);
+          if (!(Vk > 0) && inverted < 0)
+            inverted = i;
+          for (unsigned int c = 0; c < nc; ++c)
+          {
+            const std::size_t k = std::size_t (i) * nc + c;
+            U[k]                = (a[stage] * volume0[i] * U0[k] +
+                    (1 - a[stage]) * (V * U[k] + dt * residual[k])) /
+                   Vk;
+          }
+          mesh.volume[i] = Vk;
+        }
       }
-      mesh.volume[i] = Vk;
+      retry_allowed = false;
+      if (may_retry && mark_non_positive_cells ())
+      {
+        if (attempt < parameters.positivity_retries)
+          throw RetryStep ();
+        fv::compute_primitive (mesh, settings, U.data (), W.begin ());
+        int bad = -1;
+        for (unsigned int i = 0; i < mesh.n_owned && bad < 0; ++i)
+          if (!(W.local_element (i * nc) > 0 &&
+                W.local_element (i * nc + nc - 1) > 0))
+            bad = i;
+        report_failure (bad);
+      }
+      break;
     }
-  }
+    catch (const RetryStep &)
+    {
+      std::copy (U0.begin (), U0.end (), U.begin ());
+      std::copy (volume0.begin (), volume0.end (), mesh.volume.begin ());
+      place (0);
+      fv::update_moving_metrics (mesh);
+      retried_step = true;
+    }
+  retry_allowed = false;
+  finish_retries ();
   if (tau[stages - 1] != 1)
   {
     place (1);

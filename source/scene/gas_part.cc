@@ -230,6 +230,8 @@ GasPart<dim>::add_summary (Summary &summary) const
   add ("min_scaled_jacobian", model->mesh_quality ().first);
   add ("max_aspect_ratio", model->mesh_quality ().second);
   add ("fallback_faces", double (model->n_fallbacks ()));
+  add ("first_order_retries", double (model->first_order_retries ()));
+  add ("first_order_cells", double (model->first_order_cell_count ()));
   const auto &names = CompressibleFV<dim>::boundary_names ();
   for (const auto slot : gas_parameters.force_slots)
   {
@@ -255,7 +257,13 @@ GasPart<dim>::report (std::ostream &out) const
       << model->ns_per_cell_stage ()
       << " ns per cell and Runge-Kutta stage; the second-order "
          "reconstruction fell back to first order at "
-      << model->n_fallbacks () << " face evaluations (positivity)\n"
+      << model->n_fallbacks () << " face evaluations (positivity)";
+  if (model->first_order_retries () > 0)
+    out << "; " << model->first_order_retries ()
+        << " step(s) lost positivity and were taken again with "
+        << model->first_order_cell_count ()
+        << " cell(s) at first order (Gas/Positivity retries)";
+  out << "\n"
       << "  relative change of total gas mass " << max_mass_change
       << ", of total gas energy " << max_energy_change << "\n";
 }

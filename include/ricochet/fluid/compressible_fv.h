@@ -48,6 +48,9 @@ public:
     fv::Limiter     limiter             = fv::Limiter::barth_jespersen;
     unsigned int    runge_kutta         = 3;
     double          cfl                 = 0.5;
+    /// Order 2: retries of a step that lost positivity with
+    /// its troubled cells at first order (0: stop at once).
+    unsigned int positivity_retries = 3;
     /// A plate with a circular hole (2D) instead of a plain channel.
     bool plate_with_hole = false;
     /// A Gmsh .msh mesh instead (physical ids of its boundary lines /
@@ -245,6 +248,19 @@ public:
   step_wall_seconds () const
   {
     return step_seconds;
+  }
+
+  /// Steps taken again with cells at first order (Positivity retries), and
+  /// the cells so treated, summed over those steps (all ranks).
+  unsigned long
+  first_order_retries () const
+  {
+    return retried_steps;
+  }
+  unsigned long
+  first_order_cell_count () const
+  {
+    return retried_cells;
   }
 
   /// Faces where the reconstruction fell back to first order (all ranks).
@@ -462,6 +478,26 @@ private:
   double        current_time   = 0;
   unsigned long step_count     = 0;
   unsigned long fallback_count = 0;
+  /// The positivity retry (advance): cells at first order in this step,
+  /// their flags, whether a failed check may retry, and the counts.
+  struct RetryStep
+  {
+  };
+  std::vector<unsigned int>  first_order_cells;
+  std::vector<unsigned char> first_order_flag;
+  bool                       retry_allowed = false, retried_step = false;
+  unsigned long              retried_steps = 0, retried_cells = 0;
+  /// Marks `cell` and its owned neighbours for first order.
+  void
+  mark_first_order (unsigned int cell);
+  /// Marks the owned cells whose state after the step is not positive;
+  /// true when any rank has one (collective).
+  bool
+  mark_non_positive_cells ();
+  /// Books a retried step and clears its marks (end of a step).
+  void
+  finish_retries ();
+
   unsigned long stage_count    = 0;
   double        step_seconds   = 0;
   double        motion_seconds = 0;
