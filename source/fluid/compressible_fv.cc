@@ -1331,19 +1331,8 @@ CompressibleFV<dim>::advance (const double max_dt)
         }
       }
       retry_allowed = false;
-      if (may_retry && mark_non_positive_cells ())
-      {
-        if (attempt < parameters.positivity_retries)
-          throw RetryStep ();
-        // Retries exhausted: report the state the step left.
-        fv::compute_primitive (mesh, settings, U.data (), W.begin ());
-        int bad = -1;
-        for (unsigned int i = 0; i < mesh.n_owned && bad < 0; ++i)
-          if (!(W.local_element (i * nc) > 0 &&
-                W.local_element (i * nc + nc - 1) > 0))
-            bad = i;
-        report_failure (bad);
-      }
+      if (may_retry)
+        check_step_positivity (attempt);
       break;
     }
     catch (const RetryStep &)
@@ -1532,6 +1521,25 @@ CompressibleFV<dim>::mark_first_order (const unsigned int cell)
        k < mesh.neighbour_start[cell + 1];
        ++k)
     mark (mesh.neighbour[k]);
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::check_step_positivity (const unsigned int attempt)
+{
+  if (!mark_non_positive_cells ())
+    return;
+  if (attempt < parameters.positivity_retries)
+    throw RetryStep ();
+  // Retries exhausted: report the state the step left.
+  constexpr unsigned int nc = dim + 2;
+  fv::compute_primitive (mesh, settings, U.data (), W.begin ());
+  int bad = -1;
+  for (unsigned int i = 0; i < mesh.n_owned && bad < 0; ++i)
+    if (!(W.local_element (i * nc) > 0 &&
+          W.local_element (i * nc + nc - 1) > 0))
+      bad = i;
+  report_failure (bad);
 }
 
 template <int dim>
@@ -1915,18 +1923,8 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
         }
       }
       retry_allowed = false;
-      if (may_retry && mark_non_positive_cells ())
-      {
-        if (attempt < parameters.positivity_retries)
-          throw RetryStep ();
-        fv::compute_primitive (mesh, settings, U.data (), W.begin ());
-        int bad = -1;
-        for (unsigned int i = 0; i < mesh.n_owned && bad < 0; ++i)
-          if (!(W.local_element (i * nc) > 0 &&
-                W.local_element (i * nc + nc - 1) > 0))
-            bad = i;
-        report_failure (bad);
-      }
+      if (may_retry)
+        check_step_positivity (attempt);
       break;
     }
     catch (const RetryStep &)

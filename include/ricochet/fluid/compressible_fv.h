@@ -494,6 +494,10 @@ private:
   /// true when any rank has one (collective).
   bool
   mark_non_positive_cells ();
+  /// After a step's last stage: a cell that is not positive throws
+  /// RetryStep while `attempt` is below the retries, else is reported.
+  void
+  check_step_positivity (unsigned int attempt);
   /// Books a retried step and clears its marks (end of a step).
   void
   finish_retries ();
