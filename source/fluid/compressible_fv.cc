@@ -1281,6 +1281,36 @@ CompressibleFV<dim>::report_failure (const int local_cell) const
 }
 
 template <int dim>
+template <typename Attempt, typename Restore>
+void
+CompressibleFV<dim>::take_with_retries (const Attempt &attempt,
+                                        const Restore &restore)
+{
+  // A step that loses positivity at second order is taken again from U^n
+  // with its troubled cells at first order (Positivity retries): the check
+  // at the start of stages 2, 3 (evaluate_residual, while retry_allowed)
+  // and after the last stage throws RetryStep. (A state that is bad at
+  // the start of a step is reported: there is nothing to go back to.)
+  for (unsigned int k = 0;; ++k)
+    try
+    {
+      attempt (k);
+      retry_allowed = false;
+      if (may_retry ())
+        check_step_positivity (k);
+      break;
+    }
+    catch (const RetryStep &)
+    {
+      std::copy (U0.begin (), U0.end (), U.begin ());
+      restore ();
+      retried_step = true;
+    }
+  retry_allowed = false;
+  finish_retries ();
+}
+
+template <int dim>
 double
 CompressibleFV<dim>::advance (const double max_dt)
 {
@@ -1297,51 +1327,35 @@ CompressibleFV<dim>::advance (const double max_dt)
   const auto              start  = std::chrono::steady_clock::now ();
   std::copy (U.begin (), U.end (), U0.begin ());
   double dt = 0, largest = 0;
-  // A step that loses positivity at second order is taken again from U^n
-  // with its troubled cells at first order (Positivity retries): the
-  // check at the start of stages 1, 2 and after the last stage throws
-  // RetryStep. (A state that is bad at the start of a step is reported.)
-  const bool may_retry =
-      settings.second_order && parameters.positivity_retries > 0;
-  for (unsigned int attempt = 0;; ++attempt)
-    try
-    {
-      largest = 0;
-      for (unsigned int stage = 0; stage < stages; ++stage)
+  take_with_retries (
+      [&] (const unsigned int attempt)
       {
-        retry_allowed =
-            may_retry && stage > 0 && attempt < parameters.positivity_retries;
-        const double rate = evaluate_residual ();
-        add_stage_loads (stage);
-        if (stage == 0)
-          dt = std::min (max_dt,
-                         parameters.cfl / Utilities::MPI::max (rate, comm));
-        largest = std::max (largest, rate);
-        if (stage_hook)
-          stage_hook (stage, current_time + tau[stage] * dt);
-        for (unsigned int i = 0; i < mesh.n_owned; ++i)
+        largest = 0;
+        for (unsigned int stage = 0; stage < stages; ++stage)
         {
-          const double factor = dt / mesh.volume[i];
-          for (unsigned int c = 0; c < nc; ++c)
+          retry_allowed = may_retry () && stage > 0 &&
+                          attempt < parameters.positivity_retries;
+          const double rate = evaluate_residual ();
+          add_stage_loads (stage);
+          if (stage == 0)
+            dt = std::min (max_dt,
+                           parameters.cfl / Utilities::MPI::max (rate, comm));
+          largest = std::max (largest, rate);
+          if (stage_hook)
+            stage_hook (stage, current_time + tau[stage] * dt);
+          for (unsigned int i = 0; i < mesh.n_owned; ++i)
           {
-            const std::size_t k = std::size_t (i) * nc + c;
-            U[k]                = a[stage] * U0[k] +
-                   (1 - a[stage]) * (U[k] + factor * residual[k]);
+            const double factor = dt / mesh.volume[i];
+            for (unsigned int c = 0; c < nc; ++c)
+            {
+              const std::size_t k = std::size_t (i) * nc + c;
+              U[k]                = a[stage] * U0[k] +
+                     (1 - a[stage]) * (U[k] + factor * residual[k]);
+            }
           }
         }
-      }
-      retry_allowed = false;
-      if (may_retry)
-        check_step_positivity (attempt);
-      break;
-    }
-    catch (const RetryStep &)
-    {
-      std::copy (U0.begin (), U0.end (), U.begin ());
-      retried_step = true;
-    }
-  retry_allowed = false;
-  finish_retries ();
+      },
+      [&] () {});
   // The next step's estimate (stable_step).
   rate_estimate = Utilities::MPI::max (largest, comm);
   return finish_step (dt, stages, start);
@@ -1878,65 +1892,53 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   add_motion ();
   double largest  = 0;
   int    inverted = -1;
-  // A step that loses positivity is taken again from U^n on the step's
-  // starting geometry with its troubled cells at first order (as advance).
-  const bool may_retry =
-      settings.second_order && parameters.positivity_retries > 0;
-  for (unsigned int attempt = 0;; ++attempt)
-    try
-    {
-      largest  = 0;
-      inverted = -1;
-      for (unsigned int stage = 0; stage < stages; ++stage)
+  take_with_retries (
+      [&] (const unsigned int attempt)
       {
-        // The geometry at the stage's time (at tau = 0 that of the step's
-        // start, current already).
-        motion_start = std::chrono::steady_clock::now ();
-        place (tau[stage]);
-        if (tau[stage] > 0)
-          fv::update_moving_metrics (mesh);
-        // Each face moves at the speed that sweeps its step volume.
-        set_face_speeds (dt);
-        add_motion ();
-        retry_allowed =
-            may_retry && stage > 0 && attempt < parameters.positivity_retries;
-        largest = std::max (largest, evaluate_residual ());
-        add_stage_loads (stage);
-        if (stage_hook)
-          stage_hook (stage, current_time + tau[stage] * dt);
-        // Shu–Osher form for the extensive variables V U and the volume.
-        for (unsigned int i = 0; i < mesh.n_owned; ++i)
+        largest  = 0;
+        inverted = -1;
+        for (unsigned int stage = 0; stage < stages; ++stage)
         {
-          const double V = mesh.volume[i];
-          const double Vk =
-              a[stage] * volume0[i] + (1 - a[stage]) * (V + mesh.cell_swept[i]);
-          if (!(Vk > 0) && inverted < 0)
-            inverted = i;
-          for (unsigned int c = 0; c < nc; ++c)
+          // The geometry at the stage's time (at tau = 0 that of the step's
+          // start, current already).
+          motion_start = std::chrono::steady_clock::now ();
+          place (tau[stage]);
+          if (tau[stage] > 0)
+            fv::update_moving_metrics (mesh);
+          // Each face moves at the speed that sweeps its step volume.
+          set_face_speeds (dt);
+          add_motion ();
+          retry_allowed = may_retry () && stage > 0 &&
+                          attempt < parameters.positivity_retries;
+          largest = std::max (largest, evaluate_residual ());
+          add_stage_loads (stage);
+          if (stage_hook)
+            stage_hook (stage, current_time + tau[stage] * dt);
+          // Shu–Osher form for the extensive variables V U and the volume.
+          for (unsigned int i = 0; i < mesh.n_owned; ++i)
           {
-            const std::size_t k = std::size_t (i) * nc + c;
-            U[k]                = (a[stage] * volume0[i] * U0[k] +
-                    (1 - a[stage]) * (V * U[k] + dt * residual[k])) /
-                   Vk;
+            const double V  = mesh.volume[i];
+            const double Vk = a[stage] * volume0[i] +
+                              (1 - a[stage]) * (V + mesh.cell_swept[i]);
+            if (!(Vk > 0) && inverted < 0)
+              inverted = i;
+            for (unsigned int c = 0; c < nc; ++c)
+            {
+              const std::size_t k = std::size_t (i) * nc + c;
+              U[k]                = (a[stage] * volume0[i] * U0[k] +
+                      (1 - a[stage]) * (V * U[k] + dt * residual[k])) /
+                     Vk;
+            }
+            mesh.volume[i] = Vk;
           }
-          mesh.volume[i] = Vk;
         }
-      }
-      retry_allowed = false;
-      if (may_retry)
-        check_step_positivity (attempt);
-      break;
-    }
-    catch (const RetryStep &)
-    {
-      std::copy (U0.begin (), U0.end (), U.begin ());
-      std::copy (volume0.begin (), volume0.end (), mesh.volume.begin ());
-      place (0);
-      fv::update_moving_metrics (mesh);
-      retried_step = true;
-    }
-  retry_allowed = false;
-  finish_retries ();
+      },
+      [&] ()
+      {
+        std::copy (volume0.begin (), volume0.end (), mesh.volume.begin ());
+        place (0);
+        fv::update_moving_metrics (mesh);
+      });
   if (tau[stages - 1] != 1)
   {
     place (1);

@@ -494,6 +494,18 @@ private:
   /// true when any rank has one (collective).
   bool
   mark_non_positive_cells ();
+  /// Runs attempt(k) (a step's stages) for k = 0, 1, ... until its state
+  /// is positive or the retries are used up; between attempts U = U^n
+  /// and restore() (e.g. the starting geometry).
+  template <typename Attempt, typename Restore>
+  void
+  take_with_retries (const Attempt &attempt, const Restore &restore);
+  /// Order 2 with Positivity retries > 0.
+  bool
+  may_retry () const
+  {
+    return settings.second_order && parameters.positivity_retries > 0;
+  }
   /// After a step's last stage: a cell that is not positive throws
   /// RetryStep while `attempt` is below the retries, else is reported.
   void
