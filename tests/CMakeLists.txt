@@ -246,13 +246,21 @@ add_test(NAME thornton_near_yield_2vy
                  --check-converged 0.01 --check-thornton-below 1.5 0.05
                  --check-plastic 0.15
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
+# The default set runs 1000 V_y (about 30 s), the label long 100 V_y too.
 add_test(NAME thornton_high_speed
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
                  --exe ${RICOCHET_EXE} --out thornton-high-speed --np 2
-                 --ratios 100,1000 --resolutions 16,32 --check-converged 0.01
+                 --ratios 1000 --resolutions 16,32 --check-converged 0.01
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
+add_test(NAME thornton_high_speed_100vy
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
+                 --exe ${RICOCHET_EXE} --out thornton-high-speed-100vy --np 2
+                 --ratios 100 --resolutions 16,32 --check-converged 0.01
+                 --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
+set_tests_properties(thornton_high_speed_100vy PROPERTIES LABELS long)
 set_tests_properties(thornton_near_yield thornton_near_yield_2vy
-                     thornton_high_speed PROPERTIES PROCESSORS 2)
+                     thornton_high_speed thornton_high_speed_100vy
+                     PROPERTIES PROCESSORS 2)
 add_test(NAME rebound_regression_j2_3d
          COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm
@@ -961,6 +969,90 @@ add_test(NAME coupled_collision_in_gas_3d
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_collision_3d.prm 2)
 set_tests_properties(coupled_collision_in_gas_3d PROPERTIES PROCESSORS 2 LABELS long)
+
+# --- The axisymmetric tier (issue 15): bodies of revolution about x, the gas
+# in the meridian plane (ring volumes and areas, the hoop pressure source,
+# half holes on the axis) ----------------------------------------------------
+# Free-stream preservation on a moving mesh: a uniform axial flow, and gas at
+# rest around two graded half holes, stay uniform to 1e-12 (measured 4e-15 and
+# 3e-14); the swept ring volumes match the moved vertices to 1e-11.
+add_test(NAME gas_axisymmetric_freestream
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_freestream_axisymmetric.prm 1 ${TEST_DIR}/check_freestream.py
+                 "" 1.2 100,0 1e5)
+add_test(NAME gas_axisymmetric_rest_half_holes
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_rest_half_holes_axisymmetric.prm 2 ${TEST_DIR}/check_freestream.py
+                 "" 1.2 0,0 1e5)
+set_tests_properties(gas_axisymmetric_rest_half_holes PROPERTIES PROCESSORS 2)
+# The planar shock passing a fixed sphere in the axisymmetric gas: peak drag
+# within 10 % of Mehta et al. 2016 and its time within 0.1 tau at Mach
+# 1.22-6 (refinement 5, 6,144 cells; measured within 0.8 %).
+add_test(NAME gas_axisymmetric_shock_sphere_peak_drag
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_shock_sphere.py --axisymmetric
+                 ${RICOCHET_EXE} 1 5 1.22 1.5 2 3 6)
+# Navier-Stokes in the meridian plane: the gas between coaxial cylinders, the
+# outer one sliding along the axis (annular Couette with viscous heating):
+# velocity and temperature against the exact log profiles at second order
+# (measured 2.00) and the wall shear 2 pi mu C L within 1e-3 (2e-5 at 64
+# cells; a planar run of the same box fails by 100x).
+add_test(NAME gas_axisymmetric_couette_annular
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_couette.py ${RICOCHET_EXE}
+                 ${PRM_DIR}/gas-couette-heat.prm 8,16,32 --case annular)
+# Drag of a fixed sphere at M = 2, Re = 300 in the axisymmetric gas (steady,
+# axisymmetric wake) within 5 % of Nagata et al. 2020 (1.458; measured 1.4632
+# at refinement 3, 1.4440 at 4, 1.4598 at 5), settled within 1 % (4 s on one
+# core; the 3D test, gas_sphere_drag_nagata_mach2, is labelled long).
+add_test(NAME gas_axisymmetric_sphere_drag_nagata_mach2
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_sphere_drag.py ${RICOCHET_EXE} 1 2 0.05
+                 --axisymmetric)
+# Drag at M = 0.3, Re = 300: the axisymmetric (steady) solution within 5 %
+# of Nagata's 3D DNS (0.6644; measured 0.6564, -1.2 %, over the last two
+# shedding periods' worth, 14.6 D/U of 41.7, settled to 0.13 %; refinement
+# 4, about 17 min on one core: label long).
+add_test(NAME gas_axisymmetric_sphere_drag_nagata_mach03
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_sphere_drag.py ${RICOCHET_EXE} 1 0.3 0.05
+                 --axisymmetric --window-du=14.6 "Gas/Global refinement=4"
+                 "Simulation/End time=4e-4")
+set_tests_properties(gas_axisymmetric_sphere_drag_nagata_mach03 PROPERTIES LABELS long)
+# A free sphere accelerated behind a Mach 1.5 shock (Re 300, M 0.6 relative,
+# two-way coupled, axisymmetric): the velocity gained over [20, 60] us within
+# 10 % of the quasi-steady law of Parmar et al. 2010 integrated from the
+# simulated velocity at 20 us (measured +5.2 %; refinement 5: +4.2 %), and
+# faster at 20 us than that law alone from rest (the shock's passage). About
+# 60 s: label long.
+add_test(NAME coupled_sphere_behind_shock_axisymmetric
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_sphere_behind_shock_axisymmetric.prm 1
+                 ${TEST_DIR}/check_sphere_behind_shock.py "" 20e-6 0.1)
+set_tests_properties(coupled_sphere_behind_shock_axisymmetric PROPERTIES LABELS long)
+# Lame: the elastic sphere's meridian half disk in gas at 100 MPa settles at
+# u_r = -p R (1 - 2 nu)/E within 1 % (measured 0.99992, 0.99990), axial net
+# force zero to round-off, P dV work within 2 % (0.989).
+add_test(NAME coupled_lame_sphere_axisymmetric
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_lame_axisymmetric.prm 1 ${TEST_DIR}/check_coupled.py
+                 "" lame axisymmetric 1e8 1e-3 200e9 0.3)
+# Two elastic spheres collide head-on inside the axisymmetric gas (gap
+# closure on the axis): the collision in vacuum (rebound within 0.01,
+# filtered peak force within 2 %), gas mass to 1e-12, total energy within
+# 1e-3 of the impact energy (2 ranks).
+add_test(NAME coupled_collision_in_gas_axisymmetric
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_collision_axisymmetric.prm 2)
+set_tests_properties(coupled_collision_in_gas_axisymmetric PROPERTIES PROCESSORS 2)
+add_test(NAME bad_input_gas_axisymmetric_plate_with_hole
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/gas_freestream_axisymmetric.prm
+                 "s/set Model = compressible finite volume/set Model = compressible finite volume\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.5\\n  set Hole radius = 0.1/"
+                 "an axisymmetric gas cannot use the plate with a hole")
+add_test(NAME bad_input_gas_axisymmetric_axis_boundary
+         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_axisymmetric.prm
+                 "s/    set Type = symmetry/    set Type = slip wall/"
+                 "Gas/Boundary bottom.*Type.*symmetry: its faces lie on the axis y = 0")
+add_test(NAME bad_input_gas_axisymmetric_below_axis
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_axisymmetric.prm
+                 "s/set Lower corner = -0.01, 0/set Lower corner = -0.01, -0.01/"
+                 "Lower corner.*y >= 0 in an axisymmetric scene")
 # Conservative transfer: with the load held over each gas step, each disk's
 # nodal force equals the gas's hole force to round-off, and the moments
 # agree to 1e-6 of |F| R (the solid's nodes and the gas's faces differ by the

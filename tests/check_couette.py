@@ -9,6 +9,15 @@ parameter file):
                    u = U y/H, T = T0 + (T1 - T0) y/H + Pr U^2/(2 c_p) y/H (1 - y/H)
   adiabatic        the wall at y = 0 adiabatic:
                    u = U y/H, T = T1 + Pr U^2/(2 c_p) (1 - (y/H)^2)
+  annular          axisymmetric (Two-dimensional model = axisymmetric): the
+                   gas between coaxial cylinders r = a = H and r = b = 2 H,
+                   the outer one sliding along the axis at U, isothermal at
+                   T0 (inner) and T1 (outer), constant viscosity:
+                   u = U ln(r/a)/ln(b/a), and with C = U/ln(b/a),
+                   T = T0 + D ln(r/a) - Pr C^2/(2 c_p) ln^2(r/a) (D from
+                   T(b) = T1); the axial shear force on each wall is
+                   2 pi mu C L (L the tube's length) within 1e-3 on the
+                   finest mesh (ring areas, the v/r part of div u: zero here)
   sutherland       isothermal walls, Sutherland's law
                    mu = mu_ref (T/T_ref)^(3/2) (T_ref + S)/(T + S): the energy
                    equation integrates to T(u) = T0 + a u - Pr u^2/(2 c_p)
@@ -43,7 +52,7 @@ parser.add_argument("exe")
 parser.add_argument("prm")
 parser.add_argument("cells")
 parser.add_argument("--case", default="isothermal",
-                    choices=["isothermal", "adiabatic", "sutherland"])
+                    choices=["isothermal", "adiabatic", "sutherland", "annular"])
 parser.add_argument("--min-order", type=float, default=1.8)
 args = parser.parse_args()
 
@@ -52,8 +61,16 @@ CP = GAMMA * R / (GAMMA - 1)
 HEAT = PR * U ** 2 / (2 * CP)
 
 
+A, B = H, 2 * H  # annular: the cylinders' radii
+C_LOG = U / math.log(B / A)
+D_LOG = (T1 - T0 + PR * C_LOG ** 2 / (2 * CP) * math.log(B / A) ** 2) / math.log(B / A)
+
+
 def exact(y):
     s = y / H
+    if args.case == "annular":
+        z = math.log(y / A)
+        return C_LOG * z, T0 + D_LOG * z - PR * C_LOG ** 2 / (2 * CP) * z * z
     if args.case == "adiabatic":
         return U * s, T1 + HEAT * (1 - s * s)
     return U * s, T0 + (T1 - T0) * s + HEAT * s * (1 - s)
@@ -87,6 +104,14 @@ if args.case == "adiabatic":
     entries["Gas/Boundary bottom/Wall temperature"] = "adiabatic"
 if args.case == "sutherland":
     entries["Viscosity law"] = "sutherland"
+if args.case == "annular":
+    entries.update({
+        "Simulation/Two-dimensional model": "axisymmetric",
+        "Lower corner": f"0, {A}", "Upper corner": f"1e-4, {B}",
+        "Initial velocity": f"{C_LOG} * log(y / {A}); 0",
+        "Initial density": (f"{P} / ({R} * ({T0} + {D_LOG} * log(y / {A}) - "
+                            f"{PR * C_LOG ** 2 / (2 * CP)} * log(y / {A})^2))"),
+    })
 
 errors = []
 failed = False
@@ -136,6 +161,16 @@ with tempfile.TemporaryDirectory() as tmp:
                 print(f"  {'PASS' if ok else 'FAIL'} shear force on the {name} wall "
                       f"{value:.9e} N vs Sutherland's tau A = {shear:.9e} N "
                       "(rel. tol. 1e-4)")
+        if args.case == "annular" and n == last_n:
+            last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
+            shear = 2 * math.pi * MU * C_LOG * 1e-4
+            for name, value in (("inner", float(last["force_bottom_x"])),
+                                ("outer", -float(last["force_top_x"]))):
+                ok = abs(value / shear - 1) <= 1e-3
+                failed |= not ok
+                print(f"  {'PASS' if ok else 'FAIL'} axial shear force on the {name} "
+                      f"cylinder {value:.9e} N vs 2 pi mu C L = {shear:.9e} N "
+                      "(rel. tol. 1e-3)")
         if args.case == "isothermal":
             last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
             shear = MU * U / H * 1e-4

@@ -5,19 +5,23 @@ Checks of a coupled particle-gas study (issue 15) from its summary.json and
 timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
 
   lame DIM P R E NU [one-way]
-      An elastic disk (DIM = 2, plane strain) or sphere (DIM = 3) of radius
+      An elastic disk (DIM = 2, plane strain) or sphere (DIM = 3, or
+      DIM = axisymmetric: the sphere's meridian half disk in the
+      axisymmetric gas, extents x and y of the whole sphere) of radius
       R in gas at rest at pressure P, its breathing damped out: its extent
       along every axis changes by 2 u_r, the Lame solution u_r = -P R (1 +
       nu)(1 - 2 nu)/E (2D) or -P R (1 - 2 nu)/E (3D), within 1 %; the gas's
       net force on it (a uniform pressure on a closed surface) is zero to
-      round-off (1e-12 of P times its projected area A) over the first
+      round-off (1e-12 of P times its projected area A; axisymmetric: the
+      axial force, the radial parts of the rings cancel) over the first
       quarter of the run and within 1e-10 after it (the waves the breathing
       sends out come back from the box, symmetric only to the gas mesh's
       symmetry), and its final speed is below 1e-12 P A t / m (what 1e-12
       of the force would give it over the run t); the gas keeps its mass to
       1e-12. The gas's work on its boundary is P dV, dV the volume the
       particle gives up, within 2 % (2D) or 10 % (3D: the gas's faceted
-      hole has less area than the sphere); with one-way (Coupling/Mode: the gas
+      hole has less area than the sphere; axisymmetric 2 %: the rings of
+      the meridian polygon are nearly the sphere); with one-way (Coupling/Mode: the gas
       does not see the deformation) it and the gas energy change are zero
       to 1e-12 of P dV.
   conservation TOL
@@ -72,13 +76,17 @@ def key(name):
 axes = "xyz"
 checks = []
 if mode == "lame":
-    dim, P, R, E, nu = (int(sys.argv[3]), *map(float, sys.argv[4:8]))
-    u_r = -P * R * ((1 + nu) * (1 - 2 * nu) if dim == 2 else (1 - 2 * nu)) / E
+    axisymmetric = sys.argv[3] == "axisymmetric"
+    dim, P, R, E, nu = (2 if axisymmetric else int(sys.argv[3]),
+                        *map(float, sys.argv[4:8]))
+    # The sphere's solution for DIM 3 and for its meridian half disk.
+    sphere = dim == 3 or axisymmetric
+    u_r = -P * R * ((1 - 2 * nu) if sphere else (1 + nu) * (1 - 2 * nu)) / E
     for d in range(dim):
         change = key(f"p0_final_extent_{axes[d]}") - 2 * R
         checks.append((f"extent change along {axes[d]} / 2 u_r (Lame)",
                        change / (2 * u_r), 1.0, 0.01))
-    area = 2 * R if dim == 2 else math.pi * R * R
+    area = math.pi * R * R if sphere else 2 * R
     t = key("end_time")
 
     def net(r):
@@ -98,7 +106,7 @@ if mode == "lame":
     # The work the gas does on its boundary: P dV with dV the volume the
     # particle gives up (two-way), or none when the gas does not see the
     # particle deform (one-way); the particle is loaded either way.
-    dV = -u_r * (2 * math.pi * R if dim == 2 else 4 * math.pi * R * R)
+    dV = -u_r * (4 * math.pi * R * R if sphere else 2 * math.pi * R)
     work = col(rows[-1], "gas_boundary_work")
     if len(sys.argv) > 8 and sys.argv[8] == "one-way":
         checks.append(("gas boundary work / (P dV), one-way", work / (P * dV),
@@ -111,6 +119,9 @@ if mode == "lame":
         # sphere's by the facets' area deficit (coarse in 3D).
         checks.append(("gas boundary work / (P dV)", work / (P * dV), 1.0,
                        0.02 if dim == 2 else 0.1))
+    if axisymmetric:
+        checks.append(("axisymmetric run (summary axisymmetric = 1)",
+                       key("axisymmetric"), 1.0, 0.0))
 elif mode == "conservation":
     tol = float(sys.argv[3])
     dim = int(key("dimension"))

@@ -3,8 +3,8 @@
 
 Free-stream preservation on a moving mesh: every cell of cells.csv (the
 gas at the end time) must hold the uniform state (RHO, velocity, P) to the
-relative TOLERANCE (default 1e-12; velocity relative to its magnitude),
-and the cell volumes advanced by the swept volumes must equal the exact
+relative TOLERANCE (default 1e-12; velocity relative to its magnitude, or
+for a gas at rest to its sound speed), and the cell volumes advanced by the swept volumes must equal the exact
 volumes of the moved vertices at every time-series row to 1e-11
 (summary.json max_mesh_volume_error; the volume recurrence accumulates
 round-off: measured 7e-14 in 2D and 7e-13 in 3D after 300 steps). The run
@@ -25,7 +25,9 @@ tolerance = float(sys.argv[5]) if len(sys.argv) > 5 else 1e-12
 rows = list(csv.DictReader(open(os.path.join(out, "cells.csv"))))
 if not rows:
     sys.exit("FAIL: cells.csv has no cells")
-speed = math.sqrt(sum(v * v for v in u0))
+# Velocity errors relative to the flow speed, or for a gas at rest to its
+# sound speed.
+speed = math.sqrt(sum(v * v for v in u0)) or math.sqrt(1.4 * p0 / rho0)
 axes = "xyz"[:len(u0)]
 errors = {"density": 0.0, "velocity": 0.0, "pressure": 0.0}
 for r in rows:

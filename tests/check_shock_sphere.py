@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""check_shock_sphere.py RICOCHET NP REFINEMENT MACH [MACH ...]   (issue 15)
+"""check_shock_sphere.py [--axisymmetric] RICOCHET NP REFINEMENT MACH [MACH ...]
+(issue 15)
 
 A planar shock of each Mach number passes a fixed sphere
 (parameter_files/gas-shock-sphere.prm with the Rankine-Hugoniot state
@@ -11,6 +12,12 @@ within 10 % of the inviscid value of Mehta et al. 2016
 1.5, 2, 3, 6), at t / tau within 0.1 of theirs (t = 0 when the shock meets
 the nose, tau = D / W_s; their times are read from a figure). A failed
 run, a missing column or a NaN fails.
+
+--axisymmetric: the same study in the meridian plane (Dimension 2,
+Two-dimensional model = axisymmetric, the sphere a half hole on the axis
+y = 0, a symmetry boundary; the channel a cylinder of radius 4 R, whose
+walls' reflections return after the peak). The force is the whole
+sphere's (ring areas), so C_D is computed the same way.
 """
 import csv
 import math
@@ -26,8 +33,14 @@ from check_tools import write_study  # noqa: E402
 
 MEHTA = {1.22: (7.49, 0.36), 1.5: (3.72, 0.35), 2.0: (2.34, 0.34), 3.0: (1.71, 0.38),
          6.0: (1.44, 0.34)}
-exe, np, refinement = sys.argv[1], sys.argv[2], sys.argv[3]
-machs = [float(m) for m in sys.argv[4:]]
+args = sys.argv[1:]
+axisymmetric = args[:1] == ["--axisymmetric"]
+if axisymmetric:
+    args = args[1:]
+exe, np, refinement = args[0], args[1], args[2]
+machs = [float(m) for m in args[3:]]
+if not machs:
+    sys.exit("FAIL: no Mach number given")
 GAMMA, GAS_CONSTANT, P1, T1 = 1.4, 287.05, 1e5, 300.
 R, NOSE, START = 0.01, -0.01, -0.012  # sphere radius, nose, initial shock [m]
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -46,14 +59,26 @@ for mach in machs:
     t_nose = (NOSE - START) / w
     with tempfile.TemporaryDirectory() as out:
         prm = os.path.join(out, "study.prm")
-        write_study(os.path.join(top, "parameter_files", "gas-shock-sphere.prm"), prm, {
+        entries = {
             "Gas/Global refinement": refinement,
             "Gas/Initial density": f"if(x < {START}, {rho2!r}, {rho1!r})",
             "Gas/Initial velocity": f"if(x < {START}, {u2!r}, 0); 0; 0",
             "Gas/Initial pressure": f"if(x < {START}, {p2!r}, {P1!r})",
             "Simulation/End time": t_nose + 1.2 * tau,
             "Simulation/Output directory": os.path.join(out, "output"),
-        })
+        }
+        if axisymmetric:
+            entries.update({
+                "Simulation/Dimension": 2,
+                "Simulation/Two-dimensional model": "axisymmetric",
+                "Gas/Hole centers": "0, 0",
+                "Gas/Lower corner": "-0.06, 0",
+                "Gas/Upper corner": "0.1, 0.02",
+                "Gas/Initial velocity": f"if(x < {START}, {u2!r}, 0); 0",
+                "Gas/Boundary bottom/Type": "symmetry",
+            })
+        write_study(os.path.join(top, "parameter_files", "gas-shock-sphere.prm"), prm,
+                    entries)
         run = subprocess.run(["mpirun", "-np", np, exe, prm], capture_output=True,
                              text=True, env=env)
         if run.returncode != 0:

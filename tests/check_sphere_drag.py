@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """check_sphere_drag.py RICOCHET NP MACH TOLERANCE [--window-du=W] [--series=CSV]
-                     [NAME=VALUE ...]   (issue 15)
+                     [--axisymmetric] [NAME=VALUE ...]   (issue 15)
 
 Steady drag of a fixed sphere at Re = 300 against the DNS of Nagata et al.
 2020 (J. Fluid Mech. 904, Table 3, fine grid: C_D = 1.458 at M = 2, 0.6644
@@ -20,6 +20,12 @@ at St ~0.137, a period of ~7.3 D/U, so W = 14.6 holds two periods, and
 windows shorter than a period measure the shedding, not the drift).
 --series=CSV: check that time series (e.g. of a long run watched while it
 went, kept with Simulation/Output directory) instead of running the study.
+--axisymmetric: the same study in the meridian plane (Dimension 2,
+Two-dimensional model = axisymmetric; the sphere a half hole on the axis,
+a symmetry boundary; the box's sides become a tube of the same half
+width). At M = 0.3 the 3D wake at Re 300 is unsteady and not axisymmetric
+(Johnson & Patel 1999: steady axisymmetric up to Re ~ 210), so the
+axisymmetric run measures the drag of the axisymmetric solution (steady).
 A failed run, a missing column or a NaN fails.
 """
 import csv
@@ -36,7 +42,9 @@ from check_tools import write_study  # noqa: E402
 
 NAGATA = {2.0: 1.458, 0.3: 0.6644}
 exe, np, mach, tolerance = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
-options = {a.split("=", 1)[0]: a.split("=", 1)[1] for a in sys.argv[5:] if a.startswith("--")}
+axisymmetric = "--axisymmetric" in sys.argv[5:]
+options = {a.split("=", 1)[0]: a.split("=", 1)[-1] for a in sys.argv[5:]
+           if a.startswith("--") and a != "--axisymmetric"}
 unknown = set(options) - {"--window-du", "--series"}
 if unknown:
     sys.exit(f"FAIL: unknown option(s) {sorted(unknown)}")
@@ -70,6 +78,24 @@ if mach < 1:
     })
     for side in ("bottom", "top", "front", "back"):
         edits[f"Gas/Boundary {side}/Type"] = "slip wall"
+if axisymmetric:
+    # The meridian plane: drop the z components, start the box at the axis.
+    for name in ("Gas/Lower corner", "Gas/Upper corner"):
+        default = {"Gas/Lower corner": "-0.003, -0.003, -0.003",
+                   "Gas/Upper corner": "0.007, 0.003, 0.003"}[name]
+        x, y, _ = edits.get(name, default).split(",")
+        edits[name] = f"{x.strip()}, {0 if name == 'Gas/Lower corner' else y.strip()}"
+    edits.update({
+        "Simulation/Dimension": 2,
+        "Simulation/Two-dimensional model": "axisymmetric",
+        "Gas/Hole centers": "0, 0",
+        "Gas/Initial velocity": f"{u!r}; 0",
+        "Gas/Boundary bottom/Type": "symmetry",
+    })
+    if mach < 1:
+        edits["Gas/Boundary left/Flow direction"] = "1, 0"
+    else:
+        edits["Gas/Boundary left/Velocity"] = f"{u!r}, 0"
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 def run_study(out):

@@ -166,16 +166,28 @@ namespace
 // face with vertices x (their sum is its area vector): a uniform pressure p on
 // the face is the nodal forces p w_k, with the face's exact force and
 // moment (int x x p n da = sum_k x_k x p w_k). 2D: half the area each; 3D:
-// 2 x 2 Gauss points, exact for the bilinear quadrilateral.
+// 2 x 2 Gauss points, exact for the bilinear quadrilateral. Axisymmetric
+// (2D): the ring's 2 pi int N_k r n dl, exact for the straight edge, r0/3 +
+// r1/6 and r0/6 + r1/3 of its length; their sum is the ring's area vector
+// (the gas face's area, fv_geometry.cc).
 template <int dim>
 void
-consistent_weights (const Tensor<1, dim> *x, Tensor<1, dim> *w)
+consistent_weights (const Tensor<1, dim> *x,
+                    const bool            axisymmetric,
+                    Tensor<1, dim>       *w)
 {
   if constexpr (dim == 2)
   {
     // The segment turned by -90 degrees, half to each end.
-    w[0][0] = w[1][0] = 0.5 * (x[1][1] - x[0][1]);
-    w[0][1] = w[1][1] = 0.5 * (x[0][0] - x[1][0]);
+    const Tensor<1, 2> an{{x[1][1] - x[0][1], x[0][0] - x[1][0]}};
+    if (axisymmetric)
+    {
+      const double r0 = x[0][1], r1 = x[1][1];
+      w[0] = 2 * numbers::PI * (r0 / 3 + r1 / 6) * an;
+      w[1] = 2 * numbers::PI * (r0 / 6 + r1 / 3) * an;
+    }
+    else
+      w[0] = w[1] = 0.5 * an;
   }
   else
   {
@@ -369,9 +381,20 @@ ParticleGasCoupling<dim>::setup ()
   for (const unsigned int f : hole_face)
     for (unsigned int k = 0; k < nfv; ++k)
       on_hole[mesh.boundary_face_vertex[f * nfv + k]] = 1;
+  // Vertices of the fixed boundaries, which the motion must not reach; the
+  // axis of an axisymmetric gas is not one of them (its vertices slide
+  // along it: CompressibleFV keeps them at y = 0).
+  const bool axisymmetric = gas.get_parameters ().axisymmetric;
+  auto       on_axis      = [&] (const unsigned int f)
+  {
+    for (unsigned int k = 0; k < nfv; ++k)
+      if (X[mesh.boundary_face_vertex[f * nfv + k] * dim + 1] != 0)
+        return false;
+    return axisymmetric;
+  };
   std::vector<unsigned char> on_other_boundary (n_v, 0);
   for (unsigned int f = 0; f < hole.size (); ++f)
-    if (!on_a_hole (f))
+    if (!on_a_hole (f) && !on_axis (f))
       for (unsigned int k = 0; k < nfv; ++k)
         on_other_boundary[mesh.boundary_face_vertex[f * nfv + k]] = 1;
   moving.clear ();
@@ -760,7 +783,7 @@ ParticleGasCoupling<dim>::vertex_forces (
           x[k][d] =
               mesh.vertex_position
                   [mesh.boundary_face_vertex[hole_face[i] * nfv + k] * dim + d];
-    consistent_weights<dim> (x, weight);
+    consistent_weights<dim> (x, gas.get_parameters ().axisymmetric, weight);
     // The held pressure on the face (consistent nodal forces int N_v n da)
     // and the held shear stress (equal shares), on that face's area.
     Tensor<1, dim> area;
@@ -930,7 +953,7 @@ ParticleGasCoupling<dim>::advance (
       for (unsigned int d = 0; d < dim; ++d)
         F[d] = f[d];
       Tensor<1, dim> w[nfv];
-      consistent_weights<dim> (x, w);
+      consistent_weights<dim> (x, gas.get_parameters ().axisymmetric, w);
       face_area[i] = Tensor<1, dim> ();
       for (unsigned int k = 0; k < nfv; ++k)
         face_area[i] += w[k];

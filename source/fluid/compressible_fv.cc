@@ -336,6 +336,25 @@ CompressibleFV<dim>::Parameters::place_box_around_holes ()
     lower[d] = low - (0.5 + box_margins[2 * d]) * block_size;
     upper[d] = high + (0.5 + box_margins[2 * d + 1]) * block_size;
   }
+  // Axisymmetric: holes on the axis are half holes, the box starts there.
+  if (axisymmetric && lower[1] < 0)
+  {
+    for (const auto &c : hole_centers)
+      AssertThrow (c[1] == 0,
+                   ExcInputError ("Box margins in an axisymmetric gas need "
+                                  "every hole on the axis (y = 0); a hole is "
+                                  "at y = " +
+                                  std::to_string (c[1])));
+    AssertThrow (
+        box_margins[2] == 0,
+        ExcBadParameter ("Gas",
+                         "Box margins",
+                         "bottom margin " + std::to_string (box_margins[2]),
+                         "0 in an axisymmetric gas: the bottom of "
+                         "the box is the axis y = 0"));
+    lower[1] = 0;
+    upper[1] = (0.5 + box_margins[3]) * block_size;
+  }
 }
 
 template <int dim>
@@ -667,6 +686,7 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
     prm.leave_subsection ();
   }
   prm.leave_subsection ();
+  check_axisymmetric ();
 }
 
 template <int dim>
@@ -687,6 +707,90 @@ CompressibleFV<dim>::CompressibleFV (MPI_Comm          comm,
   settings.reference_temperature = parameters.reference_temperature;
   settings.sutherland_constant   = parameters.sutherland_constant;
   settings.prandtl               = parameters.prandtl;
+  parameters.check_axisymmetric ();
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::Parameters::check_axisymmetric () const
+{
+  if (!axisymmetric)
+    return;
+  AssertThrow (dim == 2,
+               ExcInputError ("an axisymmetric gas needs Dimension = 2 (the "
+                              "meridian plane)"));
+  AssertThrow (!plate_with_hole,
+               ExcInputError ("an axisymmetric gas cannot use the plate with "
+                              "a hole (its hole is not on the axis): use "
+                              "Domain = channel with holes with the holes' "
+                              "centres on y = 0, or a Gmsh mesh"));
+  AssertThrow (lower[1] >= 0 || gmsh,
+               ExcBadParameter ("Gas",
+                                "Lower corner",
+                                std::to_string (lower[1]) + " (its y)",
+                                "y >= 0 in an axisymmetric scene: y is the "
+                                "radius, the axis is y = 0"));
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::check_axisymmetric_mesh ()
+{
+  axis_vertex.clear ();
+  if (!parameters.axisymmetric)
+    return;
+  // Vertices within a round-off of the axis are put on it.
+  double extent = 0;
+  for (const double x : mesh.vertex_position)
+    extent = std::max (extent, std::abs (x));
+  extent                 = Utilities::MPI::max (extent, comm);
+  const double tolerance = 1e-12 * extent;
+  double       lowest    = 0;
+  for (unsigned int v = 0; v < mesh.vertex_position.size () / dim; ++v)
+  {
+    double &y = mesh.vertex_position[v * dim + 1];
+    lowest    = std::min (lowest, y);
+    if (std::abs (y) <= tolerance)
+    {
+      y = 0;
+      axis_vertex.push_back (v);
+    }
+  }
+  lowest = Utilities::MPI::min (lowest, comm);
+  AssertThrow (lowest >= -tolerance,
+               ExcInputError ("the axisymmetric gas mesh reaches y = " +
+                              std::to_string (lowest) +
+                              " < 0: y is the radius, the mesh must lie in "
+                              "y >= 0 with the axis y = 0 as its boundary"));
+  // A face on the axis carries no flux (no area), but its boundary must
+  // say so: a symmetry plane.
+  std::string bad;
+  for (unsigned int f = 0; f < mesh.boundary_cell.size () && bad.empty (); ++f)
+  {
+    const unsigned int *v = &mesh.boundary_face_vertex[f * 2];
+    if (mesh.vertex_position[v[0] * dim + 1] == 0 &&
+        mesh.vertex_position[v[1] * dim + 1] == 0 &&
+        mesh.conditions[mesh.boundary_condition[f]].type !=
+            fv::Boundary::symmetry)
+      bad = boundary_names ()[boundary_slot[f]];
+  }
+  for (const auto &slot : Utilities::MPI::all_gather (comm, bad))
+    AssertThrow (slot.empty (),
+                 ExcBadParameter ("Gas/Boundary " + slot,
+                                  "Type",
+                                  "(not symmetry)",
+                                  "symmetry: its faces lie on the axis y = 0 "
+                                  "of the axisymmetric gas"));
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::cell_size (const unsigned int i) const
+{
+  return std::pow (parameters.axisymmetric
+                       ? mesh.meridian_area[i] / (2 * numbers::PI)
+                       : mesh.volume[i],
+                   1. / dim);
 }
 
 template <int dim>
@@ -1022,8 +1126,10 @@ CompressibleFV<dim>::build_geometry ()
   }
   mesh.lsq_inverse.assign (std::size_t (mesh.n_owned) * dim * dim, 0.);
   mesh.venkatakrishnan_threshold.assign (mesh.n_owned, 0.);
+  mesh.conditions   = parameters.boundaries;
+  mesh.axisymmetric = parameters.axisymmetric;
+  check_axisymmetric_mesh ();
   fv::compute_metrics (mesh, true, settings.venkat_k);
-  mesh.conditions = parameters.boundaries;
   mesh.boundary_traction.assign (mesh.boundary_cell.size () * dim, 0.);
   mesh.boundary_energy_flux.assign (mesh.boundary_cell.size (), 0.);
   step_force.assign (mesh.boundary_cell.size () * dim, 0.);
@@ -1453,13 +1559,16 @@ void
 CompressibleFV<dim>::mesh_positions (const double t, std::vector<double> &x)
 {
   if (position_source)
-  {
     position_source (t, x);
-    return;
+  else
+  {
+    parameters.motion.positions (t, x);
+    if (laplacian)
+      laplacian->solve (x);
   }
-  parameters.motion.positions (t, x);
-  if (laplacian)
-    laplacian->solve (x);
+  // Axisymmetric: the axis stays the axis (a vertex on it slides along x).
+  for (const unsigned int v : axis_vertex)
+    x[v * dim + 1] = 0;
 }
 
 template <int dim>
@@ -1631,7 +1740,7 @@ CompressibleFV<dim>::step_limit_report () const
     }
     const double p = (parameters.gamma - 1) * (u[dim + 1] - kinetic);
     const double c = std::sqrt (std::max (0., parameters.gamma * p / rho));
-    const double h = std::pow (mesh.volume[cell], 1. / dim);
+    const double h = cell_size (cell);
     const double T = p / (rho * parameters.gas_constant);
     const double nu =
         settings.viscous
@@ -1692,11 +1801,15 @@ template <int dim>
 void
 CompressibleFV<dim>::set_face_speeds (const double dt)
 {
+  // A face on the axis of an axisymmetric mesh has no area and sweeps no
+  // volume: it stays at rest.
+  auto speed = [dt] (const double swept, const double area)
+  { return area > 0 ? swept / (dt * area) : 0.; };
   for (const unsigned int f : mesh.moving_face)
-    mesh.face_speed[f] = mesh.face_swept[f] / (dt * mesh.area[f]);
+    mesh.face_speed[f] = speed (mesh.face_swept[f], mesh.area[f]);
   for (const unsigned int f : mesh.moving_boundary_face)
     mesh.boundary_speed[f] =
-        mesh.boundary_swept[f] / (dt * mesh.boundary_area[f]);
+        speed (mesh.boundary_swept[f], mesh.boundary_area[f]);
 }
 
 template <int dim>
@@ -2128,10 +2241,15 @@ CompressibleFV<dim>::load_of (const unsigned int slot,
                 : mesh.boundary_traction[f * dim + d] * mesh.boundary_area[f];
         r[d] = mesh.boundary_face_centroid[f * dim + d] - origin[d];
       }
+      // Axisymmetric: the ring's radial forces cancel about the axis and
+      // so do their moments; only the axial force is a force of the body.
+      if (parameters.axisymmetric)
+        force[1] = 0;
       for (unsigned int d = 0; d < dim; ++d)
         load[d] += force[d];
       if constexpr (dim == 2)
-        load[2] += r[0] * force[1] - r[1] * force[0];
+        load[2] +=
+            parameters.axisymmetric ? 0. : r[0] * force[1] - r[1] * force[0];
       else
       {
         const Tensor<1, 3> m = cross_product_3d (r, force);
@@ -2174,6 +2292,10 @@ CompressibleFV<dim>::conserved_totals () const
   Utilities::MPI::sum (ArrayView<const double> (totals.data (), nc),
                        comm,
                        ArrayView<double> (result.data (), nc));
+  // Axisymmetric: the rings' radial momenta cancel about the axis (the
+  // body of gas has axial momentum only).
+  if (parameters.axisymmetric)
+    result[2] = 0;
   return result;
 }
 

@@ -10,6 +10,7 @@ namespace
 {
 // 2-point Gauss points on [0, 1] (weights 1/2 each).
 constexpr double gauss[2] = {0.21132486540518711775, 0.78867513459481288225};
+constexpr double two_pi   = 6.28318530717958647692;
 
 // Raw area normal of face vertices v (in deal.II face order): 2D the edge
 // rotated clockwise, 3D half the cross product of the diagonals.
@@ -86,20 +87,42 @@ hexahedron_volume (const double (*x)[3])
   return 0.125 * volume;
 }
 
+// Exact area of the quadrilateral v0 v1 v3 v2 (deal.II order) in the plane.
+inline double
+quadrilateral_area (const double *x, const unsigned int *v)
+{
+  const double a0 = x[v[3] * 2] - x[v[0] * 2],
+               a1 = x[v[3] * 2 + 1] - x[v[0] * 2 + 1];
+  const double b0 = x[v[2] * 2] - x[v[1] * 2],
+               b1 = x[v[2] * 2 + 1] - x[v[1] * 2 + 1];
+  return 0.5 * (a0 * b1 - a1 * b0);
+}
+
+// Volume of the ring the quadrilateral v0 v1 v3 v2 sweeps about the x axis,
+// 2 pi int y dA: by Green's theorem over its straight edges (i -> j
+// counter-clockwise), int y dA = 1/6 sum (x_i y_j - x_j y_i) (y_i + y_j),
+// exact.
+inline double
+ring_volume (const double *x, const unsigned int *v)
+{
+  const unsigned int loop[5] = {v[0], v[1], v[3], v[2], v[0]};
+  double             sum     = 0;
+  for (int k = 0; k < 4; ++k)
+  {
+    const double xi = x[loop[k] * 2], yi = x[loop[k] * 2 + 1];
+    const double xj = x[loop[k + 1] * 2], yj = x[loop[k + 1] * 2 + 1];
+    sum += (xi * yj - xj * yi) * (yi + yj);
+  }
+  return two_pi * sum / 6;
+}
+
 template <int dim>
 double
 cell_volume_impl (const Mesh &mesh, const unsigned int c, const double *x)
 {
   const unsigned int *v = &mesh.cell_vertex[c << dim];
   if constexpr (dim == 2)
-  {
-    // Exact area of the quadrilateral v0 v1 v3 v2 (deal.II order).
-    const double a0 = x[v[3] * 2] - x[v[0] * 2],
-                 a1 = x[v[3] * 2 + 1] - x[v[0] * 2 + 1];
-    const double b0 = x[v[2] * 2] - x[v[1] * 2],
-                 b1 = x[v[2] * 2 + 1] - x[v[1] * 2 + 1];
-    return 0.5 * (a0 * b1 - a1 * b0);
-  }
+    return mesh.axisymmetric ? ring_volume (x, v) : quadrilateral_area (x, v);
   else
   {
     double corner[8][3];
@@ -132,11 +155,14 @@ invert (const double A[dim][dim], double *inverse)
 }
 
 // Faces: unit normal, area and centroid of face vertices v with the sign.
+// Axisymmetric: the area is that of the ring the edge sweeps, 2 pi L (y0 +
+// y1)/2 (exact for a straight edge); the normal is the edge's.
 template <int dim>
 inline void
 face_metrics (const double       *x,
               const unsigned int *v,
               const double        sign,
+              const bool          axisymmetric,
               double             *normal,
               double             &area,
               double             *centroid)
@@ -147,10 +173,14 @@ face_metrics (const double       *x,
   double a2 = 0;
   for (int d = 0; d < dim; ++d)
     a2 += an[d] * an[d];
-  area = std::sqrt (a2);
+  const double length = std::sqrt (a2);
+  area                = length;
+  if constexpr (dim == 2)
+    if (axisymmetric)
+      area *= 0.5 * two_pi * (x[v[0] * 2 + 1] + x[v[1] * 2 + 1]);
   for (int d = 0; d < dim; ++d)
   {
-    normal[d]  = sign * an[d] / area;
+    normal[d]  = sign * an[d] / length;
     double sum = 0;
     for (int k = 0; k < nv; ++k)
       sum += x[v[k] * dim + d];
@@ -183,6 +213,7 @@ face_entry (Mesh &mesh, const unsigned int f, const bool boundary)
       mesh.vertex_position.data (),
       &(boundary ? mesh.boundary_face_vertex : mesh.face_vertex)[f * nfv],
       (boundary ? mesh.boundary_face_sign : mesh.face_sign)[f],
+      mesh.axisymmetric,
       &(boundary ? mesh.boundary_normal : mesh.normal)[f * dim],
       (boundary ? mesh.boundary_area : mesh.area)[f],
       &(boundary ? mesh.boundary_face_centroid : mesh.face_centroid)[f * dim]);
@@ -212,19 +243,38 @@ least_squares (Mesh &mesh, const unsigned int i)
   invert<dim> (M, &mesh.lsq_inverse[i * dim * dim]);
 }
 
+// Axisymmetric: 2 pi times the meridian area of owned cell c.
+inline void
+meridian_area (Mesh &mesh, const unsigned int c)
+{
+  mesh.meridian_area[c] =
+      two_pi * quadrilateral_area (mesh.vertex_position.data (),
+                                   &mesh.cell_vertex[c << 2]);
+}
+
 template <int dim>
 void
 metrics_impl (Mesh &mesh, const bool volumes, const double venkat_k)
 {
   for (unsigned int c = 0; c < mesh.n_local; ++c)
     cell_centroid<dim> (mesh, c);
+  if (mesh.axisymmetric)
+  {
+    mesh.meridian_area.resize (mesh.n_owned);
+    for (unsigned int c = 0; c < mesh.n_owned; ++c)
+      meridian_area (mesh, c);
+  }
   if (volumes)
     for (unsigned int c = 0; c < mesh.n_owned; ++c)
     {
       mesh.volume[c] =
           cell_volume_impl<dim> (mesh, c, mesh.vertex_position.data ());
+      // The cell size h^dim of the meridian plane (axisymmetric: its area,
+      // not the ring's volume).
+      const double size =
+          mesh.axisymmetric ? mesh.meridian_area[c] / two_pi : mesh.volume[c];
       mesh.venkatakrishnan_threshold[c] =
-          venkat_k * venkat_k * venkat_k * std::pow (mesh.volume[c], 3.0 / dim);
+          venkat_k * venkat_k * venkat_k * std::pow (size, 3.0 / dim);
     }
   for (unsigned int f = 0; f < mesh.left.size (); ++f)
     face_entry<dim> (mesh, f, false);
@@ -239,7 +289,11 @@ void
 moving_metrics_impl (Mesh &mesh)
 {
   for (const unsigned int c : mesh.moving_cell)
+  {
     cell_centroid<dim> (mesh, c);
+    if (mesh.axisymmetric && c < mesh.n_owned)
+      meridian_area (mesh, c);
+  }
   for (const unsigned int f : mesh.moving_face)
     face_entry<dim> (mesh, f, false);
   for (const unsigned int f : mesh.moving_boundary_face)
@@ -252,10 +306,37 @@ moving_metrics_impl (Mesh &mesh)
 // normal of that vertex order.
 template <int dim>
 inline double
-swept_volume (const double *x0, const double *x1, const unsigned int *v)
+swept_volume (const double       *x0,
+              const double       *x1,
+              const unsigned int *v,
+              const bool          axisymmetric)
 {
   if constexpr (dim == 2)
   {
+    if (axisymmetric)
+    {
+      // The ring swept about the x axis: 2 pi int y (-(x_s x x_t)) ds dt
+      // over the bilinear x(s, t); the integrand has degree 2 in s and in
+      // t, so 2x2 Gauss is exact and a cell's swept rings sum to its
+      // change of ring_volume to round-off.
+      const double *a0 = x0 + v[0] * 2, *b0 = x0 + v[1] * 2;
+      const double *a1 = x1 + v[0] * 2, *b1 = x1 + v[1] * 2;
+      double        sum = 0;
+      for (const double s : gauss)
+        for (const double t : gauss)
+        {
+          double xs[2], xt[2];
+          for (int d = 0; d < 2; ++d)
+          {
+            xs[d] = (1 - t) * (b0[d] - a0[d]) + t * (b1[d] - a1[d]);
+            xt[d] = (1 - s) * (a1[d] - a0[d]) + s * (b1[d] - b0[d]);
+          }
+          const double y = (1 - t) * ((1 - s) * a0[1] + s * b0[1]) +
+                           t * ((1 - s) * a1[1] + s * b1[1]);
+          sum -= y * (xs[0] * xt[1] - xs[1] * xt[0]);
+        }
+      return two_pi * 0.25 * sum;
+    }
     // x(s, t) = bilinear in the edge parameter s and time t; the area
     // -int (dx/ds x dx/dt) is exact at the midpoint. The raw normal (t1,
     // -t0) is dx/ds turned clockwise, hence the sign.
@@ -296,7 +377,8 @@ swept_impl (Mesh &mesh, const double *x0)
   for (const unsigned int f : mesh.moving_face)
   {
     const double s = mesh.face_sign[f] *
-                     swept_volume<dim> (x0, x1, &mesh.face_vertex[f * nfv]);
+                     swept_volume<dim> (
+                         x0, x1, &mesh.face_vertex[f * nfv], mesh.axisymmetric);
     mesh.face_swept[f] = s;
     // The normal points out of the left cell.
     if (mesh.left_owned[f])
@@ -308,7 +390,8 @@ swept_impl (Mesh &mesh, const double *x0)
   {
     const double s =
         mesh.boundary_face_sign[f] *
-        swept_volume<dim> (x0, x1, &mesh.boundary_face_vertex[f * nfv]);
+        swept_volume<dim> (
+            x0, x1, &mesh.boundary_face_vertex[f * nfv], mesh.axisymmetric);
     mesh.boundary_swept[f] = s;
     mesh.cell_swept[mesh.boundary_cell[f]] += s;
   }

@@ -264,6 +264,8 @@ velocity_temperature_gradient (const double *w,
  * velocity u, temperature T, velocity gradient G and temperature gradient
  * gT: [0, tau n, u . tau n + k grad T . n] with tau = mu (G + G^T - 2/3 div
  * u I) and k = mu c_p / Pr (Stokes' hypothesis, Fourier's law).
+ * Axisymmetric, `hoop` = v / r at the face: the divergence of the revolved
+ * flow is u_x + v_r + v / r.
  */
 template <int dim>
 inline double
@@ -273,11 +275,12 @@ viscous_flux (const Settings &s,
               const double (&G)[dim][dim],
               const double (&gT)[dim],
               const double *n,
+              const double  hoop,
               double       *f)
 {
   const double mu = s.viscosity_at (T);
   const double k  = mu * s.gamma * s.gas_constant / ((s.gamma - 1) * s.prandtl);
-  double       divergence = 0;
+  double       divergence = hoop;
   for (int d = 0; d < dim; ++d)
     divergence += G[d][d];
   f[0]          = 0;
@@ -482,6 +485,12 @@ residual_impl (Mesh           &mesh,
   // Viscous diffusivity bound max(4/3, gamma/Pr) mu / rho, per mu / rho.
   const double nu_factor =
       std::max (4. / 3., settings.gamma / settings.prandtl);
+  // Axisymmetric: v / r of the velocity u at the face centroid xf (0 on
+  // the axis, where the face has no area; 0 for a plane flow).
+  const bool            axisymmetric = dim == 2 && mesh.axisymmetric;
+  [[maybe_unused]] auto hoop_rate =
+      [axisymmetric] (const double *u, const double *xf)
+  { return axisymmetric && xf[1] > 0 ? u[1] / xf[1] : 0.; };
   // The state of cell c reconstructed at the face centroid xf.
   auto state_at = [&] (const unsigned int c, const double *xf, bool &fell_back)
   {
@@ -584,8 +593,15 @@ residual_impl (Mesh           &mesh,
           gT[j] = 0.5 * (gTl[j] + gTr[j]);
         correct_along<dim> (gT, e, Tr - Tl, distance);
         double       Fv[nc];
-        const double mu = viscous_flux<dim> (
-            settings, u, 0.5 * (Tl + Tr), G, gT, &mesh.normal[f * dim], Fv);
+        const double mu =
+            viscous_flux<dim> (settings,
+                               u,
+                               0.5 * (Tl + Tr),
+                               G,
+                               gT,
+                               &mesh.normal[f * dim],
+                               hoop_rate (u, &mesh.face_centroid[f * dim]),
+                               Fv);
         for (int c = 0; c < nc; ++c)
           batch.flux[c][b] -= Fv[c];
         batch.speed[b] +=
@@ -720,7 +736,8 @@ residual_impl (Mesh           &mesh,
           gT[d] -= gn * n[d];
       }
       double       Fv[nc];
-      const double mu = viscous_flux<dim> (settings, u, Tf, G, gT, n, Fv);
+      const double mu =
+          viscous_flux<dim> (settings, u, Tf, G, gT, n, hoop_rate (u, xf), Fv);
       if (mirror)
       {
         // Keep the normal stress n . tau n only; u . n = 0 on the face, so
@@ -744,6 +761,29 @@ residual_impl (Mesh           &mesh,
     mesh.boundary_energy_flux[f] = F[nc - 1];
     rate[i] += speed * A;
   }
+  if constexpr (dim == 2)
+    if (mesh.axisymmetric)
+      // The hoop stress: int (p - tau_thth)/r dV = 2 pi int (p - tau_thth)
+      // dA of the meridian plane pushes the radial momentum outwards; the
+      // pressure part balances the pressure on the ring's faces of a gas
+      // at rest to round-off. tau_thth = mu (2 v/r - 2/3 div u) from the
+      // cell's (unlimited) gradient at its centroid (r > 0 there).
+      for (unsigned int i = 0; i < mesh.n_owned; ++i)
+      {
+        const double *wi     = W + i * nc;
+        double        source = wi[nc - 1];
+        if constexpr (Viscous)
+        {
+          double G[dim][dim], gT[dim];
+          velocity_temperature_gradient<dim> (
+              wi, gradient + i * nc * dim, R_gas, G, gT);
+          const double hoop = wi[2] / mesh.centroid[i * dim + 1];
+          const double T    = wi[nc - 1] / (wi[0] * R_gas);
+          source -= settings.viscosity_at (T) *
+                    (2 * hoop - 2. / 3. * (G[0][0] + G[1][1] + hoop));
+        }
+        residual[i * nc + 2] += source * mesh.meridian_area[i];
+      }
   if (!mesh.closed.empty ())
   {
     // The walls of the closed cells, seen from the open side: the slip

@@ -36,17 +36,32 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
                                 ") must fit inside their blocks (edge " +
                                 std::to_string (block) +
                                 "): radius < block/2"));
+  // Half holes (2D): holes centred on the lower side y = lower[1] cut the
+  // lattice of blocks through their centres: the lattice starts half a
+  // block below, and its bottom row is cut at y = lower[1] (blocks of b by
+  // b/2; a hole's block there is the upper half of its O-grid).
+  bool half_row = false;
+  for (const auto &c : centers)
+    half_row = half_row || (dim == 2 && std::abs (c[dim - 1] - lower[dim - 1]) <
+                                            1e-9 * block);
+  Point<dim> origin = lower;
+  if (half_row)
+    origin[dim - 1] -= 0.5 * block;
   std::array<unsigned int, 3> n{{1, 1, 1}};
   for (unsigned int d = 0; d < dim; ++d)
   {
-    const double blocks = (upper[d] - lower[d]) / block;
+    const double blocks = (upper[d] - origin[d]) / block;
     n[d]                = static_cast<unsigned int> (std::lround (blocks));
     AssertThrow (n[d] >= 1 && std::abs (blocks - n[d]) < 1e-9 * blocks,
                  ExcInputError ("the channel's extent in direction " +
                                 std::to_string (d) + " (" +
                                 std::to_string (upper[d] - lower[d]) +
                                 ") must be a whole number of blocks of edge " +
-                                std::to_string (block)));
+                                std::to_string (block) +
+                                (half_row && d == 1
+                                     ? " plus the half row of the half holes "
+                                       "on its lower side"
+                                     : "")));
   }
   // Block of each hole (its centre at the block's centre).
   std::map<std::array<unsigned int, 3>, unsigned int> hole_of_block;
@@ -55,7 +70,7 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
     std::array<unsigned int, 3> b{{0, 0, 0}};
     for (unsigned int d = 0; d < dim; ++d)
     {
-      const double       index = (centers[h][d] - lower[d]) / block - 0.5;
+      const double       index = (centers[h][d] - origin[d]) / block - 0.5;
       const long         k     = std::lround (index);
       std::ostringstream where;
       where << "hole " << h + 1 << " at (" << centers[h] << ")";
@@ -63,7 +78,9 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
                        std::abs (index - k) < 1e-9 * (1 + std::abs (index)),
                    ExcInputError (where.str () +
                                   " is not at the centre of a block: centres "
-                                  "must be lower corner + (i + 1/2) block"));
+                                  "must be lower corner + (i + 1/2) block "
+                                  "(2D: or on the lower side, a half hole, "
+                                  "whose row the others then share)"));
       b[d] = k;
     }
     AssertThrow (hole_of_block.emplace (b, h).second,
@@ -84,7 +101,7 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
     for (unsigned int d = 0; d < dim; ++d)
     {
       key[d] = b[d] + ((v >> d) & 1);
-      x[d]   = lower[d] + key[d] * block;
+      x[d]   = std::max (lower[d], origin[d] + key[d] * block);
     }
     const auto it = corner_index.find (key);
     if (it != corner_index.end ())
@@ -122,9 +139,13 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
         }
         // One cell per block face f: between the hole's face f and the
         // block's face f (lexicographic vertices: the face's own vertices,
-        // inner then outer along the face's normal direction).
+        // inner then outer along the face's normal direction). A half hole
+        // meets its block's lower corners on the cut: no cell below it.
+        const bool half_hole = half_row && b[dim - 1] == 0;
         for (const unsigned int f : GeometryInfo<dim>::face_indices ())
         {
+          if (half_hole && f == 2)
+            continue;
           CellData<dim> cell;
           for (unsigned int fv = 0; fv < GeometryInfo<dim>::vertices_per_face;
                ++fv)

@@ -11,20 +11,13 @@ namespace ricochet
 using namespace dealii;
 
 template <int dim>
-CouplingPart<dim>::CouplingPart (MPI_Comm                    comm,
-                                 ParameterHandler           &prm,
-                                 const SimulationParameters &simulation,
-                                 SolidPart<dim>             &solid,
-                                 GasPart<dim>               &gas)
+CouplingPart<dim>::CouplingPart (MPI_Comm          comm,
+                                 ParameterHandler &prm,
+                                 const SimulationParameters &,
+                                 SolidPart<dim> &solid,
+                                 GasPart<dim>   &gas)
     : comm (comm), solid (solid), gas (gas)
 {
-  AssertThrow (!simulation.axisymmetric,
-               ExcBadParameter ("Simulation",
-                                "Two-dimensional model",
-                                "axisymmetric",
-                                "plane (the gas has no axisymmetric mode "
-                                "yet, so coupled scenes are planar 2D or "
-                                "3D)"));
   AssertThrow (!gas.parameters ().motion.moving (),
                ExcBadParameter ("Gas/Mesh motion",
                                 "Type",

@@ -19,6 +19,9 @@ GasPart<dim>::GasPart (MPI_Comm                                     comm,
                        const std::vector<ParticleDescription<dim>> *particles)
     : comm (comm), simulation (simulation), prefix (particles ? "gas_" : "")
 {
+  // One two-dimensional model for the scene: the gas's meridian plane
+  // when the bodies are axisymmetric.
+  gas_parameters.axisymmetric = simulation.axisymmetric;
   gas_parameters.parse_parameters (prm);
   if (!gas_parameters.holes_from_particles)
     return;
@@ -63,7 +66,9 @@ GasPart<dim>::start (std::ostream &log)
   initial = model->conserved_totals ();
   if (!prefix.empty ())
     return;
-  log << "Ricochet gas: " << dim << "D, " << model->n_cells () << " cells, "
+  log << "Ricochet gas: " << dim << "D"
+      << (gas_parameters.axisymmetric ? " axisymmetric" : "") << ", "
+      << model->n_cells () << " cells, "
       << Utilities::MPI::n_mpi_processes (comm) << " MPI rank(s), order "
       << gas_parameters.order << ", " << gas_parameters.runge_kutta
       << "-stage SSP Runge-Kutta, CFL " << gas_parameters.cfl << ", "
@@ -204,6 +209,8 @@ GasPart<dim>::add_summary (Summary &summary) const
   auto add = [&] (const std::string &key, const double value)
   { summary.add (prefix + key, value); };
   const auto totals = model->conserved_totals ();
+  if (prefix.empty ())
+    add ("axisymmetric", gas_parameters.axisymmetric ? 1. : 0.);
   add ("n_cells", double (model->n_cells ()));
   add ("n_steps", double (model->n_steps ()));
   add ("min_time_step", min_dt);

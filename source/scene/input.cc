@@ -227,7 +227,12 @@ SimulationParameters::declare_parameters (ParameterHandler &prm)
       "particle is meshed as its meridian half, all forces, masses and "
       "energies are those of the whole 3D body). Axisymmetric scenes need "
       "particle centres on the axis, velocities along it, no spin, and "
-      "walls normal to the axis.");
+      "walls normal to the axis. The gas (subsection Gas) is then the "
+      "meridian plane of an axisymmetric flow (Euler or Navier-Stokes, with "
+      "the hoop stress): its mesh in y >= 0, "
+      "the faces on the axis a symmetry boundary; with Domain = channel with "
+      "holes, holes centred on y = 0 are half holes (the bottom row of blocks "
+      "is half a block high) and Box margins starts the box at the axis.");
   prm.declare_entry (
       "End time", "1e-6", Patterns::Double (), "Simulated time [s], > 0.");
   prm.declare_entry ("Output directory",

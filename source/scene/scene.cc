@@ -2,12 +2,15 @@
 #include <ricochet/base/progress.h>
 #include <ricochet/scene/scene.h>
 
+#include <sstream>
+
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 namespace ricochet
 {
@@ -195,6 +198,18 @@ Scene<dim>::run ()
     {
       write_failure (solid->instability (), dt);
       AssertThrow (false, ExcSolverFailure (solid->instability ()));
+    }
+    // A step this small cannot reach the end (1e12 more steps; below the
+    // time's round-off, t + dt == t, the loop would never end).
+    if (!last && !(dt > 1e-12 * simulation.end_time))
+    {
+      std::ostringstream message;
+      message << "the time step collapsed to " << dt << " s at t = " << time ()
+              << " s, below 1e-12 of the End time " << simulation.end_time
+              << " s: the run cannot reach its end. The warning above (or "
+                 "the solid's step report) names what sets the step.";
+      write_failure (message.str (), dt);
+      AssertThrow (false, ExcSolverFailure (message.str ()));
     }
     if (simulation.field_output_interval > 0 &&
         (n_loop % simulation.field_output_interval == 0 || last))

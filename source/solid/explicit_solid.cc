@@ -1661,6 +1661,14 @@ ExplicitSolid<dim>::load_resultants (const VectorType &nodal_force) const
         s[dim + d] += m[d];
   }
   Utilities::MPI::sum (sums, comm, sums);
+  // Axisymmetric: nodal forces are those of rings, whose radial parts and
+  // moments cancel about the axis; the body's load is the axial force.
+  if (parameters.axisymmetric)
+    for (unsigned int p = 0; p < np; ++p)
+    {
+      sums[p * (dim + nm) + 1]   = 0;
+      sums[p * (dim + nm) + dim] = 0;
+    }
   std::vector<std::vector<double>> loads (np);
   for (unsigned int p = 0; p < np; ++p)
     loads[p].assign (sums.begin () + p * (dim + nm),

@@ -51,6 +51,11 @@ public:
     /// Order 2: retries of a step that lost positivity with
     /// its troubled cells at first order (0: stop at once).
     unsigned int positivity_retries = 3;
+    /// 2D: the mesh is the meridian plane of an axisymmetric flow (x the
+    /// axis, y = r >= 0; Simulation/Two-dimensional model, set by the
+    /// scene, not a Gas entry): ring volumes and areas, the hoop pressure
+    /// source; the faces on the axis must be a symmetry boundary.
+    bool axisymmetric = false;
     /// A plate with a circular hole (2D) instead of a plain channel.
     bool plate_with_hole = false;
     /// A Gmsh .msh mesh instead (physical ids of its boundary lines /
@@ -104,8 +109,15 @@ public:
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
+    /// Reads subsection Gas; with `axisymmetric` set before, also checks it
+    /// (check_axisymmetric).
     void
     parse_parameters (dealii::ParameterHandler &prm);
+    /// Axisymmetric: refuses what the mode does not cover (3D, a
+    /// plate with a hole, a box below the axis) before any work
+    /// (ExcInputError).
+    void
+    check_axisymmetric () const;
   };
 
   CompressibleFV (MPI_Comm comm, const Parameters &parameters);
@@ -387,6 +399,18 @@ private:
   /// advance() on a moving mesh.
   double
   advance_moving (double max_dt);
+  /// Axisymmetric: refuses a vertex below the axis or an axis face that is
+  /// not a symmetry boundary (after the geometry is built; collective), and
+  /// lists the vertices on the axis.
+  void
+  check_axisymmetric_mesh ();
+  /// Axisymmetric: the local vertices on the axis (y = 0 at t = 0), which
+  /// every motion keeps on it.
+  std::vector<unsigned int> axis_vertex;
+  /// The cell size h of owned cell i: V^(1/dim), axisymmetric of its
+  /// meridian area.
+  double
+  cell_size (unsigned int i) const;
   /// Time, counters and timing after a step of size dt; returns dt.
   double
   finish_step (double                                       dt,

@@ -60,11 +60,21 @@ enum class ViscosityLaw
 
 struct Mesh
 {
-  unsigned int dim     = 0;
-  unsigned int n_owned = 0;
-  unsigned int n_local = 0; ///< owned + ghosts
+  unsigned int dim = 0;
+  /// 2D only: the mesh is the meridian plane (x the axis, y = r >= 0) of a
+  /// body of revolution. Volumes and face areas are then those of the
+  /// rings the cells and faces sweep about the x axis (2 pi int r dA, 2 pi
+  /// int r dl), so every total (mass, force, energy flux) is that of the
+  /// whole revolved body, and the radial momentum gets the hoop pressure
+  /// source p meridian_area (the p/r term of the cylindrical equations).
+  bool         axisymmetric = false;
+  unsigned int n_owned      = 0;
+  unsigned int n_local      = 0; ///< owned + ghosts
   /// [cell]: volume (owned) and [cell][d]: centroid (owned and ghosts).
   std::vector<double> volume, centroid;
+  /// Axisymmetric: [owned cell] 2 pi times its area in the meridian plane
+  /// (the volume of the hoop pressure source), at the current positions.
+  std::vector<double> meridian_area;
   /// Interior faces: the two cells (left = smaller global index, the unit
   /// normal points from left to right), area, face centroid, and whether
   /// each side is owned (gets the flux).

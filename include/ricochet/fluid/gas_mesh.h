@@ -17,6 +17,17 @@ namespace ricochet
  * the sphere, the outer ones flat), every other block is one cell. Blocks
  * share whole faces, so the mesh stays conforming when refined. Boundary
  * ids: 0..2 dim-1 the box sides (x min, x max, y min, ...), 6 + h hole h.
+ * In 2D holes may instead be centred on the lower side y = lower[1] (half
+ * holes: the meridian plane of spheres on the axis of an axisymmetric gas):
+ * the lattice of blocks then starts half a block below that side and is cut
+ * there, so the bottom row has blocks of b by b/2 and a half hole's block
+ * is the upper half of its O-grid (3 cells, hole vertices at 0, 45, 135 and
+ * 180 degrees, as the particle's half disk); the extent in y is then b/2
+ * plus whole blocks.
+ * In 2D a hole may instead sit on the channel's lower side y = lower[1], at
+ * the middle of a bottom block's lower edge: a half hole (the meridian
+ * plane of a sphere on the axis of an axisymmetric gas), meshed as the
+ * upper half of an O-grid, 3 cells whose lower edges lie on that side.
  * Manifolds: a spherical manifold per hole on its surface, transfinite
  * interpolation inside its block, so refinement (done by the caller)
  * follows the curved surface.
