@@ -999,6 +999,15 @@ add_test(NAME gas_axisymmetric_shock_sphere_peak_drag
 add_test(NAME gas_axisymmetric_couette_annular
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_couette.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-couette-heat.prm 8,16,32 --case annular)
+# The hoop viscous stress: a radial source flow v = Q/r (irrotational,
+# divergence-free) has no viscous force, the radial stress's divergence
+# being cancelled by -tau_thth/r: the Navier-Stokes and Euler runs agree
+# within 0.1 of what the uncancelled stress would give (measured 0.033;
+# without the hoop stress 1.016). The sphere drag below barely sees it
+# (M 2: 1.4581 without, 1.4632 with).
+add_test(NAME gas_axisymmetric_hoop_viscous_stress
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_radial_source.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/gas_radial_source_axisymmetric.prm 0.1)
 # Drag of a fixed sphere at M = 2, Re = 300 in the axisymmetric gas (steady,
 # axisymmetric wake) within 5 % of Nagata et al. 2020 (1.458; measured 1.4632
 # at refinement 3, 1.4440 at 4, 1.4598 at 5), settled within 1 % (4 s on one

@@ -113,6 +113,21 @@ if args.case == "annular":
                             f"{PR * C_LOG ** 2 / (2 * CP)} * log(y / {A})^2))"),
     })
 
+def wall_shear(directory, shear, tolerance, what, names, wall):
+    """The axial shear forces on the bottom and top walls (the last row of
+    the time series; the top's sign turned) against `shear`, relative
+    `tolerance`; prints each and returns whether both pass."""
+    last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
+    ok_all = True
+    for name, value in ((names[0], float(last["force_bottom_x"])),
+                        (names[1], -float(last["force_top_x"]))):
+        ok = abs(value / shear - 1) <= tolerance
+        ok_all &= ok
+        print(f"  {'PASS' if ok else 'FAIL'} shear force on the {name} {wall} "
+              f"{value:.9e} N vs {what} = {shear:.9e} N (rel. tol. {tolerance:g})")
+    return ok_all
+
+
 errors = []
 failed = False
 with tempfile.TemporaryDirectory() as tmp:
@@ -150,36 +165,16 @@ with tempfile.TemporaryDirectory() as tmp:
             line += f", order(T) {math.log(t0 / t1) / math.log(n1 / n0):.3f}"
         print(line, flush=True)
         if args.case == "sutherland" and n == last_n:
-            last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
-            shear = TAU_SUTHERLAND * 1e-4
             print(f"  (tau A of constant mu_ref: {MU * U / H * 1e-4:.6e} N, of mu(T0): "
                   f"{sutherland(T0) * U / H * 1e-4:.6e} N)")
-            for name, value in (("bottom", float(last["force_bottom_x"])),
-                                ("top", -float(last["force_top_x"]))):
-                ok = abs(value / shear - 1) <= 1e-4
-                failed |= not ok
-                print(f"  {'PASS' if ok else 'FAIL'} shear force on the {name} wall "
-                      f"{value:.9e} N vs Sutherland's tau A = {shear:.9e} N "
-                      "(rel. tol. 1e-4)")
+            failed |= not wall_shear(directory, TAU_SUTHERLAND * 1e-4, 1e-4,
+                                     "Sutherland's tau A", ("bottom", "top"), "wall")
         if args.case == "annular" and n == last_n:
-            last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
-            shear = 2 * math.pi * MU * C_LOG * 1e-4
-            for name, value in (("inner", float(last["force_bottom_x"])),
-                                ("outer", -float(last["force_top_x"]))):
-                ok = abs(value / shear - 1) <= 1e-3
-                failed |= not ok
-                print(f"  {'PASS' if ok else 'FAIL'} axial shear force on the {name} "
-                      f"cylinder {value:.9e} N vs 2 pi mu C L = {shear:.9e} N "
-                      "(rel. tol. 1e-3)")
+            failed |= not wall_shear(directory, 2 * math.pi * MU * C_LOG * 1e-4, 1e-3,
+                                     "2 pi mu C L", ("inner", "outer"), "cylinder")
         if args.case == "isothermal":
-            last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
-            shear = MU * U / H * 1e-4
-            for name, value in (("bottom", float(last["force_bottom_x"])),
-                                ("top", -float(last["force_top_x"]))):
-                ok = abs(value / shear - 1) <= 1e-6
-                failed |= not ok
-                print(f"  {'PASS' if ok else 'FAIL'} shear force on the {name} wall "
-                      f"{value:.9e} N vs mu U/H A = {shear:.9e} N (rel. tol. 1e-6)")
+            failed |= not wall_shear(directory, MU * U / H * 1e-4, 1e-6, "mu U/H A",
+                                     ("bottom", "top"), "wall")
 
 (n0, u0, t0), (n1, u1, t1) = errors[-2], errors[-1]
 orders = [("T", math.log(t0 / t1) / math.log(n1 / n0)),

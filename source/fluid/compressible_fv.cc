@@ -1619,8 +1619,8 @@ CompressibleFV<dim>::max_boundary_impedance_and_density (
       largest        = std::max (largest, std::sqrt (gamma * p * u[0]));
       densest        = std::max (densest, u[0]);
     }
-  return {Utilities::MPI::max (largest, comm),
-          Utilities::MPI::max (densest, comm)};
+  return {{Utilities::MPI::max (largest, comm),
+           Utilities::MPI::max (densest, comm)}};
 }
 
 template <int dim>
