@@ -625,32 +625,52 @@ add_test(NAME gas_sod_3d
                  ${PRM_DIR}/gas-sod.prm sod 100,200,400 --dimension 3
                  --max-error 1.6e-3 --min-order 0.7)
 # Toro's five Riemann problems (Table 4.1; test 5 from x0 = 0.4) with the
-# default scheme, L1(rho) at 800 cells within 10 % of the value measured
-# when they were added (session 6) and an observed order >= 0.5 between
-# 400 and 800 cells: accuracy regressions for the gas-physics issue, whose
-# target is to lower them.
-set(toro_max_error_1 1.14e-3)
-set(toro_max_error_2 8.2e-4)
-set(toro_max_error_3 2.38e-2)
-set(toro_max_error_4 2.64e-2)
-set(toro_max_error_5 1.09e-1)
+# default scheme (HLLC + shock switch, the characteristic limiter, SSP-RK3,
+# CFL 0.5), L1(rho) at 100-800 cells. Each must be at least as accurate as
+# the central-upwind reference of issue 16 on every mesh (Kurganov-Noelle-
+# Petrova, van Leer, forward Euler at CFL 0.25: scripts/central-upwind-
+# reference, which reproduces the issue's test 3 numbers), within 10 % of
+# the value measured at 800 cells (session 15) and converging (order >= 0.5
+# between 400 and 800 cells; test 2 from 100 cells: its near-vacuum centre
+# keeps a start-up entropy error that every scheme carries and that stalls
+# the order between 400 and 1600 cells). Seen to fail: the Barth-Jespersen
+# limiter of sessions 6-14 exceeds the reference on every mesh of tests 1,
+# 3, 4 and 5 (by 6-44 %).
+set(toro_max_error_1 6.3e-4)
+set(toro_max_error_2 7.6e-4)
+set(toro_max_error_3 1.41e-2)
+set(toro_max_error_4 1.73e-2)
+set(toro_max_error_5 6.25e-2)
+set(toro_reference_1 5.680e-3,3.055e-3,1.532e-3,7.491e-4)
+set(toro_reference_2 1.635e-2,1.412e-2,1.145e-2,9.213e-3)
+set(toro_reference_3 1.219e-1,7.089e-2,3.118e-2,1.611e-2)
+set(toro_reference_4 1.141e-1,6.642e-2,3.151e-2,1.914e-2)
+set(toro_reference_5 4.017e-1,2.020e-1,1.079e-1,6.894e-2)
+set(toro_order_1 --min-order 0.5)
+set(toro_order_2 --min-order 0.8 --order-from 100)
+set(toro_order_3 --min-order 0.5)
+set(toro_order_4 --min-order 0.5)
+set(toro_order_5 --min-order 0.5)
 foreach(t 1 2 3 4 5)
   add_test(NAME gas_toro_${t}
            COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
                    ${PRM_DIR}/gas-sod.prm toro${t} 100,200,400,800
-                   --max-error ${toro_max_error_${t}} --min-order 0.5)
+                   --max-error ${toro_max_error_${t}} ${toro_order_${t}}
+                   --reference ${toro_reference_${t}})
 endforeach()
 
 # Toro's test 3 run past the time its shock (pressure ratio 46,000) and its
 # contact leave through the transmissive boundary (t = 0.03): positive
 # throughout and the interior still the exact solution (L1 2.5e-4 at 800
-# cells, order 0.99). It stopped at step 2347 with a negative pressure in
+# cells, order 0.90). It stopped at step 2347 with a negative pressure in
 # the last cell before the limiter bounded the reconstruction at open
-# boundary faces too (issue 16 item 5).
+# boundary faces too (issue 16 item 5). Seen to fail: the characteristic
+# limiter at the cells of open boundaries too (4.30e-4: an entropy error
+# stays behind where the contact left).
 add_test(NAME gas_toro_3_shock_exits
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-sod.prm toro3-exit 100,200,400,800
-                 --max-error 4e-4 --min-order 0.5)
+                 --max-error 2.6e-4 --min-order 0.5)
 
 # The gas extremes (issue 16 item 5; label `extremes`, part of the default
 # set: about 1 min in all). Strong blasts (pressure ratios 1e3, 1e6, 1e10)
@@ -660,10 +680,11 @@ add_test(NAME gas_toro_3_shock_exits
 # wall (the reflected shock of pressure ratio 674; measured L1(rho)
 # 1.71e-1 at 400 cells, order 0.97: a start-up error at the wall and
 # post-shock noise of the slow shock dominate) and two rarefactions that
-# open a vacuum (5x the speeds of the 123 problem; 6.73e-3 at 800 cells)
-# against their exact solutions. A Mach 20 cylinder with the default
-# scheme (HLLC, shock switch, Barth–Jespersen): positive, symmetric to
-# 1e-2 (measured 2.3e-6), stand-off within 5 % of Billig (measured -3.2 %).
+# open a vacuum (5x the speeds of the 123 problem; 4.07e-3 at 800 cells,
+# Barth-Jespersen 6.73e-3) against their exact solutions. A Mach 20
+# cylinder with the default scheme (HLLC, shock switch, characteristic
+# limiter): positive, symmetric to 1e-2 (measured 7e-14; Barth-Jespersen
+# 2.3e-6), stand-off within 5 % of Billig (measured -3.3 %).
 # Seen to fail: 'Shock switch layers = 0' (the carbuncle: asymmetry 8.5e-2).
 add_test(NAME gas_extremes_shock_exits
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas_extremes.py ${RICOCHET_EXE}
@@ -676,23 +697,24 @@ add_test(NAME gas_extremes_reflect_mach20
 add_test(NAME gas_extremes_vacuum
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-sod.prm vacuum 100,200,400,800
-                 --max-error 7.4e-3 --min-order 0.7)
+                 --max-error 4.5e-3 --min-order 0.7)
 add_test(NAME gas_extremes_mach20_cylinder
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-cylinder-mach3.prm --mach 20 --refinement 3
                  --ranks 1 --end-time 6e-5 --set Flux=hllc
-                 --set Limiter=barth-jespersen --billig-tolerance 0.05)
+                 --set Limiter=characteristic --billig-tolerance 0.05)
 # Twenty times the 123 problem's speeds (Mach 53 each side, t = 0.01): the
 # second-order update next to the vacuum loses positivity (step 27 at 200
 # cells, with HLLC or HLLE, at CFL 0.25 too) and the step is taken again
 # with those cells at first order (Gas/Positivity retries). Measured L1(rho)
-# 4.29e-2 / 3.84e-2 / 3.30e-2 / 2.64e-2 at 100-800 cells (order 0.32 at the
-# finest; Order 1: 9.54e-2 ... 2.86e-2). Seen to fail: Positivity retries =
-# 0 stops at step 27.
+# 2.69e-2 / 2.41e-2 / 2.04e-2 / 1.60e-2 at 100-800 cells (order 0.35 at the
+# finest; Barth-Jespersen 4.29e-2 ... 2.64e-2, Order 1 9.54e-2 ...
+# 2.86e-2). Seen to fail: Positivity retries = 0 stops at step 27
+# (Barth-Jespersen).
 add_test(NAME gas_extremes_vacuum_strong
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-sod.prm vacuum-strong 100,200,400,800
-                 --max-error 2.8e-2 --min-order 0.25)
+                 --max-error 1.8e-2 --min-order 0.25)
 # A gas step that collapses (a near vacuum in a Navier-Stokes run: its
 # viscous limit shrinks with the density) is warned about once, naming the
 # limiting cell and the cause; the inviscid vacuum above gives no warning
@@ -1073,10 +1095,15 @@ add_test(NAME coupled_transfer_force_moment
                  transfer 1e-3)
 # A planar shock passing a fixed sphere (inviscid, Mach 1.22-6): the peak
 # unsteady drag coefficient within 10 % of Mehta et al. 2016 and its time
-# within 0.1 tau (measured 0.2-2.2 %; tests/check_shock_sphere.py).
+# within 0.1 tau (measured 0.2-2.2 %; tests/check_shock_sphere.py). With
+# Barth-Jespersen: on this coarse mesh (refinement 4) the characteristic
+# limiter's sharper reflected shock peaks high at Mach 6 (1.584, +10.0 %;
+# Mach 3 +3.2 %), converging with the mesh (axisymmetric refinement 4 / 5
+# / 6: +11.5 / +0.9 / +0.6 %); the default limiter is checked by
+# gas_axisymmetric_shock_sphere_peak_drag at refinement 5.
 add_test(NAME gas_shock_sphere_peak_drag
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_shock_sphere.py ${RICOCHET_EXE} 2 4
-                 1.22 1.5 2 3 6)
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_shock_sphere.py
+                 --limiter barth-jespersen ${RICOCHET_EXE} 2 4 1.22 1.5 2 3 6)
 set_tests_properties(gas_shock_sphere_peak_drag PROPERTIES PROCESSORS 2)
 # Steady drag of a fixed sphere at M = 2, Re = 300 (Navier-Stokes, graded
 # O-grid) within 5 % of the DNS of Nagata et al. 2020 (1.458; measured

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
 """check_riemann.py RICOCHET PRM CASE N1,N2,N3 [--max-error E] [--min-order P]
+                    [--order-from N] [--reference E1,E2,E3]
                     [--np N] [--flux F] [--order 1|2] [--limiter L]
 
 Runs the 1D Riemann problem PRM (a gas channel one cell high) at the given
@@ -17,8 +18,10 @@ piston-pull (the right wall moves at -0.5 / +0.5 into / away from gas at
 rest on a moving mesh; issue 14).
 
 Fails when the L1 error of the finest mesh exceeds E, when the observed
-order between the two finest meshes is below P, or when a density or
-pressure is not positive.
+order between the two finest meshes (or from mesh N to the finest) is
+below P, when an error exceeds the reference scheme's on the same mesh
+(E1, E2, ...: one per mesh), or when a density or pressure is not
+positive.
 """
 import argparse
 import csv
@@ -157,6 +160,12 @@ def main():
     parser.add_argument("cells")
     parser.add_argument("--max-error", type=float)
     parser.add_argument("--min-order", type=float)
+    parser.add_argument("--order-from", type=int,
+                        help="the observed order from this mesh to the finest "
+                             "(default: between the two finest)")
+    parser.add_argument("--reference",
+                        help="L1 errors of a reference scheme, one per mesh: "
+                             "fails where ours is larger")
     parser.add_argument("--np", type=int, default=1)
     parser.add_argument("--flux", help="override Gas/Flux (hllc, hlle, rusanov)")
     parser.add_argument("--order", help="override Gas/Order (1 or 2)")
@@ -233,7 +242,22 @@ def main():
                 print("FAIL: density or pressure not positive")
                 bad += 1
     (n0, e0), (n1, e1) = errors[-2], errors[-1]
+    if args.order_from is not None:
+        coarse = [row for row in errors if row[0] == args.order_from]
+        if not coarse:
+            sys.exit(f"FAIL: --order-from {args.order_from} is not one of the meshes")
+        (n0, e0), = coarse
     order = math.log(e0 / e1) / math.log(n1 / n0)
+    if args.order_from is not None:
+        print(f"observed order from {n0} to {n1} cells: {order:.3f}")
+    if args.reference is not None:
+        reference = [float(e) for e in args.reference.split(",")]
+        if len(reference) != len(errors):
+            sys.exit(f"FAIL: {len(reference)} reference errors for {len(errors)} meshes")
+        for (n, e), r in zip(errors, reference):
+            verdict = "FAIL: " if e > r else ""
+            print(f"{verdict}{n:5d} cells: L1(rho) {e:.4e} = {e / r:.3f} x the reference's {r:.4e}")
+            bad += e > r
     if args.max_error is not None and e1 > args.max_error:
         print(f"FAIL: L1 error {e1:.4e} at {n1} cells > {args.max_error:.4e}")
         bad += 1

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""check_shock_sphere.py [--axisymmetric] RICOCHET NP REFINEMENT MACH [MACH ...]
+"""check_shock_sphere.py [--axisymmetric] [--limiter L] RICOCHET NP REFINEMENT MACH
+                        [MACH ...]
 (issue 15)
 
 A planar shock of each Mach number passes a fixed sphere
@@ -18,6 +19,8 @@ Two-dimensional model = axisymmetric, the sphere a half hole on the axis
 y = 0, a symmetry boundary; the channel a cylinder of radius 4 R, whose
 walls' reflections return after the peak). The force is the whole
 sphere's (ring areas), so C_D is computed the same way.
+
+--limiter L: Gas/Limiter (default: the input's, i.e. the code's default).
 """
 import csv
 import math
@@ -37,6 +40,9 @@ args = sys.argv[1:]
 axisymmetric = args[:1] == ["--axisymmetric"]
 if axisymmetric:
     args = args[1:]
+limiter = None
+if args[:1] == ["--limiter"]:
+    limiter, args = args[1], args[2:]
 exe, np, refinement = args[0], args[1], args[2]
 machs = [float(m) for m in args[3:]]
 if not machs:
@@ -66,6 +72,7 @@ for mach in machs:
             "Gas/Initial pressure": f"if(x < {START}, {p2!r}, {P1!r})",
             "Simulation/End time": t_nose + 1.2 * tau,
             "Simulation/Output directory": os.path.join(out, "output"),
+            "Gas/Limiter": limiter,
         }
         if axisymmetric:
             entries.update({

@@ -114,9 +114,16 @@ CompressibleFV<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "least-squares gradients of rho, u, p.");
   prm.declare_entry (
       "Limiter",
-      "barth-jespersen",
-      Patterns::Selection ("barth-jespersen|venkatakrishnan|minmod|none"),
-      "Gradient limiter of the second-order reconstruction.");
+      "characteristic",
+      Patterns::Selection (
+          "barth-jespersen|venkatakrishnan|minmod|characteristic|none"),
+      "Gradient limiter of the second-order reconstruction. "
+      "characteristic: per face, in the wave strengths along the face "
+      "normal (two acoustic waves, entropy, shear): MC on the acoustic "
+      "waves, superbee on the entropy and shear waves at captured "
+      "contacts and slip lines, which keeps them sharp (Barth–Jespersen "
+      "at the cells of open boundaries, and everywhere with 'Low Mach "
+      "correction', which per-wave limiting does not suit).");
   prm.declare_entry ("Runge-Kutta stages",
                      "3",
                      Patterns::Integer (2, 3),
@@ -379,10 +386,11 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
   low_mach_correction = prm.get_bool ("Low Mach correction");
   shock_switch_layers = prm.get_integer ("Shock switch layers");
   const std::string l = prm.get ("Limiter");
-  limiter             = l == "venkatakrishnan" ? fv::Limiter::venkatakrishnan
-                        : l == "minmod"        ? fv::Limiter::minmod
-                        : l == "none"          ? fv::Limiter::none
-                                               : fv::Limiter::barth_jespersen;
+  limiter             = l == "venkatakrishnan"  ? fv::Limiter::venkatakrishnan
+                        : l == "minmod"         ? fv::Limiter::minmod
+                        : l == "none"           ? fv::Limiter::none
+                        : l == "characteristic" ? fv::Limiter::characteristic
+                                                : fv::Limiter::barth_jespersen;
   runge_kutta         = prm.get_integer ("Runge-Kutta stages");
   motion.parse_parameters (prm);
   positivity_retries = prm.get_integer ("Positivity retries");
@@ -947,8 +955,9 @@ CompressibleFV<dim>::build_geometry ()
       triangulation.global_active_cell_index_partitioner ().lock ();
   W.reinit (blocked (*cells, nc, comm));
   gradient.reinit (blocked (*cells, nc * dim, comm));
-  if (settings.viscous)
-    limiter_factor.reinit (blocked (*cells, nc, comm));
+  if (settings.stores_limiter_factors ())
+    limiter_factor.reinit (
+        blocked (*cells, settings.limiter_values (nc), comm));
   if (uses_shock_switch ())
     shock_flags.reinit (cells);
   if (uses_shock_switch () && parameters.shock_switch_layers > 0)
@@ -1225,18 +1234,23 @@ CompressibleFV<dim>::evaluate_residual ()
     fv::compute_gradients (
         mesh, settings, w, gradient.begin (), limiter_factor.begin ());
     // A retried step: first order in the troubled cells (the viscous
-    // fluxes keep their gradients; the limiter factor drops them).
+    // fluxes keep their gradients; the limiter factors drop them, and the
+    // characteristic limiter's flag sends all faces to those factors).
+    const unsigned int values = settings.limiter_values (nc);
     for (const unsigned int i : first_order_cells)
-      if (settings.viscous)
-        std::fill (limiter_factor.begin () + std::size_t (i) * nc,
-                   limiter_factor.begin () + std::size_t (i + 1) * nc,
-                   0.);
+      if (settings.stores_limiter_factors ())
+      {
+        double *phi = limiter_factor.begin () + std::size_t (i) * values;
+        std::fill (phi, phi + nc, 0.);
+        if (values > nc)
+          phi[nc] = 1;
+      }
       else
         std::fill (gradient.begin () + std::size_t (i) * nc * dim,
                    gradient.begin () + std::size_t (i + 1) * nc * dim,
                    0.);
     gradient.update_ghost_values ();
-    if (settings.viscous)
+    if (settings.stores_limiter_factors ())
       limiter_factor.update_ghost_values ();
   }
   unsigned long fallbacks = 0;

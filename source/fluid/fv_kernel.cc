@@ -53,6 +53,14 @@ limit (const Limiter limiter,
   return within ? 1. : bound / delta;
 }
 
+// Open boundaries: the flow passes (not a wall or a mirror plane).
+inline bool
+is_open (const Boundary type)
+{
+  return !(type == Boundary::slip_wall || type == Boundary::symmetry ||
+           type == Boundary::no_slip_wall);
+}
+
 template <int dim>
 void
 gradients_impl (const Mesh     &mesh,
@@ -96,7 +104,24 @@ gradients_impl (const Mesh     &mesh,
           sum += M[d * dim + e] * rhs[c][e];
         g[c * dim + d] = sum;
       }
-    double *phi_out = settings.viscous ? limiter + i * nc : nullptr;
+    const unsigned int stride = settings.limiter_values (nc);
+    double            *phi_out =
+        settings.stores_limiter_factors () ? limiter + i * stride : nullptr;
+    // The characteristic limiter: a cell at an open boundary takes the
+    // Barth–Jespersen state at all of its faces (its boundary faces need
+    // the bounds, and a per-wave interior face next to them kept an
+    // entropy error behind after Toro 3's contact left the domain).
+    if (settings.limiter == Limiter::characteristic)
+    {
+      phi_out[nc] = 0;
+      for (unsigned int k = mesh.boundary_start[i];
+           k < mesh.boundary_start[i + 1];
+           ++k)
+        if (is_open (mesh.conditions
+                         [mesh.boundary_condition[mesh.boundary_of_cell[k]]]
+                             .type))
+          phi_out[nc] = 1;
+    }
     if (settings.limiter == Limiter::none)
     {
       if (phi_out)
@@ -159,10 +184,8 @@ gradients_impl (const Mesh     &mesh,
          ++k)
     {
       const unsigned int f = mesh.boundary_of_cell[k];
-      const Boundary type  = mesh.conditions[mesh.boundary_condition[f]].type;
-      const bool     wall  = type == Boundary::slip_wall ||
-                        type == Boundary::symmetry ||
-                        type == Boundary::no_slip_wall;
+      const bool         wall =
+          !is_open (mesh.conditions[mesh.boundary_condition[f]].type);
       const double *xf = &mesh.boundary_face_centroid[f * dim];
       for (int c = 0; c < nc; ++c)
       {
@@ -236,6 +259,157 @@ reconstruct (const double *w,
   for (int d = 0; d < dim; ++d)
     s.u[d] = q[1 + d];
   s.p = q[nc - 1];
+  return s;
+}
+
+// The characteristic limiter's factors of the slope between a cell and its
+// neighbour across a face, from the difference D to the neighbour and the
+// cell's gradient projected on the same step, Q: the backward difference
+// of a 1D stencil is C = 2 Q - D (Darwish & Moukalled 2003, Numer. Heat
+// Transfer B 44: 91), and the factor is psi(D, C) / Q, so that the face
+// takes factor x (gradient . (x_f - x_c)): exact for linear data on any
+// mesh, the 1D TVD limiter psi on a uniform one.
+// MC (van Leer 1977): psi = minmod(2 D, 2 C, (D + C) / 2).
+inline double
+mc_factor (const double D, const double Q)
+{
+  const double C = 2 * Q - D;
+  if (!(D * C > 0))
+    return 0;
+  return std::min (1.,
+                   2 * std::min (std::abs (D), std::abs (C)) / std::abs (Q));
+}
+
+// Superbee (Roe 1985): psi = max(minmod(2 D, C), minmod(D, 2 C)), the most
+// compressive TVD limiter; for the linearly degenerate waves (contacts and
+// shear layers), which no characteristic steepens.
+inline double
+superbee_factor (const double D, const double Q)
+{
+  const double C = 2 * Q - D;
+  if (!(D * C > 0))
+    return 0;
+  const double a = std::abs (D), b = std::abs (C);
+  return std::max (std::min (2 * a, b), std::min (a, 2 * b)) / std::abs (Q);
+}
+
+/**
+ * The state of cell i at the face centroid xf of its face with cell j,
+ * limited per wave of the Euler equations along the face normal n
+ * (Toro, Riemann Solvers, sec. 14.4.3): the primitive changes dW map to the
+ * wave strengths a_- = (dp - rho c du_n) / 2c^2, a_0 = drho - dp / c^2,
+ * a_+ = (dp + rho c du_n) / 2c^2 and the shear du - du_n n at the cell's
+ * state; MC limits the acoustic waves, superbee the entropy and shear
+ * waves at captured contacts and slip lines (which then stay two to three
+ * cells wide instead of spreading like sqrt(t)), MC elsewhere. The face
+ * state stays within the two cells' values: positive.
+ */
+template <int dim>
+inline euler::Primitive<dim>
+reconstruct_characteristic (const double *wi,
+                            const double *wj,
+                            const double *g,
+                            const double *xi,
+                            const double *xj,
+                            const double *xf,
+                            const double *n,
+                            const double  gamma)
+{
+  constexpr int nc = dim + 2;
+  // A jump between two cells of more than this fraction of the density
+  // (entropy) or of the sound speed (shear) is a captured discontinuity.
+  constexpr double jump_threshold = 0.05;
+  double           D[nc], Q[nc], P[nc];
+  for (int c = 0; c < nc; ++c)
+  {
+    double q = 0, p = 0;
+    for (int d = 0; d < dim; ++d)
+    {
+      q += g[c * dim + d] * (xj[d] - xi[d]);
+      p += g[c * dim + d] * (xf[d] - xi[d]);
+    }
+    D[c] = wj[c] - wi[c];
+    Q[c] = q;
+    P[c] = p;
+  }
+  const double rho = wi[0], c2 = gamma * wi[nc - 1] / rho;
+  const double rc = rho * std::sqrt (c2);
+  // Wave strengths of a change V: acoustic minus, entropy, acoustic plus.
+  auto waves = [&] (const double *V,
+                    double       &minus,
+                    double       &entropy,
+                    double       &plus,
+                    double       &un)
+  {
+    un = 0;
+    for (int d = 0; d < dim; ++d)
+      un += V[1 + d] * n[d];
+    minus   = 0.5 * (V[nc - 1] - rc * un) / c2;
+    plus    = 0.5 * (V[nc - 1] + rc * un) / c2;
+    entropy = V[0] - V[nc - 1] / c2;
+  };
+  double Dm, D0, Dp, Dn, Qm, Q0, Qp, Qn, Pm, P0, Pp, Pn;
+  waves (D, Dm, D0, Dp, Dn);
+  waves (Q, Qm, Q0, Qp, Qn);
+  waves (P, Pm, P0, Pp, Pn);
+  const double am = mc_factor (Dm, Qm) * Pm;
+  const double ap = mc_factor (Dp, Qp) * Pp;
+  // Superbee only at a captured discontinuity: where the entropy jump to
+  // the neighbour is a sizeable part of the density (a smooth profile
+  // resolved by the mesh has small jumps per cell and keeps MC's second
+  // order: thermal layers, vortices), is most of the jump (acoustic waves
+  // carry shocks and rarefactions) and the gas is not expanding: in a
+  // rarefaction into near vacuum superbee steepened the entropy errors
+  // of the expansion into hot spots (the receding 15 km/s piston: the step
+  // collapsed; with MC it runs without a retry).
+  double expansion = 0; // (u_j - u_i) . e_ij / c: > 0 where the gas expands
+  {
+    double distance = 0;
+    for (int d = 0; d < dim; ++d)
+    {
+      expansion += D[1 + d] * (xj[d] - xi[d]);
+      distance += (xj[d] - xi[d]) * (xj[d] - xi[d]);
+    }
+    expansion /= std::sqrt (distance * c2);
+  }
+  const bool contact = std::abs (D0) > jump_threshold * rho &&
+                       std::abs (D0) > std::abs (Dm) + std::abs (Dp) &&
+                       expansion < 0.05;
+  const double a0 =
+      (contact ? superbee_factor (D0, Q0) : mc_factor (D0, Q0)) * P0;
+  const double dun = rc / (rho * rho) * (ap - am); // (c / rho)(a+ - a-)
+  euler::Primitive<dim> s;
+  s.rho = wi[0] + am + a0 + ap;
+  // Shear: superbee at a captured slip line (a jump of the tangential
+  // velocity above jump_threshold c), MC in smooth shear.
+  double shear_jump = 0;
+  for (int d = 0; d < dim; ++d)
+    shear_jump += (D[1 + d] - Dn * n[d]) * (D[1 + d] - Dn * n[d]);
+  const bool slip_line = shear_jump > jump_threshold * jump_threshold * c2;
+  for (int d = 0; d < dim; ++d)
+  {
+    const double Dt = D[1 + d] - Dn * n[d], Qt = Q[1 + d] - Qn * n[d];
+    const double shear =
+        (slip_line ? superbee_factor (Dt, Qt) : mc_factor (Dt, Qt)) *
+        (P[1 + d] - Pn * n[d]);
+    s.u[d] = wi[1 + d] + dun * n[d] + shear;
+  }
+  s.p = wi[nc - 1] + c2 * (am + ap);
+  // The waves are limited one by one, so their sum can overshoot the two
+  // cells' values (in near vacuum the velocity by far: du_n carries c /
+  // rho): clipped to the range of the two cells, as a monotone
+  // reconstruction is, the face states stay positive and bounded. The
+  // temperature p / rho too: a face of near vacuum could otherwise take
+  // the low density of one cell and the high pressure of the other, a
+  // sound speed far above both (the receding 15 km/s piston's step
+  // collapsed).
+  auto clip = [] (const double q, const double a, const double b)
+  { return std::clamp (q, std::min (a, b), std::max (a, b)); };
+  s.rho = clip (s.rho, wi[0], wj[0]);
+  for (int d = 0; d < dim; ++d)
+    s.u[d] = clip (s.u[d], wi[1 + d], wj[1 + d]);
+  s.p = clip (s.p, wi[nc - 1], wj[nc - 1]);
+  s.p = s.rho * clip (s.p / s.rho, wi[nc - 1] / wi[0], wj[nc - 1] / wj[0]);
   return s;
 }
 
@@ -492,15 +666,86 @@ residual_impl (Mesh           &mesh,
       [axisymmetric] (const double *u, const double *xf)
   { return axisymmetric && xf[1] > 0 ? u[1] / xf[1] : 0.; };
   // The state of cell c reconstructed at the face centroid xf.
+  const bool         factors = settings.stores_limiter_factors ();
+  const unsigned int stride  = settings.limiter_values (nc);
   auto state_at = [&] (const unsigned int c, const double *xf, bool &fell_back)
   {
     return reconstruct<dim> (W + c * nc,
                              gradient + c * nc * dim,
-                             Viscous ? limiter + c * nc : nullptr,
+                             factors ? limiter + c * stride : nullptr,
                              &mesh.centroid[c * dim],
                              xf,
                              second,
                              fell_back);
+  };
+  // The state of cell c at the face centroid xf of its face with cell o
+  // (normal n): limited per wave with the characteristic limiter.
+  // (Not with the low-Mach correction: at low Mach number the acoustic
+  // strengths are +-rho du_n / 2c to leading order and the pressure change
+  // is their small difference, which two limiter factors swamp with
+  // O(rho c du); the correction then leaves that undamped: the low-Mach
+  // vortex gained 74 % kinetic energy. Barth–Jespersen then, whose factors
+  // the characteristic limiter keeps.)
+  const bool characteristic = second &&
+                              settings.limiter == Limiter::characteristic &&
+                              !settings.low_mach_correction;
+  auto interior_state = [&] (const unsigned int c,
+                             const unsigned int o,
+                             const double      *xf,
+                             const double      *n,
+                             bool              &fell_back)
+  {
+    // (Flagged: a cell at an open boundary or at first order.)
+    if (!characteristic || limiter[c * stride + nc] > 0)
+      return state_at (c, xf, fell_back);
+    return reconstruct_characteristic<dim> (W + c * nc,
+                                            W + o * nc,
+                                            gradient + c * nc * dim,
+                                            &mesh.centroid[c * dim],
+                                            &mesh.centroid[o * dim],
+                                            xf,
+                                            n,
+                                            settings.gamma);
+  };
+  // The state of cell c at its wall face f (centroid xf, normal n, wall
+  // velocity u_wall or nullptr for a slip wall moving at normal speed s):
+  // the characteristic limiter takes the cell's mirror image across the
+  // face as the neighbour, so that all faces of the cell are limited alike
+  // (in 1D the wall cell is then reconstructed as an interior cell whose
+  // neighbour is the wall's image).
+  auto wall_state = [&] (const unsigned int c,
+                         const double      *xf,
+                         const double      *n,
+                         const double      *u_wall,
+                         const double       s,
+                         bool              &fell_back)
+  {
+    if (!characteristic || limiter[c * stride + nc] > 0)
+      return state_at (c, xf, fell_back);
+    const double *w  = W + c * nc;
+    const double *xc = &mesh.centroid[c * dim];
+    double        mirror[nc], x_mirror[dim], un = 0, along = 0;
+    for (int d = 0; d < dim; ++d)
+    {
+      un += w[1 + d] * n[d];
+      along += (xf[d] - xc[d]) * n[d];
+    }
+    mirror[0]      = w[0];
+    mirror[nc - 1] = w[nc - 1];
+    for (int d = 0; d < dim; ++d)
+    {
+      mirror[1 + d] =
+          u_wall ? 2 * u_wall[d] - w[1 + d] : w[1 + d] - 2 * (un - s) * n[d];
+      x_mirror[d] = xc[d] + 2 * along * n[d];
+    }
+    return reconstruct_characteristic<dim> (w,
+                                            mirror,
+                                            gradient + c * nc * dim,
+                                            xc,
+                                            x_mirror,
+                                            xf,
+                                            n,
+                                            settings.gamma);
   };
   // The faces in batches (gather the reconstructed states, one vectorised
   // Riemann loop, add the viscous fluxes face by face, scatter); a batch
@@ -517,8 +762,9 @@ residual_impl (Mesh           &mesh,
       const unsigned int l = mesh.left[f], r = mesh.right[f];
       const double      *xf        = &mesh.face_centroid[f * dim];
       bool               fell_back = false;
-      const auto         L         = state_at (l, xf, fell_back);
-      const auto         R         = state_at (r, xf, fell_back);
+      const double      *n         = &mesh.normal[f * dim];
+      const auto         L         = interior_state (l, r, xf, n, fell_back);
+      const auto         R         = interior_state (r, l, xf, n, fell_back);
       fallbacks += fell_back && b < nb;
       const double s = mesh.moving ? mesh.face_speed[f] : 0.;
       batch.rho_l[b] = L.rho;
@@ -630,12 +876,20 @@ residual_impl (Mesh           &mesh,
     const double            *xf = &mesh.boundary_face_centroid[f * dim];
     const BoundaryCondition &bc = mesh.conditions[mesh.boundary_condition[f]];
     bool                     fell_back = false;
-    auto                     L         = state_at (i, xf, fell_back);
-    fallbacks += fell_back;
     // A moving boundary face: the boundary condition in its frame.
     const double  s = mesh.moving ? mesh.boundary_speed[f] : 0.;
     const double *u_wall =
         mesh.moving ? &mesh.boundary_wall_velocity[f * dim] : bc.u;
+    auto L =
+        is_open (bc.type)
+            ? state_at (i, xf, fell_back)
+            : wall_state (i,
+                          xf,
+                          n,
+                          bc.type == Boundary::no_slip_wall ? u_wall : nullptr,
+                          s,
+                          fell_back);
+    fallbacks += fell_back;
     if (mesh.moving)
       to_face_frame<dim> (L.u, n, s);
     double un = 0;

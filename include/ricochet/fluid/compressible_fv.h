@@ -45,7 +45,7 @@ public:
     bool            low_mach_correction = false;
     unsigned int    shock_switch_layers = 0;
     unsigned int    order               = 2;
-    fv::Limiter     limiter             = fv::Limiter::barth_jespersen;
+    fv::Limiter     limiter             = fv::Limiter::characteristic;
     unsigned int    runge_kutta         = 3;
     double          cfl                 = 0.5;
     /// Order 2: retries of a step that lost positivity with

@@ -22,7 +22,11 @@ enum class Limiter
   none,   ///< unlimited least-squares gradients
   minmod, ///< Barth–Jespersen with half the neighbour range (1D: minmod)
   barth_jespersen, ///< Barth & Jespersen (1989)
-  venkatakrishnan  ///< Venkatakrishnan (1995), K = 5
+  venkatakrishnan, ///< Venkatakrishnan (1995), K = 5
+  /// Per face, in the characteristic variables along the face normal:
+  /// MC on the two acoustic waves, superbee (compressive) on the entropy
+  /// and shear waves; Barth–Jespersen at boundary faces.
+  characteristic
 };
 
 /// Boundary condition of a boundary face.
@@ -177,6 +181,24 @@ struct Settings
   double       viscosity = 0, reference_temperature = 273.15,
          sutherland_constant = 110.4, prandtl = 0.72;
 
+  /// Whether compute_gradients stores the limiter factors (and keeps the
+  /// gradients unlimited).
+  bool
+  stores_limiter_factors () const
+  {
+    return viscous || limiter == Limiter::characteristic;
+  }
+
+  /// Values per cell of the stored limiter factors: one per component,
+  /// and for the characteristic limiter one more, the cell's flag (1: the
+  /// Barth–Jespersen state at all of its faces, as for a cell at the
+  /// boundary or one at first order; 0: per wave at its interior faces).
+  unsigned int
+  limiter_values (const unsigned int n_components) const
+  {
+    return n_components + (limiter == Limiter::characteristic ? 1 : 0);
+  }
+
   double
   viscosity_at (const double T) const
   {
@@ -214,7 +236,10 @@ widen_shock_flags (const Mesh &mesh, const double *flags, double *wide);
 /// Least-squares gradients of the primitive variables of the owned cells
 /// (second order only) and their limiter factors: multiplied into the
 /// gradients for Euler; stored in `limiter` ([cell][nc]) for Navier–Stokes,
-/// whose viscous fluxes use the unlimited gradients.
+/// whose viscous fluxes use the unlimited gradients, and for the
+/// characteristic limiter (which limits per face; the factors serve the
+/// cells at the boundary, flagged in the extra value of
+/// Settings::limiter_values).
 void
 compute_gradients (const Mesh     &mesh,
                    const Settings &settings,
