@@ -955,6 +955,24 @@ add_test(NAME coupled_box_momentum_one_way
                  ${TEST_DIR}/inputs/coupled_box_2d.prm 1 ${TEST_DIR}/check_coupled.py
                  "$ a subsection Coupling\\n  set Mode = one-way\\nend"
                  conservation 1e-12)
+# A disk / sphere spinning at 2e4 rad/s in inviscid gas at rest (50 MPa)
+# keeps its angular momentum to what the faceting explains, with either load
+# exchange: no gain (1e-12), the loss below the faceted surface's acoustic
+# bound (measured 2D 4.2e-9 / bound 2.4e-3, 3D 2.1e-5 / 8.9e-3), and every
+# subcycle within 10 % of the CFL 0.125 reference (2D +2.0 %, 3D +0.33 %),
+# its error at most 0.1 (2D) / 0.4 (3D) of every gas step's (measured
+# 5.5e-4 / 0.21). Before every subcycle took the gas's step-averaged normal
+# stress (the force's part across the end-of-step normal was held as a
+# shear) the disk gained 5.2e-3 here (tests/check_spinning_body.py).
+# Axisymmetric: a spin about the axis is a swirl, which the meridian-plane
+# gas does not carry; it does not apply.
+add_test(NAME coupled_spinning_disk_angular_momentum
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_spinning_body.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_spin_2d.prm 1 100 5e7 3 0.1)
+add_test(NAME coupled_spinning_sphere_angular_momentum
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_spinning_body.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_spin_3d.prm 2 100 5e7 2 0.4)
+set_tests_properties(coupled_spinning_sphere_angular_momentum PROPERTIES PROCESSORS 2)
 # Bad input: a gas hole finer than the particle's surface (its vertices are
 # not points of the particle) and a hole that is not the particle.
 add_test(NAME bad_input_coupled_hole_finer_than_particle

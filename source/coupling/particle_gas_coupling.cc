@@ -39,10 +39,13 @@ ParticleGasCoupling<dim>::Parameters::declare_parameters (ParameterHandler &prm)
       "every subcycle",
       Patterns::Selection ("every subcycle|every gas step"),
       "How the gas loads the particles within a gas step. every subcycle: "
-      "each gas face's pressure and shear stress are held and the force is "
-      "re-evaluated on the face's current area and normal at every solid "
-      "step. every gas step: the gas's step-averaged face forces are held "
-      "over the step (the momentum exchanged balances to round-off).");
+      "each gas face's step-averaged normal stress and tangential "
+      "(viscous) force are held and the normal force is re-evaluated on "
+      "the face's current area and normal at every solid step (right when "
+      "the surface turns or deforms within a gas step). every gas step: "
+      "the gas's step-averaged face forces are held over the step (the "
+      "momentum exchanged balances to round-off; the force keeps its "
+      "direction while the face turns).");
   prm.declare_entry ("Rigid zone ratio",
                      "1.5",
                      Patterns::Double (1.),
@@ -938,8 +941,22 @@ ParticleGasCoupling<dim>::advance (
     }
   }
 
-  // The gas's face forces of this step, as pressure and shear on its
-  // geometry at the end of the step.
+  // The gas's face loads of this step as a normal stress and a tangential
+  // force (vertex_forces). Held over the step (every gas step), they must
+  // add up to the gas's step force F exactly: the normal stress is F's part
+  // along the face's area at the end of the step and the rest is
+  // tangential. Re-evaluated on the moving surface (every subcycle), the
+  // normal stress is the gas's own step average of t . n on each stage's
+  // face and the tangential force only the viscous one: F's part across
+  // the end-of-step normal also holds the face's turn within the step
+  // (F is along the stages' mean normal), which applied along the surface
+  // at every subcycle is a torque the gas does not exert (a disk spinning
+  // in gas at rest gained angular momentum as p omega dt_gas).
+  const bool subcycle_loads =
+      parameters.load_exchange == Parameters::LoadExchange::every_subcycle;
+  const std::vector<double> &normal_stress = gas.step_boundary_normal_stress ();
+  const std::vector<double> &tangential_force =
+      gas.step_boundary_tangential_force ();
   {
     constexpr unsigned int nfv  = 1 << (dim - 1);
     const auto            &mesh = gas.flat_mesh ();
@@ -959,8 +976,24 @@ ParticleGasCoupling<dim>::advance (
       face_area[i] = Tensor<1, dim> ();
       for (unsigned int k = 0; k < nfv; ++k)
         face_area[i] += w[k];
-      face_pressure[i] = F * face_area[i] / face_area[i].norm_square ();
-      face_shear[i]    = F - face_pressure[i] * face_area[i];
+      if (subcycle_loads)
+      {
+        // The weights' area vector is the raw one of the face's vertex
+        // order, along the gas's normal or against it.
+        const double *n           = &mesh.boundary_normal[hole_face[i] * dim];
+        double        orientation = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          orientation += n[d] * face_area[i][d];
+        face_pressure[i] = orientation > 0 ? normal_stress[hole_face[i]]
+                                           : -normal_stress[hole_face[i]];
+        for (unsigned int d = 0; d < dim; ++d)
+          face_shear[i][d] = tangential_force[hole_face[i] * dim + d];
+      }
+      else
+      {
+        face_pressure[i] = F * face_area[i] / face_area[i].norm_square ();
+        face_shear[i]    = F - face_pressure[i] * face_area[i];
+      }
     }
   }
   held_valid = false;

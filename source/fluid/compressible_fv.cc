@@ -1477,6 +1477,8 @@ CompressibleFV<dim>::build_geometry ()
   mesh.boundary_energy_flux.assign (mesh.boundary_cell.size (), 0.);
   step_force.assign (mesh.boundary_cell.size () * dim, 0.);
   step_power.assign (mesh.boundary_cell.size (), 0.);
+  step_normal_stress.assign (mesh.boundary_cell.size (), 0.);
+  step_tangential_force.assign (mesh.boundary_cell.size () * dim, 0.);
   boundary_work_done.assign (mesh.boundary_cell.size (), 0.);
   mesh.rate.assign (mesh.n_owned, 0.);
 }
@@ -2176,6 +2178,9 @@ CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
   {
     std::fill (step_force.begin (), step_force.end (), 0.);
     std::fill (step_power.begin (), step_power.end (), 0.);
+    std::fill (step_normal_stress.begin (), step_normal_stress.end (), 0.);
+    std::fill (
+        step_tangential_force.begin (), step_tangential_force.end (), 0.);
     std::fill (step_face_flux.begin (), step_face_flux.end (), 0.);
     std::fill (step_boundary_flux.begin (), step_boundary_flux.end (), 0.);
   }
@@ -2188,9 +2193,18 @@ CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
         b * mesh.boundary_mass_flux[f] * mesh.boundary_area[f];
   for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
   {
-    const double A = b * mesh.boundary_area[f];
+    const double  A  = b * mesh.boundary_area[f];
+    const double *t  = &mesh.boundary_traction[f * dim];
+    const double *n  = &mesh.boundary_normal[f * dim];
+    double        tn = 0;
     for (unsigned int d = 0; d < dim; ++d)
-      step_force[f * dim + d] += A * mesh.boundary_traction[f * dim + d];
+    {
+      step_force[f * dim + d] += A * t[d];
+      tn += t[d] * n[d];
+    }
+    step_normal_stress[f] += b * tn;
+    for (unsigned int d = 0; d < dim; ++d)
+      step_tangential_force[f * dim + d] += A * (t[d] - tn * n[d]);
     step_power[f] += A * mesh.boundary_energy_flux[f];
   }
   if (stage == 0)

@@ -46,10 +46,11 @@ namespace ricochet
  * displacement map, f_i = sum_v N_i(xi_v) F_v: per particle the solid gets
  * exactly the force and moment the gas exerts. Load exchange `every gas
  * step` holds these nodal forces over the subcycles (momentum exchanged to
- * round-off); `every subcycle` holds each face's pressure and shear stress
- * and re-evaluates the force on the face's current area and normal
- * (Nanson: the face's vertices where the solid has moved them) at every
- * subcycle.
+ * round-off); `every subcycle` holds each face's step-averaged normal
+ * stress (the gas's sum_k b_k t_k . n_k, each stage on its own normal) and
+ * its tangential (viscous) force, and re-evaluates the normal force on the
+ * face's current area and normal (Nanson: the face's vertices where the
+ * solid has moved them) at every subcycle.
  *
  * Time. One gas step (its CFL step), then the solid subcycles through it
  * with equal steps no larger than its own stable step.
@@ -290,8 +291,10 @@ private:
   std::vector<unsigned int>                          hole_face;
   dealii::Utilities::MPI::RemotePointEvaluation<dim> load_map;
   std::vector<dealii::Tensor<1, dim>>                load_values, point_force;
-  /// Per hole face: the gas's raw area vector at the end of the step and
-  /// its pressure part p (F = p A + s) and shear s.
+  /// Per hole face: the gas's raw area vector at the end of the step, the
+  /// normal stress p and the tangential force s held over the step (every
+  /// gas step: F = p A + s exactly; every subcycle: the gas's step averages
+  /// of t . n and of the force across each stage's normal).
   std::vector<dealii::Tensor<1, dim>> face_area, face_shear;
   std::vector<double>                 face_pressure;
   /// Nodal forces of the held load (every gas step).

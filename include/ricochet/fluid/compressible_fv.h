@@ -345,6 +345,25 @@ public:
   {
     return step_force;
   }
+  /// Per boundary face of this rank: the step-averaged normal stress
+  /// sum_k b_k t_k . n_k (pressure less the normal viscous stress, each
+  /// stage on its own unit normal n_k) and [face][dim] the step-averaged
+  /// tangential force sum_k b_k A_k (t_k - (t_k . n_k) n_k), the part of
+  /// step_boundary_force() that is not normal to its stage's face (zero in
+  /// an inviscid gas). A coupling that applies the normal stress on a
+  /// face's current geometry needs these: splitting the step force along
+  /// the end-of-step normal instead turns the face's rotation within the
+  /// step into a tangential force.
+  const std::vector<double> &
+  step_boundary_normal_stress () const
+  {
+    return step_normal_stress;
+  }
+  const std::vector<double> &
+  step_boundary_tangential_force () const
+  {
+    return step_tangential_force;
+  }
   const std::vector<unsigned char> &
   boundary_face_slot () const
   {
@@ -536,6 +555,9 @@ private:
   /// [boundary face][dim]: the step's weighted force; [boundary face]: its
   /// weighted power and the energy given away since the start.
   std::vector<double> step_force, step_power, boundary_work_done;
+  /// [boundary face]: the step's weighted normal stress; [face][dim]: its
+  /// weighted tangential force (step_boundary_normal_stress).
+  std::vector<double> step_normal_stress, step_tangential_force;
   /// Gap closure: the step's weighted power on the closed walls and the
   /// work done on them since the start.
   double step_closed_power = 0, closed_wall_work = 0;
