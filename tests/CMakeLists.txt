@@ -938,17 +938,36 @@ add_test(NAME coupled_lame_disk_one_way
                  lame 2 1e8 1e-3 200e9 0.3 one-way)
 # A disk at 50 m/s through air in a closed box: total momentum to round-off
 # with the load held over each gas step, within 1e-11 with it re-evaluated
-# at every subcycle; no energy created by the transfer; drag slows the disk.
+# at every subcycle; no energy created by the transfer; the gas's drag is
+# what linear acoustics says: the largest (first-step) drag within 10 % of
+# F0 = pi rho c U R (measured 1.051), the drag within 0.1 F0 of the
+# linear-acoustic transient over c t / R in [0.25, 2] (measured 0.062), and
+# the disk's speed loss its drag's impulse over its mass within 1 %
+# (measured 0.99993). The same in 3D on 2 and 3 ranks (coupled_box_3d.prm:
+# largest drag 1.017 of 4/3 pi R^2 rho c U; its transient decays more slowly
+# than exp(-tau) cos(tau) on this coarse hole, 96 faces, and is not
+# asserted).
 add_test(NAME coupled_box_momentum_gas_step
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_box_2d.prm 1 ${TEST_DIR}/check_coupled.py
-                 "" conservation 1e-12)
+                 "" conservation 1e-12 1.2 1e5)
 add_test(NAME coupled_box_momentum_subcycle
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_box_2d.prm 2 ${TEST_DIR}/check_coupled.py
                  "s/Load exchange = every gas step/Load exchange = every subcycle/"
-                 conservation 1e-11)
+                 conservation 1e-11 1.2 1e5)
 set_tests_properties(coupled_box_momentum_subcycle PROPERTIES PROCESSORS 2)
+add_test(NAME coupled_box_momentum_3d_gas_step
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_box_3d.prm 2 ${TEST_DIR}/check_coupled.py
+                 "" conservation 1e-12 1.2 1e5)
+set_tests_properties(coupled_box_momentum_3d_gas_step PROPERTIES PROCESSORS 2)
+add_test(NAME coupled_box_momentum_3d_subcycle
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_box_3d.prm 3 ${TEST_DIR}/check_coupled.py
+                 "s/Load exchange = every gas step/Load exchange = every subcycle/"
+                 conservation 1e-11 1.2 1e5)
+set_tests_properties(coupled_box_momentum_3d_subcycle PROPERTIES PROCESSORS 2)
 # One-way: the gas's force on the disk still balances the gas's momentum.
 add_test(NAME coupled_box_momentum_one_way
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
@@ -958,10 +977,10 @@ add_test(NAME coupled_box_momentum_one_way
 # A disk / sphere spinning at 2e4 rad/s in inviscid gas at rest (50 MPa)
 # keeps its angular momentum to what the faceting explains, with either load
 # exchange: no gain (1e-12), the loss below the faceted surface's acoustic
-# bound (measured 2D 4.2e-9 / bound 2.4e-3, 3D 2.1e-5 / 8.9e-3), and every
-# subcycle within 10 % of the CFL 0.125 reference (2D +2.0 %, 3D +0.33 %),
+# bound (measured 2D 4.2e-9 / bound 2.4e-3, 3D 2.0e-5 / 8.9e-3), and every
+# subcycle within 10 % of the CFL 0.125 reference (2D +4.3 %, 3D +0.39 %),
 # its error at most 0.1 (2D) / 0.4 (3D) of every gas step's (measured
-# 5.5e-4 / 0.21). Before every subcycle took the gas's step-averaged normal
+# 1.2e-3 / 0.23). Before every subcycle took the gas's step-averaged normal
 # stress (the force's part across the end-of-step normal was held as a
 # shear) the disk gained 5.2e-3 here (tests/check_spinning_body.py).
 # Axisymmetric: a spin about the axis is a swirl, which the meridian-plane
@@ -998,6 +1017,32 @@ add_test(NAME coupled_collision_in_gas
 add_test(NAME coupled_collision_in_gas_k_epsilon
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_collision_2d.prm 1 --turbulence)
+# The coupling's defaults (no subsection Coupling: rigid zone 1, blend zone
+# 3, gap closure auto = 0.1 and 0.6 R) run the head-on collision of two
+# disks one diameter apart, with the checks above (tests/
+# check_coupled_collision.py --coupling-defaults). With the old defaults
+# (rigid zone 1.5, blend 4, no gap closure) it stopped at 2.5 us with a
+# folded gas cell, long before contact.
+add_test(NAME coupled_collision_in_gas_coupling_defaults
+         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_collision_2d.prm 1 --coupling-defaults)
+# Scenes that would fold the gas between two closing particles are refused
+# before any work, naming the time and the values that work: no gap
+# closure (they would touch at 5 us), rigid zones that meet before contact
+# (1.5 R: at 0 s, already within 0.1 mm of each other's), and a blend zone
+# reaching the other particle's surface (the gas hole would not follow it).
+add_test(NAME bad_input_coupled_no_gap_closure
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
+                 "s/set Minimum gap = 1e-4/set Minimum gap = 0/"
+                 "particles 0 and 1 close at 200 m/s .* would touch at about 1e-05 s, before the End time .*Minimum gap = 0: the gas cells between them would fold at contact. Values that work")
+add_test(NAME bad_input_coupled_rigid_zones_meet
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
+                 "s/set Rigid zone ratio = 1.001/set Rigid zone ratio = 1.5/"
+                 "particles 0 and 1 close at 200 m/s.*their rigid zones .Coupling/Rigid zone ratio = 1.5.* meet at about .* before the particles touch. Values that work")
+add_test(NAME bad_input_coupled_blend_zone_reaches_particle
+         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
+                 "s/set Blend zone ratio = 3/set Blend zone ratio = 4/"
+                 "Blend zone ratio = 4: the blend zone of particle 1 .* reaches the surface of particle 0 .* Set the Blend zone ratio to at most 3")
 add_test(NAME bad_input_coupled_closed_gap
          COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
                  "s/set Closed gap = 2e-4/set Closed gap = 5e-5/"
@@ -1119,6 +1164,30 @@ add_test(NAME coupled_transfer_force_moment
                  ${PRM_DIR}/coupled-collision.prm 1 ${TEST_DIR}/check_coupled.py
                  "s/set Load exchange = every subcycle/set Load exchange = every gas step/; s/set End time = 2.5e-5/set End time = 8e-6/; s/set Time series interval = 20/set Time series interval = 1/"
                  transfer 1e-3)
+# The same on 3 ranks (RemotePointEvaluation carries the maps: the one-rank
+# tables are bypassed) and in 3D on 2 ranks (the two spheres of
+# coupled_collision_3d.prm in still air before contact).
+add_test(NAME coupled_transfer_force_moment_3_ranks
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/coupled-collision.prm 3 ${TEST_DIR}/check_coupled.py
+                 "s/set Load exchange = every subcycle/set Load exchange = every gas step/; s/set End time = 2.5e-5/set End time = 8e-6/; s/set Time series interval = 20/set Time series interval = 1/"
+                 transfer 1e-3)
+set_tests_properties(coupled_transfer_force_moment_3_ranks PROPERTIES PROCESSORS 2)
+add_test(NAME coupled_transfer_force_moment_3d
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_collision_3d.prm 2 ${TEST_DIR}/check_coupled.py
+                 "s/  set Rigid zone ratio = 1.001/  set Rigid zone ratio = 1.001\\n  set Load exchange = every gas step/; s/set End time = 2.5e-5/set End time = 6e-6/; s/set Time series interval = 20/set Time series interval = 1/"
+                 transfer 1e-3)
+set_tests_properties(coupled_transfer_force_moment_3d PROPERTIES PROCESSORS 2)
+# The coupled collision on 1 and 3 ranks: rebound, filtered peak force,
+# contact time and final velocities agree within 1e-9 (measured 6e-16 and
+# 4e-14: the gas is partition-independent, the 2D contact sums nearly so).
+add_test(NAME coupled_collision_in_gas_mpi_ranks
+         COMMAND /usr/bin/python3 ${TEST_DIR}/compare_summaries.py ${RICOCHET_EXE}
+                 ${TEST_DIR}/inputs/coupled_collision_2d.prm 3 1e-9
+                 pair0_1_normal_rebound_ratio pair0_1_peak_normal_force_filtered
+                 pair0_1_contact_duration p0_final_vx p1_final_vx)
+set_tests_properties(coupled_collision_in_gas_mpi_ranks PROPERTIES PROCESSORS 2)
 # A planar shock passing a fixed sphere (inviscid, Mach 1.22-6): the peak
 # unsteady drag coefficient within 10 % of Mehta et al. 2016 and its time
 # within 0.1 tau (measured 0.2-2.2 %; tests/check_shock_sphere.py). With

@@ -24,14 +24,21 @@ timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
       the meridian polygon are nearly the sphere); with one-way (Coupling/Mode: the gas
       does not see the deformation) it and the gas energy change are zero
       to 1e-12 of P dV.
-  conservation TOL
+  conservation TOL [RHO P]
       A particle moving through gas in a closed box before any wave reaches
       the walls: the total momentum (particles + gas) stays within TOL of
       its start relative to the particles' initial momentum, the transfer
       creates no energy (|work the solid received - work the gas gave| <=
       1e-6 of the particles' initial kinetic energy), the gas keeps its mass
-      to 1e-12, and the gas slows the particle (final speed below the
-      initial one by more than 1e-6 of it).
+      to 1e-12. With the gas's initial density RHO and pressure P (at
+      rest, gamma 1.4): the particle started impulsively at U along x, its
+      largest drag (in the first gas steps) is linear acoustics' t -> 0
+      value F0 = pi rho c U R (disk) or 4/3 pi R^2 rho c U (sphere) within
+      10 %; the disk's drag follows the linear-acoustic transient
+      (early_drag) within 0.1 F0 over c t / R in [0.25, 2]; and the speed
+      it loses is its own drag's impulse over its mass within 1 % (the
+      solid receives the gas's force). Without RHO P: the gas slows the
+      particle (speed loss above 1e-6 of the initial speed).
   transfer R
       Load held over each gas step: per particle, the force applied to the
       solid's nodes equals the gas's hole force to 1e-12 of its largest
@@ -44,7 +51,6 @@ timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
       gas steps were shortened, and the run is stable: solid energy balance
       and energy created by the scheme both within 1e-2 of the initial
       energy."""
-import csv
 import json
 import math
 import os
@@ -52,11 +58,12 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import run_checks  # noqa: E402
+from check_tools import read_numbers, run_checks  # noqa: E402
 
 out, mode = sys.argv[1], sys.argv[2]
 summary = json.load(open(os.path.join(out, "summary.json")))
-rows = list(csv.DictReader(open(os.path.join(out, "timeseries.csv"))))
+# Every value a finite number (read_numbers fails otherwise).
+rows = read_numbers(os.path.join(out, "timeseries.csv"))
 if len(rows) < 3:
     sys.exit(f"FAIL: {out}/timeseries.csv has {len(rows)} rows")
 
@@ -64,13 +71,31 @@ if len(rows) < 3:
 def col(row, name):
     if name not in row:
         sys.exit(f"FAIL: timeseries.csv has no column '{name}'")
-    return float(row[name])
+    return row[name]
 
 
 def key(name):
     if name not in summary:
         sys.exit(f"FAIL: summary.json has no '{name}'")
-    return float(summary[name])
+    value = float(summary[name])
+    if not math.isfinite(value):
+        sys.exit(f"FAIL: summary.json: {name} = {value}")
+    return value
+
+
+def early_drag(tau):
+    """The drag of a disk started impulsively at speed U in gas at rest, in
+    linear acoustics, over pi rho c U R, at tau = c t / R: the inverse
+    Laplace transform of -K1(z) / (z K1'(z)) (the 2D dipole's surface
+    pressure p = -rho c U cos(theta) K1(z) / K1'(z), z = s R / c; for small
+    tau 1 - tau/2 - tau^2/16). The sphere's is exp(-tau) cos(tau) over
+    4/3 pi R^2 rho c U."""
+    import mpmath
+    mpmath.mp.dps = 8  # 1e-9 here; 4x faster than the default 15 digits
+    return float(mpmath.invertlaplace(
+        lambda z: mpmath.besselk(1, z) /
+        (z * (mpmath.besselk(0, z) + mpmath.besselk(1, z) / z)),
+        tau, method="talbot"))
 
 
 axes = "xyz"
@@ -146,8 +171,37 @@ elif mode == "conservation":
                        for d in range(dim)))
     slowed = (v0 - key("p0_final_speed")) / v0
     print(f"relative speed loss (drag) {slowed:.6g}")
-    checks.append(("the gas slows the particle (1: speed loss > 1e-6)",
-                   1.0 if slowed > 1e-6 else 0.0, 1.0, 0.0))
+    if len(sys.argv) == 6:
+        rho, P = float(sys.argv[4]), float(sys.argv[5])
+        c = math.sqrt(1.4 * P / rho)
+        U = key("p0_initial_vx")
+        R = 0.5 * key("p0_final_extent_y")
+        F0 = (math.pi * R * rho * c * U if dim == 2
+              else 4 / 3 * math.pi * R * R * rho * c * U)
+        drag = [-col(r, "p0_gas_force_x") for r in rows]
+        checks.append(("largest drag / linear acoustics' F0 (t -> 0)",
+                       max(drag) / F0, 1.0, 0.1))
+        if dim == 2:
+            window = [(c * col(r, "time") / R, f) for r, f in zip(rows, drag)
+                      if 0.25 <= c * col(r, "time") / R <= 2]
+            if len(window) < 5:
+                sys.exit(f"FAIL: {len(window)} rows in c t / R in [0.25, 2]"
+                         " (set Time series interval = 1)")
+            # At most 16 rows of the window (each exact value is a
+            # numerical inverse Laplace transform, about 0.2 s).
+            window = window[::max(1, len(window) // 16)]
+            worst = max(abs(f / F0 - early_drag(tau)) for tau, f in window)
+            checks.append(("drag - linear-acoustic transient, c t / R in "
+                           "[0.25, 2], / F0", worst, 0.0, 0.1))
+        # The impulse of the drag the rows saw (trapezoids) over the mass.
+        impulse = sum(0.5 * (a + b) * (col(r1, "time") - col(r0, "time"))
+                      for r0, r1, a, b in zip(rows, rows[1:], drag, drag[1:]))
+        m = key("p0_mass")
+        checks.append(("speed loss / (drag impulse / m U)",
+                       slowed / (impulse / (m * U)), 1.0, 0.01))
+    else:
+        checks.append(("the gas slows the particle (1: speed loss > 1e-6)",
+                       1.0 if slowed > 1e-6 else 0.0, 1.0, 0.0))
 elif mode == "transfer":
     # Held load (every gas step): the force the solid's nodes get equals
     # the gas's step-averaged hole force to round-off; the moment (nodes

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""check_coupled_collision.py RICOCHET PRM RANKS [--turbulence]
+"""check_coupled_collision.py RICOCHET PRM RANKS [--turbulence] [--coupling-defaults]
 
 Two elastic particles collide head-on inside the gas (issue 15, item 5):
 PRM is a coupled study with Coupling/Minimum gap and Closed gap (the gas
@@ -18,10 +18,22 @@ checks:
      total energy (gas + particles + contact) balances within 1e-3 of the
      particles' initial kinetic energy.
 
+  4. the gas's effect itself, with its sign and size: the kinetic energy
+     the pair keeps after the collision is less than in vacuum by the
+     energy the gas received (its energy change over the run: it is a
+     closed box with slip walls), within 10 % of that energy (the rest is
+     the particles' vibration energy, which the gas changes too); and the
+     total x momentum (particles + gas) stays zero by symmetry, within
+     1e-11 of one particle's impact momentum (1e-7 with --turbulence).
+
+With --coupling-defaults the study runs without its subsection Coupling
+(every coupling entry at its default: a head-on collision must run with
+them) and the checks above hold.
+
 With --turbulence the gas is viscous air (1.8e-5 Pa s) with the k-epsilon
 model and no-slip particle surfaces (wall functions), and also:
 
-  4. k stays positive and finite through closing and reopening (every row's
+  5. k stays positive and finite through closing and reopening (every row's
      gas_turbulent_kinetic_energy > 0), and the checks above hold as they
      are: the model changes neither the collision nor the gas's mass and
      energy bookkeeping.
@@ -39,9 +51,26 @@ sys.path.insert(0, here)
 from check_tools import command, read_numbers, run_checks, write_study  # noqa: E402
 
 exe, prm, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
-if sys.argv[4:] not in ([], ["--turbulence"]):
-    sys.exit(f"FAIL: unknown arguments {sys.argv[4:]} (expected only --turbulence)")
-turbulence = sys.argv[4:] == ["--turbulence"]
+options = sys.argv[4:]
+if any(o not in ("--turbulence", "--coupling-defaults") for o in options):
+    sys.exit(f"FAIL: unknown arguments {options} (expected --turbulence, "
+             "--coupling-defaults)")
+turbulence = "--turbulence" in options
+if "--coupling-defaults" in options:
+    # The study without its subsection Coupling: every entry at its default.
+    lines, kept, depth = open(prm).read().splitlines(), [], 0
+    for line in lines:
+        words = line.split()
+        if depth == 0 and words == ["subsection", "Coupling"]:
+            depth = 1
+        elif depth > 0:
+            depth += (words[:1] == ["subsection"]) - (words == ["end"])
+        else:
+            kept.append(line)
+    if len(kept) == len(lines):
+        sys.exit(f"FAIL: {prm} has no subsection Coupling to drop")
+    prm = os.path.join(tempfile.mkdtemp(), "defaults.prm")
+    open(prm, "w").write("\n".join(kept) + "\n")
 gas_model = ({"Gas/Viscosity": 1.8e-5, "Gas/Turbulence/Model": "k-epsilon",
               "Gas/Boundary hole/Type": "no-slip wall"} if turbulence else {})
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
@@ -93,6 +122,25 @@ total0 = col(rows[0], "total_energy") + col(rows[0], "gas_energy")
 balance = max(abs(col(r, "total_energy_balance_error")) for r in rows)
 checks.append(("total energy balance error / initial kinetic energy",
                balance * total0 / ke0, 0.0, 1e-3))
+# The rebound's energy deficit against what the gas received.
+ke_gas = key(gas, "p0_final_kinetic_energy") + key(gas, "p1_final_kinetic_energy")
+ke_vacuum = (key(vacuum, "p0_final_kinetic_energy") +
+             key(vacuum, "p1_final_kinetic_energy"))
+gas_gain = col(rows[-1], "gas_energy") - col(rows[0], "gas_energy")
+deficit = ke_vacuum - ke_gas
+print(f"kinetic energy after the collision: {ke_gas:.6g} J/m in gas, "
+      f"{ke_vacuum:.6g} in vacuum (deficit {deficit:.4g}); the gas received "
+      f"{gas_gain:.4g}")
+if not gas_gain > 0:
+    sys.exit(f"FAIL: the gas received {gas_gain} J/m (must be > 0)")
+checks.append(("rebound energy deficit / energy the gas received",
+               deficit / gas_gain, 1.0, 0.1))
+p_impact = key(gas, "p0_mass") * key(gas, "p0_initial_vx")
+drift = max(abs(col(r, "momentum_x") + col(r, "gas_momentum_x")) for r in rows)
+# k-epsilon keeps the mirror symmetry less well (measured 1.4e-8; 6.6e-13
+# without it).
+checks.append(("total x momentum (particles + gas) / impact momentum, head-on",
+               drift / abs(p_impact), 0.0, 1e-7 if turbulence else 1e-11))
 if turbulence:
     k = [col(r, "gas_turbulent_kinetic_energy") for r in rows]
     checks.append(("rows with int rho k dV <= 0", sum(v <= 0 for v in k), 0, 0))

@@ -4,8 +4,9 @@ they must fail on. Each case runs a helper on made-up input and asserts its
 verdict: compare_csv.py on NaN, inf, a missing column and a missing row (and
 passes on equal files); edit_prm.py on an edit that changes nothing;
 check_tools.write_study on an entry the file does not set; run_checks on a
-NaN measurement; numdiff (the goldens) through rebound_regression.sh's table
+NaN measurement; check_coupled.py on a NaN after the first row; numdiff (the goldens) through rebound_regression.sh's table
 check is covered by its own finiteness test there."""
+import json
 import os
 import subprocess
 import sys
@@ -74,4 +75,28 @@ with tempfile.TemporaryDirectory() as tmp:
                         "check_tools.run_checks([('x', float('nan'), 1.0, 0.1)])", here],
                        capture_output=True, text=True)
     verdict("run_checks on a NaN measurement", r.returncode == 0, False)
+
+    # check_coupled.py reads every value strictly: a NaN after the first
+    # row of timeseries.csv, or in summary.json, fails its check (plain
+    # float() and max() passed the first; max() skips a NaN).
+    series = ("time,momentum_x,momentum_y,gas_momentum_x,gas_momentum_y,"
+              "total_kinetic_energy,total_energy,gas_energy,"
+              "transfer_energy_error\n"
+              "0,1,0,0,0,0.5,0.5,10,0\n1e-6,0.999,0,0.001,0,0.499,0.499,10.001,0\n"
+              "2e-6,0.998,0,0.002,0,0.498,0.498,10.002,0\n")
+    summary = {"dimension": 2, "gas_max_relative_mass_change": 0,
+               "p0_initial_vx": 1, "p0_initial_vy": 0, "p0_final_speed": 0.998}
+    for name, rows, values, expected in (
+            ("good data", series, summary, True),
+            ("a NaN in the second row", series.replace("0.999,0", "nan,0"),
+             summary, False),
+            ("a NaN in the last row's transfer energy error",
+             series[:-2] + "nan\n", summary, False)):
+        out = os.path.join(tmp, "coupled")
+        os.makedirs(out, exist_ok=True)
+        open(os.path.join(out, "timeseries.csv"), "w").write(rows)
+        json.dump(values, open(os.path.join(out, "summary.json"), "w"))
+        r = subprocess.run(["/usr/bin/python3", os.path.join(here, "check_coupled.py"),
+                            out, "conservation", "1e-12"], capture_output=True, text=True)
+        verdict(f"check_coupled.py conservation, {name}", r.returncode == 0, expected)
 sys.exit(1 if bad else 0)

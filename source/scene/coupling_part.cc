@@ -11,11 +11,11 @@ namespace ricochet
 using namespace dealii;
 
 template <int dim>
-CouplingPart<dim>::CouplingPart (MPI_Comm          comm,
-                                 ParameterHandler &prm,
-                                 const SimulationParameters &,
-                                 SolidPart<dim> &solid,
-                                 GasPart<dim>   &gas)
+CouplingPart<dim>::CouplingPart (MPI_Comm                    comm,
+                                 ParameterHandler           &prm,
+                                 const SimulationParameters &simulation,
+                                 SolidPart<dim>             &solid,
+                                 GasPart<dim>               &gas)
     : comm (comm), solid (solid), gas (gas)
 {
   AssertThrow (!gas.parameters ().motion.moving (),
@@ -25,6 +25,7 @@ CouplingPart<dim>::CouplingPart (MPI_Comm          comm,
                                 "none in a coupled scene: the particles "
                                 "move the gas mesh (subsection Coupling)"));
   coupling_parameters.parse_parameters (prm);
+  coupling_parameters.fit_to_scene (solid.particles (), simulation.end_time);
   ParticleGasCoupling<dim>::check_scene (solid.particles (), gas.parameters ());
 }
 
@@ -65,6 +66,15 @@ CouplingPart<dim>::start (std::ostream &log)
               ? "held over each gas step"
               : "re-evaluated at every solid subcycle")
       << ")\n";
+  if (coupling_parameters.minimum_gap > 0)
+    log << "  gap closure: the gas holds the particles "
+        << coupling_parameters.minimum_gap << " m apart and closes gaps under "
+        << coupling_parameters.closed_gap << " m"
+        << (coupling_parameters.automatic_minimum_gap ||
+                    coupling_parameters.automatic_closed_gap
+                ? " (auto: 0.1 and 0.6 times the smallest radius)"
+                : "")
+        << "\n";
 }
 
 template <int dim>

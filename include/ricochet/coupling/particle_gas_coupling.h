@@ -92,8 +92,9 @@ public:
     /// Gap closure [m]: particles closer than the minimum gap are held that
     /// far apart in the gas (their gas images are shifted apart along the
     /// line of centres), and the gas cells in gaps narrower than the closed
-    /// gap are closed (0: off).
+    /// gap are closed (0: off; auto: set by fit_to_scene).
     double minimum_gap = 0, closed_gap = 0;
+    bool   automatic_minimum_gap = true, automatic_closed_gap = true;
     /// The largest added-mass ratio a run may reach (added_mass_ratio()).
     double maximum_added_mass_ratio = 0.1;
 
@@ -101,6 +102,15 @@ public:
     declare_parameters (dealii::ParameterHandler &prm);
     void
     parse_parameters (dealii::ParameterHandler &prm);
+    /// Sets the gaps given as auto from the particles (0.1 and 0.6 times
+    /// the smallest radius with two or more particles, else 0) and fails
+    /// with ExcInputError, naming values that work, when a pair closing at
+    /// its initial speeds would fold the gas between them before
+    /// end_time: it would touch without gap closure, or the particles'
+    /// rigid zones reach past their surfaces by more than the minimum gap.
+    void
+    fit_to_scene (const std::vector<ParticleDescription<dim>> &particles,
+                  double                                       end_time);
   };
 
   /// Registers the coupling with both sides (before their setup()): the
