@@ -229,8 +229,11 @@ endforeach()
 # vibration left in the sphere), so a purely elastic run fails. At 100 and
 # 1000 V_y: the two meshes within 1 % and the N = 32 result within 1 % of
 # the converged N = 64 reference.
-# The default set runs 2 V_y (about 55 s); the three speeds with the label
-# long (since the normal contact damping's step bound, 165 s).
+# The default set runs 1.25 and 2 V_y: 1.25 against Thornton's published
+# law within 5 % (the one comparison with Thornton in the default set), 2
+# against the regression reference (the code's own converged N = 32 value);
+# the three speeds with the label long (since the normal contact damping's
+# step bound, 165 s).
 add_test(NAME thornton_near_yield
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
                  --exe ${RICOCHET_EXE} --out thornton-near-yield --np 2
@@ -239,10 +242,10 @@ add_test(NAME thornton_near_yield
                  --check-plastic 0.15
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
 set_tests_properties(thornton_near_yield PROPERTIES LABELS long)
-add_test(NAME thornton_near_yield_2vy
+add_test(NAME thornton_near_yield_1p25_2vy
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
-                 --exe ${RICOCHET_EXE} --out thornton-near-yield-2vy --np 2
-                 --ratios 2 --resolutions 8,16
+                 --exe ${RICOCHET_EXE} --out thornton-near-yield-1p25-2vy --np 2
+                 --ratios 1.25,2 --resolutions 8,16
                  --check-converged 0.01 --check-thornton-below 1.5 0.05
                  --check-plastic 0.15
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
@@ -258,7 +261,7 @@ add_test(NAME thornton_high_speed_100vy
                  --ratios 100 --resolutions 16,32 --check-converged 0.01
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
 set_tests_properties(thornton_high_speed_100vy PROPERTIES LABELS long)
-set_tests_properties(thornton_near_yield thornton_near_yield_2vy
+set_tests_properties(thornton_near_yield thornton_near_yield_1p25_2vy
                      thornton_high_speed thornton_high_speed_100vy
                      PROPERTIES PROCESSORS 2)
 add_test(NAME rebound_regression_j2_3d
@@ -275,6 +278,16 @@ add_test(NAME default_study_findings
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/default.prm 2 ${TEST_DIR}/check_default_study.py)
 set_tests_properties(default_study_findings PROPERTIES PROCESSORS 2)
+# The study scripts/run runs, as shipped (parameter_files/coupled-collision.prm,
+# 2 ranks): the seed's findings (J2 rebound in 0.16-0.5, the flow's push
+# across the path, symmetric; the force on the line of centres), the open
+# channel's mass balance (change less net inflow) to 1e-12, the log's
+# plane-strain units (N/m, J/m), and a regression of its printed numbers
+# within 1 % (tests/check_shipped_study.py).
+add_test(NAME shipped_study_coupled_collision
+         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
+                 ${PRM_DIR}/coupled-collision.prm 2 ${TEST_DIR}/check_shipped_study.py)
+set_tests_properties(shipped_study_coupled_collision PROPERTIES PROCESSORS 2)
 add_test(NAME j2_extreme_impact_500
          COMMAND ${TEST_DIR}/check_extreme_impact.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm)

@@ -10,14 +10,13 @@ duration within 3 % and the mean force over the middle half of the
 contact within 2 % of rho c v h, the filtered peak force within 5 % of it,
 rebound ratio >= 0.97 (dispersion of the discrete waves leaves some energy
 in vibration). Measured: +1.1 %, -1.8 %, +0.7 %, -0.2 %, 0.987."""
-import csv
 import json
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import run_checks  # noqa: E402
+from check_tools import read_numbers, run_checks  # noqa: E402
 
 out = sys.argv[1]
 s = json.load(open(out + "/summary.json"))
@@ -26,7 +25,7 @@ c = math.sqrt(E / rho)
 force = rho * c * v * h
 duration = 2 * L / c
 start, end = s["wall0_p0_contact_start"], s["wall0_p0_contact_end"]
-rows = list(csv.DictReader(open(out + "/timeseries.csv")))
+rows = read_numbers(out + "/timeseries.csv")
 middle = [float(r["wall0_p0_normal_force"]) for r in rows
           if start + 0.25 * (end - start) <= float(r["time"]) <= start + 0.75 * (end - start)]
 if len(middle) < 10:

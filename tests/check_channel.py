@@ -10,7 +10,6 @@ of cells.csv holds the uniform isentropic state of p0/p:
 to the relative tolerance TOL (default 1e-3).
 """
 import argparse
-import csv
 import math
 import os
 import subprocess
@@ -18,7 +17,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import read_numbers, write_study  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("exe")
@@ -38,7 +37,7 @@ with tempfile.TemporaryDirectory() as tmp:
     if run.returncode != 0:
         print(run.stdout, run.stderr)
         sys.exit("FAIL: ricochet failed")
-    rows = list(csv.DictReader(open(os.path.join(tmp, "cells.csv"))))
+    rows = read_numbers(os.path.join(tmp, "cells.csv"))
 
 failed = 0
 for name, exact, values in (

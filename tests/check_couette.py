@@ -35,7 +35,6 @@ constant mu_ref is 10 % off and that of mu(T0) 3 %; with S = 0 instead of
 110.4 K the test fails: L1(u) stops converging and the shear is 3.6 % off).
 """
 import argparse
-import csv
 import math
 import os
 import subprocess
@@ -45,7 +44,7 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import read_numbers, write_study  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("exe")
@@ -117,7 +116,7 @@ def wall_shear(directory, shear, tolerance, what, names, wall):
     """The axial shear forces on the bottom and top walls (the last row of
     the time series; the top's sign turned) against `shear`, relative
     `tolerance`; prints each and returns whether both pass."""
-    last = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))[-1]
+    last = read_numbers(os.path.join(directory, "timeseries.csv"))[-1]
     ok_all = True
     for name, value in ((names[0], float(last["force_bottom_x"])),
                         (names[1], -float(last["force_top_x"]))):
@@ -143,7 +142,7 @@ with tempfile.TemporaryDirectory() as tmp:
         if run.returncode != 0:
             print(run.stdout, run.stderr)
             sys.exit(f"FAIL: ricochet failed at {n} cells")
-        rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+        rows = read_numbers(os.path.join(directory, "cells.csv"))
         eu = eT = 0
         for r in rows:
             y, u = float(r["y"]), float(r["ux"])

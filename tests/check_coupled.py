@@ -58,7 +58,7 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import read_numbers, run_checks  # noqa: E402
+from check_tools import read_numbers, run_checks, summary_value  # noqa: E402
 
 out, mode = sys.argv[1], sys.argv[2]
 summary = json.load(open(os.path.join(out, "summary.json")))
@@ -75,12 +75,7 @@ def col(row, name):
 
 
 def key(name):
-    if name not in summary:
-        sys.exit(f"FAIL: summary.json has no '{name}'")
-    value = float(summary[name])
-    if not math.isfinite(value):
-        sys.exit(f"FAIL: summary.json: {name} = {value}")
-    return value
+    return summary_value(summary, name)
 
 
 def early_drag(tau):

@@ -39,16 +39,13 @@ model and no-slip particle surfaces (wall functions), and also:
      energy bookkeeping.
 
 A failed run, a missing key or column or a NaN fails."""
-import json
-import math
 import os
-import subprocess
 import sys
 import tempfile
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import command, read_numbers, run_checks, write_study  # noqa: E402
+from check_tools import run_checks, run_study, summary_value  # noqa: E402
 
 exe, prm, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
 options = sys.argv[4:]
@@ -73,27 +70,11 @@ if "--coupling-defaults" in options:
     open(prm, "w").write("\n".join(kept) + "\n")
 gas_model = ({"Gas/Viscosity": 1.8e-5, "Gas/Turbulence/Model": "k-epsilon",
               "Gas/Boundary hole/Type": "no-slip wall"} if turbulence else {})
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
-           OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
-
-
 def run(name, entries):
-    d = tempfile.mkdtemp()
-    study = os.path.join(d, "study.prm")
-    write_study(prm, study, dict(entries, **{"Output directory": os.path.join(d, "out")}))
-    r = subprocess.run(command(exe, study, ranks), cwd=d, env=env,
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"FAIL: the {name} run failed:\n{r.stdout}\n{r.stderr}")
-    out = os.path.join(d, "out")
-    return (json.load(open(os.path.join(out, "summary.json"))),
-            read_numbers(os.path.join(out, "timeseries.csv")))
+    return run_study(exe, prm, ranks, entries, name)
 
 
-def key(s, name):
-    if name not in s:
-        sys.exit(f"FAIL: summary.json has no '{name}'")
-    return float(s[name])
+key = summary_value
 
 
 def col(r, name):

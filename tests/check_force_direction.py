@@ -14,14 +14,13 @@ normal to the line of centres, which has turned by 11 degrees at the peak
 (45 degrees by the end) while the spheres slide past each other.
 and no instability, energy balance within 1e-3. A missing or NaN entry
 fails."""
-import csv
 import json
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import run_checks  # noqa: E402
+from check_tools import read_numbers, run_checks  # noqa: E402
 
 s = json.load(open(sys.argv[1] + "/summary.json"))
 mu = 0.1
@@ -37,7 +36,7 @@ for name, d in (("sampled", sampled), ("filtered", filtered)):
         sys.exit(f"FAIL: the {name} peak direction {d} is not a unit vector")
 cosine = sum(a * b for a, b in zip(sampled, filtered))
 angle = math.degrees(math.acos(min(1.0, cosine)))
-rows = list(csv.DictReader(open(sys.argv[1] + "/timeseries.csv")))
+rows = read_numbers(sys.argv[1] + "/timeseries.csv")
 peak = max(rows, key=lambda r: float(r[pre + "force"]))
 centres = [float(peak[f"p0_{a}"]) - float(peak[f"p1_{a}"]) for a in "xyz"]
 if not all(math.isfinite(c) for c in centres):

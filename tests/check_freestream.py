@@ -9,20 +9,19 @@ volumes of the moved vertices at every time-series row to 1e-11
 (summary.json max_mesh_volume_error; the volume recurrence accumulates
 round-off: measured 7e-14 in 2D and 7e-13 in 3D after 300 steps). The run
 must have taken steps and cells.csv must have cells. A NaN fails."""
-import csv
 import json
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import run_checks  # noqa: E402
+from check_tools import read_numbers, run_checks  # noqa: E402
 
 out = sys.argv[1]
 rho0, p0 = float(sys.argv[2]), float(sys.argv[4])
 u0 = [float(v) for v in sys.argv[3].split(",")]
 tolerance = float(sys.argv[5]) if len(sys.argv) > 5 else 1e-12
-rows = list(csv.DictReader(open(os.path.join(out, "cells.csv"))))
+rows = read_numbers(os.path.join(out, "cells.csv"))
 if not rows:
     sys.exit("FAIL: cells.csv has no cells")
 # Velocity errors relative to the flow speed, or for a gas at rest to its

@@ -19,7 +19,6 @@ the left) is the same problem seen from the body, so
 The speed U and the other entries come from PRM; extra Entry=value pairs
 change both runs. A failed run, a NaN, an unmatched cell or a missing
 column fails."""
-import csv
 import json
 import math
 import os
@@ -32,7 +31,7 @@ import numpy as np
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import command, run_checks, write_study  # noqa: E402
+from check_tools import command, read_numbers, run_checks, write_study  # noqa: E402
 
 exe, prm, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
 tolerance = 0.01
@@ -84,11 +83,11 @@ def run(directory, changes):
     if r.returncode != 0:
         print(r.stderr[-2000:])
         sys.exit(f"FAIL: ricochet failed ({directory})")
-    rows = list(csv.DictReader(open(os.path.join(directory, "timeseries.csv"))))
+    rows = read_numbers(os.path.join(directory, "timeseries.csv"))
     columns = [f"force_hole1_{a}" for a in "xyz"[:dim]]
     t = np.array([float(r["time"]) for r in rows])
     F = np.array([[float(r[c]) for c in columns] for r in rows])
-    cells = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+    cells = read_numbers(os.path.join(directory, "cells.csv"))
     x = np.array([[float(c[a]) for a in "xyz"[:dim]] for c in cells])
     p = np.array([float(c["p"]) for c in cells])
     s = json.load(open(os.path.join(directory, "summary.json")))

@@ -14,18 +14,17 @@ closed cells leave the CFL condition). Measured: mass 1.1e-13, energy
 balance 1.3e-13, volumes 2.1e-13, closed 7.9e-5 .. 1.75e-4 s at 2.38 cm of
 wall, smallest dt 7.5e-9 s, smallest scaled Jacobian 0.14, largest aspect
 ratio 89. A NaN, a missing entry or column fails."""
-import csv
 import json
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import run_checks  # noqa: E402
+from check_tools import read_numbers, run_checks  # noqa: E402
 
 out = sys.argv[1]
 s = json.load(open(os.path.join(out, "summary.json")))
-rows = list(csv.DictReader(open(os.path.join(out, "timeseries.csv"))))
+rows = read_numbers(os.path.join(out, "timeseries.csv"))
 t = [float(r["time"]) for r in rows]
 area = [float(r["closed_area"]) for r in rows]
 dt = [float(r["dt"]) for r in rows[1:]]

@@ -24,7 +24,6 @@ ranks: runs PRM on 1 and on 2 ranks (--ranks: 1 and each of these) and
   that sort, limiter switches amplified the order-dependent round-off to
   4e-5 with HLLE and to 1e-3 with Venkatakrishnan after 264 steps.)
 """
-import csv
 import json
 import math
 import os
@@ -33,7 +32,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import command, write_study  # noqa: E402
+from check_tools import command, read_numbers, write_study  # noqa: E402
 
 mode, exe, prm = sys.argv[1:4]
 # --momentum-tolerance=T (closed-box): the bound on the momentum of the
@@ -72,7 +71,7 @@ def run(np, directory):
 
 
 def cells(directory):
-    rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+    rows = read_numbers(os.path.join(directory, "cells.csv"))
     key = [k for k in rows[0] if k in ("x", "y", "z")]
     return sorted(rows, key=lambda r: tuple(round(float(r[k]), 12) for k in key))
 

@@ -26,7 +26,6 @@ Per run it checks what can fail:
     boundary holds the pressure (subsonic outflow, supersonic inflow).
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -36,7 +35,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from check_riemann import exact_solver  # noqa: E402
-from check_tools import command, write_study  # noqa: E402
+from check_tools import command, read_numbers, write_study  # noqa: E402
 
 GAMMA, RHO_R, P_R, X0 = 1.4, 0.125, 0.01, 0.5
 # The boundary data that hold the right initial state (gas at rest).
@@ -101,7 +100,7 @@ def main():
                     print(f"FAIL {name}: the run failed\n  " + "\n  ".join(tail))
                     bad += 1
                     continue
-                rows = list(csv.DictReader(open(os.path.join(tmp, "output", "cells.csv"))))
+                rows = read_numbers(os.path.join(tmp, "output", "cells.csv"))
                 summary = json.load(open(os.path.join(tmp, "output", "summary.json")))
             if len(rows) != n:
                 print(f"FAIL {name}: {len(rows)} cells, expected {n}")

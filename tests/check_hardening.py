@@ -10,13 +10,15 @@ strain the code reports, sigma_y(e_p), and e_p must equal the logarithmic
 strain minus the elastic one, ln(L0 / L) - sigma / E. Asserted within 1 %
 for the linear, Swift, Ludwik and table laws (measured below 2e-4 and
 2e-3), and e_p >= 0.09 (the compression happened)."""
-import csv
 import json
 import math
 import os
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import read_numbers  # noqa: E402
 
 E = 200e9
 LAWS = {  # name: (.prm entries, flow stress of e)
@@ -91,7 +93,7 @@ with tempfile.TemporaryDirectory() as tmp:
         if r.returncode != 0:
             sys.exit(f"FAIL: ricochet failed for the {law} law:\n{r.stdout}{r.stderr}")
         s = json.load(open(os.path.join(tmp, "out", "summary.json")))
-        last = list(csv.DictReader(open(os.path.join(tmp, "out", "timeseries.csv"))))[-1]
+        last = read_numbers(os.path.join(tmp, "out", "timeseries.csv"))[-1]
         force = float(last["wall1_p0_normal_force"])
         area = s["p0_final_extent_y"] * s["p0_final_extent_z"]
         sigma = force / area

@@ -9,7 +9,6 @@ data: the same at each of its vertices) equal those of cells.csv at the
 cell's centroid to 1e-6 of the field's scale, for every cell of the mesh
 (deal.II stores patch data in single precision: measured 5e-8).
 """
-import csv
 import json
 import os
 import re
@@ -21,7 +20,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import read_numbers, write_study  # noqa: E402
 
 exe, prm = sys.argv[1:3]
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -55,7 +54,7 @@ with tempfile.TemporaryDirectory() as tmp:
           f"{times[-1]} vs end time {end}")
     h5 = h5py.File(os.path.join(tmp, files[-1]), "r")
     nodes, cells = np.array(h5["nodes"]), np.array(h5["cells"], dtype=int)
-    rows = list(csv.DictReader(open(os.path.join(tmp, "cells.csv"))))
+    rows = read_numbers(os.path.join(tmp, "cells.csv"))
     dim = nodes.shape[1]
     axes = "xyz"[:dim]
     reference = {tuple(round(float(r[a]), 9) for a in axes): r for r in rows}

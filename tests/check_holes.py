@@ -17,7 +17,6 @@ two-radii: runs PRM's 2D channel with its two hole centres but the radii
   and asserts that the gas area approaches the box's minus pi (R^2 + R^2/4)
   at second order (observed order >= 1.8): each hole gets its own radius.
 """
-import csv
 import json
 import math
 import os
@@ -26,7 +25,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import read_numbers, write_study  # noqa: E402
 
 mode, exe, prm = sys.argv[1:4]
 failed = 0
@@ -57,7 +56,7 @@ def gas_volume_order(tmp, levels, exact, entries):
         os.makedirs(directory)
         run(directory, entries(level))
         volume = sum(float(r["volume"]) for r in
-                     csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+                     read_numbers(os.path.join(directory, "cells.csv")))
         errors.append(abs(volume / exact - 1))
         print(f"{level} refinements: gas volume {volume:.9e}, relative error {errors[-1]:.3e}")
     return errors, math.log(errors[-2] / errors[-1]) / math.log(2)
@@ -66,7 +65,7 @@ def gas_volume_order(tmp, levels, exact, entries):
 with tempfile.TemporaryDirectory() as tmp:
     if mode == "symmetric":
         run(tmp, {})
-        last = list(csv.DictReader(open(os.path.join(tmp, "timeseries.csv"))))[-1]
+        last = read_numbers(os.path.join(tmp, "timeseries.csv"))[-1]
         f1, f2 = float(last["force_hole1_x"]), float(last["force_hole2_x"])
         print(f"forces on the holes at t = {float(last['time']):.3g} s: "
               f"{f1:.9g} N, {f2:.9g} N (per metre)")

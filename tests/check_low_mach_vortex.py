@@ -12,7 +12,6 @@ least 4-fold (measured 7.3-fold: the upwind flux's O(c/u) dissipation,
 Guillard & Viozat 1999, is what it removes). A failed run, a missing
 column or a NaN fails.
 """
-import csv
 import math
 import os
 import subprocess
@@ -20,7 +19,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import command, write_study  # noqa: E402
+from check_tools import command, read_numbers, write_study  # noqa: E402
 
 exe, template = sys.argv[1], sys.argv[2]
 GAMMA, B = 1.4, 0.25
@@ -46,7 +45,7 @@ with tempfile.TemporaryDirectory() as tmp:
         if run.returncode != 0:
             sys.exit(f"FAIL: the run with the correction {correction} failed\n"
                      f"{run.stdout[-2000:]}{run.stderr[-2000:]}")
-        rows = list(csv.DictReader(open(os.path.join(out, "cells.csv"))))
+        rows = read_numbers(os.path.join(out, "cells.csv"))
         if not rows or any(k not in rows[0] for k in ("x", "y", "rho", "ux", "uy")):
             sys.exit("FAIL: cells.csv has no rows or lacks x, y, rho, ux, uy")
         error = energy = exact_energy = 0.0

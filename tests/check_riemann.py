@@ -24,7 +24,6 @@ below P, when an error exceeds the reference scheme's on the same mesh
 positive.
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -33,7 +32,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import command, write_study  # noqa: E402
+from check_tools import command, read_numbers, write_study  # noqa: E402
 
 CASES = {  # (rho, u, p) left, right; gamma; x0; t
     "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 1.4, 0.5, 0.2),
@@ -218,7 +217,7 @@ def main():
             if run.returncode != 0:
                 print(run.stdout, run.stderr)
                 sys.exit(f"FAIL: ricochet failed at {n} cells")
-            rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+            rows = read_numbers(os.path.join(directory, "cells.csv"))
             s = json.load(open(os.path.join(directory, "summary.json")))
             if len(rows) % n:
                 sys.exit(f"FAIL: {len(rows)} cells for {n} along the tube")

@@ -22,7 +22,6 @@ sphere's (ring areas), so C_D is computed the same way.
 
 --limiter L: Gas/Limiter (default: the input's, i.e. the code's default).
 """
-import csv
 import math
 import os
 import subprocess
@@ -32,7 +31,7 @@ import tempfile
 here = os.path.dirname(os.path.abspath(__file__))
 top = os.path.dirname(here)
 sys.path.insert(0, here)
-from check_tools import write_study  # noqa: E402
+from check_tools import read_numbers, write_study  # noqa: E402
 
 MEHTA = {1.22: (7.49, 0.36), 1.5: (3.72, 0.35), 2.0: (2.34, 0.34), 3.0: (1.71, 0.38),
          6.0: (1.44, 0.34)}
@@ -90,7 +89,7 @@ for mach in machs:
                              text=True, env=env)
         if run.returncode != 0:
             sys.exit(f"FAIL: Mach {mach}: the run failed\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
-        rows = list(csv.DictReader(open(os.path.join(out, "output", "timeseries.csv"))))
+        rows = read_numbers(os.path.join(out, "output", "timeseries.csv"))
     if not rows or "force_hole1_x" not in rows[0]:
         sys.exit(f"FAIL: Mach {mach}: timeseries.csv has no column force_hole1_x")
     q = 0.5 * rho2 * u2 ** 2 * math.pi * R ** 2

@@ -11,16 +11,15 @@ stick (drag 0.3 m/s): the force ratio stays below mu_s, so the block must
   puts in (sliding dissipates ~20 %), and the block's centroid moves at
   half the drag speed (the block shears, its bottom stays; 0.15 m/s +-20 %,
   the residual ringing)."""
-import csv
 import json
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import run_checks  # noqa: E402
+from check_tools import read_numbers, run_checks  # noqa: E402
 
 out, mode = sys.argv[1], sys.argv[2]
-rows = list(csv.DictReader(open(out + "/timeseries.csv")))
+rows = read_numbers(out + "/timeseries.csv")
 s = json.load(open(out + "/summary.json"))
 mu_s, mu_d = 0.3, 0.2
 ratio = []

@@ -25,7 +25,6 @@ dominates: the sphere must be faster at T1 than the quasi-steady law alone
 would have made it from rest at the shock's arrival. A missing column, a
 NaN or too few rows fails.
 """
-import csv
 import json
 import math
 import os
@@ -33,11 +32,12 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
+from check_tools import read_numbers  # noqa: E402
 from drag_laws import loth, parmar  # noqa: E402
 
 out, t1, tolerance = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 summary = json.load(open(os.path.join(out, "summary.json")))
-rows = list(csv.DictReader(open(os.path.join(out, "timeseries.csv"))))
+rows = read_numbers(os.path.join(out, "timeseries.csv"))
 for key in ("time", "p0_vx"):
     if not rows or key not in rows[0]:
         sys.exit(f"FAIL: timeseries.csv has no column {key}")

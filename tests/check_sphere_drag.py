@@ -28,7 +28,6 @@ width). At M = 0.3 the 3D wake at Re 300 is unsteady and not axisymmetric
 axisymmetric run measures the drag of the axisymmetric solution (steady).
 A failed run, a missing column or a NaN fails.
 """
-import csv
 import math
 import os
 import subprocess
@@ -38,7 +37,7 @@ import tempfile
 here = os.path.dirname(os.path.abspath(__file__))
 top = os.path.dirname(here)
 sys.path.insert(0, here)
-from check_tools import write_study  # noqa: E402
+from check_tools import read_numbers, write_study  # noqa: E402
 
 NAGATA = {2.0: 1.458, 0.3: 0.6644}
 exe, np, mach, tolerance = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
@@ -111,11 +110,11 @@ def run_study(out):
     if run.returncode != 0:
         sys.exit(f"FAIL: the run failed\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
     series = os.path.join(edits["Simulation/Output directory"], "timeseries.csv")
-    return list(csv.DictReader(open(series)))
+    return read_numbers(series)
 
 
 if "--series" in options:
-    rows = list(csv.DictReader(open(options["--series"])))
+    rows = read_numbers(options["--series"])
 else:
     with tempfile.TemporaryDirectory() as out:
         rows = run_study(out)

@@ -35,16 +35,13 @@ CFL 0.125 (the reference: converged in the gas step, see below). Checks:
 
 A failed run, a missing key or column or a NaN fails."""
 import itertools
-import json
 import math
 import os
-import subprocess
 import sys
-import tempfile
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import command, read_numbers, run_checks, write_study  # noqa: E402
+from check_tools import run_checks, run_study, summary_value  # noqa: E402
 
 if len(sys.argv) != 8:
     sys.exit("FAIL: usage: check_spinning_body.py RICOCHET PRM RANKS RHO_GAS "
@@ -54,34 +51,13 @@ rho, p, refinement, ratio = (float(sys.argv[4]), float(sys.argv[5]),
                              int(sys.argv[6]), float(sys.argv[7]))
 gamma = 1.4
 c = math.sqrt(gamma * p / rho)
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
-           OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1")
-
-
 def run(exchange, cfl):
-    d = tempfile.mkdtemp()
-    study = os.path.join(d, "study.prm")
-    write_study(prm, study, {"Output directory": os.path.join(d, "out"),
-                             "Load exchange": exchange,
-                             "Gas/CFL number": cfl})
-    r = subprocess.run(command(exe, study, ranks), cwd=d, env=env,
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"FAIL: the run ({exchange}, CFL {cfl}) failed:\n"
-                 f"{r.stdout}\n{r.stderr}")
-    out = os.path.join(d, "out")
-    return (json.load(open(os.path.join(out, "summary.json"))),
-            read_numbers(os.path.join(out, "timeseries.csv")))
+    return run_study(exe, prm, ranks, {"Load exchange": exchange,
+                                       "Gas/CFL number": cfl},
+                     f"{exchange}, CFL {cfl}")
 
 
-def key(s, name):
-    if name not in s:
-        sys.exit(f"FAIL: summary.json has no '{name}'")
-    value = float(s[name])
-    if not math.isfinite(value):
-        sys.exit(f"FAIL: summary.json: {name} = {value}")
-    return value
+key = summary_value
 
 
 def col(r, name):

@@ -24,7 +24,6 @@ centres. Checks:
     at Mach 6).
 """
 import argparse
-import csv
 import math
 import os
 import subprocess
@@ -32,7 +31,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import command, write_study  # noqa: E402
+from check_tools import command, read_numbers, write_study  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("exe")
@@ -87,7 +86,7 @@ with tempfile.TemporaryDirectory() as tmp:
         print(run.stdout, run.stderr)
         sys.exit("FAIL: ricochet failed")
     rows = [(float(r["x"]), float(r["y"]), float(r["rho"]), float(r["volume"]))
-            for r in csv.DictReader(open(os.path.join(directory, "cells.csv")))]
+            for r in read_numbers(os.path.join(directory, "cells.csv"))]
 
 # The two rows of cells next to y = 0 upstream of the cylinder (the mesh is
 # symmetric about it): among the cells within half a radius of the axis,

@@ -101,3 +101,39 @@ def read_numbers(path):
             if not math.isfinite(r[key]):
                 raise SystemExit(f"FAIL: {path}: {key} = {r[key]}")
     return rows
+
+
+def summary_value(summary, name):
+    """summary[name] as a float; fails (SystemExit) on a missing key or a
+    value that is not a finite number."""
+    import math
+    if name not in summary:
+        raise SystemExit(f"FAIL: summary.json has no '{name}'")
+    value = float(summary[name])
+    if not math.isfinite(value):
+        raise SystemExit(f"FAIL: summary.json: {name} = {value}")
+    return value
+
+
+def run_study(exe, template, ranks, entries, name="study"):
+    """Runs `template` with `entries` changed (write_study) on `ranks` ranks
+    in a new scratch folder; returns its summary.json (a dict) and
+    timeseries.csv (read_numbers). A failed run fails (SystemExit), with
+    its output."""
+    import json
+    import subprocess
+    import tempfile
+    d = tempfile.mkdtemp()
+    study = os.path.join(d, "study.prm")
+    write_study(template, study,
+                dict(entries, **{"Output directory": os.path.join(d, "out")}))
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
+               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    r = subprocess.run(command(exe, study, ranks), cwd=d, env=env,
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"FAIL: the {name} run failed:\n{r.stdout}\n{r.stderr}")
+    out = os.path.join(d, "out")
+    return (json.load(open(os.path.join(out, "summary.json"))),
+            read_numbers(os.path.join(out, "timeseries.csv")))

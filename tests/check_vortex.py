@@ -8,7 +8,6 @@ average) and the observed order between successive meshes. Fails when the
 order between the two finest meshes is below P.
 """
 import argparse
-import csv
 import math
 import os
 import subprocess
@@ -16,7 +15,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_tools import write_study  # noqa: E402
+from check_tools import read_numbers, write_study  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("exe")
@@ -48,7 +47,7 @@ with tempfile.TemporaryDirectory() as tmp:
         if run.returncode != 0:
             print(run.stdout, run.stderr)
             sys.exit(f"FAIL: ricochet failed at {n} cells")
-        rows = list(csv.DictReader(open(os.path.join(directory, "cells.csv"))))
+        rows = read_numbers(os.path.join(directory, "cells.csv"))
         error = sum(abs(float(r["rho"]) - exact_density(float(r["x"]), float(r["y"])))
                     for r in rows) / len(rows)
         errors.append((n, error))

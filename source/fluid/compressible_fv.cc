@@ -1475,6 +1475,8 @@ CompressibleFV<dim>::build_geometry ()
   fv::compute_metrics (mesh, true, settings.venkat_k);
   mesh.boundary_traction.assign (mesh.boundary_cell.size () * dim, 0.);
   mesh.boundary_energy_flux.assign (mesh.boundary_cell.size (), 0.);
+  mesh.boundary_mass_flux.assign (mesh.boundary_cell.size (), 0.);
+  step_boundary_flux.assign (mesh.boundary_cell.size (), 0.);
   step_force.assign (mesh.boundary_cell.size () * dim, 0.);
   step_power.assign (mesh.boundary_cell.size (), 0.);
   step_normal_stress.assign (mesh.boundary_cell.size (), 0.);
@@ -2141,6 +2143,13 @@ CompressibleFV<dim>::closed_area () const
 
 template <int dim>
 double
+CompressibleFV<dim>::boundary_mass_outflow () const
+{
+  return Utilities::MPI::sum (mass_outflow, comm);
+}
+
+template <int dim>
+double
 CompressibleFV<dim>::moving_cell_fraction () const
 {
   double owned = 0;
@@ -2223,6 +2232,10 @@ CompressibleFV<dim>::finish_step (
 {
   for (unsigned int f = 0; f < step_power.size (); ++f)
     boundary_work_done[f] += dt * step_power[f];
+  // The mass that left through the boundary faces (of owned cells) over
+  // the step, with the stages' weights: what the cells lost.
+  for (const double flux : step_boundary_flux)
+    mass_outflow += dt * flux;
   closed_wall_work += dt * step_closed_power;
   step_closed_power = 0;
   current_time += dt;

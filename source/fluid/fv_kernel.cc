@@ -1003,8 +1003,6 @@ residual_impl (Mesh           &mesh,
     double speed = euler::numerical_flux<dim> (settings.flux, L, R, n, gam, F);
     if (mesh.moving)
       from_face_frame<dim> (F, n, s);
-    if (turbulent)
-      mesh.boundary_mass_flux[f] = F[0];
     if constexpr (Viscous)
     {
       // Walls and inflows: the face gradient from the cell's with the jump
@@ -1145,6 +1143,7 @@ residual_impl (Mesh           &mesh,
     for (int d = 0; d < dim; ++d)
       mesh.boundary_traction[f * dim + d] = F[1 + d];
     mesh.boundary_energy_flux[f] = F[nc - 1];
+    mesh.boundary_mass_flux[f]   = F[0];
     rate[i] += speed * A;
   }
   if constexpr (dim == 2)
@@ -1237,6 +1236,7 @@ residual_impl (Mesh           &mesh,
         for (int d = 0; d < dim; ++d)
           mesh.boundary_traction[f * dim + d] = 0;
         mesh.boundary_energy_flux[f] = 0;
+        mesh.boundary_mass_flux[f]   = 0;
       }
     for (unsigned int i = 0; i < mesh.n_owned; ++i)
       if (mesh.closed[i])

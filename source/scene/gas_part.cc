@@ -172,9 +172,14 @@ GasPart<dim>::add_row (std::vector<double> &row)
   for (unsigned int h = 0; h < model->n_holes (); ++h)
     for (const double v : model->hole_load (h))
       row.push_back (v);
-  max_volume_error  = std::max (max_volume_error, model->volume_error ());
-  max_mass_change   = std::max (max_mass_change,
+  max_volume_error = std::max (max_volume_error, model->volume_error ());
+  max_mass_change  = std::max (max_mass_change,
                               std::abs (totals[0] - initial[0]) / initial[0]);
+  // The mass balance: the change less what came in through the boundary.
+  last_mass_change       = (totals[0] - initial[0]) / initial[0];
+  last_mass_inflow       = -model->boundary_mass_outflow () / initial[0];
+  max_mass_balance_error = std::max (
+      max_mass_balance_error, std::abs (last_mass_change - last_mass_inflow));
   max_energy_change = std::max (max_energy_change,
                                 std::abs (totals[dim + 1] - initial[dim + 1]) /
                                     initial[dim + 1]);
@@ -239,6 +244,7 @@ GasPart<dim>::add_summary (Summary &summary) const
   add ("initial_energy", initial[dim + 1]);
   add ("final_energy", totals[dim + 1]);
   add ("max_relative_mass_change", max_mass_change);
+  add ("max_relative_mass_balance_error", max_mass_balance_error);
   add ("max_relative_energy_change", max_energy_change);
   add ("max_relative_energy_balance_error", max_balance_error);
   add ("boundary_work", model->boundary_work ());
@@ -310,9 +316,16 @@ GasPart<dim>::report (std::ostream &out) const
              "(y* < 11 takes the linear law): refine or coarsen the cells "
              "at the walls";
   }
+  // An open domain's mass changes by what flows in: the balance (the
+  // change less the net inflow) is the solver's error.
   out << "\n"
-      << "  relative change of total gas mass " << max_mass_change
-      << ", of total gas energy " << max_energy_change << "\n";
+      << "  gas mass: changed by " << last_mass_change
+      << " of the initial mass, net inflow through the boundaries "
+      << last_mass_inflow << ", balance error (change - inflow) "
+      << max_mass_balance_error << " (largest); gas energy: largest "
+      << "relative change " << max_energy_change
+      << ", balance error (change + work done through the boundaries) "
+      << max_balance_error << " (largest)\n";
 }
 
 template class GasPart<2>;

@@ -1,4 +1,5 @@
 #include <ricochet/base/exceptions.h>
+#include <ricochet/base/units.h>
 #include <ricochet/geometry/particle_mesh.h>
 #include <ricochet/scene/solid_part.h>
 
@@ -564,13 +565,18 @@ SolidPart<dim>::report (std::ostream &out) const
              (double (model->n_steps ()) * model->n_cells () /
               Utilities::MPI::n_mpi_processes (comm))
       << " ns per element-step in the solid kernel\n";
+  // Plane strain: per metre of depth.
+  const std::string joule =
+      units::per_depth (dim, simulation.axisymmetric, "J");
+  const std::string newton =
+      units::per_depth (dim, simulation.axisymmetric, "N");
   for (unsigned int p = 0; p < descriptions.size (); ++p)
     out << "  particle " << p << ": speed "
         << initial_states[p].velocity.norm () << " -> "
         << states[p].velocity.norm () << " m/s, kinetic energy "
-        << states[p].kinetic_energy << " J, plastic work "
-        << states[p].plastic_work << " J, internal energy "
-        << states[p].internal_energy << " J\n";
+        << states[p].kinetic_energy << " " << joule << ", plastic work "
+        << states[p].plastic_work << " " << joule << ", internal energy "
+        << states[p].internal_energy << " " << joule << "\n";
   // The collisions: every particle pair that touched.
   const unsigned int np = descriptions.size ();
   for (unsigned int p = 0; pair_statistics && p < np; ++p)
@@ -587,9 +593,10 @@ SolidPart<dim>::report (std::ostream &out) const
       out << "  collision of particles " << p << " and " << q << " ("
           << materials[p].name << ", " << materials[q].name
           << "): rebound ratio " << (before != 0 ? -after / before : 0.)
-          << ", peak force " << pair.peak_filtered_force
-          << " N (filtered; sampled " << pair.peak_force << " N), contact "
-          << 1e6 * pair.duration () << " us, largest plastic strain "
+          << ", peak force " << pair.peak_filtered_force << " " << newton
+          << " (filtered; sampled " << pair.peak_force << " " << newton
+          << "), contact " << 1e6 * pair.duration ()
+          << " us, largest plastic strain "
           << std::max (states[p].max_plastic_strain,
                        states[q].max_plastic_strain)
           << (pair.in_contact ? " (still in contact)" : "") << "\n";

@@ -354,6 +354,12 @@ public:
   /// face's current geometry needs these: splitting the step force along
   /// the end-of-step normal instead turns the face's rotation within the
   /// step into a tangential force.
+  /// The mass that has left the gas through its boundary faces since the
+  /// start (negative: net inflow), from each step's Runge–Kutta-weighted
+  /// mass fluxes: the gas's mass is its initial mass minus this to
+  /// round-off. Collective.
+  double
+  boundary_mass_outflow () const;
   const std::vector<double> &
   step_boundary_normal_stress () const
   {
@@ -558,6 +564,8 @@ private:
   /// [boundary face]: the step's weighted normal stress; [face][dim]: its
   /// weighted tangential force (step_boundary_normal_stress).
   std::vector<double> step_normal_stress, step_tangential_force;
+  /// The mass that left through the boundary faces of this rank's cells.
+  double mass_outflow = 0;
   /// Gap closure: the step's weighted power on the closed walls and the
   /// work done on them since the start.
   double step_closed_power = 0, closed_wall_work = 0;

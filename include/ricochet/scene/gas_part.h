@@ -93,12 +93,15 @@ private:
   typename CompressibleFV<dim>::Parameters gas_parameters;
   std::unique_ptr<CompressibleFV<dim>>     model;
   std::array<double, dim + 2>              initial{};
-  double                                   max_mass_change   = 0;
-  double                                   max_energy_change = 0;
-  double                                   max_balance_error = 0;
-  double                                   max_closed_area   = 0;
-  double                                   max_volume_error  = 0;
-  double min_dt = std::numeric_limits<double>::max ();
+  double                                   max_mass_change = 0;
+  /// The mass balance at the last row (change and net inflow, relative to
+  /// the initial mass) and its largest error over the rows.
+  double last_mass_change = 0, last_mass_inflow = 0, max_mass_balance_error = 0;
+  double max_energy_change = 0;
+  double max_balance_error = 0;
+  double max_closed_area   = 0;
+  double max_volume_error  = 0;
+  double min_dt            = std::numeric_limits<double>::max ();
   /// The first step, and whether the collapse warning was given.
   double                                      first_dt          = 0;
   bool                                        warned_small_step = false;
