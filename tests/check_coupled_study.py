@@ -3,8 +3,9 @@
 
 Runs the reference study in the gas (scripts/reference-study --gas) for one
 material (elastic or elastic-plastic) at 50, 100 and 150 m/s with the
-moderate driver and in vacuum, and compares its key numbers with the
-golden table REFERENCE (tests/references/coupled_study_*.csv):
+moderate and the strong driver and in vacuum, and compares its key numbers
+with the golden table REFERENCE (tests/references/coupled_study_*.csv: a
+regression, the code's own output at the commit its header names):
 
   rebound ratio, filtered peak force, flattening, largest plastic strain,
   cross-flow velocity and drift at separation      within 1e-5 (relative)
@@ -16,10 +17,11 @@ golden table REFERENCE (tests/references/coupled_study_*.csv):
                                                     scene is mirror
                                                     symmetric)
 
-and asserts the physics the study is for: in the moderate cross flow the
-disks leave the contact moving along the flow (vy > 0.01 m/s at
-separation, none in vacuum: below 1e-9 m/s), while the collision itself
-changes by less than 1 % (rebound ratio and peak force against vacuum).
+and asserts the physics the study is for: in either cross flow the disks
+leave the contact moving along the flow (vy > 0.01 m/s at separation, none
+in vacuum: below 1e-9 m/s), faster in the strong flow than in the moderate
+one, while the collision itself changes by less than 1 % (rebound ratio
+and peak force against vacuum).
 A missing row or column, a NaN or a failed run fails. With "update" it
 rewrites REFERENCE (after a deliberate change of the physics) headed by the
 commit that wrote it.
@@ -44,12 +46,15 @@ KEYS = ["speed_m_per_s", "driver"] + RELATIVE + ["contact_duration_us",
 
 with tempfile.TemporaryDirectory() as out:
     run = subprocess.run(["/usr/bin/python3", os.path.join(top, "scripts", "reference-study"),
-                          "--gas", "--drivers", "moderate", "--materials", material,
+                          "--gas", "--drivers", "moderate,strong", "--materials", material,
                           "--out", out], capture_output=True, text=True)
     if run.returncode != 0:
         sys.exit("FAIL: scripts/reference-study --gas failed:\n" + run.stdout[-3000:] +
                  run.stderr[-3000:])
     rows = list(csv.DictReader(open(os.path.join(out, "results.csv"))))
+    # Vacuum first, then the drivers, at each speed.
+    order = {"vacuum": 0, "moderate": 1, "strong": 2}
+    rows.sort(key=lambda r: (float(r["speed_m_per_s"]), order.get(r["driver"], 3)))
 
 
 def number(row, key):
@@ -61,8 +66,8 @@ def number(row, key):
     return value
 
 
-if len(rows) != 6:
-    sys.exit(f"FAIL: {len(rows)} cases, expected 6 (3 speeds, vacuum and moderate)")
+if len(rows) != 9:
+    sys.exit(f"FAIL: {len(rows)} cases, expected 9 (3 speeds; vacuum, moderate, strong)")
 if update:
     commit = subprocess.run(["git", "-C", top, "describe", "--always", "--dirty"],
                             capture_output=True, text=True).stdout.strip() or "unknown"
@@ -104,17 +109,24 @@ for mine, ref in zip(rows, golden):
               relative=abs(target) > 1e-9)
     check(f"{case} peak force direction [deg]", number(mine, "peak_force_angle_deg"), 0.0,
           1e-6, relative=False)
-for vacuum, gas in zip(rows[0::2], rows[1::2]):
-    case = f"{gas['speed_m_per_s']} m/s"
+for vacuum, moderate, strong in zip(rows[0::3], rows[1::3], rows[2::3]):
+    case = f"{moderate['speed_m_per_s']} m/s"
     check(f"{case} vacuum: cross-flow speed at separation [m/s]",
           number(vacuum, "vy_at_separation_m_per_s"), 0.0, 1e-9, relative=False)
-    vy = number(gas, "vy_at_separation_m_per_s")
-    ok = vy > 0.01
-    bad += not ok
-    print(f"{'PASS' if ok else 'FAIL'} {case} moderate flow: disks pushed along it, "
-          f"vy at separation {vy:.4g} m/s > 0.01")
-    check(f"{case} rebound ratio, gas vs vacuum", number(gas, "rebound_ratio"),
-          number(vacuum, "rebound_ratio"), 0.01)
-    check(f"{case} peak force, gas vs vacuum", number(gas, "peak_force_N_per_m"),
-          number(vacuum, "peak_force_N_per_m"), 0.01)
+    for gas in (moderate, strong):
+        vy = number(gas, "vy_at_separation_m_per_s")
+        ok = vy > 0.01
+        bad += not ok
+        print(f"{'PASS' if ok else 'FAIL'} {case} {gas['driver']} flow: disks pushed "
+              f"along it, vy at separation {vy:.4g} m/s > 0.01")
+        check(f"{case} {gas['driver']}: rebound ratio, gas vs vacuum",
+              number(gas, "rebound_ratio"), number(vacuum, "rebound_ratio"), 0.01)
+        check(f"{case} {gas['driver']}: peak force, gas vs vacuum",
+              number(gas, "peak_force_N_per_m"), number(vacuum, "peak_force_N_per_m"),
+              0.01)
+    faster = (number(strong, "vy_at_separation_m_per_s") >
+              number(moderate, "vy_at_separation_m_per_s"))
+    bad += not faster
+    print(f"{'PASS' if faster else 'FAIL'} {case}: the strong flow pushes the disks "
+          "faster than the moderate one")
 sys.exit(1 if bad else 0)
