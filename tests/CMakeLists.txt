@@ -910,7 +910,9 @@ set_tests_properties(gas_moving_mesh_quality_stop PROPERTIES PROCESSORS 2)
 # --- Particles in the gas (issue 15): tests/check_coupled.py ---------------
 # Lame: an elastic disk / sphere in gas at rest at 100 MPa settles at
 # u_r = -p R (1 + nu)(1 - 2 nu)/E (plane strain) / -p R (1 - 2 nu)/E within
-# 1 %; the uniform pressure's net force is zero to round-off.
+# 1 %; the uniform pressure's net force is zero to round-off; the gas's
+# work is P dV within 2 % (3D: dV of the faceted hole, 0.935 of the
+# sphere's at refinement 2; measured 0.996).
 add_test(NAME coupled_lame_disk
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_lame_2d.prm 1 ${TEST_DIR}/check_coupled.py
@@ -918,7 +920,7 @@ add_test(NAME coupled_lame_disk
 add_test(NAME coupled_lame_sphere
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_lame_3d.prm 2 ${TEST_DIR}/check_coupled.py
-                 "" lame 3 1e8 1e-3 200e9 0.3)
+                 "" lame 3 1e8 1e-3 200e9 0.3 hole-refinement=2)
 set_tests_properties(coupled_lame_sphere PROPERTIES PROCESSORS 2)
 # The same disk in a gas mesh read from Gmsh (Domain = gmsh, Hole centers =
 # particles): tests/inputs/lame_ogrid.msh is `tests/make_ogrid_msh.py

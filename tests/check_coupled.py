@@ -4,7 +4,7 @@
 Checks of a coupled particle-gas study (issue 15) from its summary.json and
 timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
 
-  lame DIM P R E NU [one-way]
+  lame DIM P R E NU [one-way] [hole-refinement=K]
       An elastic disk (DIM = 2, plane strain) or sphere (DIM = 3, or
       DIM = axisymmetric: the sphere's meridian half disk in the
       axisymmetric gas, extents x and y of the whole sphere) of radius
@@ -21,7 +21,10 @@ timeseries.csv in OUT. A missing key or column, a NaN or a failed run fails.
       1e-12. The gas's work on its boundary is P dV, dV the volume the
       particle gives up, within 2 % (2D) or 10 % (3D: the gas's faceted
       hole has less area than the sphere; axisymmetric 2 %: the rings of
-      the meridian polygon are nearly the sphere); with one-way (Coupling/Mode: the gas
+      the meridian polygon are nearly the sphere); with hole-refinement=K
+      (3D) dV is the change of the faceted hole's own volume (the cube
+      sphere refined K times, its vertices moved by u_r), within 2 %;
+      with one-way (Coupling/Mode: the gas
       does not see the deformation) it and the gas energy change are zero
       to 1e-12 of P dV.
   conservation TOL [RHO P]
@@ -58,7 +61,8 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import read_numbers, run_checks, summary_value  # noqa: E402
+from check_tools import (cube_sphere_volume, read_numbers,  # noqa: E402
+                         run_checks, summary_value)
 
 out, mode = sys.argv[1], sys.argv[2]
 summary = json.load(open(os.path.join(out, "summary.json")))
@@ -126,9 +130,18 @@ if mode == "lame":
     # The work the gas does on its boundary: P dV with dV the volume the
     # particle gives up (two-way), or none when the gas does not see the
     # particle deform (one-way); the particle is loaded either way.
+    options = sys.argv[8:]
+    hole = [o for o in options if o.startswith("hole-refinement=")]
+    if any(o != "one-way" and not o.startswith("hole-refinement=")
+           for o in options):
+        sys.exit(f"FAIL: unknown lame options {options}")
     dV = -u_r * (4 * math.pi * R * R if sphere else 2 * math.pi * R)
+    if hole and dim == 3:
+        # The gas hole's own volume change: its vertices move radially by
+        # u_r, so the faceted volume V_h R^3 changes by 3 V_h R^2 u_r.
+        dV = -u_r * 3 * cube_sphere_volume(int(hole[0].split("=")[1])) * R * R
     work = col(rows[-1], "gas_boundary_work")
-    if len(sys.argv) > 8 and sys.argv[8] == "one-way":
+    if "one-way" in options:
         checks.append(("gas boundary work / (P dV), one-way", work / (P * dV),
                        0.0, 1e-12))
         checks.append(("gas energy change / (P dV), one-way",
@@ -138,7 +151,7 @@ if mode == "lame":
         # The gas's hole is faceted: its volume change is less than the
         # sphere's by the facets' area deficit (coarse in 3D).
         checks.append(("gas boundary work / (P dV)", work / (P * dV), 1.0,
-                       0.02 if dim == 2 else 0.1))
+                       0.02 if dim == 2 or hole else 0.1))
     if axisymmetric:
         checks.append(("axisymmetric run (summary axisymmetric = 1)",
                        key("axisymmetric"), 1.0, 0.0))

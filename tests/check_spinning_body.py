@@ -41,7 +41,8 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from check_tools import run_checks, run_study, summary_value  # noqa: E402
+from check_tools import (cube_sphere_faces, run_checks, run_study,  # noqa: E402
+                         summary_value)
 
 if len(sys.argv) != 8:
     sys.exit("FAIL: usage: check_spinning_body.py RICOCHET PRM RANKS RHO_GAS "
@@ -64,37 +65,6 @@ def col(r, name):
     if name not in r:
         sys.exit(f"FAIL: timeseries.csv has no column '{name}'")
     return r[name]
-
-
-def cube_sphere_faces(levels):
-    """The faces (4 vertices each, deal.II order) of the unit cube sphere
-    refined `levels` times, edge midpoints and face centres put on the
-    sphere: the gas hole's surface in 3D."""
-    def unit(v):
-        n = math.sqrt(sum(x * x for x in v))
-        return tuple(x / n for x in v)
-
-    def mid(*vs):
-        return unit([sum(v[k] for v in vs) for k in range(3)])
-
-    faces = []
-    for axis, sign in itertools.product(range(3), (-1, 1)):
-        o = [a for a in range(3) if a != axis]
-        corner = []
-        for s, t in ((-1, -1), (1, -1), (-1, 1), (1, 1)):
-            v = [0.0] * 3
-            v[axis], v[o[0]], v[o[1]] = sign, s, t
-            corner.append(unit(v))
-        faces.append(corner)
-    for _ in range(levels):
-        finer = []
-        for a, b, cc, d in faces:
-            ab, cd, ac, bd, m = (mid(a, b), mid(cc, d), mid(a, cc),
-                                 mid(b, d), mid(a, b, cc, d))
-            finer += [[a, ab, ac, m], [ab, b, m, bd],
-                      [ac, m, cc, cd], [m, bd, cd, d]]
-        faces = finer
-    return faces
 
 
 def faceting_integral_3d(levels):

@@ -137,3 +137,59 @@ def run_study(exe, template, ranks, entries, name="study"):
     out = os.path.join(d, "out")
     return (json.load(open(os.path.join(out, "summary.json"))),
             read_numbers(os.path.join(out, "timeseries.csv")))
+
+
+def cube_sphere_faces(levels):
+    """The faces (4 vertices each, deal.II order) of the unit cube sphere
+    refined `levels` times, edge midpoints and face centres put on the
+    sphere: the gas hole's surface in 3D."""
+    import itertools
+    import math
+
+    def unit(v):
+        n = math.sqrt(sum(x * x for x in v))
+        return tuple(x / n for x in v)
+
+    def mid(*vs):
+        return unit([sum(v[k] for v in vs) for k in range(3)])
+
+    faces = []
+    for axis, sign in itertools.product(range(3), (-1, 1)):
+        o = [a for a in range(3) if a != axis]
+        corner = []
+        for s, t in ((-1, -1), (1, -1), (-1, 1), (1, 1)):
+            v = [0.0] * 3
+            v[axis], v[o[0]], v[o[1]] = sign, s, t
+            corner.append(unit(v))
+        faces.append(corner)
+    for _ in range(levels):
+        finer = []
+        for a, b, cc, d in faces:
+            ab, cd, ac, bd, m = (mid(a, b), mid(cc, d), mid(a, cc),
+                                 mid(b, d), mid(a, b, cc, d))
+            finer += [[a, ab, ac, m], [ab, b, m, bd],
+                      [ac, m, cc, cd], [m, bd, cd, d]]
+        faces = finer
+    return faces
+
+
+def cube_sphere_volume(levels):
+    """The volume inside the bilinear faces of cube_sphere_faces(levels)
+    (the gas hole of a unit sphere: less than 4/3 pi), by the divergence
+    theorem with 2 x 2 Gauss points a face (exact for bilinear faces)."""
+    import itertools
+    import math
+    g = [0.5 - 0.5 / math.sqrt(3), 0.5 + 0.5 / math.sqrt(3)]
+    volume = 0.0
+    for a, b, c, d in cube_sphere_faces(levels):
+        face = 0.0
+        for s, t in itertools.product(g, g):
+            x = [(1 - s) * (1 - t) * a[k] + s * (1 - t) * b[k] +
+                 (1 - s) * t * c[k] + s * t * d[k] for k in range(3)]
+            xs = [(1 - t) * (b[k] - a[k]) + t * (d[k] - c[k]) for k in range(3)]
+            xt = [(1 - s) * (c[k] - a[k]) + s * (d[k] - b[k]) for k in range(3)]
+            n = (xs[1] * xt[2] - xs[2] * xt[1], xs[2] * xt[0] - xs[0] * xt[2],
+                 xs[0] * xt[1] - xs[1] * xt[0])
+            face += 0.25 * sum(x[k] * n[k] for k in range(3)) / 3
+        volume += abs(face)  # each face outward, whatever its vertex order
+    return volume
