@@ -1,6 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/coupling/particle_gas_coupling.h>
+#include <ricochet/fluid/gas_mesh.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_accessor.h>
@@ -481,15 +482,16 @@ ParticleGasCoupling<dim>::setup ()
           std::min (particle_cell_size[cell->material_id ()],
                     cell->minimum_vertex_distance ());
   Utilities::MPI::min (particle_cell_size, comm, particle_cell_size);
-  check_body_added_mass (gas.max_boundary_impedance_and_density (6)[1]);
+  constexpr unsigned int holes = slot_index (BoundarySlot::hole);
+  check_body_added_mass (gas.max_boundary_impedance_and_density (holes)[1]);
 
   // The hole faces of this rank and their vertices.
   const auto &mesh = gas.flat_mesh ();
   const auto &hole = gas.boundary_face_hole ();
   const auto &slot = gas.boundary_face_slot ();
-  // Slot 6: a hole (boundary id 6 + h is hole h).
-  auto        on_a_hole = [&] (const unsigned int f) { return slot[f] == 6; };
-  const auto &X         = gas.reference_positions ();
+  // A face on a hole (boundary_face_hole says which).
+  auto on_a_hole = [&] (const unsigned int f) { return slot[f] == holes; };
+  const auto            &X               = gas.reference_positions ();
   constexpr unsigned int nfv             = 1 << (dim - 1);
   const unsigned int     n_v             = X.size () / dim;
   auto                   reference_point = [&] (const unsigned int v)
@@ -1040,7 +1042,8 @@ ParticleGasCoupling<dim>::advance (
   // smaller gas steps instead of going unstable.
   double step_limit = max_dt;
   {
-    const auto   near      = gas.max_boundary_impedance_and_density (6);
+    const auto near = gas.max_boundary_impedance_and_density (
+        slot_index (BoundarySlot::hole));
     const double impedance = near[0];
     check_body_added_mass (near[1]);
     for (unsigned int p = 0; p < particles.size () && impedance > 0; ++p)
@@ -1057,9 +1060,10 @@ ParticleGasCoupling<dim>::advance (
   // amplifies the node's motion above about 0.5 (light particles in dense
   // gas): stop before it blows up, saying so.
   {
-    const double impedance = gas.max_boundary_impedance_and_density (6)[0];
-    last_added_mass_ratio  = 0;
-    unsigned int worst     = 0;
+    const double impedance = gas.max_boundary_impedance_and_density (
+        slot_index (BoundarySlot::hole))[0];
+    last_added_mass_ratio = 0;
+    unsigned int worst    = 0;
     for (unsigned int p = 0; p < particles.size (); ++p)
     {
       const double ratio =
@@ -1220,7 +1224,7 @@ ParticleGasCoupling<dim>::transfer_energy_error (
     received += s.external_work;
   double given = 0;
   for (unsigned int p = 0; p < particles.size (); ++p)
-    given += gas.boundary_work (6, p); // slot 6: the holes
+    given += gas.boundary_work (slot_index (BoundarySlot::hole), p);
   return received - given;
 }
 

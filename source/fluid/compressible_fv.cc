@@ -573,7 +573,7 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                            prm.get ("Boundary ids"),
                            "non-negative integer ids, each under one name");
       boundary_ids[value] = slot_name - boundary_names ().begin ();
-      if (boundary_ids[value] == 6)
+      if (boundary_ids[value] == slot_index (BoundarySlot::hole))
         hole_ids.push_back (value);
     }
   }
@@ -763,9 +763,10 @@ CompressibleFV<dim>::Parameters::parse_parameters (ParameterHandler &prm)
                          "boundary names among left, right, bottom, top, "
                          "front, back, hole");
     const unsigned int slot   = it - names.begin ();
-    const bool         exists = gmsh        ? true
-                                : slot == 6 ? plate_with_hole
-                                            : slot < 2 * dim;
+    const bool         exists = gmsh ? true
+                                : slot == slot_index (BoundarySlot::hole)
+                                    ? plate_with_hole
+                                    : slot < 2 * dim;
     if (exists)
       force_slots.push_back (slot);
   }
@@ -1395,8 +1396,9 @@ CompressibleFV<dim>::build_geometry ()
         mesh.boundary_area.push_back (0);
         // deal.II ids: 0-3 x/y sides, 4 the hole of a plate (else
         // front), 5, 6 the z sides of a plate.
-        const unsigned int id = face->boundary_id ();
-        unsigned int       slot;
+        const unsigned int     id   = face->boundary_id ();
+        constexpr unsigned int hole = slot_index (BoundarySlot::hole);
+        unsigned int           slot;
         if (parameters.gmsh)
         {
           // Unnamed ids are reported after the loop, on all ranks.
@@ -1406,15 +1408,15 @@ CompressibleFV<dim>::build_geometry ()
             unnamed_id = id;
         }
         else if (parameters.plate_with_hole)
-          slot = id == 4 ? 6 : id > 4 ? id - 1 : id;
+          slot = id == 4 ? hole : id > 4 ? id - 1 : id;
         else
-          slot = std::min (id, 6u);
-        // Hole h of a channel with holes has the id 6 + h; of a Gmsh mesh
-        // the h-th id named hole.
+          slot = std::min (id, hole);
+        // Hole h of a channel with holes has the id hole_boundary_id (h);
+        // of a Gmsh mesh the h-th id named hole.
         unsigned int nearest = 0;
-        if (parameters.channel_with_holes && id >= 6)
-          nearest = id - 6;
-        else if (parameters.gmsh && slot == 6)
+        if (parameters.channel_with_holes && id >= hole_boundary_id (0))
+          nearest = id - hole_boundary_id (0);
+        else if (parameters.gmsh && slot == hole)
           nearest = std::find (parameters.hole_ids.begin (),
                                parameters.hole_ids.end (),
                                id) -
@@ -2587,12 +2589,13 @@ std::vector<double>
 CompressibleFV<dim>::boundary_load (const unsigned int slot,
                                     const Load         kind) const
 {
-  return load_of (slot,
-                  -1,
-                  slot == 6 ? parameters.motion.position_of (
-                                  parameters.hole_center, current_time)
-                            : parameters.moment_point,
-                  kind);
+  return load_of (
+      slot,
+      -1,
+      slot == slot_index (BoundarySlot::hole)
+          ? parameters.motion.position_of (parameters.hole_center, current_time)
+          : parameters.moment_point,
+      kind);
 }
 
 template <int dim>
@@ -2601,7 +2604,7 @@ CompressibleFV<dim>::hole_load (const unsigned int h, const Load kind) const
 {
   // About the hole's centre where the mesh motion has taken it.
   return load_of (
-      6,
+      slot_index (BoundarySlot::hole),
       h,
       parameters.motion.position_of (parameters.hole_centers[h], current_time),
       kind);

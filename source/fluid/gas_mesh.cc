@@ -212,9 +212,8 @@ make_channel_with_holes (Triangulation<dim>            &triangulation,
           }
       if (!side)
       {
-        // Hole h: boundary id 6 + h (its own id, for its loads and its
-        // motion).
-        face->set_boundary_id (6 + cell->manifold_id () - 1000);
+        // Hole h: its own boundary id (for its loads and its motion).
+        face->set_boundary_id (hole_boundary_id (cell->manifold_id () - 1000));
         face->set_all_manifold_ids (cell->manifold_id () - 1000 + 10);
       }
     }

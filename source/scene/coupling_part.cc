@@ -1,4 +1,5 @@
 #include <ricochet/base/exceptions.h>
+#include <ricochet/fluid/gas_mesh.h>
 #include <ricochet/scene/coupling_part.h>
 
 #include <deal.II/base/mpi.h>
@@ -97,9 +98,9 @@ CouplingPart<dim>::total_energy_balance_error () const
   // Gas + particles + what the gas gave away through the channel's sides
   // (not the holes: that is the particles' external work) against the
   // start: the energy the coupling created, relative.
-  const auto &g = gas.gas ();
-  double      energy =
-      g.conserved_totals ()[dim + 1] + g.boundary_work () - g.boundary_work (6);
+  const auto &g      = gas.gas ();
+  double      energy = g.conserved_totals ()[dim + 1] + g.boundary_work () -
+                  g.boundary_work (slot_index (BoundarySlot::hole));
   for (const auto &s : solid.states ())
     energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
               s.damping_work;

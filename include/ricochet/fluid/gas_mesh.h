@@ -10,13 +10,46 @@
 namespace ricochet
 {
 /**
+ * The boundary slots of a gas domain: one per side of its box (the
+ * boundary ids 0 .. 2 dim - 1 of make_channel_with_holes, and the sides of
+ * the other domains) and one for all its holes. The Boundary subsections,
+ * the boundary conditions and the reported loads are per slot; hole h of
+ * a channel with holes has the boundary id hole_boundary_id (h).
+ */
+enum class BoundarySlot : unsigned int
+{
+  left,
+  right,
+  bottom,
+  top,
+  front,
+  back,
+  hole
+};
+
+/// The slot's index (into the conditions and the boundary names).
+constexpr unsigned int
+slot_index (const BoundarySlot slot)
+{
+  return static_cast<unsigned int> (slot);
+}
+
+/// The boundary id of hole h of make_channel_with_holes.
+constexpr unsigned int
+hole_boundary_id (const unsigned int h)
+{
+  return slot_index (BoundarySlot::hole) + h;
+}
+
+/**
  * A channel (2D) or box (3D) [lower, upper] with circular / spherical
  * holes (radii[h] for centers[h]): the box is tiled by cubic blocks of edge
  * `block`; each hole sits at the centre of a block, which is meshed as 2 dim
  * cells between the hole and the block's faces (an O-grid: the inner faces on
  * the sphere, the outer ones flat), every other block is one cell. Blocks
  * share whole faces, so the mesh stays conforming when refined. Boundary
- * ids: 0..2 dim-1 the box sides (x min, x max, y min, ...), 6 + h hole h.
+ * ids: 0..2 dim-1 the box sides (x min, x max, y min, ...), hole_boundary_id
+ * (h) hole h.
  * In 2D holes may instead be centred on the lower side y = lower[1] (half
  * holes: the meridian plane of spheres on the axis of an axisymmetric gas):
  * the lattice of blocks then starts half a block below that side and is cut
