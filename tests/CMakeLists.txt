@@ -11,11 +11,69 @@ function(ricochet_cxx_test name)
   add_test(NAME ${name} COMMAND test_${name})
 endfunction()
 
+# Tests that register themselves (issue 30 item 5): a parameter file
+# anywhere below tests/ carries its tests in its header comment,
+#   # Test: NAME run CHECKER ARGS...    CHECKER runs the study itself:
+#                                       python3 CHECKER RICOCHET FILE RANKS ARGS
+#   # Test: NAME check CHECKER ARGS...  tests/run_and_check.sh runs the study,
+#                                       then CHECKER OUTPUT_DIRECTORY ARGS
+#   # MPI: N                            ranks of every test of the file (1)
+#   # Labels: LABEL...                  e.g. long (not in the default set)
+# and this function adds them at configure time: a new test is a new file
+# (or a new line in one), no edit of this list.
+function(ricochet_register_tests)
+  file(GLOB_RECURSE inputs CONFIGURE_DEPENDS ${TEST_DIR}/*.prm)
+  foreach(input ${inputs})
+    file(STRINGS ${input} header REGEX "^# (Test|MPI|Labels):")
+    set(ranks 1)
+    set(labels "")
+    set(tests "")
+    foreach(line IN LISTS header)
+      if(line MATCHES "^# MPI: *([0-9]+) *$")
+        set(ranks ${CMAKE_MATCH_1})
+      elseif(line MATCHES "^# Labels: *(.+)$")
+        separate_arguments(labels UNIX_COMMAND "${CMAKE_MATCH_1}")
+      elseif(line MATCHES "^# Test: *(.+)$")
+        list(APPEND tests "${CMAKE_MATCH_1}")
+      else()
+        message(FATAL_ERROR "${input}: header line '${line}': expected "
+                            "'# MPI: N', '# Labels: ...' or '# Test: NAME run|check CHECKER ARGS'")
+      endif()
+    endforeach()
+    foreach(test IN LISTS tests)
+      separate_arguments(words UNIX_COMMAND "${test}")
+      list(LENGTH words n)
+      if(n LESS 3)
+        message(FATAL_ERROR "${input}: '# Test: ${test}': expected NAME run|check CHECKER [ARGS]")
+      endif()
+      list(POP_FRONT words name kind checker)
+      if(kind STREQUAL "run")
+        add_test(NAME ${name}
+                 COMMAND /usr/bin/python3 ${TEST_DIR}/${checker} ${RICOCHET_EXE}
+                         ${input} ${ranks} ${words})
+      elseif(kind STREQUAL "check")
+        add_test(NAME ${name}
+                 COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE} ${input}
+                         ${ranks} ${TEST_DIR}/${checker} "" ${words})
+      else()
+        message(FATAL_ERROR "${input}: '# Test: ${test}': the kind must be run or check, not '${kind}'")
+      endif()
+      set_tests_properties(${name} PROPERTIES PROCESSORS ${ranks})
+      if(labels)
+        set_tests_properties(${name} PROPERTIES LABELS "${labels}")
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+ricochet_register_tests()
+
 ricochet_cxx_test(jaumann_simple_shear)
 ricochet_cxx_test(kernel_consistency)
 ricochet_cxx_test(spinning_particle)
 ricochet_cxx_test(free_vibration)
 ricochet_cxx_test(j2_material_point)
+# Choices declared once and time-series rows by name (issue 30).
+ricochet_cxx_test(choices_and_rows)
 # The moving-mesh interface of the coupling (position source, stage hook,
 # stable step, step-averaged loads) on the oscillating-cylinder study.
 add_executable(test_gas_position_source gas_position_source.cc)
@@ -1000,13 +1058,8 @@ add_test(NAME coupled_box_momentum_one_way
 # shear) the disk gained 5.2e-3 here (tests/check_spinning_body.py).
 # Axisymmetric: a spin about the axis is a swirl, which the meridian-plane
 # gas does not carry; it does not apply.
-add_test(NAME coupled_spinning_disk_angular_momentum
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_spinning_body.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_spin_2d.prm 1 100 5e7 3 0.1)
-add_test(NAME coupled_spinning_sphere_angular_momentum
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_spinning_body.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_spin_3d.prm 2 100 5e7 2 0.4)
-set_tests_properties(coupled_spinning_sphere_angular_momentum PROPERTIES PROCESSORS 2)
+# (coupled_spinning_disk/sphere_angular_momentum: registered by the
+# headers of tests/inputs/coupled_spin_2d.prm and coupled_spin_3d.prm.)
 # Bad input: a gas hole finer than the particle's surface (its vertices are
 # not points of the particle) and a hole that is not the particle.
 add_test(NAME bad_input_coupled_hole_finer_than_particle

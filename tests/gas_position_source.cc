@@ -119,15 +119,14 @@ run (const std::string &prm_file, const bool external)
       "step-averaged force = sum b_k F_k of the hook's stage forces",
       worst_average,
       1e-13);
-  // The per-face step forces of the hole (slot 6) sum to its step load.
+  // The per-face step forces of the hole (slot hole) sum to its step load.
   {
-    const auto &force  = gas.step_boundary_force ();
-    const auto &slot   = gas.boundary_face_slot ();
-    double      sum[2] = {0, 0};
-    for (std::size_t f = 0; f < slot.size (); ++f)
-      if (slot[f] == 6)
+    const auto faces  = gas.boundary_faces ();
+    double     sum[2] = {0, 0};
+    for (unsigned int f = 0; f < faces.n_faces (); ++f)
+      if (faces.slot (f) == BoundarySlot::hole)
         for (unsigned int d = 0; d < 2; ++d)
-          sum[d] += force[f * 2 + d];
+          sum[d] += faces.step_force (f)[d];
     const auto average =
         gas.hole_load (0, CompressibleFV<2>::Load::step_average);
     ricochet_test::check_below (

@@ -127,5 +127,39 @@ template dealii::Tensor<1, 3>
 get_direction<3> (const ParameterHandler &,
                   const std::string &,
                   const std::string &);
+std::vector<std::vector<double>>
+points_of (const std::string &given,
+           const std::string &where,
+           const std::string &entry,
+           const unsigned int dim)
+{
+  std::vector<std::vector<double>> points;
+  for (const auto &text : dealii::Utilities::split_string_list (given, ';'))
+  {
+    const auto          values = dealii::Utilities::split_string_list (text);
+    std::vector<double> x (3, 0.);
+    bool ok = values.size () == dim || (dim == 2 && values.size () == 3);
+    for (unsigned int d = 0; d < values.size () && ok; ++d)
+      try
+      {
+        x[d] = std::stod (values[d]);
+      }
+      catch (...)
+      {
+        ok = false;
+      }
+    ok = ok && (dim == 3 || x[2] == 0);
+    parameters::require (ok,
+                         where,
+                         entry,
+                         given,
+                         "points of " + std::to_string (dim) +
+                             " comma-separated coordinates, separated by ';'");
+    points.push_back (x);
+  }
+  parameters::require (!points.empty (), where, entry, given, "a point");
+  return points;
+}
+
 } // namespace parameters
 } // namespace ricochet

@@ -23,9 +23,8 @@ ParticleContact<dim>::ParticleContact (const ContactParameters &parameters,
                                        const unsigned int       degree,
                                        MPI_Comm                 comm)
     : parameters (parameters), n_particles (n_particles), comm (comm),
-      degree (degree), work (n_particles, 0.), stored (n_particles, 0.),
-      dissipated (n_particles, 0.), areas (n_particles * n_particles, 0.),
-      forces (n_particles * n_particles)
+      degree (degree), energy (n_particles),
+      areas (n_particles * n_particles, 0.), forces (n_particles * n_particles)
 {
   AssertThrow (degree == 1 || degree == 2,
                ExcMessage ("face degree 1 or 2 expected"));
@@ -188,7 +187,7 @@ ParticleContact<dim>::add_forces (const double *X,
   const unsigned int rank = Utilities::MPI::this_mpi_process (comm);
   std::fill (forces.begin (), forces.end (), Tensor<1, dim> ());
   std::fill (areas.begin (), areas.end (), 0.);
-  std::fill (stored.begin (), stored.end (), 0.);
+  std::fill (energy.stored.begin (), energy.stored.end (), 0.);
   deepest = 0;
   active.clear ();
 
@@ -407,7 +406,7 @@ ParticleContact<dim>::add_forces (const double *X,
                                    energy,
                                    damping_pressure);
         damping = damping_pressure * closest.normal;
-        stored[p] += w * energy;
+        this->energy.stored[p] += w * energy;
         areas[p * np + other] += 0.5 * w;
         areas[other * np + p] += 0.5 * w;
         deepest = std::max (deepest, -gap);
@@ -417,7 +416,7 @@ ParticleContact<dim>::add_forces (const double *X,
         for (unsigned int a = 0; a < nn; ++a)
           for (unsigned int c = 0; c < dim; ++c)
             r[a * dim + c] -= phi[a] * w * t[c];
-        work[other] += 0.5 * dt * w * ((t + previous[q]) * vf);
+        this->energy.absorbed[other] += 0.5 * dt * w * ((t + previous[q]) * vf);
       }
     }
     if (t.norm_square () == 0)
@@ -427,10 +426,10 @@ ParticleContact<dim>::add_forces (const double *X,
     }
     // Work taken out of the point's particle (trapezoidal rule); the
     // damper's share is booked on the point's particle.
-    work[p] -= 0.5 * dt * w * ((t + previous[q]) * vq);
+    this->energy.absorbed[p] -= 0.5 * dt * w * ((t + previous[q]) * vq);
     // (The face's velocity at the projection is that of the last contact
     // when this step has none.)
-    dissipated[p] -=
+    this->energy.damping[p] -=
         0.5 * dt * w *
         ((damping + previous_damping[q]) * (vq - face_velocity[q]));
     previous[q]         = t;

@@ -1,7 +1,9 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/contact/penalty_contact.h>
+#include <ricochet/contact/penalty_law.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 
@@ -60,6 +62,15 @@ PenaltyContact<dim>::initialize (const SurfacePoints &surface_points,
                                  const SurfaceFaces  &faces)
 {
   points = surface_points;
+  points.stiffness.resize (points.size ());
+  for (unsigned int q = 0; q < points.size (); ++q)
+    points.stiffness[q] = penalty_stiffness (
+        parameters.penalty_factor, points.modulus[q], points.face_size[q]);
+  SurfaceFaces stiff_faces = faces;
+  stiff_faces.stiffness.resize (faces.size ());
+  for (unsigned int f = 0; f < faces.size (); ++f)
+    stiff_faces.stiffness[f] = penalty_stiffness (
+        parameters.penalty_factor, faces.modulus[f], faces.face_size[f]);
   if (!walls.empty ())
   {
     wall_contact = std::make_unique<WallContact<dim>> (walls, n_particles);
@@ -70,8 +81,26 @@ PenaltyContact<dim>::initialize (const SurfacePoints &surface_points,
   {
     particle_contact = std::make_unique<ParticleContact<dim>> (
         parameters, n_particles, degree, comm);
-    particle_contact->initialize (points, SurfaceFaces (faces));
+    particle_contact->initialize (points, std::move (stiff_faces));
   }
+}
+
+template <int dim>
+void
+PenaltyContact<dim>::add_spring_stiffness (VectorType &stiffness) const
+{
+  // Lumped: always positive (N >= 0 at the Gauss points for Q1; |N| bounds
+  // it for Q2). In the order of the points (face, point, node, component).
+  const unsigned int nn = points.nodes_per_face;
+  for (unsigned int q = 0; q < points.size (); ++q)
+    for (unsigned int a = 0; a < nn; ++a)
+    {
+      const double N = points.shape[std::size_t (q) * nn + a];
+      for (unsigned int d = 0; d < dim; ++d)
+        stiffness.local_element (
+            points.dof_index[(std::size_t (q) * nn + a) * dim + d]) +=
+            points.stiffness[q] * std::abs (N) * points.weight[q];
+    }
 }
 
 template <int dim>
@@ -93,19 +122,16 @@ typename PenaltyContact<dim>::Energy
 PenaltyContact<dim>::energy (const unsigned int p) const
 {
   Energy e;
-  if (wall_contact)
-  {
-    e.absorbed      = wall_contact->absorbed_work ()[p];
-    e.stored        = wall_contact->stored_energy ()[p];
-    e.boundary_work = wall_contact->wall_work ()[p];
-    e.damping       = wall_contact->damping_work ()[p];
-  }
-  if (particle_contact)
-  {
-    e.absorbed += particle_contact->absorbed_work ()[p];
-    e.stored += particle_contact->stored_energy ()[p];
-    e.damping += particle_contact->damping_work ()[p];
-  }
+  for (const ContactEnergies *c :
+       {wall_contact ? &wall_contact->energies () : nullptr,
+        particle_contact ? &particle_contact->energies () : nullptr})
+    if (c)
+    {
+      e.absorbed += c->absorbed[p];
+      e.stored += c->stored[p];
+      e.boundary_work += c->boundary_work[p];
+      e.damping += c->damping[p];
+    }
   return e;
 }
 

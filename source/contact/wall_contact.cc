@@ -11,9 +11,8 @@ using namespace dealii;
 template <int dim>
 WallContact<dim>::WallContact (const std::vector<RigidWall<dim>> &walls,
                                const unsigned int                 n_particles)
-    : walls (walls), n_particles (n_particles), work (n_particles, 0.),
-      stored (n_particles, 0.), moving_wall_work (n_particles, 0.),
-      dissipated (n_particles, 0.), forces (n_particles * walls.size ()),
+    : walls (walls), n_particles (n_particles), energy (n_particles),
+      forces (n_particles * walls.size ()),
       areas (n_particles * walls.size (), 0.)
 {
 }
@@ -43,7 +42,7 @@ WallContact<dim>::add_forces (const double *reference_position,
   const unsigned int nn = points.nodes_per_face;
   std::fill (forces.begin (), forces.end (), Tensor<1, dim> ());
   std::fill (areas.begin (), areas.end (), 0.);
-  std::fill (stored.begin (), stored.end (), 0.);
+  std::fill (energy.stored.begin (), energy.stored.end (), 0.);
   deepest = 0;
   active.clear ();
 
@@ -90,7 +89,7 @@ WallContact<dim>::add_forces (const double *reference_position,
                                    point_energy,
                                    damping_pressure);
         damping = damping_pressure * wall.normal;
-        stored[p] += w * point_energy;
+        energy.stored[p] += w * point_energy;
         areas[p * nw + wi] += w;
         deepest = std::max (deepest, -gap);
         record_contact_point (
@@ -102,11 +101,12 @@ WallContact<dim>::add_forces (const double *reference_position,
         sliding[s]    = 0;
       }
       // Work taken out of the particle over the step (trapezoidal rule).
-      work[p] -= 0.5 * dt * w * ((t + previous_traction[s]) * vq);
-      moving_wall_work[p] +=
+      energy.absorbed[p] -= 0.5 * dt * w * ((t + previous_traction[s]) * vq);
+      energy.boundary_work[p] +=
           0.5 * dt * w * ((t + previous_traction[s]) * wall.velocity);
-      dissipated[p] -= 0.5 * dt * w *
-                       ((damping + previous_damping[s]) * (vq - wall.velocity));
+      energy.damping[p] -=
+          0.5 * dt * w *
+          ((damping + previous_damping[s]) * (vq - wall.velocity));
       previous_traction[s] = t;
       previous_damping[s]  = damping;
       forces[p * nw + wi] += w * t;

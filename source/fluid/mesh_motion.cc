@@ -1,3 +1,4 @@
+#include <ricochet/base/choice.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/fluid/mesh_motion.h>
@@ -15,23 +16,53 @@ namespace ricochet
 {
 using namespace dealii;
 
+namespace
+{
+template <int dim>
+const Choice<typename GasMeshMotion<dim>::Type> &
+type_choice ()
+{
+  using Type = typename GasMeshMotion<dim>::Type;
+  static const Choice<Type> c{{"none", Type::none},
+                              {"function", Type::function},
+                              {"random", Type::random},
+                              {"rigid body", Type::rigid_body}};
+  return c;
+}
+/// Interior motion: Laplace solve (true) or blend.
+const Choice<bool> &
+interior_motion_choice ()
+{
+  static const Choice<bool> c{{"blend", false}, {"laplacian", true}};
+  return c;
+}
+/// Blend profile: linear (true) or smoothstep.
+const Choice<bool> &
+blend_profile_choice ()
+{
+  static const Choice<bool> c{{"smoothstep", false}, {"linear", true}};
+  return c;
+}
+} // namespace
+
 template <int dim>
 void
 GasMeshMotion<dim>::declare_parameters (ParameterHandler &prm)
 {
   prm.enter_subsection ("Mesh motion");
-  prm.declare_entry ("Type",
-                     "none",
-                     Patterns::Selection ("none|function|random|rigid body"),
-                     "Prescribed motion of the gas mesh (arbitrary "
-                     "Lagrangian-Eulerian, fixed topology). none: fixed. "
-                     "function: every vertex moves by 'Displacement'. "
-                     "random: a verification motion of the vertices off "
-                     "the boundary ('Random amplitude', 'Random frequency'). "
-                     "rigid body: the body around 'Body center' (a hole) "
-                     "moves rigidly by 'Translation' and 'Rotation angle', "
-                     "the mesh within 'Rigid radius' with it, blended out "
-                     "to 'Blend radius'.");
+  type_choice<dim> ().declare (
+      prm,
+      "Type",
+      GasMeshMotion<dim>::Type::none,
+      "Prescribed motion of the gas mesh (arbitrary "
+      "Lagrangian-Eulerian, fixed topology). none: fixed. "
+      "function: every vertex moves by 'Displacement'. "
+      "random: a verification motion of the vertices off "
+      "the boundary ('Random amplitude', 'Random frequency'). "
+      "rigid body: the body around 'Body center' (a hole) "
+      "moves rigidly by 'Translation' and 'Rotation angle', "
+      "the mesh within 'Rigid radius' with it, blended out "
+      "to 'Blend radius'.");
   prm.declare_entry ("Displacement",
                      "0; 0; 0",
                      Patterns::Anything (),
@@ -89,19 +120,20 @@ GasMeshMotion<dim>::declare_parameters (ParameterHandler &prm)
                      "the rigid displacement fades out smoothly; where the "
                      "blend zones of several bodies overlap, their "
                      "displacements are averaged with their weights.");
-  prm.declare_entry ("Interior motion",
-                     "blend",
-                     Patterns::Selection ("blend|laplacian"),
-                     "Type = rigid body: how the vertices between the rigid "
-                     "zones and the fixed boundary move. blend: the bodies' "
-                     "rigid displacements faded out to the Blend radius "
-                     "(explicit, cheap). laplacian: a Laplace solve for the "
-                     "displacement with the boundary and the rigid zones "
-                     "given, the diffusivity (V_min / V)^chi stiffening "
-                     "small cells ('Laplacian stiffening' chi), CG with "
-                     "Trilinos AMG every step (for large motions; its cost "
-                     "is in summary.json). The Blend radius still marks "
-                     "where boundary vertices must not lie.");
+  interior_motion_choice ().declare (
+      prm,
+      "Interior motion",
+      false,
+      "Type = rigid body: how the vertices between the rigid "
+      "zones and the fixed boundary move. blend: the bodies' "
+      "rigid displacements faded out to the Blend radius "
+      "(explicit, cheap). laplacian: a Laplace solve for the "
+      "displacement with the boundary and the rigid zones "
+      "given, the diffusivity (V_min / V)^chi stiffening "
+      "small cells ('Laplacian stiffening' chi), CG with "
+      "Trilinos AMG every step (for large motions; its cost "
+      "is in summary.json). The Blend radius still marks "
+      "where boundary vertices must not lie.");
   prm.declare_entry ("Laplacian stiffening",
                      "1",
                      Patterns::Double (0),
@@ -112,15 +144,16 @@ GasMeshMotion<dim>::declare_parameters (ParameterHandler &prm)
                      Patterns::Double (0),
                      "Interior motion = laplacian: the CG tolerance relative "
                      "to the right-hand side's norm, in (0, 1e-3].");
-  prm.declare_entry ("Blend profile",
-                     "smoothstep",
-                     Patterns::Selection ("smoothstep|linear"),
-                     "Type = rigid body: how a body's weight falls from 1 at "
-                     "the Rigid radius to 0 at the Blend radius: smoothstep "
-                     "(C1, the smoother mesh at the zone edges) or linear "
-                     "(the weights of two bodies then sum to a constant on "
-                     "the line between them, so the gap between them "
-                     "compresses uniformly: needed for gap closure).");
+  blend_profile_choice ().declare (
+      prm,
+      "Blend profile",
+      false,
+      "Type = rigid body: how a body's weight falls from 1 at "
+      "the Rigid radius to 0 at the Blend radius: smoothstep "
+      "(C1, the smoother mesh at the zone edges) or linear "
+      "(the weights of two bodies then sum to a constant on "
+      "the line between them, so the gap between them "
+      "compresses uniformly: needed for gap closure).");
   prm.declare_entry ("Minimum gap",
                      "0",
                      Patterns::Double (0),
@@ -222,41 +255,6 @@ parse_function_of_t (const std::string &given,
                        "where it was made)");
   return f;
 }
-// Points (or vectors) of `dim` comma-separated coordinates separated by
-// ';'; in 2D a third coordinate must be 0. Padded with zeros to 3.
-std::vector<std::vector<double>>
-points_of (const std::string &given,
-           const std::string &where,
-           const std::string &entry,
-           const unsigned int dim)
-{
-  std::vector<std::vector<double>> points;
-  for (const auto &text : Utilities::split_string_list (given, ';'))
-  {
-    const auto          values = Utilities::split_string_list (text);
-    std::vector<double> x (3, 0.);
-    bool ok = values.size () == dim || (dim == 2 && values.size () == 3);
-    for (unsigned int d = 0; d < values.size () && ok; ++d)
-      try
-      {
-        x[d] = std::stod (values[d]);
-      }
-      catch (...)
-      {
-        ok = false;
-      }
-    ok = ok && (dim == 3 || x[2] == 0);
-    parameters::require (ok,
-                         where,
-                         entry,
-                         given,
-                         "points of " + std::to_string (dim) +
-                             " comma-separated coordinates, separated by ';'");
-    points.push_back (x);
-  }
-  parameters::require (!points.empty (), where, entry, given, "a point");
-  return points;
-}
 } // namespace
 
 template <int dim>
@@ -312,13 +310,9 @@ template <int dim>
 void
 GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
 {
-  const std::string where = "Gas/Mesh motion";
-  prm.enter_subsection ("Mesh motion");
-  const std::string t     = prm.get ("Type");
-  type                    = t == "function"     ? Type::function
-                            : t == "random"     ? Type::random
-                            : t == "rigid body" ? Type::rigid_body
-                                                : Type::none;
+  const parameters::Subsection section (prm, "Mesh motion", "Gas");
+  const std::string           &where = section.path ();
+  type                    = type_choice<dim> ().get (prm, where, "Type");
   displacement_expression = prm.get ("Displacement");
   amplitude               = prm.get_double ("Random amplitude");
   frequency               = prm.get_double ("Random frequency");
@@ -372,7 +366,7 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
                            (dim == 3 ? ", z" : "") + ", t separated by ';'"));
     }
   }
-  laplacian_law        = prm.get ("Interior motion") == "laplacian";
+  laplacian_law = interior_motion_choice ().get (prm, where, "Interior motion");
   laplacian_stiffening = prm.get_double ("Laplacian stiffening");
   laplacian_tolerance  = prm.get_double ("Laplacian tolerance");
   parameters::require (!laplacian_law || type == Type::rigid_body,
@@ -386,7 +380,7 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
                        "Laplacian tolerance",
                        prm.get ("Laplacian tolerance"),
                        "a number in (0, 1e-3]");
-  linear_blend = prm.get ("Blend profile") == "linear";
+  linear_blend = blend_profile_choice ().get (prm, where, "Blend profile");
   minimum_gap  = prm.get_double ("Minimum gap");
   parameters::require (minimum_gap == 0 || linear_blend,
                        where,
@@ -409,8 +403,8 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
   bodies.clear ();
   if (type == Type::rigid_body)
   {
-    const auto centers =
-        points_of (prm.get ("Body center"), where, "Body center", dim);
+    const auto centers = parameters::points_of (
+        prm.get ("Body center"), where, "Body center", dim);
     const unsigned int n = centers.size ();
     bodies.resize (n);
     const auto per_body = [&] (const std::string &entry, const char separator)
@@ -435,8 +429,8 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
     std::vector<std::vector<double>> axes (n, {0, 0, 1});
     if constexpr (dim == 3)
     {
-      const auto given =
-          points_of (prm.get ("Rotation axis"), where, "Rotation axis", 3);
+      const auto given = parameters::points_of (
+          prm.get ("Rotation axis"), where, "Rotation axis", 3);
       parameters::require (given.size () == 1 || given.size () == n,
                            where,
                            "Rotation axis",
@@ -492,7 +486,6 @@ GasMeshMotion<dim>::parse_parameters (ParameterHandler &prm)
           parse_function_of_t (rotations[b], where, "Rotation angle", 1);
     }
   }
-  prm.leave_subsection ();
 }
 
 template <int dim>
@@ -640,31 +633,20 @@ GasMeshMotion<dim>::hold_apart (std::vector<Pose> &gas_poses) const
 {
   if (minimum_gap <= 0)
     return;
-  // Pairs closer than the minimum gap are pushed apart symmetrically along
-  // the line of their centres; a few sweeps settle several bodies.
-  const unsigned int nb = bodies.size ();
-  for (int sweep = 0; sweep < 4; ++sweep)
-    for (unsigned int b = 0; b < nb; ++b)
-      for (unsigned int c = b + 1; c < nb; ++c)
-      {
-        double e[3] = {0, 0, 0}, distance2 = 0;
-        for (unsigned int k = 0; k < dim; ++k)
-        {
-          e[k] = bodies[c].center[k] + gas_poses[c].d[k] - bodies[b].center[k] -
-                 gas_poses[b].d[k];
-          distance2 += e[k] * e[k];
-        }
-        const double distance = std::sqrt (distance2);
-        const double gap      = distance - bodies[b].radius - bodies[c].radius;
-        if (gap >= minimum_gap || distance == 0)
-          continue;
-        const double push = 0.5 * (minimum_gap - gap) / distance;
-        for (unsigned int k = 0; k < dim; ++k)
-        {
-          gas_poses[b].d[k] -= push * e[k];
-          gas_poses[c].d[k] += push * e[k];
-        }
-      }
+  const unsigned int          nb = bodies.size ();
+  std::vector<Point<dim>>     centers (nb);
+  std::vector<Tensor<1, dim>> offsets (nb);
+  std::vector<double>         radii (nb);
+  for (unsigned int b = 0; b < nb; ++b)
+  {
+    for (unsigned int k = 0; k < dim; ++k)
+      centers[b][k] = bodies[b].center[k] + gas_poses[b].d[k];
+    radii[b] = bodies[b].radius;
+  }
+  hold_spheres_apart (centers, radii, minimum_gap, offsets);
+  for (unsigned int b = 0; b < nb; ++b)
+    for (unsigned int k = 0; k < dim; ++k)
+      gas_poses[b].d[k] += offsets[b][k];
 }
 
 template <int dim>

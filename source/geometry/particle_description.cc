@@ -1,3 +1,4 @@
+#include <ricochet/base/choice.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/geometry/particle_description.h>
@@ -10,17 +11,40 @@
 
 namespace ricochet
 {
+namespace
+{
+/// Particles/Particle N/Shape as written (sphere and disk are both a
+/// ball, each valid in its dimension).
+enum class ShapeName
+{
+  sphere,
+  disk,
+  box,
+  mesh_file
+};
+const Choice<ShapeName> &
+shape_choice ()
+{
+  static const Choice<ShapeName> c{{"sphere", ShapeName::sphere},
+                                   {"disk", ShapeName::disk},
+                                   {"box", ShapeName::box},
+                                   {"mesh file", ShapeName::mesh_file}};
+  return c;
+}
+} // namespace
+
 template <int dim>
 void
 ParticleDescription<dim>::declare_parameters (dealii::ParameterHandler &prm)
 {
   using namespace dealii::Patterns;
-  prm.declare_entry ("Shape",
-                     "sphere",
-                     Selection ("sphere|disk|box|mesh file"),
-                     "sphere (3D) or disk (2D) of the given radius, an "
-                     "axis-aligned box of the given half widths, or a Gmsh "
-                     ".msh file whose coordinates are relative to the center.");
+  shape_choice ().declare (
+      prm,
+      "Shape",
+      ShapeName::sphere,
+      "sphere (3D) or disk (2D) of the given radius, an "
+      "axis-aligned box of the given half widths, or a Gmsh "
+      ".msh file whose coordinates are relative to the center.");
   prm.declare_entry ("Half widths",
                      dim == 2 ? "1e-3, 1e-3" : "1e-3, 1e-3, 1e-3",
                      parameters::vector_pattern (),
@@ -89,8 +113,8 @@ void
 ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
                                             const std::string &where)
 {
-  const std::string shape_name = prm.get ("Shape");
-  if (shape_name == "mesh file")
+  const ShapeName shape_name = shape_choice ().get (prm, where, "Shape");
+  if (shape_name == ShapeName::mesh_file)
   {
     shape     = Shape::mesh_file;
     mesh_file = prm.get ("Mesh file");
@@ -101,7 +125,7 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
                                   mesh_file,
                                   "the path of a readable Gmsh .msh file"));
   }
-  else if (shape_name == "box")
+  else if (shape_name == ShapeName::box)
   {
     shape           = Shape::box;
     half_widths     = parameters::get_vector<dim> (prm, where, "Half widths");
@@ -132,10 +156,10 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
   else
   {
     shape = Shape::ball;
-    parameters::require ((shape_name == "sphere") == (dim == 3),
+    parameters::require ((shape_name == ShapeName::sphere) == (dim == 3),
                          where,
                          "Shape",
-                         shape_name,
+                         shape_choice ().name (shape_name),
                          dim == 3 ? "sphere or mesh file in a 3D study"
                                   : "disk or mesh file in a 2D study");
   }

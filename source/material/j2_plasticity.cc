@@ -1,3 +1,4 @@
+#include <ricochet/base/choice.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/material/j2_plasticity.h>
@@ -8,6 +9,19 @@
 
 namespace ricochet
 {
+namespace
+{
+const Choice<FlowCurve::Law> &
+hardening_law_choice ()
+{
+  static const Choice<FlowCurve::Law> c{{"linear", FlowCurve::Law::linear},
+                                        {"Swift", FlowCurve::Law::swift},
+                                        {"Ludwik", FlowCurve::Law::ludwik},
+                                        {"table", FlowCurve::Law::table}};
+  return c;
+}
+} // namespace
+
 void
 J2Plasticity::declare_parameters (dealii::ParameterHandler &prm)
 {
@@ -17,13 +31,14 @@ J2Plasticity::declare_parameters (dealii::ParameterHandler &prm)
                      Double (),
                      "Initial yield stress sigma_0 [Pa] of the linear and "
                      "Ludwik flow curves, > 0 (Model = J2 plasticity).");
-  prm.declare_entry ("Hardening law",
-                     "linear",
-                     Selection ("linear|Swift|Ludwik|table"),
-                     "Flow stress against equivalent plastic strain e: "
-                     "linear sigma_0 + H e; Swift K (e_0 + e)^n; Ludwik "
-                     "sigma_0 + K e^n; table: piecewise linear through "
-                     "'Flow table' (the last slope continues beyond it).");
+  hardening_law_choice ().declare (
+      prm,
+      "Hardening law",
+      FlowCurve::Law::linear,
+      "Flow stress against equivalent plastic strain e: "
+      "linear sigma_0 + H e; Swift K (e_0 + e)^n; Ludwik "
+      "sigma_0 + K e^n; table: piecewise linear through "
+      "'Flow table' (the last slope continues beyond it).");
   prm.declare_entry ("Hardening modulus",
                      "0",
                      Double (),
@@ -54,12 +69,12 @@ void
 J2Plasticity::parse_parameters (const dealii::ParameterHandler &prm,
                                 const std::string              &where)
 {
-  using Law             = FlowCurve::Law;
-  const std::string law = prm.get ("Hardening law");
-  flow_curve            = FlowCurve ();
-  if (law == "linear")
+  using Law      = FlowCurve::Law;
+  const Law law  = hardening_law_choice ().get (prm, where, "Hardening law");
+  flow_curve     = FlowCurve ();
+  flow_curve.law = law;
+  if (law == Law::linear)
   {
-    flow_curve.law     = Law::linear;
     flow_curve.sigma_0 = parameters::get_positive (prm, where, "Yield stress");
     flow_curve.H       = prm.get_double ("Hardening modulus");
     parameters::require (flow_curve.H >= 0,
@@ -68,7 +83,7 @@ J2Plasticity::parse_parameters (const dealii::ParameterHandler &prm,
                          prm.get ("Hardening modulus"),
                          "a number >= 0 (no softening)");
   }
-  else if (law == "Swift" || law == "Ludwik")
+  else if (law == Law::swift || law == Law::ludwik)
   {
     flow_curve.n = prm.get_double ("Hardening exponent");
     parameters::require (flow_curve.n > 0 && flow_curve.n <= 1,
@@ -77,9 +92,8 @@ J2Plasticity::parse_parameters (const dealii::ParameterHandler &prm,
                          prm.get ("Hardening exponent"),
                          "a number in (0, 1]");
     flow_curve.K = prm.get_double ("Hardening coefficient");
-    if (law == "Swift")
+    if (law == Law::swift)
     {
-      flow_curve.law = Law::swift;
       parameters::require (flow_curve.K > 0,
                            where,
                            "Hardening coefficient",
@@ -90,7 +104,6 @@ J2Plasticity::parse_parameters (const dealii::ParameterHandler &prm,
     }
     else
     {
-      flow_curve.law = Law::ludwik;
       parameters::require (flow_curve.K >= 0,
                            where,
                            "Hardening coefficient",
@@ -102,7 +115,6 @@ J2Plasticity::parse_parameters (const dealii::ParameterHandler &prm,
   }
   else
   {
-    flow_curve.law          = Law::table;
     const std::string text  = prm.get ("Flow table");
     const auto        pairs = dealii::Utilities::split_string_list (text, ',');
     bool              ok    = pairs.size () >= 2;

@@ -1,3 +1,4 @@
+#include <ricochet/base/choice.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/material/solid_material.h>
 
@@ -5,19 +6,30 @@
 
 namespace ricochet
 {
+namespace
+{
+/// Materials/<name>/Model: J2 plasticity (true) or elastic.
+const Choice<bool> &
+model_choice ()
+{
+  static const Choice<bool> c{{"elastic", false}, {"J2 plasticity", true}};
+  return c;
+}
+} // namespace
+
 void
 SolidMaterial::declare_parameters (dealii::ParameterHandler &prm)
 {
   using dealii::Patterns::Double;
-  using dealii::Patterns::Selection;
-  prm.declare_entry ("Model",
-                     "elastic",
-                     Selection ("elastic|J2 plasticity"),
-                     "Constitutive model. elastic: isotropic hypoelastic "
-                     "with the Jaumann stress rate. J2 plasticity: the same "
-                     "elastic response with a von Mises yield surface, "
-                     "radial return and isotropic hardening (entries Yield "
-                     "stress, Hardening law, ...).");
+  model_choice ().declare (
+      prm,
+      "Model",
+      false,
+      "Constitutive model. elastic: isotropic hypoelastic "
+      "with the Jaumann stress rate. J2 plasticity: the same "
+      "elastic response with a von Mises yield surface, "
+      "radial return and isotropic hardening (entries Yield "
+      "stress, Hardening law, ...).");
   prm.declare_entry (
       "Density", "7850", Double (), "Mass density [kg/m^3], > 0.");
   prm.declare_entry (
@@ -37,7 +49,7 @@ SolidMaterial::parse_parameters (const dealii::ParameterHandler &prm,
   youngs_modulus = parameters::get_positive (prm, where, "Young's modulus");
   poissons_ratio = parameters::get_in_open_interval (
       prm, where, "Poisson's ratio", -1., 0.5);
-  plastic = prm.get ("Model") == "J2 plasticity";
+  plastic = model_choice ().get (prm, where, "Model");
   if (plastic)
     plasticity.parse_parameters (prm, where);
 }

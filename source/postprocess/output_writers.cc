@@ -1,6 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/postprocess/output_writers.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -48,28 +49,40 @@ Summary::write (const std::string &filename) const
   out << "}\n";
 }
 
-TimeSeriesWriter::TimeSeriesWriter (const std::string              &filename,
-                                    const std::vector<std::string> &columns,
-                                    const bool                      active)
-    : n_columns (columns.size ()), active (active)
+TimeSeriesWriter::TimeSeriesWriter (const std::string &filename,
+                                    const bool         active)
+    : active (active)
 {
   if (!active)
     return;
   file.open (filename);
   AssertThrow (file.good (), ExcInputError ("cannot write <" + filename + ">"));
-  for (std::size_t i = 0; i < columns.size (); ++i)
-    file << (i ? "," : "") << columns[i];
-  file << '\n' << std::setprecision (15);
 }
 
 void
-TimeSeriesWriter::write_row (const std::vector<double> &values)
+TimeSeriesWriter::write_row (const TimeSeriesRow &row)
 {
   if (!active)
     return;
-  AssertThrow (values.size () == n_columns, dealii::ExcInternalError ());
-  for (std::size_t i = 0; i < values.size (); ++i)
-    file << (i ? "," : "") << values[i];
+  if (columns.empty ())
+  {
+    for (std::size_t i = 0; i < row.size (); ++i)
+    {
+      columns.push_back (row.name (i));
+      file << (i ? "," : "") << row.name (i);
+    }
+    file << '\n' << std::setprecision (15);
+  }
+  for (std::size_t i = 0; i < std::max (row.size (), columns.size ()); ++i)
+    AssertThrow (
+        i < row.size () && i < columns.size () && row.name (i) == columns[i],
+        dealii::ExcMessage (
+            "time-series row: column " + std::to_string (i) + " is <" +
+            (i < row.size () ? row.name (i) : std::string ("none")) +
+            ">, the header has <" +
+            (i < columns.size () ? columns[i] : std::string ("none")) + ">"));
+  for (std::size_t i = 0; i < row.size (); ++i)
+    file << (i ? "," : "") << row.value (i);
   file << std::endl;
 }
 } // namespace ricochet

@@ -109,52 +109,40 @@ CouplingPart<dim>::total_energy_balance_error () const
 
 template <int dim>
 void
-CouplingPart<dim>::add_columns (std::vector<std::string> &columns) const
+CouplingPart<dim>::add_row (TimeSeriesRow &row)
 {
-  for (const auto name : {"subcycles",
-                          "external_work",
-                          "transfer_energy_error",
-                          "total_energy_balance_error"})
-    columns.push_back (name);
-  // Per particle: the load as the transfer applied it to the solid's
-  // nodes (gas_), and as the gas integrated it on the hole (gas_side_),
-  // both about the particle's centroid.
-  for (unsigned int p = 0; p < solid.particles ().size (); ++p)
-    for (const std::string side : {"_gas_", "_gas_side_"})
-    {
-      const std::string pre = "p" + std::to_string (p) + side;
-      for (unsigned int d = 0; d < dim; ++d)
-        columns.push_back (pre + "force_" + axis_names[d]);
-      if (dim == 2)
-        columns.push_back (pre + "moment");
-      else
-        for (unsigned int d = 0; d < dim; ++d)
-          columns.push_back (pre + "moment_" + axis_names[d]);
-    }
-}
-
-template <int dim>
-void
-CouplingPart<dim>::add_row (std::vector<double> &row)
-{
-  // The solid's part of the row came first: its states are current.
+  // The solid's states of this row (SolidPart::sample, which runs before
+  // any part adds its row).
   const auto &states = solid.states ();
-  row.push_back (coupling->last_subcycles ());
+  row.add ("subcycles", coupling->last_subcycles ());
   double external = 0;
   for (const auto &s : states)
     external += s.external_work;
-  row.push_back (external);
-  row.push_back (coupling->transfer_energy_error (states) / initial_energy);
+  row.add ("external_work", external);
+  row.add ("transfer_energy_error",
+           coupling->transfer_energy_error (states) / initial_energy);
   const double balance = total_energy_balance_error ();
   max_total_balance    = std::max (max_total_balance, std::abs (balance));
-  row.push_back (balance);
+  row.add ("total_energy_balance_error", balance);
+  // Per particle: the load as the transfer applied it to the solid's
+  // nodes (gas_), and as the gas integrated it on the hole (gas_side_),
+  // both about the particle's centroid: force, then moment.
   const auto applied = coupling->applied_loads ();
+  auto add_load = [&] (const std::string &pre, const std::vector<double> &load)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      row.add (pre + "force_" + axis_names[d], load[d]);
+    if (dim == 2)
+      row.add (pre + "moment", load[dim]);
+    else
+      for (unsigned int d = 0; d < dim; ++d)
+        row.add (pre + "moment_" + axis_names[d], load[dim + d]);
+  };
   for (unsigned int p = 0; p < states.size (); ++p)
   {
-    for (const double v : applied[p])
-      row.push_back (v);
-    for (const double v : coupling->gas_load (p, states))
-      row.push_back (v);
+    const std::string pre = "p" + std::to_string (p);
+    add_load (pre + "_gas_", applied[p]);
+    add_load (pre + "_gas_side_", coupling->gas_load (p, states));
   }
 }
 

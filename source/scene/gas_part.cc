@@ -116,62 +116,45 @@ GasPart<dim>::after_step (const double dt, std::ostream &log)
 
 template <int dim>
 void
-GasPart<dim>::add_columns (std::vector<std::string> &columns) const
+GasPart<dim>::add_row (TimeSeriesRow &row)
 {
-  columns.push_back (prefix + "mass");
+  const auto totals = model->conserved_totals ();
+  row.add (prefix + "mass", totals[0]);
   for (unsigned int d = 0; d < dim; ++d)
-    columns.push_back (prefix + "momentum_" + axis_names[d]);
-  columns.push_back (prefix + "energy");
+    row.add (prefix + "momentum_" + axis_names[d], totals[1 + d]);
+  row.add (prefix + "energy", totals[dim + 1]);
   // Energy the gas gave away through its boundaries (work on moving walls
   // and holes, enthalpy through open ends): energy + boundary_work stays
   // constant.
-  columns.push_back (prefix + "boundary_work");
-  // Gap closure: the area of the closed cells' walls.
-  columns.push_back (prefix + "closed_area");
-  columns.push_back (prefix + "fallback_faces");
-  // k–epsilon: int rho k dV.
-  if (gas_parameters.turbulence.active)
-    columns.push_back (prefix + "turbulent_kinetic_energy");
-  // Gas loads on the reported boundaries and on every hole of a channel
-  // with holes (at the start of the step): force, then moment.
-  auto load_columns = [&] (const std::string &name)
-  {
-    for (unsigned int d = 0; d < dim; ++d)
-      columns.push_back (prefix + "force_" + name + "_" + axis_names[d]);
-    if (dim == 2)
-      columns.push_back (prefix + "moment_" + name);
-    else
-      for (unsigned int d = 0; d < dim; ++d)
-        columns.push_back (prefix + "moment_" + name + "_" + axis_names[d]);
-  };
-  const auto &names = CompressibleFV<dim>::boundary_names ();
-  for (const auto slot : gas_parameters.force_slots)
-    load_columns (names[slot]);
-  for (unsigned int h = 0; h < model->n_holes (); ++h)
-    load_columns ("hole" + std::to_string (h + 1));
-}
-
-template <int dim>
-void
-GasPart<dim>::add_row (std::vector<double> &row)
-{
-  const auto totals = model->conserved_totals ();
-  for (const auto t : totals)
-    row.push_back (t);
   const double work = model->boundary_work ();
-  row.push_back (work);
+  row.add (prefix + "boundary_work", work);
+  // Gap closure: the area of the closed cells' walls.
   const double closed = model->closed_area ();
   max_closed_area     = std::max (max_closed_area, closed);
-  row.push_back (closed);
-  row.push_back (double (model->n_fallbacks ()));
+  row.add (prefix + "closed_area", closed);
+  row.add (prefix + "fallback_faces", double (model->n_fallbacks ()));
+  // k–epsilon: int rho k dV.
   if (model->turbulent ())
-    row.push_back (model->turbulent_kinetic_energy ());
+    row.add (prefix + "turbulent_kinetic_energy",
+             model->turbulent_kinetic_energy ());
+  // Gas loads on the reported boundaries and on every hole of a channel
+  // with holes (at the start of the step): force, then moment.
+  auto add_load = [&] (const std::string &name, const std::vector<double> &load)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      row.add (prefix + "force_" + name + "_" + axis_names[d], load[d]);
+    if (dim == 2)
+      row.add (prefix + "moment_" + name, load[dim]);
+    else
+      for (unsigned int d = 0; d < dim; ++d)
+        row.add (prefix + "moment_" + name + "_" + axis_names[d],
+                 load[dim + d]);
+  };
+  const auto &names = boundary_slot_names ();
   for (const auto slot : gas_parameters.force_slots)
-    for (const double v : model->boundary_load (slot))
-      row.push_back (v);
+    add_load (names[slot], model->boundary_load (slot));
   for (unsigned int h = 0; h < model->n_holes (); ++h)
-    for (const double v : model->hole_load (h))
-      row.push_back (v);
+    add_load ("hole" + std::to_string (h + 1), model->hole_load (h));
   max_volume_error = std::max (max_volume_error, model->volume_error ());
   max_mass_change  = std::max (max_mass_change,
                               std::abs (totals[0] - initial[0]) / initial[0]);
@@ -260,7 +243,7 @@ GasPart<dim>::add_summary (Summary &summary) const
   add ("fallback_faces", double (model->n_fallbacks ()));
   add ("first_order_retries", double (model->first_order_retries ()));
   add ("first_order_cells", double (model->first_order_cell_count ()));
-  const auto &names = CompressibleFV<dim>::boundary_names ();
+  const auto &names = boundary_slot_names ();
   for (const auto slot : gas_parameters.force_slots)
   {
     const auto load = model->boundary_load (slot);

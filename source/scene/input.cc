@@ -1,3 +1,4 @@
+#include <ricochet/base/choice.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/contact/contact_types.h>
@@ -17,6 +18,40 @@
 namespace ricochet
 {
 using namespace dealii;
+
+namespace
+{
+/// Gas/Model: a gas (true) or none.
+const Choice<bool> &
+gas_model_choice ()
+{
+  static const Choice<bool> c{{"none", false},
+                              {"compressible finite volume", true}};
+  return c;
+}
+/// Simulation/Two-dimensional model: axisymmetric (true) or plane strain.
+const Choice<bool> &
+two_dimensional_model_choice ()
+{
+  static const Choice<bool> c{{"plane strain", false}, {"axisymmetric", true}};
+  return c;
+}
+enum class FieldFormat
+{
+  vtu,
+  hdf5,
+  vtu_and_hdf5
+};
+const Choice<FieldFormat> &
+field_output_format_choice ()
+{
+  static const Choice<FieldFormat> c{
+      {"vtu", FieldFormat::vtu},
+      {"hdf5", FieldFormat::hdf5},
+      {"vtu and hdf5", FieldFormat::vtu_and_hdf5}};
+  return c;
+}
+} // namespace
 
 namespace
 {
@@ -45,10 +80,10 @@ declare_layout_entries (ParameterHandler &prm)
                      "a subsection of that name.");
   prm.leave_subsection ();
   prm.enter_subsection ("Gas");
-  prm.declare_entry (
+  gas_model_choice ().declare (
+      prm,
       "Model",
-      "none",
-      Patterns::Selection ("none|compressible finite volume"),
+      false,
       "none: no gas. compressible finite volume: the Euler / "
       "Navier-Stokes equations on the channel/box of this subsection: "
       "a gas-only study with Number of particles = 0, else the "
@@ -91,7 +126,7 @@ read_input_layout (const std::string &filename)
   layout.n_walls = prm.get_integer ("Number of walls");
   prm.leave_subsection ();
   prm.enter_subsection ("Gas");
-  layout.gas = prm.get ("Model") != "none";
+  layout.gas = gas_model_choice ().get (prm, "Gas", "Model");
   prm.leave_subsection ();
   AssertThrow (layout.gas || layout.n_particles > 0,
                ExcBadParameter ("Particles",
@@ -217,10 +252,10 @@ void
 SimulationParameters::declare_parameters (ParameterHandler &prm)
 {
   prm.enter_subsection ("Simulation");
-  prm.declare_entry (
+  two_dimensional_model_choice ().declare (
+      prm,
       "Two-dimensional model",
-      "plane strain",
-      Patterns::Selection ("plane strain|axisymmetric"),
+      false,
       "With Dimension = 2: 'plane strain' (bodies infinitely long in z, "
       "forces and energies per metre) or 'axisymmetric' (bodies of "
       "revolution about the x axis: x is the axis, y >= 0 the radius; each "
@@ -247,13 +282,14 @@ SimulationParameters::declare_parameters (ParameterHandler &prm)
                      "start and end); 0 writes none. Steps are solid steps, "
                      "or gas steps in a scene with gas (each holds several "
                      "solid subcycles when particles are in it).");
-  prm.declare_entry ("Field output format",
-                     "vtu",
-                     Patterns::Selection ("vtu|hdf5|vtu and hdf5"),
-                     "Format of the gas fields: vtu (VTU/PVTU pieces and a "
-                     "PVD time collection), hdf5 (one parallel HDF5 file per "
-                     "output and an XDMF time collection gas.xdmf, for "
-                     "large runs), or both. Particle fields are VTU.");
+  field_output_format_choice ().declare (
+      prm,
+      "Field output format",
+      FieldFormat::vtu,
+      "Format of the gas fields: vtu (VTU/PVTU pieces and a "
+      "PVD time collection), hdf5 (one parallel HDF5 file per "
+      "output and an XDMF time collection gas.xdmf, for "
+      "large runs), or both. Particle fields are VTU.");
   prm.declare_entry ("Time series interval",
                      "10",
                      Patterns::Integer (1),
@@ -271,22 +307,24 @@ SimulationParameters::declare_parameters (ParameterHandler &prm)
 void
 SimulationParameters::parse_parameters (ParameterHandler &prm)
 {
-  prm.enter_subsection ("Simulation");
-  dimension    = prm.get_integer ("Dimension");
-  axisymmetric = prm.get ("Two-dimensional model") == "axisymmetric";
+  const parameters::Subsection section (prm, "Simulation");
+  const std::string           &where = section.path ();
+  dimension                          = prm.get_integer ("Dimension");
+  axisymmetric =
+      two_dimensional_model_choice ().get (prm, where, "Two-dimensional model");
   AssertThrow (!axisymmetric || dimension == 2,
-               ExcBadParameter ("Simulation",
+               ExcBadParameter (where,
                                 "Two-dimensional model",
                                 "axisymmetric",
                                 "'plane strain' unless Dimension = 2"));
-  end_time         = parameters::get_positive (prm, "Simulation", "End time");
-  output_directory = prm.get ("Output directory");
-  field_output_interval    = prm.get_integer ("Field output interval");
-  const std::string format = prm.get ("Field output format");
-  write_vtu                = format != "hdf5";
-  write_hdf5               = format != "vtu";
-  time_series_interval     = prm.get_integer ("Time series interval");
-  progress_interval        = prm.get_double ("Progress interval");
-  prm.leave_subsection ();
+  end_time              = parameters::get_positive (prm, where, "End time");
+  output_directory      = prm.get ("Output directory");
+  field_output_interval = prm.get_integer ("Field output interval");
+  const FieldFormat format =
+      field_output_format_choice ().get (prm, where, "Field output format");
+  write_vtu            = format != FieldFormat::hdf5;
+  write_hdf5           = format != FieldFormat::vtu;
+  time_series_interval = prm.get_integer ("Time series interval");
+  progress_interval    = prm.get_double ("Progress interval");
 }
 } // namespace ricochet

@@ -2,8 +2,6 @@
 #include <ricochet/base/progress.h>
 #include <ricochet/scene/scene.h>
 
-#include <sstream>
-
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
@@ -32,33 +30,102 @@ Scene<dim>::Scene (MPI_Comm           comm,
   if (solid && gas)
     coupling = std::make_unique<CouplingPart<dim>> (
         comm, prm, simulation, *solid, *gas);
-}
-
-template <int dim>
-double
-Scene<dim>::time () const
-{
-  return solid ? solid->solid ().time () : gas->gas ().time ();
-}
-
-template <int dim>
-unsigned long
-Scene<dim>::n_steps () const
-{
-  return solid ? solid->solid ().n_steps () : gas->gas ().n_steps ();
-}
-
-template <int dim>
-std::vector<ScenePart *>
-Scene<dim>::parts () const
-{
-  std::vector<ScenePart *> result;
   for (ScenePart *part : {static_cast<ScenePart *> (solid.get ()),
                           static_cast<ScenePart *> (gas.get ()),
                           static_cast<ScenePart *> (coupling.get ())})
     if (part)
-      result.push_back (part);
-  return result;
+      parts.push_back (part);
+  stepper = make_stepper<dim> (solid.get (), gas.get (), coupling.get ());
+}
+
+template <int dim> Scene<dim>::~Scene () = default;
+
+template <int dim>
+void
+Scene<dim>::prepare (std::ostream &log)
+{
+  // Build all, so that the coupling registers with both, then set up.
+  for (ScenePart *part : parts)
+    part->build ();
+  for (ScenePart *part : parts)
+    part->setup ();
+  // Only after the meshes are built: an input error found there leaves no
+  // output behind.
+  if (Utilities::MPI::this_mpi_process (comm) == 0)
+    std::filesystem::create_directories (simulation.output_directory);
+  MPI_Barrier (comm);
+  for (ScenePart *part : parts)
+    part->start (log);
+  series = std::make_unique<TimeSeriesWriter> (
+      simulation.output_directory + "/timeseries.csv",
+      Utilities::MPI::this_mpi_process (comm) == 0);
+}
+
+template <int dim>
+void
+Scene<dim>::write_row (const double dt)
+{
+  for (ScenePart *part : parts)
+    part->sample ();
+  row.clear ();
+  row.add ("step", double (stepper->n_steps ()));
+  row.add ("time", stepper->time ());
+  row.add ("dt", dt);
+  for (ScenePart *part : parts)
+    part->add_row (row);
+  series->write_row (row);
+}
+
+template <int dim>
+void
+Scene<dim>::write_fields ()
+{
+  for (ScenePart *part : parts)
+    part->write_fields (simulation.output_directory, field_index);
+  ++field_index;
+}
+
+template <int dim>
+void
+Scene<dim>::write_failure (const std::string &message,
+                           const double       dt,
+                           std::ostream      &log)
+{
+  // On failure every rank arrives here together (the checks are
+  // collective). Keep what the user needs to see where and why: one
+  // time-series row, the fields of the failed state (the field output
+  // before it is the last good state), what the parts keep of it and
+  // failure.txt with the message.
+  const std::string &directory = simulation.output_directory;
+  log << "FAILURE: writing the failed state to " << directory << "/ (fields "
+      << field_index << ", failure.txt)" << std::endl;
+  write_row (dt);
+  write_fields ();
+  for (ScenePart *part : parts)
+    part->write_failure_state (directory);
+  if (Utilities::MPI::this_mpi_process (comm) == 0)
+  {
+    std::ofstream out (directory + "/failure.txt");
+    out << "time " << stepper->time () << "\nlast good field output ";
+    if (field_index >= 2)
+      out << field_index - 2;
+    else
+      out << "none (Simulation/Field output interval = 0)";
+    out << "\n" << message << std::endl;
+  }
+}
+
+template <int dim>
+std::string
+Scene<dim>::collapse_message (const double dt) const
+{
+  std::ostringstream message;
+  message << "the time step collapsed to " << dt
+          << " s at t = " << stepper->time ()
+          << " s, below 1e-12 of the End time " << simulation.end_time
+          << " s: the run cannot reach its end. The warning above (or the "
+             "solid's step report) names what sets the step.";
+  return message.str ();
 }
 
 template <int dim>
@@ -66,82 +133,15 @@ void
 Scene<dim>::run ()
 {
   const auto wall_start = std::chrono::steady_clock::now ();
-  const bool root       = Utilities::MPI::this_mpi_process (comm) == 0;
   // Rank 0 speaks (a stream without buffer drops output).
   std::ostream  no_output (nullptr);
-  std::ostream &log = root ? std::cout : no_output;
+  std::ostream &log =
+      Utilities::MPI::this_mpi_process (comm) == 0 ? std::cout : no_output;
+  prepare (log);
 
-  // Build, let the coupling register with both, then set up.
-  if (solid)
-    solid->build ();
-  if (gas)
-    gas->build ();
-  if (coupling)
-    coupling->build ();
-  if (solid)
-    solid->setup ();
-  if (gas)
-    gas->setup ();
-  if (coupling)
-    coupling->setup ();
-  // Only after the meshes are built: an input error found there leaves no
-  // output behind.
-  const std::string &directory = simulation.output_directory;
-  if (root)
-    std::filesystem::create_directories (directory);
-  MPI_Barrier (comm);
-  if (solid)
-    solid->start (log, coupling != nullptr);
-  if (gas)
-    gas->start (log);
-  if (coupling)
-    coupling->start (log);
-
-  std::vector<std::string> columns{"step", "time", "dt"};
-  for (const auto part : parts ())
-    part->add_columns (columns);
-  TimeSeriesWriter series (directory + "/timeseries.csv", columns, root);
-  auto             write_row = [&] (const double dt)
-  {
-    std::vector<double> row{double (n_steps ()), time (), dt};
-    for (const auto part : parts ())
-      part->add_row (row);
-    series.write_row (row);
-  };
-  unsigned int field_index  = 0;
-  auto         write_fields = [&] ()
-  {
-    for (const auto part : parts ())
-      part->write_fields (directory, field_index);
-    ++field_index;
-  };
-  // On failure every rank arrives here together (the checks are
-  // collective). Keep what the user needs to see where and why: one
-  // time-series row, the fields of the failed state (the field output
-  // before it is the last good state), what the parts keep of it and
-  // failure.txt with the message.
-  auto write_failure = [&] (const std::string &message, const double dt)
-  {
-    log << "FAILURE: writing the failed state to " << directory << "/ (fields "
-        << field_index << ", failure.txt)" << std::endl;
-    write_row (dt);
-    write_fields ();
-    for (const auto part : parts ())
-      part->write_failure_state (directory);
-    if (root)
-    {
-      std::ofstream out (directory + "/failure.txt");
-      out << "time " << time () << "\nlast good field output ";
-      if (field_index >= 2)
-        out << field_index - 2;
-      else
-        out << "none (Simulation/Field output interval = 0)";
-      out << "\n" << message << std::endl;
-    }
-  };
-
+  const unsigned int fields = simulation.field_output_interval;
   write_row (0.);
-  if (simulation.field_output_interval > 0)
+  if (fields > 0)
     write_fields ();
   const double end = simulation.end_time * (1. - 1e-12);
   // A time-series row follows loop step n ending at time t.
@@ -149,91 +149,67 @@ Scene<dim>::run ()
   { return n % simulation.time_series_interval == 0 || t >= end; };
   ProgressReporter progress (log, simulation.progress_interval);
   unsigned long    n_loop = 0;
-  auto sample_contact     = [&] (const double h) { solid->sample_contact (h); };
-  while (time () < end)
+  while (stepper->time () < end)
   {
-    const double left = simulation.end_time - time ();
-    double       dt   = left;
+    double dt = 0;
     try
     {
-      if (coupling)
-      {
-        const double solid_step = solid->next_step (log);
-        // The step a failure inside advance() reports (the gas step is not
-        // known until advance() returns; it holds subcycles of solid_step).
-        dt = std::min (solid_step, left);
-        // The row after this step evaluates the strain energy on the
-        // volumes of the step's first subcycle.
-        if (row_due (n_loop + 1, time ()))
-          solid->solid ().record_deformation_next_step ();
-        dt = coupling->advance (left, solid_step, sample_contact);
-        gas->after_step (dt, log);
-      }
-      else if (solid)
-      {
-        dt = std::min (solid->next_step (log), left);
-        // The row after this step evaluates the strain energy on current
-        // volumes (a failure row in between uses the last ones).
-        if (row_due (n_loop + 1, time () + dt))
-          solid->solid ().record_deformation_next_step ();
-        solid->solid ().step (dt);
-        solid->sample_contact (dt);
-      }
-      else
-      {
-        dt = gas->gas ().advance (left);
-        gas->after_step (dt, log);
-      }
+      dt = stepper->advance (
+          simulation.end_time - stepper->time (),
+          [&] (const double t) { return row_due (n_loop + 1, t); },
+          log);
     }
     catch (const ExcSolverFailure &failure)
     {
-      write_failure (failure.what (), dt);
+      write_failure (failure.what (), stepper->step_tried (), log);
       throw;
     }
     ++n_loop;
-    const bool last = time () >= end;
-    if (row_due (n_loop, time ()))
+    const bool last = stepper->time () >= end;
+    if (row_due (n_loop, stepper->time ()))
       write_row (dt);
-    if (solid && solid->unstable ())
+    if (const auto instability = stepper->instability ())
     {
-      write_failure (solid->instability (), dt);
-      AssertThrow (false, ExcSolverFailure (solid->instability ()));
+      write_failure (*instability, dt, log);
+      AssertThrow (false, ExcSolverFailure (*instability));
     }
     // A step this small cannot reach the end (1e12 more steps; below the
     // time's round-off, t + dt == t, the loop would never end).
     if (!last && !(dt > 1e-12 * simulation.end_time))
     {
-      std::ostringstream message;
-      message << "the time step collapsed to " << dt << " s at t = " << time ()
-              << " s, below 1e-12 of the End time " << simulation.end_time
-              << " s: the run cannot reach its end. The warning above (or "
-                 "the solid's step report) names what sets the step.";
-      write_failure (message.str (), dt);
-      AssertThrow (false, ExcSolverFailure (message.str ()));
+      write_failure (collapse_message (dt), dt, log);
+      AssertThrow (false, ExcSolverFailure (collapse_message (dt)));
     }
-    if (simulation.field_output_interval > 0 &&
-        (n_loop % simulation.field_output_interval == 0 || last))
+    if (fields > 0 && (n_loop % fields == 0 || last))
       write_fields ();
-    progress.update (n_loop, time (), dt, simulation.end_time);
+    progress.update (n_loop, stepper->time (), dt, simulation.end_time);
   }
-  if (gas && !solid)
-    gas->write_cells (directory);
+  stepper->finish (simulation.output_directory);
+  finish (log, n_loop, wall_start);
+}
 
+template <int dim>
+void
+Scene<dim>::finish (std::ostream                                &log,
+                    const unsigned long                          n_loop,
+                    const std::chrono::steady_clock::time_point &wall_start)
+{
   const double wall = std::chrono::duration<double> (
                           std::chrono::steady_clock::now () - wall_start)
                           .count ();
   Summary summary;
   summary.add ("dimension", double (dim));
   summary.add ("n_mpi_ranks", double (Utilities::MPI::n_mpi_processes (comm)));
-  summary.add ("end_time", time ());
+  summary.add ("end_time", stepper->time ());
   summary.add ("wall_time", wall);
-  for (const auto part : parts ())
+  for (const ScenePart *part : parts)
     part->add_summary (summary);
-  if (root)
+  const std::string &directory = simulation.output_directory;
+  if (Utilities::MPI::this_mpi_process (comm) == 0)
     summary.write (directory + "/summary.json");
-  log << "Done: t = " << time () << " s in " << n_loop << " steps, " << wall
-      << " s wall time\n";
-  for (const auto part : parts ())
+  log << "Done: t = " << stepper->time () << " s in " << n_loop << " steps, "
+      << wall << " s wall time\n";
+  for (const ScenePart *part : parts)
     part->report (log);
   log << "  results in " << directory << "/" << std::endl;
 }

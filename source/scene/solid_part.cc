@@ -21,7 +21,7 @@ SolidPart<dim>::SolidPart (MPI_Comm                    comm,
                            ParameterHandler           &prm,
                            const InputLayout          &layout,
                            const SimulationParameters &simulation)
-    : comm (comm), simulation (simulation)
+    : coupled (layout.gas), comm (comm), simulation (simulation)
 {
   solid_parameters.parse_parameters (prm);
   solid_parameters.axisymmetric = simulation.axisymmetric;
@@ -175,7 +175,7 @@ SolidPart<dim>::setup ()
 
 template <int dim>
 void
-SolidPart<dim>::start (std::ostream &log, const bool coupled)
+SolidPart<dim>::start (std::ostream &log)
 {
   step_report     = model->compute_time_step ();
   const double dt = step_report.step ();
@@ -331,96 +331,65 @@ SolidPart<dim>::energy_balance_error () const
 
 template <int dim>
 void
-SolidPart<dim>::add_columns (std::vector<std::string> &columns) const
+SolidPart<dim>::sample ()
 {
-  for (unsigned int p = 0; p < descriptions.size (); ++p)
-  {
-    const std::string pre = "p" + std::to_string (p) + "_";
-    for (unsigned int d = 0; d < dim; ++d)
-      columns.push_back (pre + axis_names[d]);
-    for (unsigned int d = 0; d < dim; ++d)
-      columns.push_back (pre + "v" + axis_names[d]);
-    for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-      columns.push_back (pre + "w" + axis_names[d]);
-    columns.push_back (pre + "kinetic_energy");
-    columns.push_back (pre + "internal_energy");
-    columns.push_back (pre + "contact_energy");
-    columns.push_back (pre + "plastic_work");
-  }
-  for (const auto name : {"total_kinetic_energy",
-                          "total_internal_energy",
-                          "total_energy",
-                          "total_damping_work",
-                          "energy_balance_error"})
-    columns.push_back (name);
-  for (unsigned int d = 0; d < dim; ++d)
-    columns.push_back (std::string ("momentum_") + axis_names[d]);
-  for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-    columns.push_back (std::string ("angular_momentum_") + axis_names[d]);
-  columns.push_back ("max_von_mises_stress");
-  for (unsigned int w = 0; w < walls.size (); ++w)
-    for (unsigned int p = 0; p < descriptions.size (); ++p)
-      for (const auto part : {"_normal_force", "_tangential_force"})
-        columns.push_back ("wall" + std::to_string (w) + "_p" +
-                           std::to_string (p) + part);
-  if (has_pairs ())
-    for (unsigned int p = 0; p < descriptions.size (); ++p)
-      for (unsigned int q = p + 1; q < descriptions.size (); ++q)
-        columns.push_back ("pair" + std::to_string (p) + "_" +
-                           std::to_string (q) + "_force");
-  if (!walls.empty () || has_pairs ())
-    columns.push_back ("max_penetration");
+  current_states = model->particle_states ();
+  monitor->update (current_states, model->n_steps (), model->time ());
 }
 
 template <int dim>
 void
-SolidPart<dim>::add_row (std::vector<double> &row)
+SolidPart<dim>::add_row (TimeSeriesRow &row)
 {
-  current_states        = model->particle_states ();
   const auto    &states = current_states;
   double         ke = 0, ie = 0, damping = 0;
   Tensor<1, dim> momentum;
   Tensor<1, 3>   angular;
-  for (const auto &s : states)
+  for (unsigned int p = 0; p < states.size (); ++p)
   {
+    const auto       &s   = states[p];
+    const std::string pre = "p" + std::to_string (p) + "_";
     for (unsigned int d = 0; d < dim; ++d)
-      row.push_back (s.centroid[d]);
+      row.add (pre + axis_names[d], s.centroid[d]);
     for (unsigned int d = 0; d < dim; ++d)
-      row.push_back (s.velocity[d]);
+      row.add (pre + "v" + axis_names[d], s.velocity[d]);
     for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-      row.push_back (s.angular_velocity[d]);
-    row.push_back (s.kinetic_energy);
-    row.push_back (s.internal_energy);
-    row.push_back (s.contact_energy);
-    row.push_back (s.plastic_work);
+      row.add (pre + "w" + axis_names[d], s.angular_velocity[d]);
+    row.add (pre + "kinetic_energy", s.kinetic_energy);
+    row.add (pre + "internal_energy", s.internal_energy);
+    row.add (pre + "contact_energy", s.contact_energy);
+    row.add (pre + "plastic_work", s.plastic_work);
     ke += s.kinetic_energy;
     ie += s.internal_energy;
     damping += s.damping_work;
     momentum += s.mass * s.velocity;
     angular += s.angular_momentum;
   }
-  row.push_back (ke);
-  row.push_back (ie);
-  row.push_back (ke + ie);
-  row.push_back (damping);
+  row.add ("total_kinetic_energy", ke);
+  row.add ("total_internal_energy", ie);
+  row.add ("total_energy", ke + ie);
+  row.add ("total_damping_work", damping);
   const double balance = energy_balance_error ();
-  row.push_back (balance);
+  row.add ("energy_balance_error", balance);
   max_energy_error = std::max (max_energy_error, std::abs (balance));
   for (unsigned int d = 0; d < dim; ++d)
-    row.push_back (momentum[d]);
+    row.add (std::string ("momentum_") + axis_names[d], momentum[d]);
   for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
-    row.push_back (angular[d]);
-  row.push_back (model->max_von_mises_stress ());
+    row.add (std::string ("angular_momentum_") + axis_names[d], angular[d]);
+  row.add ("max_von_mises_stress", model->max_von_mises_stress ());
   if (!walls.empty ())
   {
     const auto forces = contact->wall_forces ();
     for (unsigned int w = 0; w < walls.size (); ++w)
       for (unsigned int p = 0; p < descriptions.size (); ++p)
       {
-        const auto  &f      = forces[p * walls.size () + w];
-        const double normal = f * walls[w].normal;
-        row.push_back (normal);
-        row.push_back ((f - normal * walls[w].normal).norm ());
+        const auto       &f      = forces[p * walls.size () + w];
+        const double      normal = f * walls[w].normal;
+        const std::string pre =
+            "wall" + std::to_string (w) + "_p" + std::to_string (p);
+        row.add (pre + "_normal_force", normal);
+        row.add (pre + "_tangential_force",
+                 (f - normal * walls[w].normal).norm ());
       }
   }
   if (has_pairs ())
@@ -429,11 +398,12 @@ SolidPart<dim>::add_row (std::vector<double> &row)
     const auto         forces = contact->particle_pair_forces ();
     for (unsigned int p = 0; p < np; ++p)
       for (unsigned int q = p + 1; q < np; ++q)
-        row.push_back (forces[p * np + q].norm ());
+        row.add ("pair" + std::to_string (p) + "_" + std::to_string (q) +
+                     "_force",
+                 forces[p * np + q].norm ());
   }
   if (!walls.empty () || has_pairs ())
-    row.push_back (contact->max_penetration ());
-  monitor->update (states, model->n_steps (), model->time ());
+    row.add ("max_penetration", contact->max_penetration ());
 }
 
 template <int dim>

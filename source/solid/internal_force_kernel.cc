@@ -404,67 +404,30 @@ add_internal_forces_impl (const ElementData  &data,
                           double             *force,
                           const PointOutput  &output)
 {
-  const Batch dt      = splat (dt_scalar);
-  const Batch half_dt = splat (0.5 * dt_scalar);
-  Batch       min_det = splat (std::numeric_limits<double>::max ());
+  // One instantiation per variant, each free of the others' work.
+  static constexpr decltype (&batch_forces<dim, nn, nq, false, false, Axi>)
+              variants[2][2] = {{&batch_forces<dim, nn, nq, false, false, Axi>,
+                                 &batch_forces<dim, nn, nq, false, true, Axi>},
+                                {&batch_forces<dim, nn, nq, true, false, Axi>,
+                                 &batch_forces<dim, nn, nq, true, true, Axi>}};
+  const Batch dt             = splat (dt_scalar);
+  const Batch half_dt        = splat (0.5 * dt_scalar);
+  Batch       min_det        = splat (std::numeric_limits<double>::max ());
   for (unsigned int b = 0; b < data.n_batches; ++b)
   {
-    const int variant =
-        2 * data.batch_mean_dilatation[b] + data.batch_plastic[b];
-    switch (variant)
-    {
-    case 0:
-      batch_forces<dim, nn, nq, false, false, Axi> (data,
-                                                    b,
-                                                    u,
-                                                    v,
-                                                    dt,
-                                                    half_dt,
-                                                    stress,
-                                                    plastic_state,
-                                                    force,
-                                                    output,
-                                                    min_det);
-      break;
-    case 1:
-      batch_forces<dim, nn, nq, false, true, Axi> (data,
-                                                   b,
-                                                   u,
-                                                   v,
-                                                   dt,
-                                                   half_dt,
-                                                   stress,
-                                                   plastic_state,
-                                                   force,
-                                                   output,
-                                                   min_det);
-      break;
-    case 2:
-      batch_forces<dim, nn, nq, true, false, Axi> (data,
-                                                   b,
-                                                   u,
-                                                   v,
-                                                   dt,
-                                                   half_dt,
-                                                   stress,
-                                                   plastic_state,
-                                                   force,
-                                                   output,
-                                                   min_det);
-      break;
-    default:
-      batch_forces<dim, nn, nq, true, true, Axi> (data,
-                                                  b,
-                                                  u,
-                                                  v,
-                                                  dt,
-                                                  half_dt,
-                                                  stress,
-                                                  plastic_state,
-                                                  force,
-                                                  output,
-                                                  min_det);
-    }
+    // The batch's variant: [mean dilatation][plastic].
+    variants[data.batch_mean_dilatation[b]][data.batch_plastic[b]](
+        data,
+        b,
+        u,
+        v,
+        dt,
+        half_dt,
+        stress,
+        plastic_state,
+        force,
+        output,
+        min_det);
   }
 
   double result = std::numeric_limits<double>::max ();

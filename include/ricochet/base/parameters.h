@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ricochet
@@ -62,9 +63,116 @@ require (bool               ok,
          const std::string &value,
          const std::string &allowed);
 
+/// Points (or vectors) of `dim` comma-separated coordinates separated by
+/// ';' (e.g. "0, 0; 1e-3, 0"); in 2D a third coordinate must be 0. Each
+/// is padded with zeros to 3 entries; ExcBadParameter (where, entry, given,
+/// ...) when a point is malformed or there is none.
+std::vector<std::vector<double>>
+points_of (const std::string &given,
+           const std::string &where,
+           const std::string &entry,
+           unsigned int       dim);
+
 /// The pattern for a point or vector entry: 2 or 3 comma-separated numbers.
 const dealii::Patterns::List &
 vector_pattern ();
+
+/**
+ * One entry of the current subsection, named once where it is read: its
+ * text, its number, and the error that names the subsection, the entry,
+ * the value and what is allowed. Read an entry that several checks refer
+ * to through one Entry, so that its name is typed once in the parse.
+ */
+class Entry
+{
+public:
+  Entry (const ParameterHandler &prm, std::string where, std::string name)
+      : where (std::move (where)), name (std::move (name)),
+        value (prm.get (this->name)), prm (prm)
+  {
+  }
+  const std::string &
+  text () const
+  {
+    return value;
+  }
+  double
+  number () const
+  {
+    return prm.get_double (name);
+  }
+  /// ExcBadParameter (where, name, text, allowed) unless ok.
+  void
+  require (const bool ok, const std::string &allowed) const
+  {
+    parameters::require (ok, where, name, value, allowed);
+  }
+  /// The same with `shown` in place of the entry's text (a part of it).
+  void
+  require (const bool         ok,
+           const std::string &shown,
+           const std::string &allowed) const
+  {
+    parameters::require (ok, where, name, shown, allowed);
+  }
+
+  const std::string where, name;
+
+private:
+  const std::string       value;
+  const ParameterHandler &prm;
+};
+
+/**
+ * Enters a subsection for the guard's lifetime (also when a parse throws)
+ * and carries its path for the messages: Subsection gas (prm, "Gas");
+ * Subsection turbulence (prm, "Turbulence", gas); turbulence.path () is
+ * "Gas/Turbulence".
+ */
+class Subsection
+{
+public:
+  Subsection (ParameterHandler &prm, const std::string &name)
+      : prm (prm), full_path (name)
+  {
+    prm.enter_subsection (name);
+  }
+  Subsection (ParameterHandler  &prm,
+              const std::string &name,
+              const Subsection  &parent)
+      : prm (prm), full_path (parent.path () + "/" + name)
+  {
+    prm.enter_subsection (name);
+  }
+  /// Inside a subsection entered elsewhere, whose path is parent_path.
+  Subsection (ParameterHandler  &prm,
+              const std::string &name,
+              const std::string &parent_path)
+      : prm (prm), full_path (parent_path + "/" + name)
+  {
+    prm.enter_subsection (name);
+  }
+  ~Subsection () { prm.leave_subsection (); }
+  Subsection (const Subsection &) = delete;
+  Subsection &
+  operator= (const Subsection &) = delete;
+
+  const std::string &
+  path () const
+  {
+    return full_path;
+  }
+  /// Entry `name` of this subsection.
+  Entry
+  entry (const std::string &name) const
+  {
+    return Entry (prm, full_path, name);
+  }
+
+private:
+  ParameterHandler &prm;
+  const std::string full_path;
+};
 } // namespace parameters
 } // namespace ricochet
 

@@ -68,6 +68,25 @@ template <int dim> struct RigidWall
                   const ContactParameters  &contact);
 };
 
+/**
+ * Per particle, the energy a contact law has booked on this rank: the work
+ * it took out of the particle (penalty energy plus dissipation, the
+ * trapezoidal rule of the solid's internal work), the energy held in its
+ * springs now, the work moving walls did on the particle through the
+ * contact tractions (zero between particles and for fixed walls) and the
+ * part of the absorbed work dissipated by the normal damping.
+ * absorbed + boundary_work - stored is the work of friction and damping.
+ */
+struct ContactEnergies
+{
+  explicit ContactEnergies (const unsigned int n_particles)
+      : absorbed (n_particles, 0.), stored (n_particles, 0.),
+        boundary_work (n_particles, 0.), damping (n_particles, 0.)
+  {
+  }
+  std::vector<double> absorbed, stored, boundary_work, damping;
+};
+
 } // namespace ricochet
 
 #endif

@@ -50,26 +50,12 @@ public:
               double        dt,
               double       *force);
 
-  /// Per particle: work taken out by particle contact (this rank).
-  const std::vector<double> &
-  absorbed_work () const
+  /// Per particle: the energy booked by particle contact (this rank;
+  /// boundary_work stays zero).
+  const ContactEnergies &
+  energies () const
   {
-    return work;
-  }
-
-  /// Per particle: energy in the penalty springs of its points (this rank).
-  const std::vector<double> &
-  stored_energy () const
-  {
-    return stored;
-  }
-
-  /// Per particle: energy dissipated by the normal damping of its points
-  /// so far (this rank).
-  const std::vector<double> &
-  damping_work () const
-  {
-    return dissipated;
+    return energy;
   }
 
   /// [p * n_particles + q]: force of q on p in the last call (this rank).
@@ -143,7 +129,8 @@ private:
   std::vector<std::pair<unsigned int, unsigned int>> pairs;
   std::vector<dealii::BoundingBox<dim>>              overlap;
 
-  std::vector<double>                 work, stored, dissipated, areas;
+  ContactEnergies                     energy;
+  std::vector<double>                 areas;
   std::vector<dealii::Tensor<1, dim>> forces;
   double                              deepest = 0;
   std::vector<double>                 active;

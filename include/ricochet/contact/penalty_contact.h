@@ -56,14 +56,19 @@ public:
   Energy
   energy (unsigned int particle) const override;
 
-  double
-  penalty_factor () const override
+  bool
+  has_springs () const override
   {
-    return parameters.penalty_factor;
+    return true;
   }
 
+  /// Copies the surface and gives its points and faces the penalty
+  /// stiffness penalty_stiffness (Penalty factor, E*, h).
   void
   initialize (const SurfacePoints &points, const SurfaceFaces &faces) override;
+
+  void
+  add_spring_stiffness (VectorType &stiffness) const override;
 
   double
   spring_frequency_multiplier () const override;

@@ -13,6 +13,19 @@
 namespace ricochet
 {
 /**
+ * Normal penalty stiffness per unit area [Pa/m] of a surface face (the law
+ * of Contact/Penalty factor): k = factor E* / h, with E* = E / (1 - nu^2)
+ * of the face's material and h its reference size (length in 2D, square
+ * root of the area in 3D). A stiffness that scales with the element keeps
+ * the penetration a fixed fraction of the surface cells under refinement.
+ */
+inline double
+penalty_stiffness (const double factor, const double e_star, const double h)
+{
+  return factor * e_star / h;
+}
+
+/**
  * Normal damping coefficient per unit area [Pa s/m] of a contact point:
  * the fraction `ratio` of the critical damping 2 sqrt(k mu) of the surface
  * layer (mass per unit area mu) on its penalty spring (stiffness per unit

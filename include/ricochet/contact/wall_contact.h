@@ -53,38 +53,11 @@ public:
     return walls.size ();
   }
 
-  /// Per particle: work taken out by the walls on this rank (penalty energy
-  /// plus friction dissipation).
-  const std::vector<double> &
-  absorbed_work () const
+  /// Per particle: the energy booked by the walls (this rank).
+  const ContactEnergies &
+  energies () const
   {
-    return work;
-  }
-
-  /// Per particle: work done on the particle by moving walls through the
-  /// contact tractions (this rank); zero for fixed walls.
-  const std::vector<double> &
-  wall_work () const
-  {
-    return moving_wall_work;
-  }
-
-  /// Per particle: energy stored in the penalty springs in the last call
-  /// (this rank). absorbed_work + wall_work - stored_energy is the work of
-  /// friction and normal damping (the interface takes
-  /// -t . (v_particle - v_wall)).
-  const std::vector<double> &
-  stored_energy () const
-  {
-    return stored;
-  }
-
-  /// Per particle: energy dissipated by the normal damping so far (this
-  /// rank; trapezoidal like absorbed_work).
-  const std::vector<double> &
-  damping_work () const
-  {
-    return dissipated;
+    return energy;
   }
 
   /// [particle * n_walls + wall][component]: force of the wall on the
@@ -133,7 +106,7 @@ private:
   // [point][wall]: total traction and its damping part of the previous
   // call (for the work).
   std::vector<dealii::Tensor<1, dim>> previous_traction, previous_damping;
-  std::vector<double> work, stored, moving_wall_work, dissipated;
+  ContactEnergies                     energy;
   std::vector<dealii::Tensor<1, dim>> forces;
   std::vector<double>                 areas;
   double                              deepest = 0;

@@ -284,6 +284,8 @@ private:
   /// centre sphere in the gas, from the last gas_positions call.
   std::vector<dealii::Tensor<1, dim>> gas_offset, particle_u, particle_v;
   std::vector<dealii::Point<dim>>     gas_center;
+  /// Per particle: its radius (gap closure's spheres).
+  std::vector<double> particle_radii;
   /// Per particle: density and smallest cell size (added-mass ratio).
   std::vector<double> particle_density, particle_cell_size;
   double              last_added_mass_ratio = 0;

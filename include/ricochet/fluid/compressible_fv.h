@@ -8,6 +8,8 @@
 #include <deal.II/lac/la_parallel_vector.h>
 
 #include <ricochet/fluid/fv_kernel.h>
+#include <ricochet/fluid/gas_mesh.h>
+#include <ricochet/fluid/gas_parameters.h>
 #include <ricochet/fluid/mesh_motion.h>
 
 #include <array>
@@ -36,97 +38,7 @@ template <int dim> class LaplacianMeshMotion;
 template <int dim> class CompressibleFV
 {
 public:
-  struct Parameters
-  {
-    double          gamma               = 1.4;
-    double          gas_constant        = 287.05;
-    euler::FluxType flux                = euler::FluxType::hllc;
-    double          shock_switch_ratio  = 0;
-    bool            low_mach_correction = false;
-    unsigned int    shock_switch_layers = 0;
-    unsigned int    order               = 2;
-    fv::Limiter     limiter             = fv::Limiter::characteristic;
-    unsigned int    runge_kutta         = 3;
-    double          cfl                 = 0.5;
-    /// Order 2: retries of a step that lost positivity with
-    /// its troubled cells at first order (0: stop at once).
-    unsigned int positivity_retries = 3;
-    /// 2D: the mesh is the meridian plane of an axisymmetric flow (x the
-    /// axis, y = r >= 0; Simulation/Two-dimensional model, set by the
-    /// scene, not a Gas entry): ring volumes and areas, the hoop pressure
-    /// source; the faces on the axis must be a symmetry boundary.
-    bool axisymmetric = false;
-    /// A plate with a circular hole (2D) instead of a plain channel.
-    bool plate_with_hole = false;
-    /// A Gmsh .msh mesh instead (physical ids of its boundary lines /
-    /// surfaces -> boundary slots through boundary_ids).
-    bool                                 gmsh = false;
-    std::string                          mesh_file;
-    std::map<unsigned int, unsigned int> boundary_ids;
-    /// The ids named 'hole' in the order given: with Hole centers =
-    /// particles, hole h (around particle h) is the id hole_ids[h].
-    std::vector<unsigned int> hole_ids;
-    dealii::Point<dim>        hole_center;
-    /// A channel/box with holes at block centres, one radius per hole.
-    bool channel_with_holes = false;
-    /// Hole centers = particles: the coupled scene puts one hole at each
-    /// particle (its centre and radius) before setup.
-    bool                            holes_from_particles = false;
-    std::vector<dealii::Point<dim>> hole_centers;
-    std::vector<double>             hole_radii;
-    double                          block_size = 0;
-    /// Channel with holes, 'Box margins' given: whole blocks beyond the
-    /// holes' blocks on each side (left, right, bottom, top, front, back);
-    /// place_box_around_holes() then sets lower and upper.
-    std::vector<unsigned int> box_margins;
-    /// Lower and upper corner from the hole centres, the block size and
-    /// the box margins (no-op without margins); called once the hole
-    /// centres are known (at parse time, or by a coupled scene after it
-    /// placed the holes at the particles).
-    void
-    place_box_around_holes ();
-    /// Channel with holes: radial growth of the O-grid cells (1: uniform).
-    double       hole_grading      = 1;
-    unsigned int global_refinement = 3;
-    /// Channel or box [lower, upper] with subdivisions per direction.
-    dealii::Point<dim>        lower, upper;
-    std::vector<unsigned int> subdivisions;
-    /// Initial primitive state: expressions in x, y (, z).
-    std::string density, velocity, pressure;
-    /// Per boundary slot (left, right, bottom, top, front, back, hole).
-    std::vector<fv::BoundaryCondition> boundaries;
-    /// Navier–Stokes: viscosity law, mu_ref (0: Euler), Sutherland's
-    /// reference temperature and constant, Prandtl number.
-    fv::ViscosityLaw viscosity_law = fv::ViscosityLaw::constant;
-    double           viscosity = 0, reference_temperature = 273.15,
-           sutherland_constant = 110.4, prandtl = 0.72;
-    /// k–epsilon turbulence (subsection Gas/Turbulence; active: Model =
-    /// k-epsilon): the model's constants, and the initial k = 3/2 (I
-    /// max(|u|, U_ref))^2, epsilon = C_mu^(3/4) k^(3/2) / l.
-    fv::Turbulence turbulence;
-    double         initial_intensity = 0.01, initial_length = 1e-3,
-           initial_reference_speed = 1;
-    /// Body acceleration g [m/s^2] (Gas/Body acceleration).
-    dealii::Tensor<1, dim> body_acceleration;
-    /// Boundary slots whose force and moment go to the time series, and
-    /// the moment's reference point (the hole's centre for the hole).
-    std::vector<unsigned int> force_slots;
-    dealii::Point<dim>        moment_point;
-    /// Prescribed motion of the mesh (subsection Gas/Mesh motion).
-    GasMeshMotion<dim> motion;
-
-    static void
-    declare_parameters (dealii::ParameterHandler &prm);
-    /// Reads subsection Gas; with `axisymmetric` set before, also checks it
-    /// (check_axisymmetric).
-    void
-    parse_parameters (dealii::ParameterHandler &prm);
-    /// Axisymmetric: refuses what the mode does not cover (3D, a
-    /// plate with a hole, a box below the axis) before any work
-    /// (ExcInputError).
-    void
-    check_axisymmetric () const;
-  };
+  using Parameters = GasParameters<dim>;
 
   CompressibleFV (MPI_Comm comm, const Parameters &parameters);
   ~CompressibleFV ();
@@ -308,11 +220,6 @@ public:
   unsigned long
   n_fallbacks () const;
 
-  /// Names of the boundary slots (left, right, bottom, top, front, back,
-  /// hole).
-  static const std::vector<std::string> &
-  boundary_names ();
-
   /// Which gas load: that of the last residual evaluation (the last
   /// Runge–Kutta stage), or the step's average sum_k b_k F_k with the
   /// stages' weights, the load whose impulse dt sum_k b_k F_k the cells
@@ -335,55 +242,102 @@ public:
   std::vector<double>
   hole_load (unsigned int h, Load kind = Load::last_stage) const;
 
-  /// Per boundary face of this rank [face][dim]: the step-averaged force
-  /// sum_k b_k t_k A_k the gas exerts on it (what a coupling integrates
-  /// onto the solid surface), with the face's slot, hole and centroid at
-  /// the end of the step (boundary_face_slot, boundary_face_hole,
-  /// flat_mesh().boundary_face_centroid).
-  const std::vector<double> &
-  step_boundary_force () const
-  {
-    return step_force;
-  }
-  /// Per boundary face of this rank: the step-averaged normal stress
-  /// sum_k b_k t_k . n_k (pressure less the normal viscous stress, each
-  /// stage on its own unit normal n_k) and [face][dim] the step-averaged
-  /// tangential force sum_k b_k A_k (t_k - (t_k . n_k) n_k), the part of
-  /// step_boundary_force() that is not normal to its stage's face (zero in
-  /// an inviscid gas). A coupling that applies the normal stress on a
-  /// face's current geometry needs these: splitting the step force along
-  /// the end-of-step normal instead turns the face's rotation within the
-  /// step into a tangential force.
   /// The mass that has left the gas through its boundary faces since the
   /// start (negative: net inflow), from each step's Runge–Kutta-weighted
   /// mass fluxes: the gas's mass is its initial mass minus this to
   /// round-off. Collective.
   double
   boundary_mass_outflow () const;
-  const std::vector<double> &
-  step_boundary_normal_stress () const
+
+  /**
+   * The boundary faces of this rank as a coupling reads them (after
+   * setup(); the loads after each step): each face's slot and hole, its
+   * vertices (local indices into reference_positions() and the current
+   * positions), its outward unit normal at the end of the step and the
+   * step-averaged loads of the gas on it:
+   * - step_force: sum_k b_k t_k A_k, the force whose impulse the cells
+   *   received exactly (what a coupling integrates onto a solid surface);
+   * - step_normal_stress: sum_k b_k t_k . n_k (pressure less the normal
+   *   viscous stress, each stage on its own unit normal n_k), and
+   *   step_tangential_force: sum_k b_k A_k (t_k - (t_k . n_k) n_k), the
+   *   part of the step force not normal to its stage's face (zero in an
+   *   inviscid gas). A coupling that applies the normal stress on a face's
+   *   current geometry needs these: splitting the step force along the
+   *   end-of-step normal instead turns the face's rotation within the step
+   *   into a tangential force (issue 29).
+   */
+  class BoundaryFaces
   {
-    return step_normal_stress;
-  }
-  const std::vector<double> &
-  step_boundary_tangential_force () const
+  public:
+    explicit BoundaryFaces (const CompressibleFV &gas) : gas (gas) {}
+    unsigned int
+    n_faces () const
+    {
+      return gas.boundary_slot.size ();
+    }
+    BoundarySlot
+    slot (const unsigned int f) const
+    {
+      return BoundarySlot (gas.boundary_slot[f]);
+    }
+    /// The hole of a face on slot hole (0 .. n_holes () - 1).
+    unsigned int
+    hole (const unsigned int f) const
+    {
+      return gas.boundary_hole[f];
+    }
+    static constexpr unsigned int vertices_per_face = 1 << (dim - 1);
+    /// Vertex k (0 .. vertices_per_face - 1) of face f.
+    unsigned int
+    vertex (const unsigned int f, const unsigned int k) const
+    {
+      return gas.mesh.boundary_face_vertex[f * vertices_per_face + k];
+    }
+    /// Where the mesh has vertex v now (the end of the last step).
+    dealii::Point<dim>
+    vertex_position (const unsigned int v) const
+    {
+      dealii::Point<dim> x;
+      for (unsigned int d = 0; d < dim; ++d)
+        x[d] = gas.mesh.vertex_position[v * dim + d];
+      return x;
+    }
+    dealii::Tensor<1, dim>
+    normal (const unsigned int f) const
+    {
+      return tensor (gas.mesh.boundary_normal, f);
+    }
+    dealii::Tensor<1, dim>
+    step_force (const unsigned int f) const
+    {
+      return tensor (gas.step_force, f);
+    }
+    double
+    step_normal_stress (const unsigned int f) const
+    {
+      return gas.step_normal_stress[f];
+    }
+    dealii::Tensor<1, dim>
+    step_tangential_force (const unsigned int f) const
+    {
+      return tensor (gas.step_tangential_force, f);
+    }
+
+  private:
+    static dealii::Tensor<1, dim>
+    tensor (const std::vector<double> &values, const unsigned int f)
+    {
+      dealii::Tensor<1, dim> t;
+      for (unsigned int d = 0; d < dim; ++d)
+        t[d] = values[f * dim + d];
+      return t;
+    }
+    const CompressibleFV &gas;
+  };
+  BoundaryFaces
+  boundary_faces () const
   {
-    return step_tangential_force;
-  }
-  const std::vector<unsigned char> &
-  boundary_face_slot () const
-  {
-    return boundary_slot;
-  }
-  const std::vector<unsigned int> &
-  boundary_face_hole () const
-  {
-    return boundary_hole;
-  }
-  const fv::Mesh &
-  flat_mesh () const
-  {
-    return mesh;
+    return BoundaryFaces (*this);
   }
 
   /// Energy the gas has given away through the boundary faces since the
@@ -438,6 +392,12 @@ public:
 
 private:
   using Vector = dealii::LinearAlgebra::distributed::Vector<double>;
+  /// Cell blocks of `block` values on the cells' partitioner: owned
+  /// indices [begin, end) * block, ghosts the blocks of the ghost cells.
+  static std::shared_ptr<const dealii::Utilities::MPI::Partitioner>
+  blocked (const dealii::Utilities::MPI::Partitioner &cells,
+           unsigned int                               block,
+           MPI_Comm                                   comm);
   void
   build_geometry ();
   /// Orders the interior faces by the CellIds of their cells (the same

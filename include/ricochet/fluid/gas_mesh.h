@@ -34,6 +34,16 @@ slot_index (const BoundarySlot slot)
   return static_cast<unsigned int> (slot);
 }
 
+/// The slots' names in the input (the Boundary subsections, Gmsh
+/// boundary ids, messages), indexed by slot_index.
+inline const std::vector<std::string> &
+boundary_slot_names ()
+{
+  static const std::vector<std::string> names{
+      "left", "right", "bottom", "top", "front", "back", "hole"};
+  return names;
+}
+
 /// The boundary id of hole h of make_channel_with_holes.
 constexpr unsigned int
 hole_boundary_id (const unsigned int h)

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/tensor.h>
 
 #include <limits>
 #include <memory>
@@ -33,6 +34,38 @@ two_nearest_gap (const unsigned int n, const Distance &distance)
       second = d;
   }
   return first + second;
+}
+
+/**
+ * Gap closure's view of bodies: the gas keeps the spheres (centers[b] +
+ * offsets[b], radii[b]) at least minimum_gap apart. Pairs closer than that
+ * are pushed apart symmetrically along the line of their centres (half the
+ * shortfall each, into `offsets`, which start at zero); four sweeps settle
+ * several bodies. The one algorithm of Gas/Mesh motion and of the
+ * coupling (every rank computes the same).
+ */
+template <int dim>
+void
+hold_spheres_apart (const std::vector<dealii::Point<dim>> &centers,
+                    const std::vector<double>             &radii,
+                    const double                           minimum_gap,
+                    std::vector<dealii::Tensor<1, dim>>   &offsets)
+{
+  const unsigned int n = centers.size ();
+  for (unsigned int sweep = 0; sweep < 4; ++sweep)
+    for (unsigned int p = 0; p < n; ++p)
+      for (unsigned int q = p + 1; q < n; ++q)
+      {
+        dealii::Tensor<1, dim> e =
+            (centers[q] + offsets[q]) - (centers[p] + offsets[p]);
+        const double distance  = e.norm ();
+        const double shortfall = minimum_gap - (distance - radii[p] - radii[q]);
+        if (shortfall <= 0 || distance == 0)
+          continue;
+        e /= distance;
+        offsets[p] -= 0.5 * shortfall * e;
+        offsets[q] += 0.5 * shortfall * e;
+      }
 }
 
 /**

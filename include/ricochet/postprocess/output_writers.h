@@ -28,23 +28,73 @@ private:
 };
 
 /**
+ * One time-series row, filled by name (row.add ("p0_vx", v)), as ASPECT's
+ * postprocessors return name-value pairs: each module names its own
+ * columns where it computes their values. clear() keeps the storage, so a
+ * row reused for every output step allocates nothing once it has grown.
+ */
+class TimeSeriesRow
+{
+public:
+  void
+  add (const std::string &name, const double value)
+  {
+    if (n < names.size ())
+      names[n] = name;
+    else
+      names.push_back (name);
+    if (n < values.size ())
+      values[n] = value;
+    else
+      values.push_back (value);
+    ++n;
+  }
+  void
+  clear ()
+  {
+    n = 0;
+  }
+  std::size_t
+  size () const
+  {
+    return n;
+  }
+  const std::string &
+  name (const std::size_t i) const
+  {
+    return names[i];
+  }
+  double
+  value (const std::size_t i) const
+  {
+    return values[i];
+  }
+
+private:
+  std::vector<std::string> names;
+  std::vector<double>      values;
+  std::size_t              n = 0;
+};
+
+/**
  * timeseries.csv: a header of column names, then one row per output step.
- * Opened and written by one rank only; rows are flushed as they come so a
- * run that stops early keeps its history.
+ * The first row fixes the columns (its names in the order added); every
+ * later row must bring the same names in the same order, else
+ * ExcInternalError names the first that differs (a column can never shift
+ * under another's name). Opened and written by one rank only; rows are
+ * flushed as they come so a run that stops early keeps its history.
  */
 class TimeSeriesWriter
 {
 public:
-  TimeSeriesWriter (const std::string              &filename,
-                    const std::vector<std::string> &columns,
-                    bool                            active);
+  TimeSeriesWriter (const std::string &filename, bool active);
   void
-  write_row (const std::vector<double> &values);
+  write_row (const TimeSeriesRow &row);
 
 private:
-  std::ofstream file;
-  std::size_t   n_columns;
-  bool          active;
+  std::ofstream            file;
+  std::vector<std::string> columns;
+  bool                     active;
 };
 } // namespace ricochet
 

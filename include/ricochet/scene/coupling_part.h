@@ -36,14 +36,14 @@ public:
   /// Registers the coupling with the built solid and gas (before their
   /// setup()).
   void
-  build ();
+  build () override;
   /// The maps (after both setup()s); fails with ExcInputError naming what
   /// does not fit.
   void
-  setup ();
+  setup () override;
   /// The energy at the start, the opening line on `log`.
   void
-  start (std::ostream &log);
+  start (std::ostream &log) override;
 
   /// One gas step of at most max_dt with the solid subcycling at
   /// solid_step (ParticleGasCoupling::advance); returns the step taken.
@@ -53,9 +53,7 @@ public:
            const std::function<void (double h)> &after_solid_step);
 
   void
-  add_columns (std::vector<std::string> &columns) const override;
-  void
-  add_row (std::vector<double> &row) override;
+  add_row (TimeSeriesRow &row) override;
   void
   write_fields (const std::string &, unsigned int) override
   {

@@ -43,13 +43,13 @@ public:
 
   /// Builds the solver; setup() follows (after a coupling registered).
   void
-  build ();
+  build () override;
   void
-  setup ();
+  setup () override;
   /// After setup(): the initial totals; the opening line on `log` when the
   /// gas is alone (a coupled scene's is the coupling's).
   void
-  start (std::ostream &log);
+  start (std::ostream &log) override;
 
   CompressibleFV<dim> &
   gas ()
@@ -68,9 +68,7 @@ public:
   after_step (double dt, std::ostream &log);
 
   void
-  add_columns (std::vector<std::string> &columns) const override;
-  void
-  add_row (std::vector<double> &row) override;
+  add_row (TimeSeriesRow &row) override;
   void
   write_fields (const std::string &directory, unsigned int index) override;
   /// cells.csv: every cell's centroid, rho, u, p (the last good state: the

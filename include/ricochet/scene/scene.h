@@ -7,6 +7,9 @@
 #include <ricochet/scene/gas_part.h>
 #include <ricochet/scene/input.h>
 #include <ricochet/scene/solid_part.h>
+#include <ricochet/scene/stepper.h>
+
+#include <chrono>
 
 #include <memory>
 #include <string>
@@ -18,9 +21,10 @@ namespace ricochet
  * One study. The constructor reads and validates the whole parameter file
  * (no work is done on bad input) and creates only the parts the study
  * needs: particles (SolidPart), gas (GasPart) and, when both are there,
- * their coupling (CouplingPart). run() is the one time loop of every study:
- * one step is a solid step (particles alone), a gas step (gas alone) or a
- * coupled step (one gas step, the solid subcycling through it); the output
+ * their coupling (CouplingPart), and the Stepper that advances them (a
+ * solid step for particles alone, a gas step for gas alone, a coupled
+ * step: one gas step, the solid subcycling through it). run() is the one
+ * time loop of every study and knows no scene kind; the output
  * layer writes step, time and dt and lets every part add its columns, its
  * fields and its summary entries; a failure of any part writes the failed
  * state of all of them.
@@ -32,25 +36,47 @@ public:
          dealii::ParameterHandler &prm,
          const InputLayout        &layout);
 
+  ~Scene ();
+
   /// Runs the study; writes summary.json, timeseries.csv and fields.
   void
   run ();
 
 private:
-  /// Time and step count of the study (the solid's when there are
-  /// particles: in a coupled scene the gas steps are the loop's).
-  double
-  time () const;
-  unsigned long
-  n_steps () const;
-  std::vector<ScenePart *>
-  parts () const;
+  /// Builds, sets up and starts every part, creates the output directory
+  /// and the time series.
+  void
+  prepare (std::ostream &log);
+  /// One time-series row after a step of size dt (every part adds its
+  /// values).
+  void
+  write_row (double dt);
+  /// Every part's fields, as output number field_index.
+  void
+  write_fields ();
+  /// The failed state: a row, the fields, the parts' failure files and
+  /// failure.txt with the message (collective; the caller throws).
+  void
+  write_failure (const std::string &message, double dt, std::ostream &log);
+  std::string
+  collapse_message (double dt) const;
+  /// summary.json and the closing report.
+  void
+  finish (std::ostream                                &log,
+          unsigned long                                n_loop,
+          const std::chrono::steady_clock::time_point &wall_start);
 
   MPI_Comm                           comm;
   SimulationParameters               simulation;
   std::unique_ptr<SolidPart<dim>>    solid;
   std::unique_ptr<GasPart<dim>>      gas;
   std::unique_ptr<CouplingPart<dim>> coupling;
+  /// The parts present, in the order solid, gas, coupling.
+  std::vector<ScenePart *>          parts;
+  std::unique_ptr<Stepper>          stepper;
+  std::unique_ptr<TimeSeriesWriter> series;
+  TimeSeriesRow                     row;
+  unsigned int                      field_index = 0;
 };
 } // namespace ricochet
 

@@ -13,8 +13,9 @@ namespace ricochet
 inline constexpr const char *axis_names[3] = {"x", "y", "z"};
 
 /**
- * One module's share of a study's output, the output layer of Scene: the
- * module's time-series columns and their values, its fields, what it keeps
+ * One module's share of a study's output, the output layer of Scene: its
+ * sampling before a row, the module's time-series values by name, its
+ * fields, what it keeps
  * of a failed state, its summary entries and its closing report. Scene
  * builds a part for every module the study needs (particles, gas,
  * coupling) and calls them in that order, so each module writes its own
@@ -25,13 +26,30 @@ class ScenePart
 public:
   virtual ~ScenePart () = default;
 
-  /// Appends the part's time-series column names.
+  /// Builds the module (its mesh, its solver); Scene builds every part
+  /// before it sets any up, so that a coupling can register with both.
   virtual void
-  add_columns (std::vector<std::string> &columns) const = 0;
-  /// Appends the part's values of one row, in the order of add_columns();
-  /// a part keeps its running extremes (for the summary) here.
+  build () = 0;
+  /// Set-up after every part is built.
   virtual void
-  add_row (std::vector<double> &row) = 0;
+  setup () = 0;
+  /// After every set-up: the initial state's figures, the opening lines on
+  /// `log`.
+  virtual void
+  start (std::ostream &log) = 0;
+
+  /// Before each time-series row, for every part: brings what the rows
+  /// read up to date (the solid: its particles' states and the
+  /// energy-creation monitor). Rows may read other parts' sampled state;
+  /// sampling does not depend on the row itself.
+  virtual void
+  sample ()
+  {
+  }
+  /// Adds the part's values of one row by name (its running extremes for
+  /// the summary are kept here).
+  virtual void
+  add_row (TimeSeriesRow &row) = 0;
   /// Writes the part's fields as output number `index` (collective).
   virtual void
   write_fields (const std::string &directory, unsigned int index) = 0;

@@ -48,13 +48,14 @@ public:
   /// Builds the solid and its contact; setup() follows (after a coupling
   /// registered with the solid).
   void
-  build ();
+  build () override;
   void
-  setup ();
-  /// After setup(): the time step, the opening lines on `log` (`coupled`:
-  /// the step count is the gas's to say), the initial states and energy.
+  setup () override;
+  /// After setup(): the time step, the opening lines on `log` (in a
+  /// coupled scene the step count is the gas's to say), the initial states
+  /// and energy.
   void
-  start (std::ostream &log, bool coupled);
+  start (std::ostream &log) override;
 
   ExplicitSolid<dim> &
   solid ()
@@ -101,9 +102,11 @@ public:
   }
 
   void
-  add_columns (std::vector<std::string> &columns) const override;
+  add_row (TimeSeriesRow &row) override;
+  /// The particles' states and the energy-creation monitor, before a
+  /// row.
   void
-  add_row (std::vector<double> &row) override;
+  sample () override;
   void
   write_fields (const std::string &directory, unsigned int index) override;
   void
@@ -129,6 +132,8 @@ private:
     return contact_parameters.particle_contact && descriptions.size () > 1;
   }
 
+  /// Particles in gas (the coupling opens the run and counts its steps).
+  bool                                    coupled = false;
   MPI_Comm                                comm;
   SimulationParameters                    simulation;
   typename ExplicitSolid<dim>::Parameters solid_parameters;

@@ -389,7 +389,8 @@ private:
   VectorType u, v, force, mass, inverse_mass;
   /// Reference support-point positions, laid out like u.
   VectorType reference_position;
-  /// Lumped penalty stiffness of the surface nodes, laid out like u.
+  /// Lumped spring stiffness of the surface nodes, laid out like u (the
+  /// spring load's, SurfaceLoad::add_spring_stiffness).
   VectorType penalty_stiffness;
 
   /// The surface loads (add_surface_load), and whether any is a traction

@@ -24,7 +24,13 @@ struct SurfacePoints
   std::vector<double> shape;
   /// [point]: reference area weight (quadrature weight x reference area).
   std::vector<double> weight;
-  /// [point]: normal penalty stiffness per unit area [Pa/m].
+  /// [point]: the plane-strain modulus E* = E / (1 - nu^2) of the point's
+  /// material and the reference size h of its face (its length in 2D, the
+  /// square root of its area in 3D): what a load's spring law needs.
+  std::vector<double> modulus, face_size;
+  /// [point]: normal spring stiffness per unit area [Pa/m]; left empty by
+  /// the solid, filled by the load that owns the springs (contact:
+  /// penalty_stiffness ()).
   std::vector<double> stiffness;
   /// [point]: lumped mass per unit area of the surface layer [kg/m^2], the
   /// smallest m_a / A_a of the point's nodes (A_a: the node's share of the
@@ -45,11 +51,13 @@ struct SurfaceFaces
   unsigned int nodes_per_face = 0;
   /// [face][node][component]: local index of the node's dof.
   std::vector<unsigned int> dof_index;
-  /// [face]: particle id, penalty stiffness per unit area, and the sign
-  /// that turns the parametric normal d1 x d2 into the outward normal.
+  /// [face]: particle id, and the sign that turns the parametric normal
+  /// d1 x d2 into the outward normal.
   std::vector<unsigned int> particle;
-  std::vector<double>       stiffness;
   std::vector<double>       orientation;
+  /// [face]: E* of its material and its reference size h (as
+  /// SurfacePoints), and the spring stiffness per unit area the load fills.
+  std::vector<double> modulus, face_size, stiffness;
   /// [face]: mass per unit area of the surface layer (as
   /// SurfacePoints::mass_per_area, smallest over the face's nodes).
   std::vector<double> mass_per_area;
@@ -73,8 +81,10 @@ struct SurfaceFaces
  * energy()) adds straight into the step's force; any other load is a
  * traction whose work int f . v dt the solid books per particle
  * (ParticleState::external_work), so it gets a vector of its own. A load
- * with surface springs (penalty_factor() > 0) gets the solid's surface
- * quadrature points and faces (initialize()) and enters its stable step.
+ * with surface springs (has_springs()) gets the solid's surface
+ * quadrature points and faces (initialize()), chooses their stiffness
+ * itself, and tells the solid each node's spring stiffness for the stable
+ * step (add_spring_stiffness()).
  */
 template <int dim> class SurfaceLoad
 {
@@ -126,19 +136,30 @@ public:
     return {};
   }
 
-  /// Penalty springs k = factor E* / h on the surface (0: none). The solid
-  /// builds its surface points with this stiffness and calls initialize().
-  virtual double
-  penalty_factor () const
+  /// Springs on the surface (contact's penalty): the solid builds its
+  /// surface points and faces for this load (one per solid) and calls
+  /// initialize().
+  virtual bool
+  has_springs () const
   {
-    return 0;
+    return false;
   }
 
-  /// Once, in ExplicitSolid::setup(), for a load with penalty_factor() >
-  /// 0: this rank's surface quadrature points and boundary faces (the
-  /// solid does not keep them: copy what is needed).
+  /// Once, in ExplicitSolid::setup(), for a load with springs: this rank's
+  /// surface quadrature points and boundary faces (the solid does not keep
+  /// them: copy what is needed), without their stiffness, which the load
+  /// sets.
   virtual void
   initialize (const SurfacePoints & /*points*/, const SurfaceFaces & /*faces*/)
+  {
+  }
+
+  /// After initialize(): adds each surface dof's lumped spring stiffness
+  /// K_a = sum_q k_q |N_a(x_q)| w_q [N/m] into `stiffness` (local entries,
+  /// not yet condensed or summed over ranks: the solid does both), from
+  /// which the solid bounds the springs' frequency max_a K_a / m_a.
+  virtual void
+  add_spring_stiffness (VectorType & /*stiffness*/) const
   {
   }
 
