@@ -15,36 +15,61 @@ endfunction()
 # anywhere below tests/ carries its tests in its header comment,
 #   # Test: NAME run CHECKER ARGS...    CHECKER runs the study itself:
 #                                       python3 CHECKER RICOCHET FILE RANKS ARGS
-#   # Test: NAME check CHECKER ARGS...  tests/run_and_check.sh runs the study,
-#                                       then CHECKER OUTPUT_DIRECTORY ARGS
+#   # Test: NAME check CHECKER [--set ENTRY=VALUE...] ARGS...
+#                                       tests/run_and_check.py runs the study
+#                                       (its entries changed), then CHECKER
+#                                       OUTPUT_DIRECTORY ARGS
+#   # Test: NAME error REGEX ENTRY=VALUE...
+#                                       bad input: the file with the entries
+#                                       changed (check_tools.write_study) must
+#                                       fail in --check and in a run with a
+#                                       message matching REGEX, doing no work
+#                                       (tests/expect_error.py); error-run:
+#                                       only the run must (mesh errors)
 #   # MPI: N                            ranks of every test of the file (1)
 #   # Labels: LABEL...                  e.g. long (not in the default set)
+#   # Base: PATH                        the tests run on PATH (from the source
+#                                       root, e.g. a study in parameter_files/)
+#                                       instead of this file; a *.test file
+#                                       is such a description and needs one
 # and this function adds them at configure time: a new test is a new file
-# (or a new line in one), no edit of this list.
+# (or a new line in one), no edit of this list. (A value holding ';' cannot
+# pass through CMake's lists: such tests keep their add_test.)
 function(ricochet_register_tests)
-  file(GLOB_RECURSE inputs CONFIGURE_DEPENDS ${TEST_DIR}/*.prm)
-  foreach(input ${inputs})
-    file(STRINGS ${input} header REGEX "^# (Test|MPI|Labels):")
+  file(GLOB_RECURSE inputs CONFIGURE_DEPENDS ${TEST_DIR}/*.prm
+       ${TEST_DIR}/*.test)
+  foreach(file ${inputs})
+    file(STRINGS ${file} header REGEX "^# (Test|MPI|Labels|Base):")
+    set(input ${file})
     set(ranks 1)
     set(labels "")
     set(tests "")
     foreach(line IN LISTS header)
       if(line MATCHES "^# MPI: *([0-9]+) *$")
         set(ranks ${CMAKE_MATCH_1})
+      elseif(line MATCHES "^# Base: *([^ ]+) *$")
+        set(input ${CMAKE_SOURCE_DIR}/${CMAKE_MATCH_1})
+        if(NOT EXISTS ${input})
+          message(FATAL_ERROR "${file}: '${line}': no file ${input}")
+        endif()
       elseif(line MATCHES "^# Labels: *(.+)$")
         separate_arguments(labels UNIX_COMMAND "${CMAKE_MATCH_1}")
       elseif(line MATCHES "^# Test: *(.+)$")
         list(APPEND tests "${CMAKE_MATCH_1}")
       else()
-        message(FATAL_ERROR "${input}: header line '${line}': expected "
-                            "'# MPI: N', '# Labels: ...' or '# Test: NAME run|check CHECKER ARGS'")
+        message(FATAL_ERROR "${file}: header line '${line}': expected "
+                            "'# MPI: N', '# Labels: ...', '# Base: PATH' or "
+                            "'# Test: NAME KIND CHECKER ARGS'")
       endif()
     endforeach()
+    if(file MATCHES "\\.test$" AND input STREQUAL file)
+      message(FATAL_ERROR "${file}: a .test file needs '# Base: PATH'")
+    endif()
     foreach(test IN LISTS tests)
       separate_arguments(words UNIX_COMMAND "${test}")
       list(LENGTH words n)
       if(n LESS 3)
-        message(FATAL_ERROR "${input}: '# Test: ${test}': expected NAME run|check CHECKER [ARGS]")
+        message(FATAL_ERROR "${file}: '# Test: ${test}': expected NAME KIND CHECKER [ARGS]")
       endif()
       list(POP_FRONT words name kind checker)
       if(kind STREQUAL "run")
@@ -53,10 +78,20 @@ function(ricochet_register_tests)
                          ${input} ${ranks} ${words})
       elseif(kind STREQUAL "check")
         add_test(NAME ${name}
-                 COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE} ${input}
-                         ${ranks} ${TEST_DIR}/${checker} "" ${words})
+                 COMMAND /usr/bin/python3 ${TEST_DIR}/run_and_check.py
+                         ${RICOCHET_EXE} ${input} ${ranks}
+                         ${TEST_DIR}/${checker} ${words})
+      elseif(kind STREQUAL "error" OR kind STREQUAL "error-run")
+        # (Here "checker" is the expected message's regex.)
+        set(run_only "")
+        if(kind STREQUAL "error-run")
+          set(run_only --run-only)
+        endif()
+        add_test(NAME ${name}
+                 COMMAND /usr/bin/python3 ${TEST_DIR}/expect_error.py ${run_only}
+                         ${RICOCHET_EXE} ${input} ${checker} ${words})
       else()
-        message(FATAL_ERROR "${input}: '# Test: ${test}': the kind must be run or check, not '${kind}'")
+        message(FATAL_ERROR "${file}: '# Test: ${test}': the kind must be run, check, error or error-run, not '${kind}'")
       endif()
       set_tests_properties(${name} PROPERTIES PROCESSORS ${ranks})
       if(labels)
@@ -84,75 +119,25 @@ add_test(NAME gas_position_source
                  ${CMAKE_SOURCE_DIR}/parameter_files/gas-oscillating-cylinder.prm)
 
 # Bad input: a clear message naming subsection, entry, value and what is
-# allowed, a non-zero exit code, and no work done.
-function(ricochet_error_test name edit regex)
-  add_test(NAME bad_input_${name}
-           COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE}
-                   ${TEST_DIR}/inputs/base.prm "${edit}" "${regex}")
-endfunction()
-ricochet_error_test(unknown_entry "s/set Radius = 1e-3/set Radus = 1e-3/"
-                    "Particles/Particle 0.*line 11.*Radus.*declared")
-ricochet_error_test(wrong_type "s/set Density = 7850/set Density = heavy/"
-                    "Materials/steel.*heavy.*Density.*does not match")
-ricochet_error_test(density_negative "s/set Density = 7850/set Density = -7850/"
-                    "Materials/steel.*Density.*-7850.*> 0")
-ricochet_error_test(youngs_modulus_zero "s/set Young's modulus = 200e9/set Young's modulus = 0/"
-                    "Materials/steel.*Young's modulus.*0.*> 0")
-ricochet_error_test(poisson_half "s/set Poisson's ratio = 0.3/set Poisson's ratio = 0.5/"
-                    "Materials/steel.*Poisson's ratio.*0.5.*open interval .-1, 0.5")
-ricochet_error_test(poisson_below "s/set Poisson's ratio = 0.3/set Poisson's ratio = -1.2/"
-                    "Poisson's ratio.*-1.2.*open interval")
-ricochet_error_test(radius_zero "0,/set Radius = 1e-3/s//set Radius = 0/"
-                    "Particle 0.*Radius.*0.*> 0")
-ricochet_error_test(end_time_zero "s/set End time = 1e-7/set End time = 0/"
-                    "Simulation.*End time.*0.*> 0")
-ricochet_error_test(overlap "s/set Center = 1.1e-3, 0/set Center = 0.5e-3, 0/"
-                    "particles 0 and 1 overlap at t = 0")
-ricochet_error_test(missing_mesh "0,/set Shape = disk/s//set Shape = mesh file\\n    set Mesh file = no-such-mesh.msh/"
-                    "Particle 0.*Mesh file.*no-such-mesh.msh.*readable")
-ricochet_error_test(unknown_material "0,/    set Radius = 1e-3/s//    set Radius = 1e-3\\n    set Material = unobtainium/"
-                    "Particle 0.*Material.*unobtainium.*steel")
-ricochet_error_test(shape_dimension "0,/set Shape = disk/s//set Shape = sphere/"
-                    "Shape.*sphere.*2D")
-ricochet_error_test(axisymmetric_off_axis
-                    "s/set Dimension = 2/set Dimension = 2\\n  set Two-dimensional model = axisymmetric/;s/set Center = -1.1e-3, 0/set Center = -1.1e-3, 1e-4/"
-                    "Particle 0.*Center.*on the axis .y = 0. in an axisymmetric scene")
-ricochet_error_test(axisymmetric_velocity
-                    "s/set Dimension = 2/set Dimension = 2\\n  set Two-dimensional model = axisymmetric/;s/set Velocity = -10, 0/set Velocity = -10, 1/"
-                    "Particle 1.*Velocity.*along the axis")
-ricochet_error_test(axisymmetric_3d
-                    "s/set Dimension = 2/set Dimension = 3\\n  set Two-dimensional model = axisymmetric/"
-                    "Simulation.*Two-dimensional model.*axisymmetric.*unless Dimension = 2")
-ricochet_error_test(refinement_grading
-                    "0,/set Global refinement = 1/s//set Global refinement = 1\\n    set Local refinement grading = 1.5/"
-                    "Particle 0.*Local refinement grading.*1.5.*in .0, 1.")
+# allowed, a non-zero exit code, and no work done. The particle, material,
+# contact and simulation cases register from the header of
+# tests/inputs/base.prm (kind error, tests/expect_error.py).
 
 # Parallel: the same time series on 1 and 2 ranks.
 add_test(NAME mpi_two_ranks_same_timeseries
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/two_spheres_mpi.prm 2)
-set_tests_properties(mpi_two_ranks_same_timeseries PROPERTIES PROCESSORS 2)
+set_tests_properties(mpi_two_ranks_same_timeseries
+                     PROPERTIES PROCESSORS 2)
 
 ricochet_cxx_test(gmsh_particle)
 target_compile_definitions(test_gmsh_particle PRIVATE
                            RICOCHET_TEST_INPUTS="${TEST_DIR}/inputs")
-ricochet_error_test(dimension "s/set Dimension = 2/set Dimension = 4/"
-                    "Simulation.*line 3.*value 4.*Dimension.*2...3")
 
 # Contact with rigid walls (issue 3, first part).
 set(PRM_DIR ${CMAKE_SOURCE_DIR}/parameter_files)
-add_test(NAME wall_hertz_sphere
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/hertz-sphere-wall.prm 2 ${TEST_DIR}/check_hertz_wall.py)
-add_test(NAME wall_oblique_friction
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/oblique-impact.prm 2 ${TEST_DIR}/check_oblique_wall.py)
-set_tests_properties(wall_hertz_sphere wall_oblique_friction PROPERTIES PROCESSORS 2)
 # The same sphere as a body of revolution (Two-dimensional model =
 # axisymmetric), against the same Hertz solution and tolerances.
-add_test(NAME axisymmetric_hertz_wall
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/axisymmetric-hertz-wall.prm 1 ${TEST_DIR}/check_hertz_wall.py)
 # Axisymmetric against 3D for the same collision: rebound ratio, filtered
 # peak force and contact duration within 2 %. Elastic (the Hertz sphere) and
 # elastic-perfectly plastic (100 V_y; parameter_files/plastic-sphere-wall.prm).
@@ -168,25 +153,14 @@ set_tests_properties(axisymmetric_vs_3d_elastic axisymmetric_vs_3d_plastic
 add_test(NAME mpi_two_ranks_wall_contact
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/oblique-impact.prm 2)
-set_tests_properties(mpi_two_ranks_wall_contact PROPERTIES PROCESSORS 2)
-ricochet_error_test(friction_order
-  "$ a subsection Contact\\n  set Static friction = 0.1\\n  set Dynamic friction = 0.2\\nend"
-  "Contact.*Dynamic friction.*0.2.*<= Static friction")
-ricochet_error_test(normal_damping_ratio
-  "$ a subsection Contact\\n  set Normal damping ratio = -0.1\\nend"
-  "Contact.*Normal damping ratio.*-0.1.*>= 0 and < 5")
-ricochet_error_test(particle_inside_wall
-  "$ a subsection Contact\\n  set Number of walls = 1\\n  subsection Wall 0\\n    set Point = 0, 0\\n    set Normal = 1, 0\\n  end\\nend"
-  "particle 0 starts inside wall 0")
+set_tests_properties(mpi_two_ranks_wall_contact
+                     PROPERTIES PROCESSORS 2)
 
 # Contact between particles (issue 3, second part).
-add_test(NAME particle_contact_head_on
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/head_on_coarse.prm 2 ${TEST_DIR}/check_head_on.py)
 add_test(NAME mpi_two_ranks_particle_contact
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/head_on_coarse.prm 2)
-set_tests_properties(particle_contact_head_on mpi_two_ranks_particle_contact
+set_tests_properties(mpi_two_ranks_particle_contact
                      PROPERTIES PROCESSORS 2)
 
 # Regression of elastic rebound ratios, peak forces and contact durations at
@@ -204,38 +178,15 @@ foreach(d 2d 3d)
                    ${TEST_DIR}/inputs/rebound_${d}.prm
                    ${TEST_DIR}/references/rebound_elastic_${d}.txt 2
                    ${rebound_tolerance_${d}})
-  set_tests_properties(rebound_regression_elastic_${d} PROPERTIES PROCESSORS 2)
+  set_tests_properties(rebound_regression_elastic_${d}
+                     PROPERTIES PROCESSORS 2)
 endforeach()
 
 # Coulomb friction of a block dragged over a wall: mu_d N while sliding,
 # no sliding below mu_s N (parameter_files/sliding-block.prm).
-add_test(NAME wall_block_slides
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/sliding-block.prm 1 ${TEST_DIR}/check_sliding_block.py
-                 "" slide)
-add_test(NAME wall_block_sticks
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/sliding-block.prm 1 ${TEST_DIR}/check_sliding_block.py
-                 "s/set Velocity = 3, -1/set Velocity = 0.3, -1/" stick)
 
 # Contact patch test: uniform interface pressure between stacked blocks
 # (parameter_files/contact-patch.prm), matching and non-matching meshes.
-add_test(NAME contact_patch_matching
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/contact-patch.prm 1 ${TEST_DIR}/check_patch.py
-                 "s/Box subdivisions = 2, 1/Box subdivisions = 3, 1/" 0.01)
-add_test(NAME contact_patch_nonmatching
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/contact-patch.prm 2 ${TEST_DIR}/check_patch.py
-                 "" 0.02)
-set_tests_properties(contact_patch_nonmatching PROPERTIES PROCESSORS 2)
-ricochet_error_test(box_half_width "0,/set Shape = disk/s//set Shape = box\\n    set Half widths = 1e-3, -1e-3/"
-                    "Particle 0.*Half widths.*-1e-3.*2 numbers > 0")
-ricochet_error_test(box_subdivisions "0,/set Shape = disk/s//set Shape = box\\n    set Box subdivisions = 2, 2, 2/"
-                    "Particle 0.*Box subdivisions.*2, 2, 2.*2 integers")
-ricochet_error_test(wall_friction
-  "$ a subsection Contact\\n  set Number of walls = 1\\n  subsection Wall 0\\n    set Point = 0, -2e-3\\n    set Normal = 0, 1\\n    set Static friction = slippery\\n  end\\nend"
-  "Contact/Wall 0.*Static friction.*slippery.*inherit' or a number >= 0")
 
 # Hertz for two elastic spheres (parameter_files/hertz-elastic-spheres.prm):
 # as bodies of revolution in the default set (4 s; measured F/F_H = 1.018,
@@ -245,18 +196,8 @@ add_test(NAME particle_hertz_spheres_axisymmetric
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/hertz-elastic-spheres.prm 2 ${TEST_DIR}/check_hertz_spheres.py
                  "s/set Dimension = 3/set Dimension = 2\\n  set Two-dimensional model = axisymmetric/; s/set Shape = sphere/set Shape = disk/g; s/set Center = -1.0002e-3, 0, 0/set Center = -1.0002e-3, 0/; s/set Center = 1.0002e-3, 0, 0/set Center = 1.0002e-3, 0/; s/set Velocity = 0.5, 0, 0/set Velocity = 0.5, 0/; s/set Velocity = -0.5, 0, 0/set Velocity = -0.5, 0/; s/set Local refinement direction = 1, 0, 0/set Local refinement direction = 1, 0/; s/set Local refinement direction = -1, 0, 0/set Local refinement direction = -1, 0/")
-set_tests_properties(particle_hertz_spheres_axisymmetric PROPERTIES PROCESSORS 2)
-add_test(NAME particle_hertz_spheres
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/hertz-elastic-spheres.prm 2 ${TEST_DIR}/check_hertz_spheres.py)
-add_test(NAME particle_hertz_spheres_fine
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/hertz-elastic-spheres.prm 2 ${TEST_DIR}/check_hertz_spheres.py
-                 "s/Local refinement levels = 5/Local refinement levels = 6/; s/Local refinement radius = 0.1/Local refinement radius = 0.07/")
-set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
+set_tests_properties(particle_hertz_spheres_axisymmetric
                      PROPERTIES PROCESSORS 2)
-set_tests_properties(particle_hertz_spheres particle_hertz_spheres_fine
-                     PROPERTIES LABELS long)
 # Axisymmetric, per column as in 2D: elastic 1 vs 2 ranks measured 2.3e-5,
 # 2.3e-5, 8.4e-7, 3.7e-3; elastic-plastic 1.0e-3, 1.0e-3, 8.4e-4, 3.7e-3.
 set(rebound_tolerance_elastic 1e-4,1e-4,1e-5,8e-3)
@@ -273,7 +214,7 @@ foreach(model elastic j2)
                    ${TEST_DIR}/references/${input}.txt 2
                    ${rebound_tolerance_${model}})
   set_tests_properties(rebound_regression_${model}_axisymmetric
-                       PROPERTIES PROCESSORS 2)
+                     PROPERTIES PROCESSORS 2)
 endforeach()
 # Elastic-perfectly plastic sphere on a rigid wall against Thornton (1997)
 # (scripts/thornton-study, axisymmetric, meshes graded to resolution N =
@@ -299,7 +240,8 @@ add_test(NAME thornton_near_yield
                  --check-converged 0.01 --check-thornton-below 1.5 0.05
                  --check-plastic 0.15
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
-set_tests_properties(thornton_near_yield PROPERTIES LABELS long)
+set_tests_properties(thornton_near_yield
+                     PROPERTIES LABELS long)
 add_test(NAME thornton_near_yield_1p25_2vy
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
                  --exe ${RICOCHET_EXE} --out thornton-near-yield-1p25-2vy --np 2
@@ -318,38 +260,32 @@ add_test(NAME thornton_high_speed_100vy
                  --exe ${RICOCHET_EXE} --out thornton-high-speed-100vy --np 2
                  --ratios 100 --resolutions 16,32 --check-converged 0.01
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
-set_tests_properties(thornton_high_speed_100vy PROPERTIES LABELS long)
-set_tests_properties(thornton_near_yield thornton_near_yield_1p25_2vy
-                     thornton_high_speed thornton_high_speed_100vy
+set_tests_properties(thornton_high_speed_100vy
+                     PROPERTIES LABELS long)
+set_tests_properties(thornton_near_yield thornton_near_yield_1p25_2vy thornton_high_speed thornton_high_speed_100vy
                      PROPERTIES PROCESSORS 2)
 add_test(NAME rebound_regression_j2_3d
          COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm
                  ${TEST_DIR}/references/rebound_j2_3d.txt 2 1e-6)
-set_tests_properties(rebound_regression_j2_3d PROPERTIES PROCESSORS 2)
+set_tests_properties(rebound_regression_j2_3d
+                     PROPERTIES PROCESSORS 2)
 
 # J2 plasticity (issue 5): material point, volumetric locking, collisions.
 add_test(NAME j2_volumetric_locking
          COMMAND ${TEST_DIR}/check_locking.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/plastic-upsetting.prm)
-add_test(NAME default_study_findings
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/default.prm 2 ${TEST_DIR}/check_default_study.py)
-set_tests_properties(default_study_findings PROPERTIES PROCESSORS 2)
 # The study scripts/run runs, as shipped (parameter_files/coupled-collision.prm,
 # 2 ranks): the seed's findings (J2 rebound in 0.16-0.5, the flow's push
 # across the path, symmetric; the force on the line of centres), the open
 # channel's mass balance (change less net inflow) to 1e-12, the log's
 # plane-strain units (N/m, J/m), and a regression of its printed numbers
 # within 1 % (tests/check_shipped_study.py).
-add_test(NAME shipped_study_coupled_collision
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/coupled-collision.prm 2 ${TEST_DIR}/check_shipped_study.py)
-set_tests_properties(shipped_study_coupled_collision PROPERTIES PROCESSORS 2)
 add_test(NAME j2_extreme_impact_500
          COMMAND ${TEST_DIR}/check_extreme_impact.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm)
-set_tests_properties(j2_extreme_impact_500 PROPERTIES PROCESSORS 2)
+set_tests_properties(j2_extreme_impact_500
+                     PROPERTIES PROCESSORS 2)
 
 # Gas (issue 4): exact Riemann solutions (L1 error of the density at three
 # resolutions and the observed order), positivity in the near-vacuum "123"
@@ -430,14 +366,10 @@ add_test(NAME gas_mpi_ranks_gmsh
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-cylinder-mach3.prm
                  "Global refinement=0" "End time=5e-5" --gmsh-ogrid --ranks=2,3)
-set_tests_properties(gas_mpi_ranks_box gas_mpi_ranks_channel_with_holes
-                     gas_mpi_ranks_plate_with_hole gas_mpi_ranks_gmsh
+set_tests_properties(gas_mpi_ranks_box gas_mpi_ranks_channel_with_holes gas_mpi_ranks_plate_with_hole gas_mpi_ranks_gmsh
                      PROPERTIES PROCESSORS 2)
-set_tests_properties(gas_closed_box gas_mpi_two_ranks gas_closed_box_viscous
-                     gas_mpi_ranks_viscous gas_closed_box_viscous_3d
-                     gas_mpi_ranks_viscous_3d
-                     gas_mpi_two_ranks_hlle_venkatakrishnan
-                     gas_closed_box_shock_switch PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_closed_box gas_mpi_two_ranks gas_closed_box_viscous gas_mpi_ranks_viscous gas_closed_box_viscous_3d gas_mpi_ranks_viscous_3d gas_mpi_two_ranks_hlle_venkatakrishnan gas_closed_box_shock_switch
+                     PROPERTIES PROCESSORS 2)
 # Compressible Couette flow with heat against the exact Navier–Stokes
 # solution (issue: observed order >= 1.8; measured 2.00 for T and u in all
 # three cases between 32 and 64 cells); the isothermal case also checks the
@@ -453,18 +385,6 @@ function(ricochet_gas_error_test name edit regex)
            COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE}
                    ${PRM_DIR}/gas-sod.prm "${edit}" "${regex}")
 endfunction()
-ricochet_gas_error_test(gas_with_particles
-                        "s/set Number of particles = 0/set Number of particles = 1\\n  subsection Particle 0\\n    set Shape = disk\\n  end/"
-                        "a coupled scene .* needs Gas/Domain = channel with holes, or gmsh with Hole centers = particles, with one hole per particle")
-ricochet_gas_error_test(gas_cfl "s/set CFL number = 0.5/set CFL number = 1.5/"
-                        "Gas.*CFL number.*1.5.*in .0, 1.")
-ricochet_gas_error_test(gas_gamma "s/set Ratio of specific heats = 1.4/set Ratio of specific heats = 0.9/"
-                        "Gas.*Ratio of specific heats.*0.9.*> 1")
-ricochet_gas_error_test(gas_flux "s/set Flux = hllc/set Flux = roe/"
-                        "Gas.*roe.*Flux")
-ricochet_gas_error_test(gas_mesh_motion_amplitude
-                        "s/subsection Gas/subsection Gas\\n  subsection Mesh motion\\n    set Type = random\\n    set Random amplitude = 0.5\\n  end/"
-                        "Gas/Mesh motion.*Random amplitude.*0.5.*in .0, 0.25.")
 ricochet_gas_error_test(gas_mesh_motion_displacement
                         "s/subsection Gas/subsection Gas\\n  subsection Mesh motion\\n    set Type = function\\n    set Displacement = x*; 0\\n  end/"
                         "Gas/Mesh motion.*Displacement.*x\\*; 0.*2 expressions in x, y, t")
@@ -511,7 +431,8 @@ add_test(NAME gas_subsonic_channel
 add_test(NAME gas_hdf5_output
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_hdf5.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-closed-box.prm)
-set_tests_properties(gas_hdf5_output PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_hdf5_output
+                     PROPERTIES PROCESSORS 2)
 # Bow shock in front of a circular cylinder (tests/check_standoff.py).
 # References: an independent solver, rhoCentralFoam (Kurganov flux, body-
 # fitted polar meshes at four resolutions, run on this machine; issue 16):
@@ -550,28 +471,15 @@ add_test(NAME gas_cylinder_gmsh_ogrid
                  ${PRM_DIR}/gas-cylinder-mach3.prm --ogrid ""
                  --reference 0.700 --reference-tolerance 0.01
                  --billig-tolerance 0.10)
-set_tests_properties(gas_cylinder_mach3 gas_cylinder_mach6
-                     gas_cylinder_gmsh_ogrid PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_cylinder_mach3 gas_cylinder_mach6 gas_cylinder_gmsh_ogrid
+                     PROPERTIES PROCESSORS 2)
 # An initial state that is not finite (1/0, sqrt(-1)) or not positive is
 # refused before any step, naming the entry and the place (issue 16 item 5;
 # it used to fail at step 0 with CFL advice; on 2 ranks both stop with it).
-add_test(NAME bad_input_gas_initial_density_not_finite
-         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
-                 "s#set Initial density = x < 0.5 ? 1 : 0.125#set Initial density = x < 0.5 ? 1 : 1/0#"
-                 "Initial density = x < 0.5 . 1 : 1/0 is inf at x = .0.5")
 add_test(NAME bad_input_gas_initial_velocity_not_finite
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
                  "s#set Initial velocity = 0; 0#set Initial velocity = sqrt(x - 2); 0#"
                  "Initial velocity = sqrt.x - 2.; 0 is not finite at x = ")
-add_test(NAME bad_input_gas_initial_pressure_negative
-         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
-                 "s#set Initial pressure = x < 0.5 ? 1 : 0.1#set Initial pressure = x < 0.5 ? 1 : -0.1#"
-                 "must have positive density and pressure; at x = .0.5.*p = -0.1")
-add_test(NAME bad_input_gas_gmsh_missing_file
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-cylinder-mach3.prm
-                 "s/set Domain = plate with hole/set Domain = gmsh/; s#set Mesh file =.*#set Mesh file = no-such-mesh.msh#"
-                 "Gas.*Mesh file.*no-such-mesh.msh.*readable Gmsh")
 # A mesh whose boundary id (0: square.msh has no boundary lines) is not
 # named in 'Boundary ids' stops the run before any step.
 add_test(NAME bad_input_gas_gmsh_unnamed_id
@@ -598,15 +506,6 @@ endfunction()
 ricochet_holes_error_test(gas_hole_off_block_centre
   "s/set Hole centers = .*/set Hole centers = -2.5e-3, 0; 2e-3, 0/"
   "hole 1 at .* is not at the centre of a block")
-ricochet_holes_error_test(gas_hole_too_large
-  "s/set Hole radius = .*/set Hole radius = 2.5e-3/"
-  "must fit inside their blocks")
-ricochet_holes_error_test(gas_channel_not_whole_blocks
-  "s/set Upper corner = .*/set Upper corner = 9e-3, 6e-3/"
-  "whole number of blocks")
-ricochet_holes_error_test(gas_hole_radii_count
-  "s/set Hole radius = .*/set Hole radius = 1e-3, 5e-4, 2e-4/"
-  "one radius, or one per hole centre")
 # Holes of different radii in one channel: the gas area converges to the
 # box's minus pi (R1^2 + R2^2) (measured order 1.998, 3.4e-5 at 4
 # refinements).
@@ -623,7 +522,8 @@ add_test(NAME gas_cylinder_hllc_switch
                  --set Flux=hllc "--set" "Shock switch pressure ratio=2"
                  --reference 0.700 --reference-tolerance 0.01
                  --billig-tolerance 0.10)
-set_tests_properties(gas_cylinder_hllc_switch PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_cylinder_hllc_switch
+                     PROPERTIES PROCESSORS 2)
 
 # The test helpers themselves: compare_csv.py fails on NaN, inf, a missing
 # column or row; edit_prm.py on an edit that changes nothing; write_study on
@@ -653,7 +553,8 @@ foreach(n 3 4)
            COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                    ${TEST_DIR}/inputs/head_on_coarse.prm ${n} 1e-9 --scale
                    momentum_=1.6e-3 angular_momentum_=1.6e-6 p0_w=5e4 p1_w=5e4)
-  set_tests_properties(mpi_${n}_ranks_particle_contact PROPERTIES PROCESSORS 2)
+  set_tests_properties(mpi_${n}_ranks_particle_contact
+                     PROPERTIES PROCESSORS 2)
 endforeach()
 add_test(NAME mpi_3_ranks_wall_contact
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
@@ -664,9 +565,6 @@ set_tests_properties(mpi_3_ranks_wall_contact mpi_3_ranks_axisymmetric_j2
                      PROPERTIES PROCESSORS 2)
 # Plane wave in a bar hitting a wall end-on (parameter_files/bar-impact.prm):
 # contact time 2 L / c, force rho c v A (elementary wave theory).
-add_test(NAME bar_impact_plane_wave
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/bar-impact.prm 1 ${TEST_DIR}/check_bar_impact.py)
 # Linear, Swift, Ludwik and table hardening in a full simulation: uniaxial
 # compression of a cube between frictionless walls, wall stress = the flow
 # curve at the reported plastic strain, and that strain = the log strain.
@@ -679,16 +577,8 @@ add_test(NAME j2_collision_step_halving
                  ${TEST_DIR}/inputs/rebound_3d_j2.prm 100)
 # Q2 elements in a collision: the axisymmetric Hertz sphere on a wall
 # (measured F/F_H = 1.017, t_c/t_H = 0.990 with the real sphere's mass).
-add_test(NAME axisymmetric_hertz_wall_q2
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/axisymmetric-hertz-wall.prm 1 ${TEST_DIR}/check_hertz_wall.py
-                 "s/set Finite element degree = 1/set Finite element degree = 2/")
 # Friction between two particles: oblique sphere-sphere impact in gross
 # sliding against impulse theory (parameter_files/oblique-pair.prm).
-add_test(NAME particle_oblique_friction
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/oblique-pair.prm 2 ${TEST_DIR}/check_oblique_pair.py)
-set_tests_properties(particle_oblique_friction PROPERTIES PROCESSORS 2)
 # Gas accuracy in 3D: Sod's tube as a box of N x 2 x 2 hexahedra against the
 # exact solution (measured L1(rho) 1.419e-3 at 400 cells, as in 2D).
 add_test(NAME gas_sod_3d
@@ -793,9 +683,7 @@ add_test(NAME gas_extremes_vacuum_strong
 # (the step falls only 30x: no warning).
 add_test(NAME gas_extremes_step_collapse_warning
          COMMAND ${TEST_DIR}/check_gas_step_warning.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-123.prm)
-set_tests_properties(gas_extremes_shock_exits gas_extremes_reflect_mach20
-                     gas_extremes_vacuum gas_extremes_mach20_cylinder
-                     gas_extremes_step_collapse_warning gas_extremes_vacuum_strong
+set_tests_properties(gas_extremes_shock_exits gas_extremes_reflect_mach20 gas_extremes_vacuum gas_extremes_mach20_cylinder gas_extremes_step_collapse_warning gas_extremes_vacuum_strong
                      PROPERTIES LABELS extremes)
 
 # Contact forces readable at the reference study's speeds (issue 13): the
@@ -810,11 +698,8 @@ add_test(NAME j2_peak_force_mesh_convergence
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_reference_study.py mesh-convergence)
 # Oblique elastic-plastic impact with friction: the direction of the peak
 # force steady within 1 degree (sampled vs filtered), friction ratio mu.
-add_test(NAME particle_oblique_j2_force_direction
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/oblique-j2-pair.prm 2 ${TEST_DIR}/check_force_direction.py)
 set_tests_properties(reference_study_clean_forces j2_peak_force_mesh_convergence
-                     particle_oblique_j2_force_direction PROPERTIES PROCESSORS 2)
+                     PROPERTIES PROCESSORS 2)
 
 # Moving gas mesh (ALE, issue 14). Free-stream preservation: a uniform
 # flow stays uniform to 1e-12 while the interior vertices move randomly
@@ -823,16 +708,13 @@ set_tests_properties(reference_study_clean_forces j2_peak_force_mesh_convergence
 # moved vertices (tests/check_freestream.py; measured 3e-14 and 7e-14 /
 # 7e-13; without the ALE flux term the density drifts by 5 % in 10 steps
 # and the run loses positivity).
-add_test(NAME gas_moving_mesh_freestream
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/gas_freestream_moving.prm 1 ${TEST_DIR}/check_freestream.py
-                 "" 1.2 100,50 1e5)
 add_test(NAME gas_moving_mesh_freestream_3d
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/gas_freestream_moving.prm 2 ${TEST_DIR}/check_freestream.py
                  "s/set Dimension = 2/set Dimension = 3/; s/set Lower corner = 0, 0/set Lower corner = 0, 0, 0/; s/set Upper corner = 1, 1/set Upper corner = 1, 1, 1/; s/set Subdivisions = 16, 16/set Subdivisions = 8, 8, 8/; s/set Initial velocity = 100; 50/set Initial velocity = 100; 50; -30/; s/set Velocity = 100, 50/set Velocity = 100, 50, -30/g"
                  1.2 100,50,-30 1e5)
-set_tests_properties(gas_moving_mesh_freestream_3d PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_moving_mesh_freestream_3d
+                     PROPERTIES PROCESSORS 2)
 # A blast in a closed box on a randomly moving mesh: mass and energy kept
 # to round-off (measured 4e-14, 2e-14; the moving mesh breaks the mirror
 # symmetry, so the momentum the walls give is not zero: 6e-5 of M c), and
@@ -868,7 +750,8 @@ file(GLOB RICOCHET_STUDIES ${PRM_DIR}/*.prm)
 foreach(study ${RICOCHET_STUDIES})
   get_filename_component(name ${study} NAME_WE)
   add_test(NAME parameter_file_valid_${name} COMMAND ${RICOCHET_EXE} --check ${study})
-  set_tests_properties(parameter_file_valid_${name} PROPERTIES
+  set_tests_properties(parameter_file_valid_${name}
+                     PROPERTIES
                        PASS_REGULAR_EXPRESSION "is valid")
 endforeach()
 # A cylinder oscillating (translation and rotation) in a closed box on a
@@ -876,14 +759,11 @@ endforeach()
 # (parameter_files/gas-oscillating-cylinder.prm, Gas/Mesh motion/Type =
 # rigid body): mass kept to round-off, volumes consistent, 1 = 2 ranks
 # bit-identical.
-add_test(NAME gas_moving_mesh_oscillating_cylinder
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-oscillating-cylinder.prm 2 ${TEST_DIR}/check_moving_body.py)
 add_test(NAME gas_mpi_ranks_oscillating_cylinder
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-oscillating-cylinder.prm
                  "End time=2e-4" --ranks=2)
-set_tests_properties(gas_moving_mesh_oscillating_cylinder gas_mpi_ranks_oscillating_cylinder
+set_tests_properties(gas_mpi_ranks_oscillating_cylinder
                      PROPERTIES PROCESSORS 2)
 # Galilean check: a cylinder / sphere moving at Mach 2 through gas at rest
 # on the moving mesh against the same body at rest in a Mach 2 stream
@@ -898,11 +778,6 @@ set_tests_properties(gas_moving_mesh_galilean_cylinder gas_moving_mesh_galilean_
                      PROPERTIES PROCESSORS 2)
 # Two bodies, each with its own rigid motion and boundary id, in a closed box
 # (mass, energy balance, volumes to round-off; mirrored forces).
-add_test(NAME gas_moving_mesh_two_cylinders
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-two-cylinders.prm 2 ${TEST_DIR}/check_moving_body.py
-                 "s/Global refinement = 4/Global refinement = 3/")
-set_tests_properties(gas_moving_mesh_two_cylinders PROPERTIES PROCESSORS 2)
 # The Laplace mesh motion takes the 2.5 cm translation that folds the blend
 # law (gas_moving_mesh_quality_stop) with every conservation check.
 add_test(NAME gas_moving_mesh_laplacian_large_motion
@@ -910,43 +785,17 @@ add_test(NAME gas_moving_mesh_laplacian_large_motion
                  ${PRM_DIR}/gas-oscillating-cylinder.prm 2 ${TEST_DIR}/check_moving_body.py
                  "s/set Translation = 0.002 \\* sin/set Translation = 0.025 * sin/; s/    set Blend radius = 0.04/    set Blend radius = 0.04\\n    set Interior motion = laplacian/; s/set End time = 1e-3/set End time = 2.5e-4/"
                  --min-jacobian=0.1)
-set_tests_properties(gas_moving_mesh_laplacian_large_motion PROPERTIES PROCESSORS 2)
-add_test(NAME bad_input_gas_mesh_motion_laplacian_type
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-piston.prm
-                 "s/subsection Mesh motion/subsection Mesh motion\\n    set Interior motion = laplacian/"
-                 "blend unless Type = rigid body")
+set_tests_properties(gas_moving_mesh_laplacian_large_motion
+                     PROPERTIES PROCESSORS 2)
 # Gap closure: two cylinders driven together until the gap closes, held and
 # driven apart (tests/check_gap_closure.py), and 1 vs 2 ranks through the
 # closing.
-add_test(NAME gas_moving_mesh_gap_closure
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-gap-closure.prm 2 ${TEST_DIR}/check_gap_closure.py)
-add_test(NAME gas_moving_mesh_gap_closure_3d
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/gas_gap_closure_3d.prm 2 ${TEST_DIR}/check_gap_closure.py)
 add_test(NAME gas_mpi_ranks_gap_closure
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
                  "End time=1.1e-4" --ranks=2)
-set_tests_properties(gas_moving_mesh_gap_closure gas_moving_mesh_gap_closure_3d
-                     gas_mpi_ranks_gap_closure
+set_tests_properties(gas_mpi_ranks_gap_closure
                      PROPERTIES PROCESSORS 2)
-add_test(NAME bad_input_gas_gap_closure_smoothstep
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
-                 "s/set Blend profile = linear/set Blend profile = smoothstep/"
-                 "linear when Minimum gap > 0")
-add_test(NAME bad_input_gas_gap_closure_closed_gap
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
-                 "s/set Closed gap = 0.002/set Closed gap = 0.0005/"
-                 "Closed gap.*a gap > Minimum gap")
-add_test(NAME bad_input_gas_mesh_motion_rigid_zones_overlap
-         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
-                 "s/Rigid radius = 0.012/Rigid radius = 0.025/"
-                 "lies within the Rigid radius of two moving bodies")
-add_test(NAME bad_input_gas_mesh_motion_bodies_count
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
-                 "s/Rigid radius = 0.012/Rigid radius = 0.012, 0.01, 0.01/"
-                 "one entry for all bodies or one per body")
 add_test(NAME bad_input_gas_mesh_motion_blend_reaches_wall
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
                         "s/subsection Gas/subsection Gas\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.0025\\n  set Hole radius = 0.001\\n  subsection Mesh motion\\n    set Type = rigid body\\n    set Body center = 0.5, 0.0025\\n    set Rigid radius = 0.0015\\n    set Blend radius = 0.3\\n  end/"
@@ -963,7 +812,8 @@ add_test(NAME gas_failure_report
 add_test(NAME gas_moving_mesh_quality_stop
          COMMAND ${TEST_DIR}/check_mesh_quality_stop.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-oscillating-cylinder.prm)
-set_tests_properties(gas_moving_mesh_quality_stop PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_moving_mesh_quality_stop
+                     PROPERTIES PROCESSORS 2)
 
 # --- Particles in the gas (issue 15): tests/check_coupled.py ---------------
 # Lame: an elastic disk / sphere in gas at rest at 100 MPa settles at
@@ -971,15 +821,6 @@ set_tests_properties(gas_moving_mesh_quality_stop PROPERTIES PROCESSORS 2)
 # 1 %; the uniform pressure's net force is zero to round-off; the gas's
 # work is P dV within 2 % (3D: dV of the faceted hole, 0.935 of the
 # sphere's at refinement 2; measured 0.996).
-add_test(NAME coupled_lame_disk
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_lame_2d.prm 1 ${TEST_DIR}/check_coupled.py
-                 "" lame 2 1e8 1e-3 200e9 0.3)
-add_test(NAME coupled_lame_sphere
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_lame_3d.prm 2 ${TEST_DIR}/check_coupled.py
-                 "" lame 3 1e8 1e-3 200e9 0.3 hole-refinement=2)
-set_tests_properties(coupled_lame_sphere PROPERTIES PROCESSORS 2)
 # The same disk in a gas mesh read from Gmsh (Domain = gmsh, Hole centers =
 # particles): tests/inputs/lame_ogrid.msh is `tests/make_ogrid_msh.py
 # lame_ogrid.msh --radius 1e-3 --half-width 0.01 --angular 8 --radial 6
@@ -991,7 +832,8 @@ add_test(NAME coupled_lame_disk_gmsh
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_lame_2d.prm 2 ${TEST_DIR}/check_coupled.py
                  "${GMSH_LAME_EDIT}" lame 2 1e8 1e-3 200e9 0.3)
-set_tests_properties(coupled_lame_disk_gmsh PROPERTIES PROCESSORS 2)
+set_tests_properties(coupled_lame_disk_gmsh
+                     PROPERTIES PROCESSORS 2)
 # A Gmsh hole that is not the particle's surface, or one hole id too many.
 add_test(NAME bad_input_coupled_gmsh_hole_not_on_particle
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_2d.prm
@@ -1004,11 +846,6 @@ add_test(NAME bad_input_coupled_gmsh_hole_count
 # One-way (Coupling/Mode): the disk is loaded as before (Lame within 1 %) but
 # the gas does not see it shrink: no work on the gas boundary (the two-way
 # runs above check that work is P dV within 2 %).
-add_test(NAME coupled_lame_disk_one_way
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_lame_2d.prm 1 ${TEST_DIR}/check_coupled.py
-                 "$ a subsection Coupling\\n  set Mode = one-way\\nend"
-                 lame 2 1e8 1e-3 200e9 0.3 one-way)
 # A disk at 50 m/s through air in a closed box: total momentum to round-off
 # with the load held over each gas step, within 1e-11 with it re-evaluated
 # at every subcycle; no energy created by the transfer; the gas's drag is
@@ -1020,33 +857,7 @@ add_test(NAME coupled_lame_disk_one_way
 # largest drag 1.017 of 4/3 pi R^2 rho c U; its transient decays more slowly
 # than exp(-tau) cos(tau) on this coarse hole, 96 faces, and is not
 # asserted).
-add_test(NAME coupled_box_momentum_gas_step
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_box_2d.prm 1 ${TEST_DIR}/check_coupled.py
-                 "" conservation 1e-12 1.2 1e5)
-add_test(NAME coupled_box_momentum_subcycle
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_box_2d.prm 2 ${TEST_DIR}/check_coupled.py
-                 "s/Load exchange = every gas step/Load exchange = every subcycle/"
-                 conservation 1e-11 1.2 1e5)
-set_tests_properties(coupled_box_momentum_subcycle PROPERTIES PROCESSORS 2)
-add_test(NAME coupled_box_momentum_3d_gas_step
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_box_3d.prm 2 ${TEST_DIR}/check_coupled.py
-                 "" conservation 1e-12 1.2 1e5)
-set_tests_properties(coupled_box_momentum_3d_gas_step PROPERTIES PROCESSORS 2)
-add_test(NAME coupled_box_momentum_3d_subcycle
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_box_3d.prm 3 ${TEST_DIR}/check_coupled.py
-                 "s/Load exchange = every gas step/Load exchange = every subcycle/"
-                 conservation 1e-11 1.2 1e5)
-set_tests_properties(coupled_box_momentum_3d_subcycle PROPERTIES PROCESSORS 2)
 # One-way: the gas's force on the disk still balances the gas's momentum.
-add_test(NAME coupled_box_momentum_one_way
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_box_2d.prm 1 ${TEST_DIR}/check_coupled.py
-                 "$ a subsection Coupling\\n  set Mode = one-way\\nend"
-                 conservation 1e-12)
 # A disk / sphere spinning at 2e4 rad/s in inviscid gas at rest (50 MPa)
 # keeps its angular momentum to what the faceting explains, with either load
 # exchange: no gain (1e-12), the loss below the faceted surface's acoustic
@@ -1062,14 +873,6 @@ add_test(NAME coupled_box_momentum_one_way
 # headers of tests/inputs/coupled_spin_2d.prm and coupled_spin_3d.prm.)
 # Bad input: a gas hole finer than the particle's surface (its vertices are
 # not points of the particle) and a hole that is not the particle.
-add_test(NAME bad_input_coupled_hole_finer_than_particle
-         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_2d.prm
-                 "0,/Global refinement = 3/s//Global refinement = 2/"
-                 "the gas hole must be a coarsening of the particle's surface mesh")
-add_test(NAME bad_input_coupled_hole_not_particle
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_2d.prm
-                 "s/set Hole radius = 1e-3/set Hole radius = 1.1e-3\\n  set Block size = 4e-3/"
-                 "gas hole 0 .* must be particle 0")
 # Two elastic disks collide head-on inside the gas (gap closure: the gas
 # closes the cells between the touching surfaces and reopens them): the
 # rebound and peak force of the collision in vacuum, gas mass to 1e-12,
@@ -1099,37 +902,14 @@ add_test(NAME coupled_collision_in_gas_coupling_defaults
 # closure (they would touch at 5 us), rigid zones that meet before contact
 # (1.5 R: at 0 s, already within 0.1 mm of each other's), and a blend zone
 # reaching the other particle's surface (the gas hole would not follow it).
-add_test(NAME bad_input_coupled_no_gap_closure
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
-                 "s/set Minimum gap = 1e-4/set Minimum gap = 0/"
-                 "particles 0 and 1 close at 200 m/s .* would touch at about 1e-05 s, before the End time .*Minimum gap = 0: the gas cells between them would fold at contact. Values that work")
-add_test(NAME bad_input_coupled_rigid_zones_meet
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
-                 "s/set Rigid zone ratio = 1.001/set Rigid zone ratio = 1.5/"
-                 "particles 0 and 1 close at 200 m/s.*their rigid zones .Coupling/Rigid zone ratio = 1.5.* meet at about .* before the particles touch. Values that work")
-add_test(NAME bad_input_coupled_blend_zone_reaches_particle
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
-                 "s/set Blend zone ratio = 3/set Blend zone ratio = 4/"
-                 "Blend zone ratio = 4: the blend zone of particle 1 .* reaches the surface of particle 0 .* Set the Blend zone ratio to at most 3")
-add_test(NAME bad_input_coupled_closed_gap
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_collision_2d.prm
-                 "s/set Closed gap = 2e-4/set Closed gap = 5e-5/"
-                 "Coupling.*Closed gap.*a gap > Minimum gap")
 # Added mass: a particle as light as the gas stays stable because the gas
 # step is limited (ratio 0.1); one ten times lighter is stopped with a
 # message naming the cause.
-add_test(NAME coupled_added_mass_limited
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_added_mass.prm 1 ${TEST_DIR}/check_coupled.py
-                 "" added-mass 0.1)
-add_test(NAME bad_input_coupled_light_particle
-         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_added_mass.prm
-                 "s/set Density = 100$/set Density = 10/"
-                 "particle 0 .* is lighter than the gas it carries along")
 add_test(NAME coupled_collision_in_gas_3d
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_collision_3d.prm 2)
-set_tests_properties(coupled_collision_in_gas_3d PROPERTIES PROCESSORS 2 LABELS long)
+set_tests_properties(coupled_collision_in_gas_3d
+                     PROPERTIES PROCESSORS 2 LABELS long)
 
 # --- The axisymmetric tier (issue 15): bodies of revolution about x, the gas
 # in the meridian plane (ring volumes and areas, the hoop pressure source,
@@ -1137,15 +917,6 @@ set_tests_properties(coupled_collision_in_gas_3d PROPERTIES PROCESSORS 2 LABELS 
 # Free-stream preservation on a moving mesh: a uniform axial flow, and gas at
 # rest around two graded half holes, stay uniform to 1e-12 (measured 4e-15 and
 # 3e-14); the swept ring volumes match the moved vertices to 1e-11.
-add_test(NAME gas_axisymmetric_freestream
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/gas_freestream_axisymmetric.prm 1 ${TEST_DIR}/check_freestream.py
-                 "" 1.2 100,0 1e5)
-add_test(NAME gas_axisymmetric_rest_half_holes
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/gas_rest_half_holes_axisymmetric.prm 2 ${TEST_DIR}/check_freestream.py
-                 "" 1.2 0,0 1e5)
-set_tests_properties(gas_axisymmetric_rest_half_holes PROPERTIES PROCESSORS 2)
 # The planar shock passing a fixed sphere in the axisymmetric gas: peak drag
 # within 10 % of Mehta et al. 2016 and its time within 0.1 tau at Mach
 # 1.22-6 (refinement 5, 6,144 cells; measured within 0.8 %).
@@ -1184,18 +955,14 @@ add_test(NAME gas_axisymmetric_sphere_drag_nagata_mach03
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_sphere_drag.py ${RICOCHET_EXE} 1 0.3 0.05
                  --axisymmetric --window-du=14.6 "Gas/Global refinement=4"
                  "Simulation/End time=4e-4")
-set_tests_properties(gas_axisymmetric_sphere_drag_nagata_mach03 PROPERTIES LABELS long)
+set_tests_properties(gas_axisymmetric_sphere_drag_nagata_mach03
+                     PROPERTIES LABELS long)
 # A free sphere accelerated behind a Mach 1.5 shock (Re 300, M 0.6 relative,
 # two-way coupled, axisymmetric): the velocity gained over [20, 60] us within
 # 10 % of the quasi-steady law of Parmar et al. 2010 integrated from the
 # simulated velocity at 20 us (measured +5.2 %; refinement 5: +4.2 %), and
 # faster at 20 us than that law alone from rest (the shock's passage). About
 # 60 s: label long.
-add_test(NAME coupled_sphere_behind_shock_axisymmetric
-         COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_sphere_behind_shock_axisymmetric.prm 1
-                 ${TEST_DIR}/check_sphere_behind_shock.py "" 20e-6 0.1)
-set_tests_properties(coupled_sphere_behind_shock_axisymmetric PROPERTIES LABELS long)
 # Lame: the elastic sphere's meridian half disk in gas at 100 MPa settles at
 # u_r = -p R (1 - 2 nu)/E within 1 % (measured 0.99992, 0.99990), axial net
 # force zero to round-off, P dV work within 2 % (0.989).
@@ -1210,19 +977,8 @@ add_test(NAME coupled_lame_sphere_axisymmetric
 add_test(NAME coupled_collision_in_gas_axisymmetric
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_collision_axisymmetric.prm 2)
-set_tests_properties(coupled_collision_in_gas_axisymmetric PROPERTIES PROCESSORS 2)
-add_test(NAME bad_input_gas_axisymmetric_plate_with_hole
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/gas_freestream_axisymmetric.prm
-                 "s/set Model = compressible finite volume/set Model = compressible finite volume\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.5\\n  set Hole radius = 0.1/"
-                 "an axisymmetric gas cannot use the plate with a hole")
-add_test(NAME bad_input_gas_axisymmetric_axis_boundary
-         COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_axisymmetric.prm
-                 "s/    set Type = symmetry/    set Type = slip wall/"
-                 "Gas/Boundary bottom.*Type.*symmetry: its faces lie on the axis y = 0")
-add_test(NAME bad_input_gas_axisymmetric_below_axis
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${TEST_DIR}/inputs/coupled_lame_axisymmetric.prm
-                 "s/set Lower corner = -0.01, 0/set Lower corner = -0.01, -0.01/"
-                 "Lower corner.*y >= 0 in an axisymmetric scene")
+set_tests_properties(coupled_collision_in_gas_axisymmetric
+                     PROPERTIES PROCESSORS 2)
 # Conservative transfer: with the load held over each gas step, each disk's
 # nodal force equals the gas's hole force to round-off, and the moments
 # agree to 1e-6 of |F| R (the solid's nodes and the gas's faces differ by the
@@ -1240,13 +996,15 @@ add_test(NAME coupled_transfer_force_moment_3_ranks
                  ${PRM_DIR}/coupled-collision.prm 3 ${TEST_DIR}/check_coupled.py
                  "s/set Load exchange = every subcycle/set Load exchange = every gas step/; s/set End time = 2.5e-5/set End time = 8e-6/; s/set Time series interval = 20/set Time series interval = 1/"
                  transfer 1e-3)
-set_tests_properties(coupled_transfer_force_moment_3_ranks PROPERTIES PROCESSORS 2)
+set_tests_properties(coupled_transfer_force_moment_3_ranks
+                     PROPERTIES PROCESSORS 2)
 add_test(NAME coupled_transfer_force_moment_3d
          COMMAND ${TEST_DIR}/run_and_check.sh ${RICOCHET_EXE}
                  ${TEST_DIR}/inputs/coupled_collision_3d.prm 2 ${TEST_DIR}/check_coupled.py
                  "s/  set Rigid zone ratio = 1.001/  set Rigid zone ratio = 1.001\\n  set Load exchange = every gas step/; s/set End time = 2.5e-5/set End time = 6e-6/; s/set Time series interval = 20/set Time series interval = 1/"
                  transfer 1e-3)
-set_tests_properties(coupled_transfer_force_moment_3d PROPERTIES PROCESSORS 2)
+set_tests_properties(coupled_transfer_force_moment_3d
+                     PROPERTIES PROCESSORS 2)
 # The coupled collision on 1 and 3 ranks: rebound, filtered peak force,
 # contact time and final velocities agree within 1e-9 (measured 6e-16 and
 # 4e-14: the gas is partition-independent, the 2D contact sums nearly so).
@@ -1255,7 +1013,8 @@ add_test(NAME coupled_collision_in_gas_mpi_ranks
                  ${TEST_DIR}/inputs/coupled_collision_2d.prm 3 1e-9
                  pair0_1_normal_rebound_ratio pair0_1_peak_normal_force_filtered
                  pair0_1_contact_duration p0_final_vx p1_final_vx)
-set_tests_properties(coupled_collision_in_gas_mpi_ranks PROPERTIES PROCESSORS 2)
+set_tests_properties(coupled_collision_in_gas_mpi_ranks
+                     PROPERTIES PROCESSORS 2)
 # A planar shock passing a fixed sphere (inviscid, Mach 1.22-6): the peak
 # unsteady drag coefficient within 10 % of Mehta et al. 2016 and its time
 # within 0.1 tau (measured 0.2-2.2 %; tests/check_shock_sphere.py). With
@@ -1267,14 +1026,16 @@ set_tests_properties(coupled_collision_in_gas_mpi_ranks PROPERTIES PROCESSORS 2)
 add_test(NAME gas_shock_sphere_peak_drag
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_shock_sphere.py
                  --limiter barth-jespersen ${RICOCHET_EXE} 2 4 1.22 1.5 2 3 6)
-set_tests_properties(gas_shock_sphere_peak_drag PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_shock_sphere_peak_drag
+                     PROPERTIES PROCESSORS 2)
 # Steady drag of a fixed sphere at M = 2, Re = 300 (Navier-Stokes, graded
 # O-grid) within 5 % of the DNS of Nagata et al. 2020 (1.458; measured
 # 1.463) and settled within 1 % (tests/check_sphere_drag.py, 90 s on 2
 # cores: label long to keep the default set under 20 minutes).
 add_test(NAME gas_sphere_drag_nagata_mach2
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_sphere_drag.py ${RICOCHET_EXE} 2 2 0.05)
-set_tests_properties(gas_sphere_drag_nagata_mach2 PROPERTIES PROCESSORS 2 LABELS long)
+set_tests_properties(gas_sphere_drag_nagata_mach2
+                     PROPERTIES PROCESSORS 2 LABELS long)
 # Parmar (2010) and Loth (2008) drag laws against the reference sheet's
 # implementation values (tests/drag_laws.py).
 add_test(NAME drag_laws_implementation
@@ -1294,23 +1055,12 @@ foreach(material elastic j2)
   add_test(NAME coupled_study_regression_${material}
            COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_study.py ${study_material}
                    ${TEST_DIR}/references/coupled_study_${material}.csv)
-  set_tests_properties(coupled_study_regression_${material} PROPERTIES PROCESSORS 2)
+  set_tests_properties(coupled_study_regression_${material}
+                     PROPERTIES PROCESSORS 2)
 endforeach()
 # Gas/Box margins (the box built around the particles): a count that does
 # not fit the dimension, and margins together with corners, are refused
 # naming the entry (parameter_files/coupled-collision.prm sets margins).
-add_test(NAME bad_input_gas_box_margins_count
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/coupled-collision.prm
-                 "s/set Box margins = 1, 1, 1, 1/set Box margins = 1, 1, 1/"
-                 "Box margins.*4 whole numbers of blocks")
-add_test(NAME bad_input_gas_box_margins_and_corners
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/coupled-collision.prm
-                 "s/set Box margins = 1, 1, 1, 1/set Box margins = 1, 1, 1, 1\\n  set Lower corner = -0.008, -0.006/"
-                 "either the margins or the corners")
-add_test(NAME bad_input_gas_holes_from_particles_without_particles
-         COMMAND ${TEST_DIR}/expect_error.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-two-cylinders.prm
-                 "s/set Hole centers = -0.02, 0; 0.02, 0/set Hole centers = particles/"
-                 "Hole centers.*particles.*needs particles")
 # k-epsilon turbulence (issue 16 item 2). Fully developed channel with wall
 # functions (parameter_files/gas-turbulent-channel.prm, Re_tau ~ 970, wall
 # y* 48): the wall shear balances the body force (0.3 %), C_f against
@@ -1324,7 +1074,8 @@ add_test(NAME gas_turbulent_channel
 add_test(NAME gas_turbulent_channel_two_ranks
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_turbulent_channel.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-turbulent-channel.prm --compare-ranks 2)
-set_tests_properties(gas_turbulent_channel_two_ranks PROPERTIES PROCESSORS 2)
+set_tests_properties(gas_turbulent_channel_two_ranks
+                     PROPERTIES PROCESSORS 2)
 # The same strip in 3D (one cell deep, transmissive front and back): the
 # same checks; C_f and U_b equal the 2D ones to 7e-9 (measured).
 add_test(NAME gas_turbulent_channel_3d
@@ -1358,9 +1109,6 @@ add_test(NAME bad_input_gas_k_epsilon_zero_initial_k
                  ${PRM_DIR}/gas-turbulence-decay.prm
                  "s/set Initial velocity = 50; 0/set Initial velocity = x < 0.5 ? 50 : 0; 0/; s/set Initial reference speed = 1/set Initial reference speed = 0/"
                  "Gas/Turbulence.*Initial reference speed.*a speed > 0 where the gas starts at rest")
-ricochet_gas_error_test(gas_k_epsilon_inviscid
-                        "s/subsection Gas/subsection Gas\\n  subsection Turbulence\\n    set Model = k-epsilon\\n  end/"
-                        "Gas/Turbulence.*Model.*k-epsilon.*needs Gas/Viscosity > 0")
 # Zero-pressure-gradient flat plate with wall functions
 # (parameter_files/gas-flat-plate.prm, Mach 0.29, Re_x 6.5e5 .. 1.9e6, wall
 # y* 65-70): the local c_f against 0.0592 Re_x^(-1/5) within 10 %
@@ -1376,4 +1124,5 @@ add_test(NAME gas_flat_plate
 add_test(NAME gas_turbulent_channel_low_reynolds
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_turbulent_channel.py ${RICOCHET_EXE}
                  ${PRM_DIR}/gas-turbulent-channel-low-re.prm --half --cells 90)
-set_tests_properties(gas_turbulent_channel_low_reynolds PROPERTIES LABELS long)
+set_tests_properties(gas_turbulent_channel_low_reynolds
+                     PROPERTIES LABELS long)
