@@ -26,7 +26,12 @@ endfunction()
 #                                       message matching REGEX, doing no work
 #                                       (tests/expect_error.py); error-run:
 #                                       only the run must (mesh errors)
-#   # MPI: N                            ranks of every test of the file (1)
+#   # Test: NAME script CHECKER ARGS... a checker with its own command line:
+#                                       python3 CHECKER ARGS, where {ricochet}
+#                                       and {file} stand for the executable
+#                                       and the input
+#   # MPI: N                            ranks of every test of the file (1;
+#                                       for script: the processors it takes)
 #   # Labels: LABEL...                  e.g. long (not in the default set)
 #   # Base: PATH                        the tests run on PATH (from the source
 #                                       root, e.g. a study in parameter_files/)
@@ -81,6 +86,17 @@ function(ricochet_register_tests)
                  COMMAND /usr/bin/python3 ${TEST_DIR}/run_and_check.py
                          ${RICOCHET_EXE} ${input} ${ranks}
                          ${TEST_DIR}/${checker} ${words})
+      elseif(kind STREQUAL "script")
+        # A checker with its own command line: {ricochet} and {file} stand
+        # for the executable and the input.
+        set(arguments "")
+        foreach(word IN LISTS words)
+          string(REPLACE "{ricochet}" "${RICOCHET_EXE}" word "${word}")
+          string(REPLACE "{file}" "${input}" word "${word}")
+          list(APPEND arguments "${word}")
+        endforeach()
+        add_test(NAME ${name}
+                 COMMAND /usr/bin/python3 ${TEST_DIR}/${checker} ${arguments})
       elseif(kind STREQUAL "error" OR kind STREQUAL "error-run")
         # (Here "checker" is the expected message's regex.)
         set(run_only "")
@@ -91,11 +107,13 @@ function(ricochet_register_tests)
                  COMMAND /usr/bin/python3 ${TEST_DIR}/expect_error.py ${run_only}
                          ${RICOCHET_EXE} ${input} ${checker} ${words})
       else()
-        message(FATAL_ERROR "${file}: '# Test: ${test}': the kind must be run, check, error or error-run, not '${kind}'")
+        message(FATAL_ERROR "${file}: '# Test: ${test}': the kind must be run, check, script, error or error-run, not '${kind}'")
       endif()
-      set_tests_properties(${name} PROPERTIES PROCESSORS ${ranks})
+      set_tests_properties(${name}
+                     PROPERTIES PROCESSORS ${ranks})
       if(labels)
-        set_tests_properties(${name} PROPERTIES LABELS "${labels}")
+        set_tests_properties(${name}
+                     PROPERTIES LABELS "${labels}")
       endif()
     endforeach()
   endforeach()
@@ -290,20 +308,6 @@ set_tests_properties(j2_extreme_impact_500
 # Gas (issue 4): exact Riemann solutions (L1 error of the density at three
 # resolutions and the observed order), positivity in the near-vacuum "123"
 # problem, conservation in a closed box, 1 vs 2 ranks.
-add_test(NAME gas_sod_convergence
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm sod 100,200,400
-                 --max-error 1.6e-3 --min-order 0.7)
-add_test(NAME gas_123_positivity
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-123.prm 123 100,200,400
-                 --max-error 1.4e-3 --min-order 0.8)
-add_test(NAME gas_closed_box
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm)
-add_test(NAME gas_mpi_two_ranks
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm)
 # Navier–Stokes: the same blast with viscosity, heat conduction (Prandtl
 # 0.72) and no-slip adiabatic walls (walls at rest do no work and pass no
 # heat): mass and energy to round-off, 1, 2 and 3 ranks bit-identical, 2D
@@ -319,14 +323,6 @@ set(GAS_BOX_3D "Simulation/Dimension=3" "Subdivisions=20, 20, 20"
     "Initial velocity=0\; 0\; 0" "End time=2.5e-4"
     "Initial density=(x*x + y*y + z*z < 0.01 ? 1e6 : 1e5) / (287.05 * 300)"
     "Initial pressure=x*x + y*y + z*z < 0.01 ? 1e6 : 1e5")
-add_test(NAME gas_closed_box_viscous
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 Gas/Viscosity=0.5 "Type=no-slip wall" "End time=6e-4")
-add_test(NAME gas_mpi_ranks_viscous
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 Gas/Viscosity=0.5 "Type=no-slip wall" --ranks=2,3)
 add_test(NAME gas_closed_box_viscous_3d
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
                  ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
@@ -338,37 +334,13 @@ add_test(NAME gas_mpi_ranks_viscous_3d
 # The default shock switch (HLLE blended in at strong pressure jumps): mass
 # and energy to round-off; its kinks amplify the round-off that breaks the
 # mirror symmetry (measured 6.7e-8 of M c; pure HLLC 2e-14).
-add_test(NAME gas_closed_box_shock_switch
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 "Shock switch pressure ratio=2" --momentum-tolerance=1e-6)
 # HLLE with Venkatakrishnan's limiter: the combination that differed by
 # 1e-3 between partitions before the faces were sorted globally.
-add_test(NAME gas_mpi_two_ranks_hlle_venkatakrishnan
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 Flux=hlle Limiter=venkatakrishnan)
 # Bit-identical on 1, 2 and 3 ranks on every kind of gas mesh: the box
 # (above), a channel with holes, a plate with a hole and a Gmsh O-grid.
 # (Before the faces were sorted by CellId, 3 ranks differed from 1 by
 # 1e-14 on the box after 2 steps and by 7.7e-5 on the channel with holes.)
-add_test(NAME gas_mpi_ranks_box
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm --ranks=3)
-add_test(NAME gas_mpi_ranks_channel_with_holes
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm --ranks=2,3)
-add_test(NAME gas_mpi_ranks_plate_with_hole
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-cylinder-mach3.prm
-                 "Global refinement=3" "End time=5e-5" --ranks=2,3)
-add_test(NAME gas_mpi_ranks_gmsh
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-cylinder-mach3.prm
-                 "Global refinement=0" "End time=5e-5" --gmsh-ogrid --ranks=2,3)
-set_tests_properties(gas_mpi_ranks_box gas_mpi_ranks_channel_with_holes gas_mpi_ranks_plate_with_hole gas_mpi_ranks_gmsh
-                     PROPERTIES PROCESSORS 2)
-set_tests_properties(gas_closed_box gas_mpi_two_ranks gas_closed_box_viscous gas_mpi_ranks_viscous gas_closed_box_viscous_3d gas_mpi_ranks_viscous_3d gas_mpi_two_ranks_hlle_venkatakrishnan gas_closed_box_shock_switch
+set_tests_properties(gas_closed_box_viscous_3d gas_mpi_ranks_viscous_3d
                      PROPERTIES PROCESSORS 2)
 # Compressible Couette flow with heat against the exact Navier–Stokes
 # solution (issue: observed order >= 1.8; measured 2.00 for T and u in all
@@ -391,24 +363,8 @@ ricochet_gas_error_test(gas_mesh_motion_displacement
 
 # The other fluxes and first order on Sod (measured L1 at 400 cells: HLLE
 # 1.44e-3, Rusanov 1.84e-3, first-order HLLC 8.4e-3, orders 0.87/0.90/0.66).
-add_test(NAME gas_sod_hlle
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --flux hlle
-                 --max-error 1.6e-3 --min-order 0.7)
-add_test(NAME gas_sod_rusanov
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --flux rusanov
-                 --max-error 2.0e-3 --min-order 0.7)
 # Minmod (Barth–Jespersen with half the neighbour range): the most
 # diffusive limiter, between Barth–Jespersen (1.38e-3) and first order.
-add_test(NAME gas_sod_minmod
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --limiter minmod
-                 --max-error 2.6e-3 --min-order 0.7)
-add_test(NAME gas_sod_first_order
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --order 1
-                 --max-error 9.3e-3 --min-order 0.5)
 # Smooth flow: second order in L1 (issue: >= 1.8; measured 2.29 with the
 # Venkatakrishnan limiter between 64^2 and 128^2 cells).
 # The low-Mach correction (Gas/Low Mach correction, Thornber et al. 2008)
@@ -416,23 +372,9 @@ add_test(NAME gas_sod_first_order
 # state after one core revolution: with it, L1(u) / u_max <= 4e-3 (measured
 # 1.45e-3) and >= 99 % of the kinetic energy kept (99.79 %), and at least 4x
 # less error than without (7.3x). tests/check_low_mach_vortex.py, 30 s.
-add_test(NAME gas_low_mach_vortex
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_low_mach_vortex.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-low-mach-vortex.prm)
-add_test(NAME gas_vortex_order
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_vortex.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-isentropic-vortex.prm 32,64,128 --min-order 1.8)
 # Subsonic inflow (total p, T) and outflow (static p): the channel settles
 # to the uniform isentropic state of p0/p (measured deviation 2e-10).
-add_test(NAME gas_subsonic_channel
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_channel.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-subsonic-channel.prm --tolerance 1e-6)
 # Parallel HDF5/XDMF fields (2 ranks) agree with cells.csv and gas.pvd.
-add_test(NAME gas_hdf5_output
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_hdf5.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-closed-box.prm)
-set_tests_properties(gas_hdf5_output
-                     PROPERTIES PROCESSORS 2)
 # Bow shock in front of a circular cylinder (tests/check_standoff.py).
 # References: an independent solver, rhoCentralFoam (Kurganov flux, body-
 # fitted polar meshes at four resolutions, run on this machine; issue 16):
@@ -442,28 +384,6 @@ set_tests_properties(gas_hdf5_output
 # the reference within 1 % on the finest mesh a test can afford (Mach 3 at 4
 # refinements; Mach 6 at 4 refinements within 2 %, at 5 within 1 % in the
 # long set), symmetry, Billig's fit (7.4 % low at Mach 3) as a loose check.
-add_test(NAME gas_cylinder_mach3
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-cylinder-mach3.prm --refinement 4
-                 --reference 0.700 --reference-tolerance 0.01
-                 --billig-tolerance 0.10)
-add_test(NAME gas_cylinder_mach6
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-cylinder-mach3.prm --mach 6 --refinement 4
-                 --end-time 2e-4 --reference 0.447 --reference-tolerance 0.02
-                 --billig-tolerance 0.05)
-add_test(NAME gas_cylinder_mach3_fine
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-cylinder-mach3.prm --refinement 5
-                 --reference 0.700 --reference-tolerance 0.01
-                 --billig-tolerance 0.10)
-add_test(NAME gas_cylinder_mach6_fine
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-cylinder-mach3.prm --mach 6 --refinement 5
-                 --end-time 2e-4 --reference 0.447 --reference-tolerance 0.01
-                 --billig-tolerance 0.05)
-set_tests_properties(gas_cylinder_mach3_fine gas_cylinder_mach6_fine
-                     PROPERTIES LABELS long PROCESSORS 2)
 # Gmsh import: the same flow on an O-grid mesh read from a .msh file
 # (tests/make_ogrid_msh.py, 12.8k cells, boundary ids named in the .prm).
 add_test(NAME gas_cylinder_gmsh_ogrid
@@ -471,7 +391,7 @@ add_test(NAME gas_cylinder_gmsh_ogrid
                  ${PRM_DIR}/gas-cylinder-mach3.prm --ogrid ""
                  --reference 0.700 --reference-tolerance 0.01
                  --billig-tolerance 0.10)
-set_tests_properties(gas_cylinder_mach3 gas_cylinder_mach6 gas_cylinder_gmsh_ogrid
+set_tests_properties(gas_cylinder_gmsh_ogrid
                      PROPERTIES PROCESSORS 2)
 # An initial state that is not finite (1/0, sqrt(-1)) or not positive is
 # refused before any step, naming the entry and the place (issue 16 item 5;
@@ -492,12 +412,6 @@ add_test(NAME bad_input_gas_gmsh_unnamed_id
 # forces (measured 1e-7 relative) and the box keeps mass and energy; a
 # 3D box with a spherical hole converges to the exact gas volume at second
 # order (measured 1.96).
-add_test(NAME gas_two_holes
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_holes.py symmetric
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm)
-add_test(NAME gas_spherical_hole_volume
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_holes.py sphere-volume
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm)
 function(ricochet_holes_error_test name edit regex)
   add_test(NAME bad_input_${name}
            COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE}
@@ -509,21 +423,10 @@ ricochet_holes_error_test(gas_hole_off_block_centre
 # Holes of different radii in one channel: the gas area converges to the
 # box's minus pi (R1^2 + R2^2) (measured order 1.998, 3.4e-5 at 4
 # refinements).
-add_test(NAME gas_two_hole_radii
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_holes.py two-radii
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-two-holes-blast.prm)
 # HLLC with the shock switch (Gas/Shock switch pressure ratio = 2) at the
 # Mach 3 cylinder: without it HLLC forms a carbuncle (densities above and
 # below the axis differ by 110 %, Delta/R = 0.719); with it 0.7032, the
 # rows agree to 7.8e-3.
-add_test(NAME gas_cylinder_hllc_switch
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-cylinder-mach3.prm --refinement 4
-                 --set Flux=hllc "--set" "Shock switch pressure ratio=2"
-                 --reference 0.700 --reference-tolerance 0.01
-                 --billig-tolerance 0.10)
-set_tests_properties(gas_cylinder_hllc_switch
-                     PROPERTIES PROCESSORS 2)
 
 # The test helpers themselves: compare_csv.py fails on NaN, inf, a missing
 # column or row; edit_prm.py on an edit that changes nothing; write_study on
@@ -572,19 +475,12 @@ add_test(NAME j2_hardening_laws_uniaxial
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_hardening.py ${RICOCHET_EXE})
 # Time-step halving of an elastic-plastic collision: the answer converges
 # and the energy balance error falls at second order.
-add_test(NAME j2_collision_step_halving
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_step_halving.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/rebound_3d_j2.prm 100)
 # Q2 elements in a collision: the axisymmetric Hertz sphere on a wall
 # (measured F/F_H = 1.017, t_c/t_H = 0.990 with the real sphere's mass).
 # Friction between two particles: oblique sphere-sphere impact in gross
 # sliding against impulse theory (parameter_files/oblique-pair.prm).
 # Gas accuracy in 3D: Sod's tube as a box of N x 2 x 2 hexahedra against the
 # exact solution (measured L1(rho) 1.419e-3 at 400 cells, as in 2D).
-add_test(NAME gas_sod_3d
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm sod 100,200,400 --dimension 3
-                 --max-error 1.6e-3 --min-order 0.7)
 # Toro's five Riemann problems (Table 4.1; test 5 from x0 = 0.4) with the
 # default scheme (HLLC + shock switch, the characteristic limiter, SSP-RK3,
 # CFL 0.5), L1(rho) at 100-800 cells. Each must be at least as accurate as
@@ -628,10 +524,6 @@ endforeach()
 # boundary faces too (issue 16 item 5). Seen to fail: the characteristic
 # limiter at the cells of open boundaries too (4.30e-4: an entropy error
 # stays behind where the contact left).
-add_test(NAME gas_toro_3_shock_exits
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm toro3-exit 100,200,400,800
-                 --max-error 2.6e-4 --min-order 0.5)
 
 # The gas extremes (issue 16 item 5; label `extremes`, part of the default
 # set: about 1 min in all). Strong blasts (pressure ratios 1e3, 1e6, 1e10)
@@ -647,23 +539,6 @@ add_test(NAME gas_toro_3_shock_exits
 # limiter): positive, symmetric to 1e-2 (measured 7e-14; Barth-Jespersen
 # 2.3e-6), stand-off within 5 % of Billig (measured -3.3 %).
 # Seen to fail: 'Shock switch layers = 0' (the carbuncle: asymmetry 8.5e-2).
-add_test(NAME gas_extremes_shock_exits
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas_extremes.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm 1e3,1e6,1e10
-                 "transmissive,subsonic outflow,slip wall,symmetry,no-slip wall,supersonic inflow,subsonic inflow")
-add_test(NAME gas_extremes_reflect_mach20
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm reflect-mach20 100,200,400
-                 --max-error 0.19 --min-order 0.8)
-add_test(NAME gas_extremes_vacuum
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm vacuum 100,200,400,800
-                 --max-error 4.5e-3 --min-order 0.7)
-add_test(NAME gas_extremes_mach20_cylinder
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_standoff.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-cylinder-mach3.prm --mach 20 --refinement 3
-                 --ranks 1 --end-time 6e-5 --set Flux=hllc
-                 --set Limiter=characteristic --billig-tolerance 0.05)
 # Twenty times the 123 problem's speeds (Mach 53 each side, t = 0.01): the
 # second-order update next to the vacuum loses positivity (step 27 at 200
 # cells, with HLLC or HLLE, at CFL 0.25 too) and the step is taken again
@@ -672,10 +547,6 @@ add_test(NAME gas_extremes_mach20_cylinder
 # finest; Barth-Jespersen 4.29e-2 ... 2.64e-2, Order 1 9.54e-2 ...
 # 2.86e-2). Seen to fail: Positivity retries = 0 stops at step 27
 # (Barth-Jespersen).
-add_test(NAME gas_extremes_vacuum_strong
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm vacuum-strong 100,200,400,800
-                 --max-error 1.8e-2 --min-order 0.25)
 # A gas step that collapses (a near vacuum in a Navier-Stokes run: its
 # viscous limit shrinks with the density) is warned about once, naming the
 # limiting cell and the cause; the inviscid vacuum above gives no warning
@@ -683,7 +554,7 @@ add_test(NAME gas_extremes_vacuum_strong
 # (the step falls only 30x: no warning).
 add_test(NAME gas_extremes_step_collapse_warning
          COMMAND ${TEST_DIR}/check_gas_step_warning.sh ${RICOCHET_EXE} ${PRM_DIR}/gas-123.prm)
-set_tests_properties(gas_extremes_shock_exits gas_extremes_reflect_mach20 gas_extremes_vacuum gas_extremes_mach20_cylinder gas_extremes_step_collapse_warning gas_extremes_vacuum_strong
+set_tests_properties(gas_extremes_step_collapse_warning
                      PROPERTIES LABELS extremes)
 
 # Contact forces readable at the reference study's speeds (issue 13): the
@@ -719,31 +590,11 @@ set_tests_properties(gas_moving_mesh_freestream_3d
 # to round-off (measured 4e-14, 2e-14; the moving mesh breaks the mirror
 # symmetry, so the momentum the walls give is not zero: 6e-5 of M c), and
 # 1, 2, 3 ranks bit-identical.
-add_test(NAME gas_moving_mesh_closed_box
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py closed-box
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 "Gas/Mesh motion/Type=random" "Gas/Mesh motion/Random frequency=3000"
-                 --momentum-tolerance=1e-3)
-add_test(NAME gas_mpi_ranks_moving_mesh
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-closed-box.prm
-                 "Gas/Mesh motion/Type=random" "Gas/Mesh motion/Random frequency=3000"
-                 --ranks=2,3)
-set_tests_properties(gas_moving_mesh_closed_box gas_mpi_ranks_moving_mesh
-                     PROPERTIES PROCESSORS 2)
 # A piston (moving end wall, stretching mesh) pushed into gas at rest and
 # withdrawn from it at 0.5 (Mach 0.42): shock / rarefaction against the
 # exact solution (tests/check_riemann.py piston-push, piston-pull; measured
 # L1(rho) 8.0e-4 / 6.8e-4 at 400 cells, order 0.98 / 1.01; the star
 # velocity equals the piston's).
-add_test(NAME gas_piston_push
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm piston-push 100,200,400
-                 --max-error 8.8e-4 --min-order 0.9)
-add_test(NAME gas_piston_pull
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_riemann.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-sod.prm piston-pull 100,200,400
-                 --max-error 7.5e-4 --min-order 0.9)
 # Every study in parameter_files/ is valid input (ricochet --check parses it
 # and checks every value, as a run would before any work).
 file(GLOB RICOCHET_STUDIES ${PRM_DIR}/*.prm)
@@ -759,23 +610,9 @@ endforeach()
 # (parameter_files/gas-oscillating-cylinder.prm, Gas/Mesh motion/Type =
 # rigid body): mass kept to round-off, volumes consistent, 1 = 2 ranks
 # bit-identical.
-add_test(NAME gas_mpi_ranks_oscillating_cylinder
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-oscillating-cylinder.prm
-                 "End time=2e-4" --ranks=2)
-set_tests_properties(gas_mpi_ranks_oscillating_cylinder
-                     PROPERTIES PROCESSORS 2)
 # Galilean check: a cylinder / sphere moving at Mach 2 through gas at rest
 # on the moving mesh against the same body at rest in a Mach 2 stream
 # (force histories and surface pressures within 1 %; tests/check_galilean.py).
-add_test(NAME gas_moving_mesh_galilean_cylinder
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_galilean.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/gas_galilean_cylinder.prm 2)
-add_test(NAME gas_moving_mesh_galilean_sphere
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_galilean.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/gas_galilean_sphere.prm 2)
-set_tests_properties(gas_moving_mesh_galilean_cylinder gas_moving_mesh_galilean_sphere
-                     PROPERTIES PROCESSORS 2)
 # Two bodies, each with its own rigid motion and boundary id, in a closed box
 # (mass, energy balance, volumes to round-off; mirrored forces).
 # The Laplace mesh motion takes the 2.5 cm translation that folds the blend
@@ -790,12 +627,6 @@ set_tests_properties(gas_moving_mesh_laplacian_large_motion
 # Gap closure: two cylinders driven together until the gap closes, held and
 # driven apart (tests/check_gap_closure.py), and 1 vs 2 ranks through the
 # closing.
-add_test(NAME gas_mpi_ranks_gap_closure
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_gas.py ranks
-                 ${RICOCHET_EXE} ${PRM_DIR}/gas-gap-closure.prm
-                 "End time=1.1e-4" --ranks=2)
-set_tests_properties(gas_mpi_ranks_gap_closure
-                     PROPERTIES PROCESSORS 2)
 add_test(NAME bad_input_gas_mesh_motion_blend_reaches_wall
          COMMAND ${TEST_DIR}/expect_error.sh --run-only ${RICOCHET_EXE} ${PRM_DIR}/gas-sod.prm
                         "s/subsection Gas/subsection Gas\\n  set Domain = plate with hole\\n  set Hole centers = 0.5, 0.0025\\n  set Hole radius = 0.001\\n  subsection Mesh motion\\n    set Type = rigid body\\n    set Body center = 0.5, 0.0025\\n    set Rigid radius = 0.0015\\n    set Blend radius = 0.3\\n  end/"
@@ -877,26 +708,17 @@ add_test(NAME bad_input_coupled_gmsh_hole_count
 # closes the cells between the touching surfaces and reopens them): the
 # rebound and peak force of the collision in vacuum, gas mass to 1e-12,
 # total energy within 1e-3 of the impact energy.
-add_test(NAME coupled_collision_in_gas
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_collision_2d.prm 1)
 # The same collision in viscous air with k-epsilon and no-slip particle
 # surfaces (wall functions): the checks above hold and k stays positive
 # through closing and reopening. Before the no-slip mirror took the face's
 # swept-volume speed as the wall's normal speed, the turning hole faces
 # pushed mass through the wall: 2.4e-8 of it (fails the 1e-12).
-add_test(NAME coupled_collision_in_gas_k_epsilon
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_collision_2d.prm 1 --turbulence)
 # The coupling's defaults (no subsection Coupling: rigid zone 1, blend zone
 # 3, gap closure auto = 0.1 and 0.6 R) run the head-on collision of two
 # disks one diameter apart, with the checks above (tests/
 # check_coupled_collision.py --coupling-defaults). With the old defaults
 # (rigid zone 1.5, blend 4, no gap closure) it stopped at 2.5 us with a
 # folded gas cell, long before contact.
-add_test(NAME coupled_collision_in_gas_coupling_defaults
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_collision_2d.prm 1 --coupling-defaults)
 # Scenes that would fold the gas between two closing particles are refused
 # before any work, naming the time and the values that work: no gap
 # closure (they would touch at 5 us), rigid zones that meet before contact
@@ -905,11 +727,6 @@ add_test(NAME coupled_collision_in_gas_coupling_defaults
 # Added mass: a particle as light as the gas stays stable because the gas
 # step is limited (ratio 0.1); one ten times lighter is stopped with a
 # message naming the cause.
-add_test(NAME coupled_collision_in_gas_3d
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_collision_3d.prm 2)
-set_tests_properties(coupled_collision_in_gas_3d
-                     PROPERTIES PROCESSORS 2 LABELS long)
 
 # --- The axisymmetric tier (issue 15): bodies of revolution about x, the gas
 # in the meridian plane (ring volumes and areas, the hoop pressure source,
@@ -928,18 +745,12 @@ add_test(NAME gas_axisymmetric_shock_sphere_peak_drag
 # velocity and temperature against the exact log profiles at second order
 # (measured 2.00) and the wall shear 2 pi mu C L within 1e-3 (2e-5 at 64
 # cells; a planar run of the same box fails by 100x).
-add_test(NAME gas_axisymmetric_couette_annular
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_couette.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-couette-heat.prm 8,16,32 --case annular)
 # The hoop viscous stress: a radial source flow v = Q/r (irrotational,
 # divergence-free) has no viscous force, the radial stress's divergence
 # being cancelled by -tau_thth/r: the Navier-Stokes and Euler runs agree
 # within 0.1 of what the uncancelled stress would give (measured 0.033;
 # without the hoop stress 1.016). The sphere drag below barely sees it
 # (M 2: 1.4581 without, 1.4632 with).
-add_test(NAME gas_axisymmetric_hoop_viscous_stress
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_radial_source.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/gas_radial_source_axisymmetric.prm 0.1)
 # Drag of a fixed sphere at M = 2, Re = 300 in the axisymmetric gas (steady,
 # axisymmetric wake) within 5 % of Nagata et al. 2020 (1.458; measured 1.4632
 # at refinement 3, 1.4440 at 4, 1.4598 at 5), settled within 1 % (4 s on one
@@ -974,11 +785,6 @@ add_test(NAME coupled_lame_sphere_axisymmetric
 # closure on the axis): the collision in vacuum (rebound within 0.01,
 # filtered peak force within 2 %), gas mass to 1e-12, total energy within
 # 1e-3 of the impact energy (2 ranks).
-add_test(NAME coupled_collision_in_gas_axisymmetric
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_coupled_collision.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_collision_axisymmetric.prm 2)
-set_tests_properties(coupled_collision_in_gas_axisymmetric
-                     PROPERTIES PROCESSORS 2)
 # Conservative transfer: with the load held over each gas step, each disk's
 # nodal force equals the gas's hole force to round-off, and the moments
 # agree to 1e-6 of |F| R (the solid's nodes and the gas's faces differ by the
@@ -1008,13 +814,6 @@ set_tests_properties(coupled_transfer_force_moment_3d
 # The coupled collision on 1 and 3 ranks: rebound, filtered peak force,
 # contact time and final velocities agree within 1e-9 (measured 6e-16 and
 # 4e-14: the gas is partition-independent, the 2D contact sums nearly so).
-add_test(NAME coupled_collision_in_gas_mpi_ranks
-         COMMAND /usr/bin/python3 ${TEST_DIR}/compare_summaries.py ${RICOCHET_EXE}
-                 ${TEST_DIR}/inputs/coupled_collision_2d.prm 3 1e-9
-                 pair0_1_normal_rebound_ratio pair0_1_peak_normal_force_filtered
-                 pair0_1_contact_duration p0_final_vx p1_final_vx)
-set_tests_properties(coupled_collision_in_gas_mpi_ranks
-                     PROPERTIES PROCESSORS 2)
 # A planar shock passing a fixed sphere (inviscid, Mach 1.22-6): the peak
 # unsteady drag coefficient within 10 % of Mehta et al. 2016 and its time
 # within 0.1 tau (measured 0.2-2.2 %; tests/check_shock_sphere.py). With
@@ -1068,28 +867,13 @@ endforeach()
 # cells, i.e. converged: the model's value, see doc/validation.md), u+ of
 # the log-layer cells within 5 % of ln(y+)/0.41 + 5.2 (measured 1.8 %), the
 # profile symmetric. On 2 ranks: bit-identical to 1 rank.
-add_test(NAME gas_turbulent_channel
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_turbulent_channel.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-turbulent-channel.prm)
-add_test(NAME gas_turbulent_channel_two_ranks
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_turbulent_channel.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-turbulent-channel.prm --compare-ranks 2)
-set_tests_properties(gas_turbulent_channel_two_ranks
-                     PROPERTIES PROCESSORS 2)
 # The same strip in 3D (one cell deep, transmissive front and back): the
 # same checks; C_f and U_b equal the 2D ones to 7e-9 (measured).
-add_test(NAME gas_turbulent_channel_3d
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_turbulent_channel.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-turbulent-channel.prm --three-d)
 # The axisymmetric pipe (parameter_files/gas-turbulent-pipe-axisymmetric.prm,
 # Re_tau ~ 970, Re_D 36 600, wall y* 48): the Darcy friction factor against
 # Prandtl's law within 5 % (measured -0.44 %; -0.51 .. -0.66 % at 7-20
 # cells; Blasius -2.3 %), u+ within 5 % of the log law (2.0 %): the k-epsilon
 # terms of the axisymmetric mode.
-add_test(NAME gas_turbulent_pipe_axisymmetric
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_turbulent_channel.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-turbulent-pipe-axisymmetric.prm --pipe --cells 10
-                 --cf-tolerance 0.05)
 # Sources and inflow turbulence without shear: decaying grid turbulence
 # from the inflow's intensity and length scale against the exact power law
 # (measured 0.45 % in k, 0.88 % in eps); the gas at rest in a box with M_t^2
@@ -1114,15 +898,7 @@ add_test(NAME bad_input_gas_k_epsilon_zero_initial_k
 # y* 65-70): the local c_f against 0.0592 Re_x^(-1/5) within 10 %
 # (measured -7.1 % at x = 0.1 m .. -3.7 % at 0.3 m; -7.4 .. -4.0 % on 1.5x
 # finer cells), steady drag.
-add_test(NAME gas_flat_plate
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_flat_plate.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-flat-plate.prm)
 # The low-Reynolds model (Launder-Sharma) resolved to the wall: half
 # channel at Re_tau 180, wall cell at y+ 1.0 (90 cells): C_f against Dean
 # within 6 % (measured -5.0 %), u+ at 30 <= y+ <= 0.3 Re_tau within 5 % of
 # the log law (measured 4.1 %). About 100 s.
-add_test(NAME gas_turbulent_channel_low_reynolds
-         COMMAND /usr/bin/python3 ${TEST_DIR}/check_turbulent_channel.py ${RICOCHET_EXE}
-                 ${PRM_DIR}/gas-turbulent-channel-low-re.prm --half --cells 90)
-set_tests_properties(gas_turbulent_channel_low_reynolds
-                     PROPERTIES LABELS long)
