@@ -633,20 +633,20 @@ GasMeshMotion<dim>::hold_apart (std::vector<Pose> &gas_poses) const
 {
   if (minimum_gap <= 0)
     return;
-  const unsigned int          nb = bodies.size ();
-  std::vector<Point<dim>>     centers (nb);
-  std::vector<Tensor<1, dim>> offsets (nb);
-  std::vector<double>         radii (nb);
+  const unsigned int nb = bodies.size ();
+  hold_centers.resize (nb);
+  hold_radii.resize (nb);
+  hold_offsets.assign (nb, Tensor<1, dim> ());
   for (unsigned int b = 0; b < nb; ++b)
   {
     for (unsigned int k = 0; k < dim; ++k)
-      centers[b][k] = bodies[b].center[k] + gas_poses[b].d[k];
-    radii[b] = bodies[b].radius;
+      hold_centers[b][k] = bodies[b].center[k] + gas_poses[b].d[k];
+    hold_radii[b] = bodies[b].radius;
   }
-  hold_spheres_apart (centers, radii, minimum_gap, offsets);
+  hold_spheres_apart (hold_centers, hold_radii, minimum_gap, hold_offsets);
   for (unsigned int b = 0; b < nb; ++b)
     for (unsigned int k = 0; k < dim; ++k)
-      gas_poses[b].d[k] += offsets[b][k];
+      gas_poses[b].d[k] += hold_offsets[b][k];
 }
 
 template <int dim>

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -20,7 +21,8 @@ enum class ShapeName
   sphere,
   disk,
   box,
-  mesh_file
+  mesh_file,
+  ellipsoid
 };
 const Choice<ShapeName> &
 shape_choice ()
@@ -28,7 +30,8 @@ shape_choice ()
   static const Choice<ShapeName> c{{"sphere", ShapeName::sphere},
                                    {"disk", ShapeName::disk},
                                    {"box", ShapeName::box},
-                                   {"mesh file", ShapeName::mesh_file}};
+                                   {"mesh file", ShapeName::mesh_file},
+                                   {"ellipsoid", ShapeName::ellipsoid}};
   return c;
 }
 } // namespace
@@ -43,8 +46,26 @@ ParticleDescription<dim>::declare_parameters (dealii::ParameterHandler &prm)
       "Shape",
       ShapeName::sphere,
       "sphere (3D) or disk (2D) of the given radius, an "
-      "axis-aligned box of the given half widths, or a Gmsh "
-      ".msh file whose coordinates are relative to the center.");
+      "axis-aligned box of the given half widths, a Gmsh "
+      ".msh file whose coordinates are relative to the center, or (rigid "
+      "particles, Particles/Model = rigid) an ellipsoid of the given "
+      "semi-axes.");
+  prm.declare_entry ("Semi-axes",
+                     "1e-3, 1e-3, 1e-3",
+                     List (Double (), 3, 3),
+                     "Semi-axes a, b, c [m] of an ellipsoid along its body "
+                     "axes x, y, z (before Orientation), each > 0.");
+  prm.declare_entry ("Orientation axis",
+                     "0, 0, 1",
+                     List (Double (), 3, 3),
+                     "Rigid particles: the body is turned from the axes x, y, "
+                     "z by Orientation angle about this axis (any length "
+                     "> 0).");
+  prm.declare_entry ("Orientation angle",
+                     "0",
+                     Double (),
+                     "Rigid particles: rotation [degrees] about Orientation "
+                     "axis; finite element particles need 0.");
   prm.declare_entry ("Half widths",
                      dim == 2 ? "1e-3, 1e-3" : "1e-3, 1e-3, 1e-3",
                      parameters::vector_pattern (),
@@ -153,6 +174,25 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
               ? std::max (1L, std::lround (half_widths[d] / smallest))
               : given[d];
   }
+  else if (shape_name == ShapeName::ellipsoid)
+  {
+    shape = Shape::ellipsoid;
+    parameters::require (dim == 3,
+                         where,
+                         "Shape",
+                         "ellipsoid",
+                         "sphere, box or mesh file: ellipsoids are 3D");
+    const auto a = parameters::get_triple (prm, "Semi-axes");
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      parameters::require (a[d] > 0,
+                           where,
+                           "Semi-axes",
+                           prm.get ("Semi-axes"),
+                           "three numbers > 0");
+      semi_axes[d] = a[d];
+    }
+  }
   else
   {
     shape = Shape::ball;
@@ -164,6 +204,21 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
                                   : "disk or mesh file in a 2D study");
   }
   radius = parameters::get_positive (prm, where, "Radius");
+  if (shape == Shape::ellipsoid)
+    radius = std::max ({semi_axes[0], semi_axes[1], semi_axes[2]});
+  else if (shape == Shape::ball)
+    for (unsigned int d = 0; d < 3; ++d)
+      semi_axes[d] = radius;
+  const auto axis = parameters::get_triple (prm, "Orientation axis");
+  for (unsigned int d = 0; d < 3; ++d)
+    orientation_axis[d] = axis[d];
+  parameters::require (orientation_axis.norm () > 0,
+                       where,
+                       "Orientation axis",
+                       prm.get ("Orientation axis"),
+                       "a vector of length > 0");
+  orientation_axis /= orientation_axis.norm ();
+  orientation_angle = prm.get_double ("Orientation angle") * M_PI / 180.;
   center =
       dealii::Point<dim> (parameters::get_vector<dim> (prm, where, "Center"));
   velocity = parameters::get_vector<dim> (prm, where, "Velocity");
@@ -240,6 +295,8 @@ ParticleDescription<dim>::body_volume (const bool axisymmetric) const
   if (shape == Shape::ball)
     return dim == 3 || axisymmetric ? 4. / 3 * pi * std::pow (radius, 3)
                                     : pi * radius * radius;
+  if (shape == Shape::ellipsoid)
+    return 4. / 3 * pi * semi_axes[0] * semi_axes[1] * semi_axes[2];
   if (shape == Shape::box && !axisymmetric)
   {
     double v = 1;

@@ -3,6 +3,8 @@
 #include <ricochet/base/parameters.h>
 #include <ricochet/contact/contact_types.h>
 #include <ricochet/coupling/particle_gas_coupling.h>
+#include <ricochet/dem/particle_bed.h>
+#include <ricochet/dem/rigid_particle_parameters.h>
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/material/solid_material.h>
@@ -30,6 +32,12 @@ gas_model_choice ()
   return c;
 }
 /// Simulation/Two-dimensional model: axisymmetric (true) or plane strain.
+const Choice<bool> &
+particle_model_choice ()
+{
+  static const Choice<bool> c{{"finite element", false}, {"rigid", true}};
+  return c;
+}
 const Choice<bool> &
 two_dimensional_model_choice ()
 {
@@ -71,6 +79,15 @@ declare_layout_entries (ParameterHandler &prm)
                      Patterns::Integer (0),
                      "Number of particles; each is described in a "
                      "subsection 'Particle i', i = 0, 1, ...");
+  particle_model_choice ().declare (
+      prm,
+      "Model",
+      false,
+      "finite element: deformable bodies on their own meshes (subsection "
+      "Solid; elastic or J2 plastic, penalty contact). rigid: rigid "
+      "spheres and ellipsoids with contact laws (subsection Rigid "
+      "particles; 3D, no gas yet): the cheap tier of the same study "
+      "(doc/dem.md).");
   prm.leave_subsection ();
   prm.enter_subsection ("Materials");
   prm.declare_entry ("Names",
@@ -118,6 +135,7 @@ read_input_layout (const std::string &filename)
   prm.leave_subsection ();
   prm.enter_subsection ("Particles");
   layout.n_particles = prm.get_integer ("Number of particles");
+  layout.rigid       = particle_model_choice ().get (prm, "Particles", "Model");
   prm.leave_subsection ();
   prm.enter_subsection ("Materials");
   layout.material_names = Utilities::split_string_list (prm.get ("Names"));
@@ -128,12 +146,26 @@ read_input_layout (const std::string &filename)
   prm.enter_subsection ("Gas");
   layout.gas = gas_model_choice ().get (prm, "Gas", "Model");
   prm.leave_subsection ();
-  AssertThrow (layout.gas || layout.n_particles > 0,
+  AssertThrow (layout.gas || layout.rigid || layout.n_particles > 0,
                ExcBadParameter ("Particles",
                                 "Number of particles",
                                 "0",
                                 "at least 1 (0 only in a gas study, Gas/Model "
-                                "= compressible finite volume)"));
+                                "= compressible finite volume, or with rigid "
+                                "particles from Particles/Bed)"));
+  AssertThrow (!layout.rigid || layout.dimension == 3,
+               ExcBadParameter ("Simulation",
+                                "Dimension",
+                                std::to_string (layout.dimension),
+                                "3 for rigid particles (Particles/Model = "
+                                "rigid: spheres and ellipsoids)"));
+  AssertThrow (!layout.rigid || !layout.gas,
+               ExcBadParameter ("Gas",
+                                "Model",
+                                gas_model_choice ().name (layout.gas),
+                                "none with rigid particles (point-particle "
+                                "gas coupling is issue 32; resolved coupling "
+                                "needs Particles/Model = finite element)"));
   for (unsigned int i = 0; i < layout.material_names.size (); ++i)
     for (unsigned int j = i + 1; j < layout.material_names.size (); ++j)
       AssertThrow (layout.material_names[i] != layout.material_names[j],
@@ -153,7 +185,9 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   ExplicitSolid<3>::Parameters::declare_parameters (prm);
   CompressibleFV<3>::Parameters::declare_parameters (prm);
   ParticleGasCoupling<3>::Parameters::declare_parameters (prm);
+  dem::RigidParticleParameters::declare_parameters (prm);
   prm.enter_subsection ("Particles");
+  dem::ParticleBed::declare_parameters (prm);
   for (unsigned int p = 0; p < layout.n_particles; ++p)
   {
     prm.enter_subsection ("Particle " + std::to_string (p));

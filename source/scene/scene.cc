@@ -22,6 +22,15 @@ Scene<dim>::Scene (MPI_Comm           comm,
 {
   simulation.parse_parameters (prm);
   AssertThrow (simulation.dimension == dim, ExcInternalError ());
+  if (layout.rigid)
+  {
+    // read_input_layout allows rigid particles in 3D without gas only.
+    AssertThrow (dim == 3 && !layout.gas, ExcInternalError ());
+    rigid = std::make_unique<RigidPart> (comm, prm, layout, simulation);
+    parts.push_back (rigid.get ());
+    stepper = std::make_unique<RigidStepper> (*rigid);
+    return;
+  }
   if (layout.n_particles > 0 || !layout.gas)
     solid = std::make_unique<SolidPart<dim>> (comm, prm, layout, simulation);
   if (layout.gas)

@@ -40,12 +40,34 @@ SolidPart<dim>::SolidPart (MPI_Comm                    comm,
   prm.leave_subsection ();
 
   prm.enter_subsection ("Particles");
+  prm.enter_subsection ("Bed");
+  AssertThrow (prm.get_integer ("Count") == 0,
+               ExcBadParameter ("Particles/Bed",
+                                "Count",
+                                prm.get ("Count"),
+                                "0 for finite element particles (a bed is "
+                                "rigid: Particles/Model = rigid)"));
+  prm.leave_subsection ();
   descriptions.resize (layout.n_particles);
   for (unsigned int p = 0; p < layout.n_particles; ++p)
   {
     const std::string where = "Particles/Particle " + std::to_string (p);
     prm.enter_subsection ("Particle " + std::to_string (p));
     descriptions[p].parse_parameters (prm, where);
+    AssertThrow (descriptions[p].shape !=
+                     ParticleDescription<dim>::Shape::ellipsoid,
+                 ExcBadParameter (where,
+                                  "Shape",
+                                  "ellipsoid",
+                                  "sphere, disk, box or mesh file for "
+                                  "finite element particles (ellipsoids are "
+                                  "rigid: Particles/Model = rigid)"));
+    AssertThrow (descriptions[p].orientation_angle == 0,
+                 ExcBadParameter (where,
+                                  "Orientation angle",
+                                  prm.get ("Orientation angle"),
+                                  "0 for finite element particles (a "
+                                  "turned body is a mesh file)"));
     const auto  m = by_name.find (descriptions[p].material);
     std::string names;
     for (const auto &n : layout.material_names)

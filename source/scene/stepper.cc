@@ -1,7 +1,41 @@
+#include <ricochet/base/exceptions.h>
 #include <ricochet/scene/stepper.h>
+
+#include <stdexcept>
 
 namespace ricochet
 {
+double
+RigidStepper::time () const
+{
+  return rigid.particles ().time ();
+}
+
+unsigned long
+RigidStepper::n_steps () const
+{
+  return rigid.particles ().n_steps ();
+}
+
+double
+RigidStepper::advance (const double max_dt,
+                       const RowDue & /*row_due*/,
+                       std::ostream & /*log*/)
+{
+  const double dt = std::min (rigid.particles ().stable_step (), max_dt);
+  tried           = dt;
+  try
+  {
+    rigid.particles ().advance (dt);
+  }
+  catch (const std::runtime_error &error)
+  {
+    AssertThrow (false, ExcSolverFailure (error.what ()));
+  }
+  rigid.sample_contact (dt);
+  return dt;
+}
+
 template <int dim>
 double
 SolidStepper<dim>::time () const

@@ -254,7 +254,12 @@ private:
   /// Gap closure: moves the poses of bodies closer than the minimum gap
   /// apart (the gas's view of them).
   void
-         hold_apart (std::vector<Pose> &gas_poses) const;
+  hold_apart (std::vector<Pose> &gas_poses) const;
+  /// Scratch of hold_apart (sized once, reused every step: no allocation
+  /// in the time loop).
+  mutable std::vector<dealii::Point<dim>>     hold_centers;
+  mutable std::vector<dealii::Tensor<1, dim>> hold_offsets;
+  mutable std::vector<double>                 hold_radii;
   double min_jacobian = 0.1, max_aspect = 100;
   /// [body][vertex]: weight of each body's rigid displacement (1 near the
   /// body, 0 far).

@@ -18,9 +18,10 @@ template <int dim> struct ParticleDescription
 {
   enum class Shape
   {
-    ball,     ///< disk in 2D, sphere in 3D
-    box,      ///< axis-aligned rectangle (2D) or brick (3D)
-    mesh_file ///< a Gmsh .msh file in the particle's own frame
+    ball,      ///< disk in 2D, sphere in 3D
+    box,       ///< axis-aligned rectangle (2D) or brick (3D)
+    mesh_file, ///< a Gmsh .msh file in the particle's own frame
+    ellipsoid  ///< semi-axes a, b, c (3D, rigid particles only)
   };
 
   Shape                     shape  = Shape::ball;
@@ -28,8 +29,13 @@ template <int dim> struct ParticleDescription
   std::string               mesh_file;
   dealii::Tensor<1, dim>    half_widths;      ///< of a box
   std::vector<unsigned int> box_subdivisions; ///< coarse cells of a box
-  dealii::Point<dim>        center;
-  dealii::Tensor<1, dim>    velocity;
+  dealii::Tensor<1, 3>      semi_axes;        ///< of an ellipsoid
+  /// The body's axes turned by this angle [rad] about this unit axis
+  /// (rigid particles; the semi-axes lie along x, y, z before).
+  dealii::Tensor<1, 3>   orientation_axis;
+  double                 orientation_angle = 0;
+  dealii::Point<dim>     center;
+  dealii::Tensor<1, dim> velocity;
   /// Angular velocity; in 2D only the z component is used.
   dealii::Tensor<1, 3>   angular_velocity;
   std::string            material;

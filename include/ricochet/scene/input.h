@@ -22,6 +22,9 @@ struct InputLayout
   unsigned int             n_walls = 0;
   /// Gas/Model is not none: a gas study (no particles) or a coupled one.
   bool gas = false;
+  /// Particles/Model = rigid: rigid (DEM) particles, not finite element
+  /// bodies (issue 31).
+  bool rigid = false;
 };
 
 /// First pass: reads only the layout entries, ignores everything else.

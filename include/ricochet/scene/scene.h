@@ -6,6 +6,7 @@
 #include <ricochet/scene/coupling_part.h>
 #include <ricochet/scene/gas_part.h>
 #include <ricochet/scene/input.h>
+#include <ricochet/scene/rigid_part.h>
 #include <ricochet/scene/solid_part.h>
 #include <ricochet/scene/stepper.h>
 
@@ -71,6 +72,8 @@ private:
   std::unique_ptr<SolidPart<dim>>    solid;
   std::unique_ptr<GasPart<dim>>      gas;
   std::unique_ptr<CouplingPart<dim>> coupling;
+  /// Rigid particles (Particles/Model = rigid, 3D): in place of solid.
+  std::unique_ptr<RigidPart> rigid;
   /// The parts present, in the order solid, gas, coupling.
   std::vector<ScenePart *>          parts;
   std::unique_ptr<Stepper>          stepper;

@@ -3,6 +3,7 @@
 
 #include <ricochet/scene/coupling_part.h>
 #include <ricochet/scene/gas_part.h>
+#include <ricochet/scene/rigid_part.h>
 #include <ricochet/scene/solid_part.h>
 
 #include <functional>
@@ -123,6 +124,23 @@ public:
 private:
   GasPart<dim>      &gas;
   CouplingPart<dim> &coupling;
+};
+
+/// Rigid particles: one step of the discrete element method, of the
+/// size their contacts and speeds allow (RigidParticles::stable_step).
+class RigidStepper : public Stepper
+{
+public:
+  explicit RigidStepper (RigidPart &rigid) : rigid (rigid) {}
+  double
+  time () const override;
+  unsigned long
+  n_steps () const override;
+  double
+  advance (double max_dt, const RowDue &row_due, std::ostream &log) override;
+
+private:
+  RigidPart &rigid;
 };
 
 /// The stepper for the parts a scene has (solid and/or gas; coupling

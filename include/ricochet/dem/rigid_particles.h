@@ -1,0 +1,328 @@
+#ifndef ricochet_dem_rigid_particles_h
+#define ricochet_dem_rigid_particles_h
+
+#include <ricochet/dem/contact_law.h>
+#include <ricochet/dem/ellipsoid_geometry.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace ricochet::dem
+{
+/// Rotation matrix (body to world) of a unit quaternion (w, x, y, z).
+Matrix3
+rotation_of (const std::array<double, 4> &q);
+
+/// What the DEM needs of a material (Materials/<name>).
+struct RigidMaterial
+{
+  double density = 7850, youngs_modulus = 200e9, poissons_ratio = 0.3;
+  /// Thornton's law: the yield pressure p_y [Pa] (> 0).
+  double yield_pressure = 0;
+};
+
+/// One rigid particle at t = 0 (Particles/Particle N).
+struct RigidBodyInput
+{
+  Vector3               semi_axes; ///< a = b = c: a sphere
+  Vector3               center, velocity, angular_velocity;
+  std::array<double, 4> orientation{{1, 0, 0, 0}}; ///< unit quaternion
+  unsigned int          material = 0;
+};
+
+/// A plane the particles stay on one side of (Contact/Wall N).
+struct RigidPlane
+{
+  Vector3 point, normal, velocity;
+  double  static_friction = 0, dynamic_friction = 0;
+};
+
+/// How the particles interact and step (subsection Rigid particles).
+struct RigidContactSettings
+{
+  NormalLaw normal_law = NormalLaw::hertz;
+  /// Each contact's law from its materials: thornton where one of them is
+  /// J2 plastic (its yield pressure), hertz between elastic ones.
+  bool law_from_materials = true;
+  /// c_n of the normal damping (from the restitution coefficient).
+  double normal_damping = 0;
+  /// c_t of the tangential damping of Table 1.
+  double tangential_damping = 0;
+  /// Tangential spring of Table 1 (else frictionless).
+  bool   tangential      = true;
+  double static_friction = 0, dynamic_friction = 0;
+  /// Dimensionless mu_r: rolling torque mu_r d |f_n| (seed 001).
+  double  rolling_friction = 0;
+  Vector3 gravity;
+  /// Largest step: this many steps per binary contact at the largest
+  /// relative speed (Hertz), this fraction of 2/omega of the stiffest
+  /// active contact, this fraction of the Rayleigh time; a fixed step
+  /// when > 0.
+  double steps_per_contact = 100, stiffness_safety = 0.1;
+  double rayleigh_fraction = 0.2, fixed_step = 0;
+  /// Particle pairs touch (Contact/Particle contact); walls always.
+  bool pair_contact = true;
+  /// Particles at most this many: collision statistics for every pair.
+  unsigned int pair_statistics_limit = 16;
+};
+
+/**
+ * Rigid particles (issue 31): spheres and ellipsoids moving by Newton's
+ * and Euler's equations under contact, gravity and walls; the discrete
+ * element method of the seeds (shared/seeds/001_..., 002_...).
+ *
+ * Stepping. Translation by velocity Verlet. Rotation splits each step into
+ * half kicks of the world angular momentum L by the torques and a free
+ * rotation between them, taken by the implicit midpoint rule of Euler's
+ * equations in the body frame, L_b' = cay(-dt Omega) L_b, Omega = I^{-1}
+ * (L_b + L_b') / 2, with the orientation turned by the same Cayley
+ * rotation (q <- q (1, dt Omega / 2) / |.|). The midpoint rule keeps both
+ * quadratic invariants of free rotation, |L|^2 and the energy L_b . I^{-1}
+ * L_b, and the world L exactly; the precession rate is second order in dt.
+ * The contact forces of a step use the positions at its end and the
+ * half-step velocities.
+ *
+ * Contact. A uniform grid of cells (twice the largest bounding radius)
+ * finds the pairs whose bounding spheres overlap (O(n) per step); their
+ * overlap is exact for spheres and the common-normal penetration depth
+ * for ellipsoids (ellipsoid_geometry.h). Each contact keeps its history
+ * (tangential spring, Thornton's largest load, the last normal) in a slot
+ * of the lower-numbered particle (at most max_contacts each), so the time
+ * loop allocates nothing once the slots exist. Forces, as seed 002's
+ * Table 1: normal (contact_law.h); tangential spring f_t = mu_s f_cn (1 -
+ * (1 - xi)^{3/2}) with xi = |delta_t| / delta_t,max, delta_t,max = mu_s
+ * (2 - nu) / (2 (1 - nu)) delta_n, and damping c_t (6 mu_s m* f_cn sqrt(1
+ * - xi) / delta_t,max)^{1/2} v_t (Zhu et al. 2007's form of
+ * Mindlin-Deresiewicz: its initial stiffness is Mindlin's 8 G* a), f_cn
+ * the whole normal force (elastic and damping: a contact that slides
+ * throughout then takes the tangential impulse mu (1 + e) m v_n of rigid-
+ * body theory); when xi reaches 1, or the damped force the static limit
+ * mu_s f_cn, the contact slides with f_t = mu_d f_cn and the spring
+ * relaxes to the length of that force; rolling friction M_r = -mu_r d
+ * |f_cn| on the relative rolling rotation (d the particle's
+ * volume-equivalent diameter), capped so that it cannot reverse that
+ * rotation within a step.
+ *
+ * Every rank holds and steps every particle (the results do not depend
+ * on the rank count, by construction); distribution over ranks is future
+ * work (doc/dem.md).
+ */
+class RigidParticles
+{
+public:
+  static constexpr unsigned int max_contacts = 32;
+
+  RigidParticles (const std::vector<RigidBodyInput> &bodies,
+                  const std::vector<RigidMaterial>  &materials,
+                  const std::vector<RigidPlane>     &walls,
+                  const RigidContactSettings        &settings);
+
+  /// The largest step from the speeds and contacts now (settings).
+  double
+  stable_step () const;
+  /// One step of size dt.
+  void
+  advance (double dt);
+
+  double
+  time () const
+  {
+    return t;
+  }
+  unsigned long
+  n_steps () const
+  {
+    return steps;
+  }
+  /// Wall time spent in advance() [s] (the benchmark's figure).
+  double
+  step_seconds () const
+  {
+    return seconds;
+  }
+  unsigned int
+  size () const
+  {
+    return n;
+  }
+  unsigned int
+  n_walls () const
+  {
+    return walls.size ();
+  }
+
+  const Vector3 &
+  position (unsigned int i) const
+  {
+    return x[i];
+  }
+  const Vector3 &
+  velocity (unsigned int i) const
+  {
+    return v[i];
+  }
+  /// World angular velocity R I^{-1} R^T L.
+  Vector3
+  angular_velocity (unsigned int i) const;
+  const Vector3 &
+  angular_momentum (unsigned int i) const
+  {
+    return L[i];
+  }
+  const std::array<double, 4> &
+  orientation (unsigned int i) const
+  {
+    return q[i];
+  }
+  Matrix3
+  rotation (unsigned int i) const;
+  double
+  mass (unsigned int i) const
+  {
+    return m[i];
+  }
+  /// Principal moments of inertia (body axes).
+  const Vector3 &
+  principal_inertia (unsigned int i) const
+  {
+    return inertia[i];
+  }
+  const Vector3 &
+  semi_axes (unsigned int i) const
+  {
+    return axes[i];
+  }
+  /// Translational plus rotational kinetic energy.
+  double
+  kinetic_energy (unsigned int i) const;
+  /// Elastic energy held in the contacts now (normal and tangential).
+  double
+  stored_energy () const;
+  /// Potential energy -m g . x of every particle.
+  double
+  potential_energy () const;
+  /// Work the moving walls did on the particles.
+  double
+  wall_work () const
+  {
+    return work_of_walls;
+  }
+  unsigned int
+  n_contacts () const;
+  /// The largest overlap now, relative to the contact's R*.
+  double
+  max_overlap () const;
+
+  /// Whether per-pair forces are kept (at most pair_statistics_limit
+  /// particles).
+  bool
+  tracks_pairs () const
+  {
+    return !pair_force.empty ();
+  }
+  /// Force on p from q of the last step, [p * n + q] (tracks_pairs()).
+  const std::vector<Vector3> &
+  pair_forces () const
+  {
+    return pair_force;
+  }
+  /// Contact areas pi R* delta of the pairs, [p * n + q].
+  const std::vector<double> &
+  pair_areas () const
+  {
+    return pair_area;
+  }
+  /// Overlap of each pair now and the largest so far, [p * n + q].
+  const std::vector<double> &
+  pair_max_overlaps () const
+  {
+    return pair_max_overlap;
+  }
+  /// Force on particle p from wall w, [p * n_walls + w].
+  const std::vector<Vector3> &
+  wall_forces () const
+  {
+    return wall_force;
+  }
+  const std::vector<double> &
+  wall_areas () const
+  {
+    return wall_area;
+  }
+  /// Thornton's permanent overlap of the last contact of each pair or
+  /// wall pair ([p * n + q], [p * n_walls + w]).
+  const std::vector<double> &
+  pair_permanent_overlaps () const
+  {
+    return pair_permanent;
+  }
+
+  /// The properties of a contact between particles i and j (j = n + w:
+  /// wall w).
+  PairProperties
+  pair_properties (unsigned int i, unsigned int j, double R_star) const;
+
+private:
+  struct Contact
+  {
+    unsigned int   partner = 0; ///< j > i, or n + wall
+    bool           touched = false;
+    Vector3        normal, spring;
+    NormalHistory  history;
+    PairProperties properties;
+    double         delta = 0, stiffness = 0, normal_force = 0;
+  };
+
+  void
+  compute_forces (double dt);
+  /// Finds the candidate pairs (cell grid) and resolves their contacts.
+  void
+  pair_contacts (double dt);
+  void
+  wall_contacts (double dt);
+  /// The slot of i's contact with `partner`, new if none (touched).
+  Contact &
+  slot (unsigned int i, unsigned int partner);
+  /// Forces of one touching contact on i (and j < n), from its overlap.
+  void
+  resolve (
+      unsigned int i, unsigned int j, Contact &c, const Overlap &o, double dt);
+  void
+  free_rotation (unsigned int i, double dt);
+  /// World angular velocity of i for the world angular momentum given.
+  Vector3
+  omega_of (unsigned int i, const Vector3 &momentum) const;
+  EllipsoidPose
+  pose (unsigned int i) const;
+
+  RigidContactSettings       settings;
+  std::vector<RigidMaterial> materials;
+  std::vector<RigidPlane>    walls;
+  unsigned int               n       = 0;
+  double                     t       = 0;
+  unsigned long              steps   = 0;
+  double                     seconds = 0;
+  std::vector<Vector3>       x, v, L, force, torque, axes, inertia;
+  /// Velocities and angular momenta predicted at the step's end (the
+  /// damping forces use them).
+  std::vector<Vector3>               v_end, L_end;
+  std::vector<std::array<double, 4>> q;
+  std::vector<double>                m, radius, diameter;
+  std::vector<unsigned int>          material;
+  std::vector<unsigned char>         sphere;
+  double                             work_of_walls = 0;
+
+  /// Contact slots [i * max_contacts + k], k < n_slots[i].
+  std::vector<Contact>      contacts;
+  std::vector<unsigned int> n_slots;
+
+  /// The cell grid (reused every step).
+  std::vector<unsigned int> cell_of, cell_start, cell_particles;
+
+  std::vector<Vector3> pair_force, wall_force;
+  std::vector<double>  pair_area, wall_area, pair_max_overlap, pair_permanent;
+};
+} // namespace ricochet::dem
+
+#endif

@@ -1,0 +1,671 @@
+// The rigid-particle stepping and contact loop, compiled with the kernel
+// flags (CMakeLists.txt: source/*/*_kernel.cc).
+#include <ricochet/dem/rigid_particles.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ricochet::dem
+{
+Matrix3
+rotation_of (const std::array<double, 4> &q)
+{
+  const double w = q[0], a = q[1], b = q[2], c = q[3];
+  Matrix3      R;
+  R[0][0] = 1 - 2 * (b * b + c * c);
+  R[0][1] = 2 * (a * b - w * c);
+  R[0][2] = 2 * (a * c + w * b);
+  R[1][0] = 2 * (a * b + w * c);
+  R[1][1] = 1 - 2 * (a * a + c * c);
+  R[1][2] = 2 * (b * c - w * a);
+  R[2][0] = 2 * (a * c - w * b);
+  R[2][1] = 2 * (b * c + w * a);
+  R[2][2] = 1 - 2 * (a * a + b * b);
+  return R;
+}
+
+namespace
+{
+
+/// p q (Hamilton product).
+std::array<double, 4>
+multiply (const std::array<double, 4> &p, const std::array<double, 4> &r)
+{
+  return {{p[0] * r[0] - p[1] * r[1] - p[2] * r[2] - p[3] * r[3],
+           p[0] * r[1] + p[1] * r[0] + p[2] * r[3] - p[3] * r[2],
+           p[0] * r[2] - p[1] * r[3] + p[2] * r[0] + p[3] * r[1],
+           p[0] * r[3] + p[1] * r[2] - p[2] * r[1] + p[3] * r[0]}};
+}
+
+/// The Cayley rotation cay(dt Omega) applied to u (inverse: -w).
+Vector3
+cayley_rotate (const Vector3 &w, const Vector3 &u)
+{
+  // cay(W) u = u + 2 / (1 + |w|^2) (w x u + w x (w x u)), w = dt Omega / 2.
+  const Vector3 wu = dealii::cross_product_3d (w, u);
+  return u + 2. / (1. + w * w) * (wu + dealii::cross_product_3d (w, wu));
+}
+} // namespace
+
+RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
+                                const std::vector<RigidMaterial>  &materials,
+                                const std::vector<RigidPlane>     &walls,
+                                const RigidContactSettings        &settings)
+    : settings (settings), materials (materials), walls (walls),
+      n (bodies.size ())
+{
+  x.resize (n);
+  v.resize (n);
+  L.resize (n);
+  force.resize (n);
+  torque.resize (n);
+  v_end.resize (n);
+  L_end.resize (n);
+  axes.resize (n);
+  inertia.resize (n);
+  q.resize (n);
+  m.resize (n);
+  radius.resize (n);
+  diameter.resize (n);
+  material.resize (n);
+  sphere.resize (n);
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    const auto &b  = bodies[i];
+    axes[i]        = b.semi_axes;
+    x[i]           = b.center;
+    v[i]           = b.velocity;
+    q[i]           = b.orientation;
+    material[i]    = b.material;
+    const double A = b.semi_axes[0], B = b.semi_axes[1], C = b.semi_axes[2];
+    m[i]        = materials[b.material].density * 4. / 3. * M_PI * A * B * C;
+    inertia[i]  = Vector3 ({m[i] * (B * B + C * C) / 5.,
+                            m[i] * (A * A + C * C) / 5.,
+                            m[i] * (A * A + B * B) / 5.});
+    radius[i]   = std::max ({A, B, C});
+    diameter[i] = 2. * std::cbrt (A * B * C);
+    sphere[i]   = A == B && B == C;
+    // L = R I R^T omega.
+    const Matrix3 R  = rotation_of (q[i]);
+    Vector3       wb = dealii::transpose (R) * b.angular_velocity;
+    for (unsigned int k = 0; k < 3; ++k)
+      wb[k] *= inertia[i][k];
+    L[i] = R * wb;
+  }
+  contacts.resize (std::size_t (n) * max_contacts);
+  n_slots.assign (n, 0);
+  if (n <= settings.pair_statistics_limit)
+  {
+    pair_force.resize (n * n);
+    pair_area.resize (n * n);
+    pair_max_overlap.resize (n * n);
+    pair_permanent.resize (n * n);
+  }
+  wall_force.resize (n * walls.size ());
+  wall_area.resize (n * walls.size ());
+  v_end = v;
+  L_end = L;
+  compute_forces (0.);
+}
+
+Matrix3
+RigidParticles::rotation (const unsigned int i) const
+{
+  return rotation_of (q[i]);
+}
+
+Vector3
+RigidParticles::angular_velocity (const unsigned int i) const
+{
+  return omega_of (i, L[i]);
+}
+
+Vector3
+RigidParticles::omega_of (const unsigned int i, const Vector3 &momentum) const
+{
+  if (sphere[i])
+    return momentum / inertia[i][0];
+  const Matrix3 R  = rotation_of (q[i]);
+  Vector3       wb = dealii::transpose (R) * momentum;
+  for (unsigned int k = 0; k < 3; ++k)
+    wb[k] /= inertia[i][k];
+  return R * wb;
+}
+
+double
+RigidParticles::kinetic_energy (const unsigned int i) const
+{
+  return 0.5 * m[i] * (v[i] * v[i]) + 0.5 * (angular_velocity (i) * L[i]);
+}
+
+double
+RigidParticles::potential_energy () const
+{
+  double e = 0;
+  for (unsigned int i = 0; i < n; ++i)
+    e -= m[i] * (settings.gravity * x[i]);
+  return e;
+}
+
+double
+RigidParticles::stored_energy () const
+{
+  double e = 0;
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int k = 0; k < n_slots[i]; ++k)
+    {
+      const Contact &c = contacts[i * max_contacts + k];
+      e += normal_stored_energy (
+          c.properties.law, c.properties, c.delta, c.history);
+      // Table 1's spring: the integral of mu_s f_cn (1 - (1 - xi)^{3/2}).
+      const double dmax = c.properties.slip_ratio * c.delta;
+      const double s    = c.spring.norm ();
+      if (dmax > 0 && s > 0)
+      {
+        const double xi = std::min (1., s / dmax);
+        e += c.properties.static_friction * c.normal_force *
+             (s - 0.4 * dmax * (1. - std::pow (1. - xi, 2.5)));
+      }
+    }
+  return e;
+}
+
+unsigned int
+RigidParticles::n_contacts () const
+{
+  unsigned int count = 0;
+  for (unsigned int i = 0; i < n; ++i)
+    count += n_slots[i];
+  return count;
+}
+
+double
+RigidParticles::max_overlap () const
+{
+  double largest = 0;
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int k = 0; k < n_slots[i]; ++k)
+    {
+      const Contact &c = contacts[i * max_contacts + k];
+      largest          = std::max (largest, c.delta / c.properties.R_star);
+    }
+  return largest;
+}
+
+PairProperties
+RigidParticles::pair_properties (const unsigned int i,
+                                 const unsigned int j,
+                                 const double       R_star) const
+{
+  PairProperties       p;
+  const RigidMaterial &a = materials[material[i]];
+  double               inverse_E =
+      (1. - a.poissons_ratio * a.poissons_ratio) / a.youngs_modulus;
+  double inverse_m   = 1. / m[i];
+  double nu          = a.poissons_ratio;
+  double p_y         = a.yield_pressure;
+  p.static_friction  = settings.static_friction;
+  p.dynamic_friction = settings.dynamic_friction;
+  if (j < n)
+  {
+    const RigidMaterial &b = materials[material[j]];
+    inverse_E += (1. - b.poissons_ratio * b.poissons_ratio) / b.youngs_modulus;
+    inverse_m += 1. / m[j];
+    nu = 0.5 * (nu + b.poissons_ratio);
+    // The softer plastic partner yields first (0: elastic).
+    if (p_y == 0 || (b.yield_pressure > 0 && b.yield_pressure < p_y))
+      p_y = b.yield_pressure;
+  }
+  else
+  {
+    // A rigid wall: E = infinity, its own friction.
+    p.static_friction  = walls[j - n].static_friction;
+    p.dynamic_friction = walls[j - n].dynamic_friction;
+  }
+  p.E_star         = 1. / inverse_E;
+  p.m_star         = 1. / inverse_m;
+  p.R_star         = R_star;
+  p.damping        = settings.normal_damping;
+  p.yield_pressure = p_y;
+  p.law            = settings.law_from_materials
+                         ? (p_y > 0 ? NormalLaw::thornton : NormalLaw::hertz)
+                         : settings.normal_law;
+  p.slip_ratio     = settings.tangential
+                         ? p.static_friction * (2. - nu) / (2. * (1. - nu))
+                         : 0.;
+  p.rolling_arm    = settings.rolling_friction * diameter[i];
+  return p;
+}
+
+double
+RigidParticles::stable_step () const
+{
+  if (settings.fixed_step > 0)
+    return settings.fixed_step;
+  double fastest = 0;
+  for (unsigned int i = 0; i < n; ++i)
+    fastest = std::max (
+        fastest, v[i].norm () + angular_velocity (i).norm () * radius[i]);
+  for (const auto &w : walls)
+    fastest = std::max (fastest, w.velocity.norm ());
+  double dt = std::numeric_limits<double>::max ();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    const RigidMaterial &a = materials[material[i]];
+    const double         G = a.youngs_modulus / (2. * (1. + a.poissons_ratio));
+    const double smallest  = std::min ({axes[i][0], axes[i][1], axes[i][2]});
+    // Rayleigh time (the DEM's usual bound): pi r sqrt(rho / G) /
+    // (0.1631 nu + 0.8766).
+    dt = std::min (dt,
+                   settings.rayleigh_fraction * M_PI * smallest *
+                       std::sqrt (a.density / G) /
+                       (0.1631 * a.poissons_ratio + 0.8766));
+    if (fastest > 0)
+    {
+      // Hertz duration 2.9433 delta_max / V of this particle hitting a
+      // wall at twice the largest speed (the stiffest binary contact).
+      const double V = 2. * fastest;
+      const double E =
+          a.youngs_modulus / (1. - a.poissons_ratio * a.poissons_ratio);
+      const double delta =
+          std::pow (15. * m[i] * V * V / (16. * E * std::sqrt (smallest)), 0.4);
+      dt = std::min (dt, 2.9433 * delta / V / settings.steps_per_contact);
+    }
+  }
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int k = 0; k < n_slots[i]; ++k)
+    {
+      const Contact &c = contacts[i * max_contacts + k];
+      if (c.stiffness > 0)
+        dt = std::min (dt,
+                       settings.stiffness_safety * 2. *
+                           std::sqrt (c.properties.m_star / c.stiffness));
+    }
+  return dt;
+}
+
+void
+RigidParticles::free_rotation (const unsigned int i, const double dt)
+{
+  const Matrix3  R  = rotation_of (q[i]);
+  const Vector3  Lb = dealii::transpose (R) * L[i];
+  const Vector3 &I  = inertia[i];
+  // Omega = I^{-1} (L_b + L_b') / 2, L_b' = cay(-dt Omega) L_b: fixed point
+  // (one pass for a sphere, where L_b' = L_b).
+  Vector3 omega ({Lb[0] / I[0], Lb[1] / I[1], Lb[2] / I[2]});
+  if (!sphere[i])
+    for (unsigned int it = 0; it < 50; ++it)
+    {
+      const Vector3 next = cayley_rotate (-0.5 * dt * omega, Lb);
+      Vector3       w;
+      for (unsigned int k = 0; k < 3; ++k)
+        w[k] = 0.5 * (Lb[k] + next[k]) / I[k];
+      const double change = (w - omega).norm ();
+      omega               = w;
+      if (change <= 1e-15 * omega.norm ())
+        break;
+    }
+  const Vector3 h   = 0.5 * dt * omega;
+  const double  s   = 1. / std::sqrt (1. + h * h);
+  q[i]              = multiply (q[i], {{s, s * h[0], s * h[1], s * h[2]}});
+  const double norm = std::sqrt (q[i][0] * q[i][0] + q[i][1] * q[i][1] +
+                                 q[i][2] * q[i][2] + q[i][3] * q[i][3]);
+  for (double &c : q[i])
+    c /= norm;
+}
+
+void
+RigidParticles::advance (const double dt)
+{
+  const auto start = std::chrono::steady_clock::now ();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    v[i] += 0.5 * dt / m[i] * force[i];
+    L[i] += 0.5 * dt * torque[i];
+    x[i] += dt * v[i];
+    free_rotation (i, dt);
+    // The end-of-step velocities if the forces stayed (for the damping).
+    v_end[i] = v[i] + 0.5 * dt / m[i] * force[i];
+    L_end[i] = L[i] + 0.5 * dt * torque[i];
+  }
+  t += dt;
+  ++steps;
+  compute_forces (dt);
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    v[i] += 0.5 * dt / m[i] * force[i];
+    L[i] += 0.5 * dt * torque[i];
+  }
+  seconds +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
+}
+
+EllipsoidPose
+RigidParticles::pose (const unsigned int i) const
+{
+  return {x[i], rotation_of (q[i]), axes[i]};
+}
+
+RigidParticles::Contact &
+RigidParticles::slot (const unsigned int i, const unsigned int partner)
+{
+  Contact *first = &contacts[std::size_t (i) * max_contacts];
+  for (unsigned int k = 0; k < n_slots[i]; ++k)
+    if (first[k].partner == partner)
+    {
+      first[k].touched = true;
+      return first[k];
+    }
+  if (n_slots[i] == max_contacts)
+    throw std::runtime_error (
+        "rigid particle " + std::to_string (i) + " touches more than " +
+        std::to_string (max_contacts) +
+        " others at once: the overlaps are far too large (a time step or "
+        "a stiffness problem)");
+  Contact &c = first[n_slots[i]++];
+  c          = Contact ();
+  c.partner  = partner;
+  c.touched  = true;
+  return c;
+}
+
+void
+RigidParticles::compute_forces (const double dt)
+{
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    force[i]  = m[i] * settings.gravity;
+    torque[i] = Vector3 ();
+    for (unsigned int k = 0; k < n_slots[i]; ++k)
+      contacts[i * max_contacts + k].touched = false;
+  }
+  std::fill (pair_force.begin (), pair_force.end (), Vector3 ());
+  std::fill (pair_area.begin (), pair_area.end (), 0.);
+  std::fill (wall_force.begin (), wall_force.end (), Vector3 ());
+  std::fill (wall_area.begin (), wall_area.end (), 0.);
+  pair_contacts (dt);
+  wall_contacts (dt);
+  // Contacts not touched this step have ended: their history goes.
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    Contact     *first = &contacts[std::size_t (i) * max_contacts];
+    unsigned int kept  = 0;
+    for (unsigned int k = 0; k < n_slots[i]; ++k)
+      if (first[k].touched)
+        first[kept++] = first[k];
+    n_slots[i] = kept;
+  }
+}
+
+void
+RigidParticles::pair_contacts (const double dt)
+{
+  if (n < 2 || !settings.pair_contact)
+    return;
+  // Cells of twice the largest bounding radius: touching bounding spheres
+  // lie in the same or neighbouring cells. The grid spans the particles
+  // now, at most 8 n cells (larger cells beyond that).
+  double  h   = 2. * *std::max_element (radius.begin (), radius.end ());
+  Vector3 low = x[0], high = x[0];
+  for (unsigned int i = 1; i < n; ++i)
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      low[k]  = std::min (low[k], x[i][k]);
+      high[k] = std::max (high[k], x[i][k]);
+    }
+  unsigned int dims[3];
+  for (;;)
+  {
+    double cells = 1;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      dims[k] = 1 + static_cast<unsigned int> ((high[k] - low[k]) / h);
+      cells *= dims[k];
+    }
+    if (cells <= 8. * n + 27)
+      break;
+    h *= 1.5;
+  }
+  const unsigned int n_cells = dims[0] * dims[1] * dims[2];
+  cell_of.resize (n);
+  cell_start.assign (n_cells + 1, 0);
+  cell_particles.resize (n);
+  auto cell_index = [&] (const Vector3 &p, unsigned int c[3])
+  {
+    for (unsigned int k = 0; k < 3; ++k)
+      c[k] = std::min (dims[k] - 1,
+                       static_cast<unsigned int> ((p[k] - low[k]) / h));
+    return (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+  };
+  // Counting sort of the particles by cell.
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    unsigned int c[3];
+    cell_of[i] = cell_index (x[i], c);
+    ++cell_start[cell_of[i] + 1];
+  }
+  for (unsigned int c = 0; c < n_cells; ++c)
+    cell_start[c + 1] += cell_start[c];
+  for (unsigned int i = 0; i < n; ++i)
+    cell_particles[cell_start[cell_of[i]]++] = i;
+  for (unsigned int c = n_cells; c > 0; --c)
+    cell_start[c] = cell_start[c - 1];
+  cell_start[0] = 0;
+
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    unsigned int c[3];
+    cell_index (x[i], c);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+        {
+          const int cx = int (c[0]) + dx, cy = int (c[1]) + dy,
+                    cz = int (c[2]) + dz;
+          if (cx < 0 || cy < 0 || cz < 0 || cx >= int (dims[0]) ||
+              cy >= int (dims[1]) || cz >= int (dims[2]))
+            continue;
+          const unsigned int cell = (cz * dims[1] + cy) * dims[0] + cx;
+          for (unsigned int s = cell_start[cell]; s < cell_start[cell + 1]; ++s)
+          {
+            const unsigned int j = cell_particles[s];
+            if (j <= i)
+              continue;
+            const Vector3 d     = x[j] - x[i];
+            const double  reach = radius[i] + radius[j];
+            if (d * d >= reach * reach)
+              continue;
+            Overlap o;
+            // The contact's last normal starts the ellipsoid search.
+            Vector3 guess = d;
+            for (unsigned int k = 0; k < n_slots[i]; ++k)
+              if (contacts[i * max_contacts + k].partner == j)
+                guess = contacts[i * max_contacts + k].normal;
+            if (sphere[i] && sphere[j])
+              o = sphere_overlap (x[i], axes[i][0], x[j], axes[j][0]);
+            else
+              o = ellipsoid_overlap (pose (i), pose (j), guess);
+            if (o.touching)
+              resolve (i, j, slot (i, j), o, dt);
+          }
+        }
+  }
+}
+
+void
+RigidParticles::wall_contacts (const double dt)
+{
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int w = 0; w < walls.size (); ++w)
+    {
+      const RigidPlane &wall = walls[w];
+      if ((x[i] - wall.point) * wall.normal >= radius[i])
+        continue;
+      const Overlap o =
+          sphere[i] ? [&] {
+            Overlap s;
+            s.depth = axes[i][0] - (x[i] - wall.point) * wall.normal;
+            if (s.depth > 0)
+            {
+              s.touching = true;
+              s.normal   = -wall.normal;
+              s.point    = x[i] - (axes[i][0] - 0.5 * s.depth) * wall.normal;
+              s.R_star   = axes[i][0];
+            }
+            return s;
+          }()
+                    : plane_overlap (pose (i), wall.point, wall.normal);
+      if (o.touching)
+        resolve (i, n + w, slot (i, n + w), o, dt);
+    }
+}
+
+void
+RigidParticles::resolve (const unsigned int i,
+                         const unsigned int j,
+                         Contact           &c,
+                         const Overlap     &o,
+                         const double       dt)
+{
+  const bool wall = j >= n;
+  if (c.properties.E_star == 0)
+    c.properties = pair_properties (i, j, o.R_star);
+  c.properties.R_star = o.R_star;
+  c.normal            = o.normal;
+  c.delta             = o.depth;
+  const Vector3 &nn   = o.normal;
+  // Velocity of j's surface point relative to i's at the contact point:
+  // at the half step (the spring's increment) and predicted at the end of
+  // the step (the damping: second order in dt).
+  const Vector3 ri = o.point - x[i];
+  Vector3       rj;
+  if (!wall)
+    rj = o.point - x[j];
+  auto relative_velocity = [&] (const std::vector<Vector3> &vel,
+                                const std::vector<Vector3> &momentum,
+                                Vector3                    &wi,
+                                Vector3                    &wj)
+  {
+    wi         = omega_of (i, momentum[i]);
+    Vector3 vj = wall ? walls[j - n].velocity : vel[j];
+    if (!wall)
+    {
+      wj = omega_of (j, momentum[j]);
+      vj += dealii::cross_product_3d (wj, rj);
+    }
+    return vj - vel[i] - dealii::cross_product_3d (wi, ri);
+  };
+  Vector3       wi, wj, wi_half, wj_half;
+  const Vector3 relative        = relative_velocity (v_end, L_end, wi, wj);
+  const Vector3 relative_half   = relative_velocity (v, L, wi_half, wj_half);
+  const double  vn              = relative * nn;
+  const PairProperties &p       = c.properties;
+  double                elastic = 0;
+  const double          fn =
+      normal_force (p.law, p, o.depth, -vn, c.history, c.stiffness, elastic);
+  c.normal_force = fn;
+
+  // On i: the normal force pushes it away from j; the tangential force
+  // drags its contact point along with j's.
+  Vector3 fi = -fn * nn;
+  // Table 1's tangential law with f_cn the whole normal force (elastic
+  // plus damping), so that a sliding contact takes mu (1 + e) m v_n of
+  // tangential impulse, as rigid-body theory.
+  if (p.slip_ratio > 0 && fn > 0)
+  {
+    const Vector3 vt      = relative - vn * nn;
+    const Vector3 vt_half = relative_half - (relative_half * nn) * nn;
+    // The spring turns with the contact plane, keeping its length.
+    const double length = c.spring.norm ();
+    c.spring -= (c.spring * nn) * nn;
+    const double projected = c.spring.norm ();
+    if (projected > 0)
+      c.spring *= length / projected;
+    c.spring += dt * vt_half;
+    const double dmax = p.slip_ratio * o.depth;
+    const double s    = c.spring.norm ();
+    if (s > 0)
+    {
+      const Vector3 e      = c.spring / s;
+      const double  xi     = s / dmax;
+      bool          slides = xi >= 1;
+      Vector3       ft;
+      if (!slides)
+      {
+        const double damping =
+            settings.tangential_damping > 0
+                ? settings.tangential_damping *
+                      std::sqrt (6. * p.static_friction * p.m_star * fn *
+                                 std::sqrt (1. - xi) / dmax)
+                : 0.;
+        ft = p.static_friction * fn * (1. - std::pow (1. - xi, 1.5)) * e +
+             damping * vt;
+        // Coulomb: the static limit also bounds the damped force.
+        slides = ft.norm () > p.static_friction * fn;
+      }
+      if (slides)
+      {
+        // Gross sliding: dynamic friction; the spring holds that force.
+        ft       = p.dynamic_friction * fn * e;
+        c.spring = dmax *
+                   (1. - std::pow (1. - p.dynamic_friction / p.static_friction,
+                                   2. / 3.)) *
+                   e;
+      }
+      fi += ft;
+    }
+  }
+  force[i] += fi;
+  torque[i] += dealii::cross_product_3d (ri, fi);
+  if (!wall)
+  {
+    force[j] -= fi;
+    torque[j] -= dealii::cross_product_3d (rj, fi);
+  }
+  else
+    work_of_walls -= dt * (fi * walls[j - n].velocity);
+
+  // Rolling friction on the relative rolling rotation (not the twist).
+  if (p.rolling_arm > 0 && dt > 0 && fn > 0)
+  {
+    Vector3 roll = wi - wj;
+    roll -= (roll * nn) * nn;
+    const double rate = roll.norm ();
+    if (rate > 0)
+    {
+      // No larger than what stops the rolling within the step.
+      const double Ii = *std::min_element (&inertia[i][0], &inertia[i][0] + 3);
+      const double inverse =
+          1. / Ii +
+          (wall ? 0.
+                : 1. / *std::min_element (&inertia[j][0], &inertia[j][0] + 3));
+      const double  size = std::min (p.rolling_arm * fn, rate / (dt * inverse));
+      const Vector3 M    = -size / rate * roll;
+      torque[i] += M;
+      if (!wall)
+        torque[j] -= M;
+    }
+  }
+
+  if (wall)
+  {
+    const unsigned int w              = j - n;
+    wall_force[i * walls.size () + w] = fi;
+    wall_area[i * walls.size () + w]  = M_PI * p.R_star * o.depth;
+  }
+  else if (!pair_force.empty ())
+  {
+    pair_force[i * n + j] = fi;
+    pair_force[j * n + i] = -fi;
+    pair_area[i * n + j] = pair_area[j * n + i] = M_PI * p.R_star * o.depth;
+    pair_max_overlap[i * n + j]                 = pair_max_overlap[j * n + i] =
+        std::max (pair_max_overlap[i * n + j], o.depth);
+    pair_permanent[i * n + j] = pair_permanent[j * n + i] =
+        c.history.plastic ? c.history.delta_p : 0.;
+  }
+}
+} // namespace ricochet::dem
