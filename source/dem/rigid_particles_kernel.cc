@@ -31,7 +31,7 @@ namespace
 {
 
 /// p q (Hamilton product).
-std::array<double, 4>
+inline std::array<double, 4>
 multiply (const std::array<double, 4> &p, const std::array<double, 4> &r)
 {
   return {{p[0] * r[0] - p[1] * r[1] - p[2] * r[2] - p[3] * r[3],
@@ -63,7 +63,6 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
   force.resize (n);
   torque.resize (n);
   v_end.resize (n);
-  L_end.resize (n);
   axes.resize (n);
   inertia.resize (n);
   q.resize (n);
@@ -103,11 +102,44 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
     pair_area.resize (n * n);
     pair_max_overlap.resize (n * n);
     pair_permanent.resize (n * n);
+    wall_force.resize (n * walls.size ());
+    wall_area.resize (n * walls.size ());
   }
-  wall_force.resize (n * walls.size ());
-  wall_area.resize (n * walls.size ());
   v_end = v;
-  L_end = L;
+  w_half.resize (n);
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    w_half[i] = omega_of (i, L[i]);
+    fastest = std::max (fastest, v[i].norm () + w_half[i].norm () * radius[i]);
+  }
+  w_end = w_half;
+  // The Verlet list's skin: a fifth of the smallest bounding radius.
+  skin = 0.2 * *std::min_element (radius.begin (), radius.end ());
+  // The step bounds that depend on the particles only.
+  rayleigh_step        = std::numeric_limits<double>::max ();
+  hertz_overlap_factor = std::numeric_limits<double>::max ();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    const RigidMaterial &a = materials[material[i]];
+    const double         G = a.youngs_modulus / (2. * (1. + a.poissons_ratio));
+    const double smallest  = std::min ({axes[i][0], axes[i][1], axes[i][2]});
+    // Rayleigh time (the DEM's usual bound): pi r sqrt(rho / G) /
+    // (0.1631 nu + 0.8766).
+    rayleigh_step = std::min (rayleigh_step,
+                              settings.rayleigh_fraction * M_PI * smallest *
+                                  std::sqrt (a.density / G) /
+                                  (0.1631 * a.poissons_ratio + 0.8766));
+    // Hertz against a rigid wall: delta_max = (15 m V^2 / (16 E* sqrt(r)))
+    // ^{2/5} = C V^{4/5}, r = a^2 / c the largest radius of curvature (the
+    // shortest contact).
+    const double E =
+        a.youngs_modulus / (1. - a.poissons_ratio * a.poissons_ratio);
+    hertz_overlap_factor = std::min (
+        hertz_overlap_factor,
+        std::pow (15. * m[i] /
+                      (16. * E * std::sqrt (radius[i] * radius[i] / smallest)),
+                  0.4));
+  }
   compute_forces (0.);
 }
 
@@ -245,76 +277,68 @@ RigidParticles::stable_step () const
 {
   if (settings.fixed_step > 0)
     return settings.fixed_step;
-  double fastest = 0;
-  for (unsigned int i = 0; i < n; ++i)
-    fastest = std::max (
-        fastest, v[i].norm () + angular_velocity (i).norm () * radius[i]);
+  const auto start = std::chrono::steady_clock::now ();
+  // The largest particle speed (kept by advance()) or wall speed.
+  double largest = fastest;
   for (const auto &w : walls)
-    fastest = std::max (fastest, w.velocity.norm ());
-  double dt = std::numeric_limits<double>::max ();
-  for (unsigned int i = 0; i < n; ++i)
-  {
-    const RigidMaterial &a = materials[material[i]];
-    const double         G = a.youngs_modulus / (2. * (1. + a.poissons_ratio));
-    const double smallest  = std::min ({axes[i][0], axes[i][1], axes[i][2]});
-    // Rayleigh time (the DEM's usual bound): pi r sqrt(rho / G) /
-    // (0.1631 nu + 0.8766).
+    largest = std::max (largest, w.velocity.norm ());
+  double dt = rayleigh_step;
+  // Hertz duration 2.9433 delta_max / V, delta_max = C V^{4/5}, of the
+  // stiffest particle hitting a wall at twice the largest speed.
+  if (largest > 0)
     dt = std::min (dt,
-                   settings.rayleigh_fraction * M_PI * smallest *
-                       std::sqrt (a.density / G) /
-                       (0.1631 * a.poissons_ratio + 0.8766));
-    if (fastest > 0)
-    {
-      // Hertz duration 2.9433 delta_max / V of this particle hitting a
-      // wall at twice the largest speed (the stiffest binary contact).
-      const double V = 2. * fastest;
-      const double E =
-          a.youngs_modulus / (1. - a.poissons_ratio * a.poissons_ratio);
-      const double delta =
-          std::pow (15. * m[i] * V * V / (16. * E * std::sqrt (smallest)), 0.4);
-      dt = std::min (dt, 2.9433 * delta / V / settings.steps_per_contact);
-    }
-  }
-  for (unsigned int i = 0; i < n; ++i)
-    for (unsigned int k = 0; k < n_slots[i]; ++k)
-    {
-      const Contact &c = contacts[i * max_contacts + k];
-      if (c.stiffness > 0)
-        dt = std::min (dt,
-                       settings.stiffness_safety * 2. *
-                           std::sqrt (c.properties.m_star / c.stiffness));
-    }
+                   2.9433 * hertz_overlap_factor *
+                       std::pow (2. * largest, -0.2) /
+                       settings.steps_per_contact);
+  // The stiffest active contact (its m*/k kept by the force loop).
+  if (softest_contact < std::numeric_limits<double>::max ())
+    dt = std::min (
+        dt, settings.stiffness_safety * 2. * std::sqrt (softest_contact));
+  seconds +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
   return dt;
 }
 
 void
 RigidParticles::free_rotation (const unsigned int i, const double dt)
 {
-  const Matrix3  R  = rotation_of (q[i]);
-  const Vector3  Lb = dealii::transpose (R) * L[i];
-  const Vector3 &I  = inertia[i];
-  // Omega = I^{-1} (L_b + L_b') / 2, L_b' = cay(-dt Omega) L_b: fixed point
-  // (one pass for a sphere, where L_b' = L_b).
-  Vector3 omega ({Lb[0] / I[0], Lb[1] / I[1], Lb[2] / I[2]});
-  if (!sphere[i])
-    for (unsigned int it = 0; it < 50; ++it)
-    {
-      const Vector3 next = cayley_rotate (-0.5 * dt * omega, Lb);
-      Vector3       w;
-      for (unsigned int k = 0; k < 3; ++k)
-        w[k] = 0.5 * (Lb[k] + next[k]) / I[k];
-      const double change = (w - omega).norm ();
-      omega               = w;
-      if (change <= 1e-15 * omega.norm ())
-        break;
-    }
-  const Vector3 h   = 0.5 * dt * omega;
-  const double  s   = 1. / std::sqrt (1. + h * h);
-  q[i]              = multiply (q[i], {{s, s * h[0], s * h[1], s * h[2]}});
+  if (sphere[i])
+  {
+    // omega = L / I is constant in free flight: turn q by the Cayley
+    // rotation about it in the world frame, q <- (1, dt omega / 2) q.
+    const Vector3 h = 0.5 * dt / inertia[i][0] * L[i];
+    q[i]            = multiply ({{1., h[0], h[1], h[2]}}, q[i]);
+  }
+  else
+    free_rotation_of_body (i, dt);
   const double norm = std::sqrt (q[i][0] * q[i][0] + q[i][1] * q[i][1] +
                                  q[i][2] * q[i][2] + q[i][3] * q[i][3]);
   for (double &c : q[i])
     c /= norm;
+}
+
+void
+RigidParticles::free_rotation_of_body (const unsigned int i, const double dt)
+{
+  const Matrix3  R  = rotation_of (q[i]);
+  const Vector3  Lb = dealii::transpose (R) * L[i];
+  const Vector3 &I  = inertia[i];
+  // Omega = I^{-1} (L_b + L_b') / 2, L_b' = cay(-dt Omega) L_b: fixed point.
+  Vector3 omega ({Lb[0] / I[0], Lb[1] / I[1], Lb[2] / I[2]});
+  for (unsigned int it = 0; it < 50; ++it)
+  {
+    const Vector3 next = cayley_rotate (-0.5 * dt * omega, Lb);
+    Vector3       w;
+    for (unsigned int k = 0; k < 3; ++k)
+      w[k] = 0.5 * (Lb[k] + next[k]) / I[k];
+    const double change = (w - omega).norm ();
+    omega               = w;
+    if (change <= 1e-15 * omega.norm ())
+      break;
+  }
+  const Vector3 h = 0.5 * dt * omega;
+  q[i]            = multiply (q[i], {{1., h[0], h[1], h[2]}});
 }
 
 void
@@ -328,16 +352,20 @@ RigidParticles::advance (const double dt)
     x[i] += dt * v[i];
     free_rotation (i, dt);
     // The end-of-step velocities if the forces stayed (for the damping).
-    v_end[i] = v[i] + 0.5 * dt / m[i] * force[i];
-    L_end[i] = L[i] + 0.5 * dt * torque[i];
+    v_end[i]  = v[i] + 0.5 * dt / m[i] * force[i];
+    w_half[i] = omega_of (i, L[i]);
+    w_end[i]  = omega_of (i, L[i] + 0.5 * dt * torque[i]);
   }
   t += dt;
   ++steps;
   compute_forces (dt);
+  fastest = 0;
   for (unsigned int i = 0; i < n; ++i)
   {
     v[i] += 0.5 * dt / m[i] * force[i];
     L[i] += 0.5 * dt * torque[i];
+    fastest = std::max (fastest,
+                        v[i].norm () + omega_of (i, L[i]).norm () * radius[i]);
   }
   seconds +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
@@ -383,6 +411,7 @@ RigidParticles::compute_forces (const double dt)
     for (unsigned int k = 0; k < n_slots[i]; ++k)
       contacts[i * max_contacts + k].touched = false;
   }
+  softest_contact = std::numeric_limits<double>::max ();
   std::fill (pair_force.begin (), pair_force.end (), Vector3 ());
   std::fill (pair_area.begin (), pair_area.end (), 0.);
   std::fill (wall_force.begin (), wall_force.end (), Vector3 ());
@@ -402,14 +431,17 @@ RigidParticles::compute_forces (const double dt)
 }
 
 void
-RigidParticles::pair_contacts (const double dt)
+RigidParticles::build_neighbour_list ()
 {
-  if (n < 2 || !settings.pair_contact)
+  neighbour_pairs.clear ();
+  built_at = x;
+  if (n < 2)
     return;
-  // Cells of twice the largest bounding radius: touching bounding spheres
-  // lie in the same or neighbouring cells. The grid spans the particles
-  // now, at most 8 n cells (larger cells beyond that).
-  double  h   = 2. * *std::max_element (radius.begin (), radius.end ());
+  // Cells of twice the largest bounding radius plus the skin: bounding
+  // spheres within the skin of each other lie in the same or neighbouring
+  // cells. The grid spans the particles now, at most 8 n cells (larger
+  // cells beyond that).
+  double  h   = 2. * *std::max_element (radius.begin (), radius.end ()) + skin;
   Vector3 low = x[0], high = x[0];
   for (unsigned int i = 1; i < n; ++i)
     for (unsigned int k = 0; k < 3; ++k)
@@ -456,44 +488,92 @@ RigidParticles::pair_contacts (const double dt)
     cell_start[c] = cell_start[c - 1];
   cell_start[0] = 0;
 
-  for (unsigned int i = 0; i < n; ++i)
+  // Each pair once: the particles of a cell against those of the same
+  // cell after them and of the 13 neighbour cells of one half shell.
+  static constexpr int shell[13][3] = {{1, 0, 0},
+                                       {-1, 1, 0},
+                                       {0, 1, 0},
+                                       {1, 1, 0},
+                                       {-1, -1, 1},
+                                       {0, -1, 1},
+                                       {1, -1, 1},
+                                       {-1, 0, 1},
+                                       {0, 0, 1},
+                                       {1, 0, 1},
+                                       {-1, 1, 1},
+                                       {0, 1, 1},
+                                       {1, 1, 1}};
+  auto                 near = [&] (const unsigned int a, const unsigned int b)
   {
-    unsigned int c[3];
-    cell_index (x[i], c);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
+    const Vector3 d     = x[b] - x[a];
+    const double  reach = radius[a] + radius[b] + skin;
+    if (d * d < reach * reach)
+      neighbour_pairs.push_back ({{std::min (a, b), std::max (a, b)}});
+  };
+  for (unsigned int cz = 0; cz < dims[2]; ++cz)
+    for (unsigned int cy = 0; cy < dims[1]; ++cy)
+      for (unsigned int cx = 0; cx < dims[0]; ++cx)
+      {
+        const unsigned int cell  = (cz * dims[1] + cy) * dims[0] + cx;
+        const unsigned int first = cell_start[cell],
+                           last  = cell_start[cell + 1];
+        if (first == last)
+          continue;
+        for (unsigned int s = first; s < last; ++s)
+          for (unsigned int t = s + 1; t < last; ++t)
+            near (cell_particles[s], cell_particles[t]);
+        for (const auto &offset : shell)
         {
-          const int cx = int (c[0]) + dx, cy = int (c[1]) + dy,
-                    cz = int (c[2]) + dz;
-          if (cx < 0 || cy < 0 || cz < 0 || cx >= int (dims[0]) ||
-              cy >= int (dims[1]) || cz >= int (dims[2]))
+          const int nx = int (cx) + offset[0], ny = int (cy) + offset[1],
+                    nz = int (cz) + offset[2];
+          if (nx < 0 || ny < 0 || nx >= int (dims[0]) || ny >= int (dims[1]) ||
+              nz >= int (dims[2]))
             continue;
-          const unsigned int cell = (cz * dims[1] + cy) * dims[0] + cx;
-          for (unsigned int s = cell_start[cell]; s < cell_start[cell + 1]; ++s)
-          {
-            const unsigned int j = cell_particles[s];
-            if (j <= i)
-              continue;
-            const Vector3 d     = x[j] - x[i];
-            const double  reach = radius[i] + radius[j];
-            if (d * d >= reach * reach)
-              continue;
-            Overlap o;
-            // The contact's last normal starts the ellipsoid search.
-            Vector3 guess = d;
-            for (unsigned int k = 0; k < n_slots[i]; ++k)
-              if (contacts[i * max_contacts + k].partner == j)
-                guess = contacts[i * max_contacts + k].normal;
-            if (sphere[i] && sphere[j])
-              o = sphere_overlap (x[i], axes[i][0], x[j], axes[j][0]);
-            else
-              o = ellipsoid_overlap (pose (i), pose (j), guess);
-            if (o.touching)
-              resolve (i, j, slot (i, j), o, dt);
-          }
+          const unsigned int other = (nz * dims[1] + ny) * dims[0] + nx;
+          for (unsigned int s = first; s < last; ++s)
+            for (unsigned int t = cell_start[other]; t < cell_start[other + 1];
+                 ++t)
+              near (cell_particles[s], cell_particles[t]);
         }
-  }
+      }
+}
+
+void
+RigidParticles::pair_contacts (const double dt)
+{
+  if (n < 2 || !settings.pair_contact)
+    return;
+  // A Verlet list: the pairs whose bounding spheres are within the skin,
+  // rebuilt when a particle has moved half the skin since it was built.
+  double moved = 0;
+  for (unsigned int i = 0; i < n && !built_at.empty (); ++i)
+    moved = std::max (moved, (x[i] - built_at[i]).norm_square ());
+  if (built_at.empty () || 4. * moved >= skin * skin)
+    build_neighbour_list ();
+  auto touch = [&] (const unsigned int a, const unsigned int b)
+  {
+    const unsigned int i = std::min (a, b), j = std::max (a, b);
+    const Vector3      d     = x[j] - x[i];
+    const double       reach = radius[i] + radius[j];
+    if (d * d >= reach * reach)
+      return;
+    Overlap o;
+    if (sphere[i] && sphere[j])
+      o = sphere_overlap (x[i], axes[i][0], x[j], axes[j][0]);
+    else
+    {
+      // The contact's last normal starts the ellipsoid search.
+      Vector3 guess = d;
+      for (unsigned int k = 0; k < n_slots[i]; ++k)
+        if (contacts[i * max_contacts + k].partner == j)
+          guess = contacts[i * max_contacts + k].normal;
+      o = ellipsoid_overlap (pose (i), pose (j), guess);
+    }
+    if (o.touching)
+      resolve (i, j, slot (i, j), o, dt);
+  };
+  for (const auto &pair : neighbour_pairs)
+    touch (pair[0], pair[1]);
 }
 
 void
@@ -545,29 +625,26 @@ RigidParticles::resolve (const unsigned int i,
   Vector3       rj;
   if (!wall)
     rj = o.point - x[j];
-  auto relative_velocity = [&] (const std::vector<Vector3> &vel,
-                                const std::vector<Vector3> &momentum,
-                                Vector3                    &wi,
-                                Vector3                    &wj)
+  auto relative_velocity =
+      [&] (const std::vector<Vector3> &vel, const std::vector<Vector3> &omega)
   {
-    wi         = omega_of (i, momentum[i]);
     Vector3 vj = wall ? walls[j - n].velocity : vel[j];
     if (!wall)
-    {
-      wj = omega_of (j, momentum[j]);
-      vj += dealii::cross_product_3d (wj, rj);
-    }
-    return vj - vel[i] - dealii::cross_product_3d (wi, ri);
+      vj += dealii::cross_product_3d (omega[j], rj);
+    return vj - vel[i] - dealii::cross_product_3d (omega[i], ri);
   };
-  Vector3       wi, wj, wi_half, wj_half;
-  const Vector3 relative        = relative_velocity (v_end, L_end, wi, wj);
-  const Vector3 relative_half   = relative_velocity (v, L, wi_half, wj_half);
-  const double  vn              = relative * nn;
-  const PairProperties &p       = c.properties;
-  double                elastic = 0;
+  const Vector3         wi            = w_end[i];
+  const Vector3         wj            = wall ? Vector3 () : w_end[j];
+  const Vector3         relative      = relative_velocity (v_end, w_end);
+  const Vector3         relative_half = relative_velocity (v, w_half);
+  const double          vn            = relative * nn;
+  const PairProperties &p             = c.properties;
+  double                elastic       = 0;
   const double          fn =
       normal_force (p.law, p, o.depth, -vn, c.history, c.stiffness, elastic);
   c.normal_force = fn;
+  if (c.stiffness > 0)
+    softest_contact = std::min (softest_contact, p.m_star / c.stiffness);
 
   // On i: the normal force pushes it away from j; the tangential force
   // drags its contact point along with j's.
@@ -651,7 +728,7 @@ RigidParticles::resolve (const unsigned int i,
     }
   }
 
-  if (wall)
+  if (wall && !wall_force.empty ())
   {
     const unsigned int w              = j - n;
     wall_force[i * walls.size () + w] = fi;

@@ -218,7 +218,8 @@ RigidPart::start (std::ostream &log)
   for (unsigned int p = 0; p < np; ++p)
     for (const auto &wall : walls)
       wall_normals.push_back (wall.normal);
-  wall_statistics = std::make_unique<ContactStatistics<3>> (wall_normals, 0.);
+  if (per_particle ())
+    wall_statistics = std::make_unique<ContactStatistics<3>> (wall_normals, 0.);
 
   unsigned int n_ellipsoids = 0;
   for (const auto &b : bodies)

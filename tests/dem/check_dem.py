@@ -381,7 +381,9 @@ def ranks():
                "Restitution coefficient": 0.7}
     one, _, _ = run(entries, 1, "pair")
     two, _, _ = run(entries, 2, "pair")
-    differ = [k for k in one if k not in ("wall_time", "n_mpi_ranks")
+    timing = ("wall_time", "n_mpi_ranks", "step_seconds",
+              "microseconds_per_particle_step")
+    differ = [k for k in one if k not in timing
               and one[k] != two.get(k)]
     print("keys that differ:", differ[:10])
     check("summary entries that differ between 1 and 2 ranks", len(differ),

@@ -135,7 +135,8 @@ public:
   {
     return steps;
   }
-  /// Wall time spent in advance() [s] (the benchmark's figure).
+  /// Wall time spent in advance() and stable_step() [s] (the benchmark's
+  /// figure).
   double
   step_seconds () const
   {
@@ -276,7 +277,12 @@ private:
 
   void
   compute_forces (double dt);
-  /// Finds the candidate pairs (cell grid) and resolves their contacts.
+  /// The Verlet list: the pairs whose bounding spheres come within the
+  /// skin of each other, found with a cell grid (each pair once).
+  void
+  build_neighbour_list ();
+  /// Resolves the contacts of the listed pairs (rebuilding the list when a
+  /// particle moved half the skin).
   void
   pair_contacts (double dt);
   void
@@ -290,6 +296,9 @@ private:
       unsigned int i, unsigned int j, Contact &c, const Overlap &o, double dt);
   void
   free_rotation (unsigned int i, double dt);
+  /// The midpoint free rotation of a body that is not a sphere.
+  void
+  free_rotation_of_body (unsigned int i, double dt);
   /// World angular velocity of i for the world angular momentum given.
   Vector3
   omega_of (unsigned int i, const Vector3 &momentum) const;
@@ -299,14 +308,23 @@ private:
   RigidContactSettings       settings;
   std::vector<RigidMaterial> materials;
   std::vector<RigidPlane>    walls;
-  unsigned int               n       = 0;
-  double                     t       = 0;
-  unsigned long              steps   = 0;
-  double                     seconds = 0;
-  std::vector<Vector3>       x, v, L, force, torque, axes, inertia;
+  unsigned int               n     = 0;
+  double                     t     = 0;
+  unsigned long              steps = 0;
+  /// Wall time in advance() and stable_step() (which is const).
+  mutable double seconds = 0;
+  /// Step bounds of the particles alone: the Rayleigh step and C of the
+  /// stiffest wall impact's delta_max = C V^{4/5}.
+  double               rayleigh_step = 0, hertz_overlap_factor = 0;
+  std::vector<Vector3> x, v, L, force, torque, axes, inertia;
   /// Velocities and angular momenta predicted at the step's end (the
   /// damping forces use them).
-  std::vector<Vector3>               v_end, L_end;
+  std::vector<Vector3> v_end;
+  /// World angular velocities at the half step and predicted at the end.
+  std::vector<Vector3> w_half, w_end;
+  /// The largest particle speed |v| + |omega| r at the last step's end and
+  /// the smallest m*/k of the contacts of its force evaluation.
+  double                             fastest = 0, softest_contact = 0;
   std::vector<std::array<double, 4>> q;
   std::vector<double>                m, radius, diameter;
   std::vector<unsigned int>          material;
@@ -317,8 +335,11 @@ private:
   std::vector<Contact>      contacts;
   std::vector<unsigned int> n_slots;
 
-  /// The cell grid (reused every step).
-  std::vector<unsigned int> cell_of, cell_start, cell_particles;
+  /// The cell grid and the Verlet list (reused, no allocation once grown).
+  std::vector<unsigned int>                cell_of, cell_start, cell_particles;
+  std::vector<std::array<unsigned int, 2>> neighbour_pairs;
+  std::vector<Vector3>                     built_at;
+  double                                   skin = 0;
 
   std::vector<Vector3> pair_force, wall_force;
   std::vector<double>  pair_area, wall_area, pair_max_overlap, pair_permanent;
