@@ -58,6 +58,34 @@ ContactStatistics<dim>::update (
   }
 }
 
+template <int dim>
+void
+ContactStatistics<dim>::add_summary (Summary           &summary,
+                                     const std::string &pre,
+                                     const Pair        &pair,
+                                     const double       vn_before,
+                                     const double       vn_after)
+{
+  static constexpr const char *axes[3] = {"x", "y", "z"};
+  summary.add (pre + "contact_start", pair.start);
+  summary.add (pre + "contact_end", pair.end);
+  summary.add (pre + "contact_duration", pair.duration ());
+  summary.add (pre + "peak_normal_force", pair.peak_force);
+  summary.add (pre + "peak_normal_force_filtered", pair.peak_filtered_force);
+  for (unsigned int d = 0; d < dim; ++d)
+    summary.add (pre + "peak_force_direction_" + axes[d],
+                 pair.peak_direction[d]);
+  for (unsigned int d = 0; d < dim; ++d)
+    summary.add (pre + "peak_filtered_force_direction_" + axes[d],
+                 pair.peak_filtered_direction[d]);
+  for (unsigned int d = 0; d < dim; ++d)
+    summary.add (pre + "impulse_" + axes[d], pair.impulse[d]);
+  summary.add (pre + "max_contact_area", pair.max_area);
+  summary.add (pre + "normal_rebound_ratio",
+               vn_before != 0 ? -vn_after / vn_before : 0.);
+  summary.add (pre + "in_contact_at_end", pair.in_contact ? 1. : 0.);
+}
+
 template class ContactStatistics<2>;
 template class ContactStatistics<3>;
 } // namespace ricochet

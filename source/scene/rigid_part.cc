@@ -56,6 +56,23 @@ RigidPart::RigidPart (MPI_Comm                    comm,
     }
   }
 
+  // The index of a material a particle names (in subsection `where`).
+  auto material_index = [&] (const std::string &name, const std::string &where)
+  {
+    const auto m = index.find (name);
+    AssertThrow (
+        m != index.end (),
+        ExcBadParameter (
+            where, "Material", name, "one of the names in Materials/Names"));
+    AssertThrow (!thornton || materials[m->second].yield_pressure > 0,
+                 ExcBadParameter ("Materials/" + name,
+                                  "Model",
+                                  "elastic",
+                                  "J2 plasticity with a yield stress: Rigid "
+                                  "particles/Normal law = thornton takes "
+                                  "its yield pressure from it"));
+    return m->second;
+  };
   {
     parameters::Subsection section (prm, "Particles");
     for (unsigned int p = 0; p < layout.n_particles; ++p)
@@ -71,25 +88,12 @@ RigidPart::RigidPart (MPI_Comm                    comm,
                                     prm.get ("Shape"),
                                     "sphere or ellipsoid for rigid particles "
                                     "(Particles/Model = rigid)"));
-      const auto m = index.find (d.material);
-      AssertThrow (m != index.end (),
-                   ExcBadParameter (particle.path (),
-                                    "Material",
-                                    d.material,
-                                    "one of the names in Materials/Names"));
-      AssertThrow (!thornton || materials[m->second].yield_pressure > 0,
-                   ExcBadParameter ("Materials/" + d.material,
-                                    "Model",
-                                    "elastic",
-                                    "J2 plasticity with a yield stress: Rigid "
-                                    "particles/Normal law = thornton takes "
-                                    "its yield pressure from it"));
       dem::RigidBodyInput body;
       body.semi_axes        = d.semi_axes;
       body.center           = d.center;
       body.velocity         = d.velocity;
       body.angular_velocity = d.angular_velocity;
-      body.material         = m->second;
+      body.material         = material_index (d.material, particle.path ());
       const double half     = 0.5 * d.orientation_angle;
       body.orientation      = {{std::cos (half),
                                 std::sin (half) * d.orientation_axis[0],
@@ -101,20 +105,7 @@ RigidPart::RigidPart (MPI_Comm                    comm,
     bed.parse_parameters (prm);
     if (bed.count > 0)
     {
-      const auto m = index.find (bed.material);
-      AssertThrow (m != index.end (),
-                   ExcBadParameter ("Particles/Bed",
-                                    "Material",
-                                    bed.material,
-                                    "one of the names in Materials/Names"));
-      AssertThrow (!thornton || materials[m->second].yield_pressure > 0,
-                   ExcBadParameter ("Materials/" + bed.material,
-                                    "Model",
-                                    "elastic",
-                                    "J2 plasticity with a yield stress: Rigid "
-                                    "particles/Normal law = thornton takes "
-                                    "its yield pressure from it"));
-      bed.generate (bodies, m->second);
+      bed.generate (bodies, material_index (bed.material, "Particles/Bed"));
     }
     AssertThrow (!bodies.empty (),
                  ExcBadParameter ("Particles/Bed",
@@ -384,33 +375,15 @@ RigidPart::add_summary (Summary &summary) const
     summary.add (pre + "rebound_ratio",
                  v0 > 0 ? model->velocity (p).norm () / v0 : 0.);
   }
-  auto add_pair = [&] (const std::string                &pre,
-                       const ContactStatistics<3>::Pair &pair,
-                       const double                      vn_before,
-                       const double                      vn_after)
-  {
-    summary.add (pre + "contact_start", pair.start);
-    summary.add (pre + "contact_end", pair.end);
-    summary.add (pre + "contact_duration", pair.duration ());
-    summary.add (pre + "peak_normal_force", pair.peak_force);
-    summary.add (pre + "peak_normal_force_filtered", pair.peak_filtered_force);
-    for (unsigned int d = 0; d < 3; ++d)
-      summary.add (pre + "peak_force_direction_" + axis_names[d],
-                   pair.peak_direction[d]);
-    for (unsigned int d = 0; d < 3; ++d)
-      summary.add (pre + "impulse_" + axis_names[d], pair.impulse[d]);
-    summary.add (pre + "max_contact_area", pair.max_area);
-    summary.add (pre + "normal_rebound_ratio",
-                 vn_before != 0 ? -vn_after / vn_before : 0.);
-    summary.add (pre + "in_contact_at_end", pair.in_contact ? 1. : 0.);
-  };
+  const auto add_pair = &ContactStatistics<3>::add_summary;
   for (unsigned int p = 0; p < np; ++p)
     for (unsigned int q = p + 1; q < np; ++q)
     {
       const auto       &pair = pair_statistics->pairs ()[p * np + q];
       const std::string pre =
           "pair" + std::to_string (p) + "_" + std::to_string (q) + "_";
-      add_pair (pre,
+      add_pair (summary,
+                pre,
                 pair,
                 (bodies[p].velocity - bodies[q].velocity) * pair.normal,
                 (model->velocity (p) - model->velocity (q)) * pair.normal);
@@ -421,7 +394,8 @@ RigidPart::add_summary (Summary &summary) const
     }
   for (unsigned int p = 0; p < np; ++p)
     for (unsigned int w = 0; w < walls.size (); ++w)
-      add_pair ("wall" + std::to_string (w) + "_p" + std::to_string (p) + "_",
+      add_pair (summary,
+                "wall" + std::to_string (w) + "_p" + std::to_string (p) + "_",
                 wall_statistics->pairs ()[p * walls.size () + w],
                 bodies[p].velocity * walls[w].normal,
                 model->velocity (p) * walls[w].normal);

@@ -502,38 +502,15 @@ SolidPart<dim>::add_summary (Summary &summary) const
                  states[p].velocity.norm () /
                      initial_states[p].velocity.norm ());
   }
-  // Collision statistics of a pair; the relative normal velocity before and
-  // after is taken from the initial and final states, which holds for a
-  // free-flight scene with one collision per pair.
-  auto add_pair = [&] (const std::string                           &pre,
-                       const typename ContactStatistics<dim>::Pair &pair,
-                       const double                                 vn_before,
-                       const double                                 vn_after)
-  {
-    summary.add (pre + "contact_start", pair.start);
-    summary.add (pre + "contact_end", pair.end);
-    summary.add (pre + "contact_duration", pair.duration ());
-    summary.add (pre + "peak_normal_force", pair.peak_force);
-    summary.add (pre + "peak_normal_force_filtered", pair.peak_filtered_force);
-    for (unsigned int d = 0; d < dim; ++d)
-      summary.add (pre + "peak_force_direction_" + axis_names[d],
-                   pair.peak_direction[d]);
-    for (unsigned int d = 0; d < dim; ++d)
-      summary.add (pre + "peak_filtered_force_direction_" + axis_names[d],
-                   pair.peak_filtered_direction[d]);
-    for (unsigned int d = 0; d < dim; ++d)
-      summary.add (pre + "impulse_" + axis_names[d], pair.impulse[d]);
-    summary.add (pre + "max_contact_area", pair.max_area);
-    summary.add (pre + "normal_rebound_ratio",
-                 vn_before != 0 ? -vn_after / vn_before : 0.);
-    summary.add (pre + "in_contact_at_end", pair.in_contact ? 1. : 0.);
-  };
-  const unsigned int np = descriptions.size ();
+  // Collision statistics of each pair (ContactStatistics::add_summary).
+  const auto         add_pair = &ContactStatistics<dim>::add_summary;
+  const unsigned int np       = descriptions.size ();
   for (unsigned int p = 0; pair_statistics && p < np; ++p)
     for (unsigned int q = p + 1; q < np; ++q)
     {
       const auto &pair = pair_statistics->pairs ()[p * np + q];
-      add_pair ("pair" + std::to_string (p) + "_" + std::to_string (q) + "_",
+      add_pair (summary,
+                "pair" + std::to_string (p) + "_" + std::to_string (q) + "_",
                 pair,
                 (initial_states[p].velocity - initial_states[q].velocity) *
                     pair.normal,
@@ -541,7 +518,8 @@ SolidPart<dim>::add_summary (Summary &summary) const
     }
   for (unsigned int p = 0; wall_statistics && p < np; ++p)
     for (unsigned int w = 0; w < walls.size (); ++w)
-      add_pair ("wall" + std::to_string (w) + "_p" + std::to_string (p) + "_",
+      add_pair (summary,
+                "wall" + std::to_string (w) + "_p" + std::to_string (p) + "_",
                 wall_statistics->pairs ()[p * walls.size () + w],
                 initial_states[p].velocity * walls[w].normal,
                 states[p].velocity * walls[w].normal);

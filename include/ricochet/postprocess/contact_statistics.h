@@ -3,6 +3,10 @@
 
 #include <deal.II/base/tensor.h>
 
+#include <ricochet/postprocess/output_writers.h>
+
+#include <string>
+
 #include <vector>
 
 namespace ricochet
@@ -64,6 +68,21 @@ public:
   {
     return all;
   }
+
+  /**
+   * The summary entries of one pair under the prefix `pre` (contact
+   * start, end and duration, peak forces and their directions, impulse,
+   * largest area, in contact at the end) and its normal rebound ratio
+   * -vn_after / vn_before from the relative normal velocities before and
+   * after (the initial and final states: a free-flight scene with one
+   * collision per pair). Both particle tiers write these names.
+   */
+  static void
+  add_summary (Summary           &summary,
+               const std::string &pre,
+               const Pair        &pair,
+               double             vn_before,
+               double             vn_after);
 
 private:
   std::vector<Pair> all;
