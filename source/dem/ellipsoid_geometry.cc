@@ -149,9 +149,13 @@ ellipsoid_overlap (const EllipsoidPose &a,
   for (unsigned int it = 0; it < 60; ++it)
   {
     o.iterations = it;
-    // A direction with g < 0 separates the bodies.
+    // A direction with g < 0 separates the bodies (its n starts the next
+    // search of this pair).
     if (value < 0)
+    {
+      o.normal = n;
       return o;
+    }
     const Vector3 qa = QA * n, qb = QB * n;
     const double  sa = std::sqrt (n * qa), sb = std::sqrt (n * qb);
     const Vector3 grad = qa / sa + qb / sb - d;
@@ -200,6 +204,7 @@ ellipsoid_overlap (const EllipsoidPose &a,
       u2 *= 0.5;
     }
   }
+  o.normal = n;
   if (value <= 0)
     return o;
   const Vector3 qa = QA * n, qb = QB * n;

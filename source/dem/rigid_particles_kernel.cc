@@ -508,7 +508,8 @@ RigidParticles::build_neighbour_list ()
     const Vector3 d     = x[b] - x[a];
     const double  reach = radius[a] + radius[b] + skin;
     if (d * d < reach * reach)
-      neighbour_pairs.push_back ({{std::min (a, b), std::max (a, b)}});
+      neighbour_pairs.push_back (
+          {std::min (a, b), std::max (a, b), Vector3 ()});
   };
   for (unsigned int cz = 0; cz < dims[2]; ++cz)
     for (unsigned int cy = 0; cy < dims[1]; ++cy)
@@ -550,30 +551,34 @@ RigidParticles::pair_contacts (const double dt)
     moved = std::max (moved, (x[i] - built_at[i]).norm_square ());
   if (built_at.empty () || 4. * moved >= skin * skin)
     build_neighbour_list ();
-  auto touch = [&] (const unsigned int a, const unsigned int b)
+  for (auto &pair : neighbour_pairs)
   {
-    const unsigned int i = std::min (a, b), j = std::max (a, b);
+    const unsigned int i = pair.i, j = pair.j;
     const Vector3      d     = x[j] - x[i];
     const double       reach = radius[i] + radius[j];
     if (d * d >= reach * reach)
-      return;
+      continue;
     Overlap o;
     if (sphere[i] && sphere[j])
       o = sphere_overlap (x[i], axes[i][0], x[j], axes[j][0]);
     else
     {
-      // The contact's last normal starts the ellipsoid search.
-      Vector3 guess = d;
-      for (unsigned int k = 0; k < n_slots[i]; ++k)
-        if (contacts[i * max_contacts + k].partner == j)
-          guess = contacts[i * max_contacts + k].normal;
-      o = ellipsoid_overlap (pose (i), pose (j), guess);
+      // The pair's last search direction starts the ellipsoid search (its
+      // contact's normal after a rebuild of the list, else the centres).
+      Vector3 guess = pair.normal;
+      if (guess.norm_square () == 0)
+      {
+        guess = d;
+        for (unsigned int k = 0; k < n_slots[i]; ++k)
+          if (contacts[i * max_contacts + k].partner == j)
+            guess = contacts[i * max_contacts + k].normal;
+      }
+      o           = ellipsoid_overlap (pose (i), pose (j), guess);
+      pair.normal = o.normal;
     }
     if (o.touching)
       resolve (i, j, slot (i, j), o, dt);
-  };
-  for (const auto &pair : neighbour_pairs)
-    touch (pair[0], pair[1]);
+  }
 }
 
 void

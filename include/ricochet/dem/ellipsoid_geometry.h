@@ -44,9 +44,11 @@ contact_radius (const Matrix3 &curvature_sum, const Vector3 &n);
 /// The overlap of two bodies along their common normal, and where.
 struct Overlap
 {
-  bool         touching = false;
-  double       depth    = 0;   ///< delta > 0 when touching
-  Vector3      normal;         ///< unit, from the first body into the second
+  bool   touching = false;
+  double depth    = 0; ///< delta > 0 when touching
+  /// Unit, from the first body into the second; for ellipsoids apart, the
+  /// last direction of the search (a warm start for the next one).
+  Vector3      normal;
   Vector3      point;          ///< contact point (midway between the surfaces)
   double       R_star     = 0; ///< contact radius
   unsigned int iterations = 0;

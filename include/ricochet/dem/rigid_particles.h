@@ -336,10 +336,17 @@ private:
   std::vector<unsigned int> n_slots;
 
   /// The cell grid and the Verlet list (reused, no allocation once grown).
-  std::vector<unsigned int>                cell_of, cell_start, cell_particles;
-  std::vector<std::array<unsigned int, 2>> neighbour_pairs;
-  std::vector<Vector3>                     built_at;
-  double                                   skin = 0;
+  std::vector<unsigned int> cell_of, cell_start, cell_particles;
+  /// A pair of the Verlet list, i < j, with the last normal of its
+  /// ellipsoid search (zero: none yet).
+  struct NeighbourPair
+  {
+    unsigned int i, j;
+    Vector3      normal;
+  };
+  std::vector<NeighbourPair> neighbour_pairs;
+  std::vector<Vector3>       built_at;
+  double                     skin = 0;
 
   std::vector<Vector3> pair_force, wall_force;
   std::vector<double>  pair_area, wall_area, pair_max_overlap, pair_permanent;
