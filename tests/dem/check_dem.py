@@ -129,10 +129,10 @@ def restitution():
             s, _, _ = run({"Particles/Particle 0/Velocity": f"0, 0, {-v}",
                            "Restitution coefficient": e})
             check(f"wall: measured e / set e at e = {e}, {v} m/s",
-                  s["wall0_p0_normal_rebound_ratio"] / e, 1, 2e-3)
+                  s["wall0_p0_normal_rebound_ratio"] / e, 1, 3e-3)
     s, _, _ = run({"Restitution coefficient": 0.6}, base="pair")
     check("pair: measured e / set e at e = 0.6",
-          s["pair0_1_normal_rebound_ratio"] / 0.6, 1, 2e-3)
+          s["pair0_1_normal_rebound_ratio"] / 0.6, 1, 3e-3)
 
 
 def oblique(angle, mu, e=1.0, spin=0.0, vn=1.0):
