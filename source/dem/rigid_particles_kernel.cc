@@ -2,6 +2,8 @@
 // flags (CMakeLists.txt: source/*/*_kernel.cc).
 #include <ricochet/dem/rigid_particles.h>
 
+#include <mpi.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -53,8 +55,9 @@ cayley_rotate (const Vector3 &w, const Vector3 &u)
 RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
                                 const std::vector<RigidMaterial>  &materials,
                                 const std::vector<RigidPlane>     &walls,
-                                const RigidContactSettings        &settings)
-    : settings (settings), materials (materials), walls (walls),
+                                const RigidContactSettings        &settings,
+                                const MPI_Comm                     comm)
+    : comm (comm), settings (settings), materials (materials), walls (walls),
       n (bodies.size ())
 {
   x.resize (n);
@@ -94,6 +97,14 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
       wb[k] *= inertia[i][k];
     L[i] = R * wb;
   }
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank (comm, &rank);
+  MPI_Comm_size (comm, &ranks);
+  n_ranks = ranks;
+  // This rank resolves the contacts of the particles [first, last) (the
+  // lower particle of a pair, whose slot keeps the history).
+  first_owned = (std::size_t (n) * rank) / ranks;
+  last_owned  = (std::size_t (n) * (rank + 1)) / ranks;
   contacts.resize (std::size_t (n) * max_contacts);
   n_slots.assign (n, 0);
   if (n <= settings.pair_statistics_limit)
@@ -202,7 +213,7 @@ RigidParticles::stored_energy () const
              (s - 0.4 * dmax * (1. - std::pow (1. - xi, 2.5)));
       }
     }
-  return e;
+  return sum (e);
 }
 
 unsigned int
@@ -211,7 +222,7 @@ RigidParticles::n_contacts () const
   unsigned int count = 0;
   for (unsigned int i = 0; i < n; ++i)
     count += n_slots[i];
-  return count;
+  return static_cast<unsigned int> (std::lround (sum (count)));
 }
 
 double
@@ -224,6 +235,8 @@ RigidParticles::max_overlap () const
       const Contact &c = contacts[i * max_contacts + k];
       largest          = std::max (largest, c.delta / c.properties.R_star);
     }
+  if (n_ranks > 1)
+    MPI_Allreduce (MPI_IN_PLACE, &largest, 1, MPI_DOUBLE, MPI_MAX, comm);
   return largest;
 }
 
@@ -389,11 +402,11 @@ RigidParticles::slot (const unsigned int i, const unsigned int partner)
       return first[k];
     }
   if (n_slots[i] == max_contacts)
-    throw std::runtime_error (
-        "rigid particle " + std::to_string (i) + " touches more than " +
-        std::to_string (max_contacts) +
-        " others at once: the overlaps are far too large (a time step or "
-        "a stiffness problem)");
+  {
+    // Reported after the step's reduction, on every rank together.
+    overfull = overfull > 0 ? overfull : i + 1;
+    return spare;
+  }
   Contact &c = first[n_slots[i]++];
   c          = Contact ();
   c.partner  = partner;
@@ -404,9 +417,10 @@ RigidParticles::slot (const unsigned int i, const unsigned int partner)
 void
 RigidParticles::compute_forces (const double dt)
 {
+  overfull = 0;
   for (unsigned int i = 0; i < n; ++i)
   {
-    force[i]  = m[i] * settings.gravity;
+    force[i]  = Vector3 ();
     torque[i] = Vector3 ();
     for (unsigned int k = 0; k < n_slots[i]; ++k)
       contacts[i * max_contacts + k].touched = false;
@@ -419,7 +433,7 @@ RigidParticles::compute_forces (const double dt)
   pair_contacts (dt);
   wall_contacts (dt);
   // Contacts not touched this step have ended: their history goes.
-  for (unsigned int i = 0; i < n; ++i)
+  for (unsigned int i = first_owned; i < last_owned; ++i)
   {
     Contact     *first = &contacts[std::size_t (i) * max_contacts];
     unsigned int kept  = 0;
@@ -428,6 +442,79 @@ RigidParticles::compute_forces (const double dt)
         first[kept++] = first[k];
     n_slots[i] = kept;
   }
+  if (n_ranks > 1)
+    sum_over_ranks ();
+  for (unsigned int i = 0; i < n; ++i)
+    force[i] += m[i] * settings.gravity;
+  if (overfull > 0)
+    throw std::runtime_error (
+        "rigid particle " + std::to_string (overfull - 1) +
+        " touches more than " + std::to_string (max_contacts) +
+        " others at once: the overlaps are far too large (a time step or "
+        "a stiffness problem)");
+}
+
+void
+RigidParticles::sum_over_ranks ()
+{
+  // Every rank resolved the contacts of its particles; the sums of the
+  // forces and torques are formed on rank 0 and sent to all, so that every
+  // rank steps the same state (an all-reduce need not give every rank the
+  // same round-off).
+  const std::size_t tracked = pair_force.size () + wall_force.size ();
+  reduce_buffer.resize (6 * std::size_t (n) + 3 * tracked + pair_area.size () +
+                        wall_area.size ());
+  double *b = reduce_buffer.data ();
+  for (const auto *field : {&force, &torque, &pair_force, &wall_force})
+    for (const auto &f : *field)
+      for (unsigned int k = 0; k < 3; ++k)
+        *b++ = f[k];
+  for (const auto *field : {&pair_area, &wall_area})
+    for (const double a : *field)
+      *b++ = a;
+  reduced.resize (reduce_buffer.size ());
+  MPI_Reduce (reduce_buffer.data (),
+              reduced.data (),
+              int (reduce_buffer.size ()),
+              MPI_DOUBLE,
+              MPI_SUM,
+              0,
+              comm);
+  MPI_Bcast (reduced.data (), int (reduced.size ()), MPI_DOUBLE, 0, comm);
+  b = reduced.data ();
+  for (auto *field : {&force, &torque, &pair_force, &wall_force})
+    for (auto &f : *field)
+      for (unsigned int k = 0; k < 3; ++k)
+        f[k] = *b++;
+  for (auto *field : {&pair_area, &wall_area})
+    for (double &a : *field)
+      a = *b++;
+  // Minima and maxima do not depend on the order.
+  MPI_Allreduce (MPI_IN_PLACE, &softest_contact, 1, MPI_DOUBLE, MPI_MIN, comm);
+  MPI_Allreduce (MPI_IN_PLACE, &overfull, 1, MPI_UNSIGNED, MPI_MAX, comm);
+  if (!pair_max_overlap.empty ())
+  {
+    MPI_Allreduce (MPI_IN_PLACE,
+                   pair_max_overlap.data (),
+                   int (pair_max_overlap.size ()),
+                   MPI_DOUBLE,
+                   MPI_MAX,
+                   comm);
+    MPI_Allreduce (MPI_IN_PLACE,
+                   pair_permanent.data (),
+                   int (pair_permanent.size ()),
+                   MPI_DOUBLE,
+                   MPI_MAX,
+                   comm);
+  }
+}
+
+double
+RigidParticles::sum (double value) const
+{
+  if (n_ranks > 1)
+    MPI_Allreduce (MPI_IN_PLACE, &value, 1, MPI_DOUBLE, MPI_SUM, comm);
+  return value;
 }
 
 void
@@ -505,11 +592,11 @@ RigidParticles::build_neighbour_list ()
                                        {1, 1, 1}};
   auto                 near = [&] (const unsigned int a, const unsigned int b)
   {
-    const Vector3 d     = x[b] - x[a];
-    const double  reach = radius[a] + radius[b] + skin;
-    if (d * d < reach * reach)
-      neighbour_pairs.push_back (
-          {std::min (a, b), std::max (a, b), Vector3 ()});
+    const Vector3      d     = x[b] - x[a];
+    const double       reach = radius[a] + radius[b] + skin;
+    const unsigned int i     = std::min (a, b);
+    if (d * d < reach * reach && i >= first_owned && i < last_owned)
+      neighbour_pairs.push_back ({i, std::max (a, b), Vector3 ()});
   };
   for (unsigned int cz = 0; cz < dims[2]; ++cz)
     for (unsigned int cy = 0; cy < dims[1]; ++cy)
@@ -584,7 +671,7 @@ RigidParticles::pair_contacts (const double dt)
 void
 RigidParticles::wall_contacts (const double dt)
 {
-  for (unsigned int i = 0; i < n; ++i)
+  for (unsigned int i = first_owned; i < last_owned; ++i)
     for (unsigned int w = 0; w < walls.size (); ++w)
     {
       const RigidPlane &wall = walls[w];

@@ -173,7 +173,7 @@ void
 RigidPart::build ()
 {
   model = std::make_unique<dem::RigidParticles> (
-      bodies, materials, walls, parameters.settings);
+      bodies, materials, walls, parameters.settings, comm);
 }
 
 double

@@ -4,6 +4,8 @@
 #include <ricochet/dem/contact_law.h>
 #include <ricochet/dem/ellipsoid_geometry.h>
 
+#include <mpi.h>
+
 #include <array>
 #include <string>
 #include <vector>
@@ -113,10 +115,12 @@ class RigidParticles
 public:
   static constexpr unsigned int max_contacts = 32;
 
+  /// Collective on comm: every rank passes the same particles.
   RigidParticles (const std::vector<RigidBodyInput> &bodies,
                   const std::vector<RigidMaterial>  &materials,
                   const std::vector<RigidPlane>     &walls,
-                  const RigidContactSettings        &settings);
+                  const RigidContactSettings        &settings,
+                  MPI_Comm                           comm = MPI_COMM_SELF);
 
   /// The largest step from the speeds and contacts now (settings).
   double
@@ -203,11 +207,11 @@ public:
   /// Potential energy -m g . x of every particle.
   double
   potential_energy () const;
-  /// Work the moving walls did on the particles.
+  /// Work the moving walls did on the particles (collective).
   double
   wall_work () const
   {
-    return work_of_walls;
+    return sum (work_of_walls);
   }
   unsigned int
   n_contacts () const;
@@ -277,6 +281,13 @@ private:
 
   void
   compute_forces (double dt);
+  /// The forces and torques (and the tracked pair and wall statistics) of
+  /// all ranks' contacts, summed on rank 0 and sent to all.
+  void
+  sum_over_ranks ();
+  /// The sum of a value over the ranks (collective).
+  double
+  sum (double value) const;
   /// The Verlet list: the pairs whose bounding spheres come within the
   /// skin of each other, found with a cell grid (each pair once).
   void
@@ -305,6 +316,8 @@ private:
   EllipsoidPose
   pose (unsigned int i) const;
 
+  MPI_Comm                   comm;
+  unsigned int               n_ranks = 1, first_owned = 0, last_owned = 0;
   RigidContactSettings       settings;
   std::vector<RigidMaterial> materials;
   std::vector<RigidPlane>    walls;
@@ -349,7 +362,12 @@ private:
   double                     skin = 0;
 
   std::vector<Vector3> pair_force, wall_force;
-  std::vector<double>  pair_area, wall_area, pair_max_overlap, pair_permanent;
+  /// The reduction's buffers (reused); the slot handed out when a
+  /// particle's slots are full (the step then fails on every rank).
+  std::vector<double> reduce_buffer, reduced;
+  Contact             spare;
+  unsigned int        overfull = 0;
+  std::vector<double> pair_area, wall_area, pair_max_overlap, pair_permanent;
 };
 } // namespace ricochet::dem
 
