@@ -765,25 +765,24 @@ RigidParticles::resolve (const unsigned int i,
       Vector3       ft;
       if (!slides)
       {
-        const double damping =
-            settings.tangential_damping > 0
-                ? settings.tangential_damping *
-                      std::sqrt (6. * p.static_friction * p.m_star * fn *
-                                 std::sqrt (1. - xi) / dmax)
-                : 0.;
-        ft = p.static_friction * fn * (1. - std::pow (1. - xi, 1.5)) * e +
-             damping * vt;
+        const double root    = std::sqrt (1. - xi);
+        const double damping = settings.tangential_damping > 0
+                                   ? settings.tangential_damping *
+                                         std::sqrt (6. * p.static_friction *
+                                                    p.m_star * fn * root / dmax)
+                                   : 0.;
+        ft =
+            p.static_friction * fn * (1. - (1. - xi) * root) * e + damping * vt;
         // Coulomb: the static limit also bounds the damped force.
         slides = ft.norm () > p.static_friction * fn;
       }
       if (slides)
       {
         // Gross sliding: dynamic friction; the spring holds that force.
-        ft       = p.dynamic_friction * fn * e;
-        c.spring = dmax *
-                   (1. - std::pow (1. - p.dynamic_friction / p.static_friction,
-                                   2. / 3.)) *
-                   e;
+        ft = p.dynamic_friction * fn * e;
+        const double left =
+            std::cbrt (1. - p.dynamic_friction / p.static_friction);
+        c.spring = dmax * (1. - left * left) * e;
       }
       fi += ft;
     }
