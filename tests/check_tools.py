@@ -14,6 +14,26 @@ def run_checks(checks):
     sys.exit(1 if failed else 0)
 
 
+def named_check(doc, functions):
+    """The executable and the check function of a `SCRIPT RICOCHET CHECK`
+    command line, CHECK the name of one of `functions`; exits with `doc`
+    on a wrong command line, or naming the checks on an unknown one."""
+    if len(sys.argv) != 3:
+        sys.exit(doc)
+    exe, which = sys.argv[1:]
+    checks = {f.__name__: f for f in functions}
+    if which not in checks:
+        sys.exit(f"FAIL: unknown check {which}; one of {', '.join(checks)}")
+    return exe, checks[which]
+
+
+def finish(results):
+    """Exits 0 when every recorded result passed; fails when none ran."""
+    if not results:
+        sys.exit("FAIL: no check ran")
+    sys.exit(0 if all(results) else 1)
+
+
 def write_study(template, study, entries):
     """Copies the parameter file `template` to `study` with the entries
     changed. A key NAME replaces the value of every `set NAME = ...` line

@@ -307,6 +307,28 @@ RigidParticles::stable_step () const
   if (softest_contact < std::numeric_limits<double>::max ())
     dt = std::min (
         dt, settings.stiffness_safety * 2. * std::sqrt (softest_contact));
+  else
+  {
+    // Free flight: no contact is active, so the contact bounds need not
+    // hold until one can begin. Close no gap by more than half within the
+    // step, with the largest closing speed 2 |v|_max + the walls' and
+    // closing acceleration 2 |F/m|_max: 1/2 a dt^2 + V dt = gap / 2.
+    double acceleration = 0, wall_speed = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      acceleration = std::max (acceleration, force[i].norm () / m[i]);
+    for (const auto &w : walls)
+      wall_speed = std::max (wall_speed, w.velocity.norm ());
+    const double gap = 0.5 * free_gap (), V = 2 * fastest + wall_speed,
+                 a = 2 * acceleration;
+    double free    = std::numeric_limits<double>::max ();
+    if (gap <= 0)
+      free = 0;
+    else if (a > 0)
+      free = 2 * gap / (V + std::sqrt (V * V + 2 * a * gap));
+    else if (V > 0)
+      free = gap / V;
+    dt = std::max (dt, free);
+  }
   seconds +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
@@ -360,8 +382,7 @@ RigidParticles::advance (const double dt)
   const auto start = std::chrono::steady_clock::now ();
   for (unsigned int i = 0; i < n; ++i)
   {
-    v[i] += 0.5 * dt / m[i] * force[i];
-    L[i] += 0.5 * dt * torque[i];
+    kick (i, 0.5 * dt);
     x[i] += dt * v[i];
     free_rotation (i, dt);
     // The end-of-step velocities if the forces stayed (for the damping).
@@ -375,14 +396,53 @@ RigidParticles::advance (const double dt)
   fastest = 0;
   for (unsigned int i = 0; i < n; ++i)
   {
-    v[i] += 0.5 * dt / m[i] * force[i];
-    L[i] += 0.5 * dt * torque[i];
+    kick (i, 0.5 * dt);
     fastest = std::max (fastest,
                         v[i].norm () + omega_of (i, L[i]).norm () * radius[i]);
   }
   seconds +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
+}
+
+void
+RigidParticles::kick (const unsigned int i, const double h)
+{
+  if (!external)
+  {
+    v[i] += h / m[i] * force[i];
+    L[i] += h * torque[i];
+    return;
+  }
+  // A kick by F changes the kinetic energy by F h . (v_0 + v_1) / 2
+  // exactly, and a torque at fixed orientation by tau h . (w_0 + w_1) /
+  // 2: the external forces' share of it is theirs.
+  const Vector3 v0 = v[i];
+  v[i] += h / m[i] * force[i];
+  Exchange &e = exchange[i];
+  e.momentum += h * ext_force[i];
+  double work = h * ext_force[i] * (0.5 * (v0 + v[i]));
+  if (ext_torque[i].norm_square () > 0)
+  {
+    const Vector3 w0 = omega_of (i, L[i]);
+    L[i] += h * torque[i];
+    e.angular_momentum += h * ext_torque[i];
+    work += h * ext_torque[i] * (0.5 * (w0 + omega_of (i, L[i])));
+  }
+  else
+    L[i] += h * torque[i];
+  e.work += work;
+  external_work_total += work;
+}
+
+void
+RigidParticles::set_external_forces (ExternalForces hook)
+{
+  external = std::move (hook);
+  ext_force.assign (n, Vector3 ());
+  ext_torque.assign (n, Vector3 ());
+  exchange.assign (n, Exchange ());
+  compute_forces (0.);
 }
 
 EllipsoidPose
@@ -442,10 +502,22 @@ RigidParticles::compute_forces (const double dt)
         first[kept++] = first[k];
     n_slots[i] = kept;
   }
+  if (external)
+  {
+    std::fill (ext_force.begin (), ext_force.end (), Vector3 ());
+    std::fill (ext_torque.begin (), ext_torque.end (), Vector3 ());
+    external (ext_force, ext_torque);
+  }
   if (n_ranks > 1)
     sum_over_ranks ();
   for (unsigned int i = 0; i < n; ++i)
     force[i] += m[i] * settings.gravity;
+  if (external)
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      force[i] += ext_force[i];
+      torque[i] += ext_torque[i];
+    }
   if (overfull > 0)
     throw std::runtime_error (
         "rigid particle " + std::to_string (overfull - 1) +
@@ -461,11 +533,13 @@ RigidParticles::sum_over_ranks ()
   // forces and torques are formed on rank 0 and sent to all, so that every
   // rank steps the same state (an all-reduce need not give every rank the
   // same round-off).
-  const std::size_t tracked = pair_force.size () + wall_force.size ();
+  const std::size_t tracked = pair_force.size () + wall_force.size () +
+                              ext_force.size () + ext_torque.size ();
   reduce_buffer.resize (6 * std::size_t (n) + 3 * tracked + pair_area.size () +
                         wall_area.size ());
   double *b = reduce_buffer.data ();
-  for (const auto *field : {&force, &torque, &pair_force, &wall_force})
+  for (const auto *field :
+       {&force, &torque, &pair_force, &wall_force, &ext_force, &ext_torque})
     for (const auto &f : *field)
       for (unsigned int k = 0; k < 3; ++k)
         *b++ = f[k];
@@ -482,7 +556,8 @@ RigidParticles::sum_over_ranks ()
               comm);
   MPI_Bcast (reduced.data (), int (reduced.size ()), MPI_DOUBLE, 0, comm);
   b = reduced.data ();
-  for (auto *field : {&force, &torque, &pair_force, &wall_force})
+  for (auto *field :
+       {&force, &torque, &pair_force, &wall_force, &ext_force, &ext_torque})
     for (auto &f : *field)
       for (unsigned int k = 0; k < 3; ++k)
         f[k] = *b++;
@@ -517,18 +592,13 @@ RigidParticles::sum (double value) const
   return value;
 }
 
-void
-RigidParticles::build_neighbour_list ()
+template <typename Visit>
+double
+RigidParticles::for_each_grid_pair (double h, const Visit &visit) const
 {
-  neighbour_pairs.clear ();
-  built_at = x;
-  if (n < 2)
-    return;
-  // Cells of twice the largest bounding radius plus the skin: bounding
-  // spheres within the skin of each other lie in the same or neighbouring
-  // cells. The grid spans the particles now, at most 8 n cells (larger
-  // cells beyond that).
-  double  h   = 2. * *std::max_element (radius.begin (), radius.end ()) + skin;
+  // Cells of size h (at least): bounding spheres closer than h lie in the
+  // same or neighbouring cells. The grid spans the particles now, at most
+  // 8 n cells (larger cells beyond that).
   Vector3 low = x[0], high = x[0];
   for (unsigned int i = 1; i < n; ++i)
     for (unsigned int k = 0; k < 3; ++k)
@@ -590,14 +660,6 @@ RigidParticles::build_neighbour_list ()
                                        {-1, 1, 1},
                                        {0, 1, 1},
                                        {1, 1, 1}};
-  auto                 near = [&] (const unsigned int a, const unsigned int b)
-  {
-    const Vector3      d     = x[b] - x[a];
-    const double       reach = radius[a] + radius[b] + skin;
-    const unsigned int i     = std::min (a, b);
-    if (d * d < reach * reach && i >= first_owned && i < last_owned)
-      neighbour_pairs.push_back ({i, std::max (a, b), Vector3 ()});
-  };
   for (unsigned int cz = 0; cz < dims[2]; ++cz)
     for (unsigned int cy = 0; cy < dims[1]; ++cy)
       for (unsigned int cx = 0; cx < dims[0]; ++cx)
@@ -609,7 +671,7 @@ RigidParticles::build_neighbour_list ()
           continue;
         for (unsigned int s = first; s < last; ++s)
           for (unsigned int t = s + 1; t < last; ++t)
-            near (cell_particles[s], cell_particles[t]);
+            visit (cell_particles[s], cell_particles[t]);
         for (const auto &offset : shell)
         {
           const int nx = int (cx) + offset[0], ny = int (cy) + offset[1],
@@ -621,9 +683,62 @@ RigidParticles::build_neighbour_list ()
           for (unsigned int s = first; s < last; ++s)
             for (unsigned int t = cell_start[other]; t < cell_start[other + 1];
                  ++t)
-              near (cell_particles[s], cell_particles[t]);
+              visit (cell_particles[s], cell_particles[t]);
         }
       }
+  return h;
+}
+
+void
+RigidParticles::build_neighbour_list ()
+{
+  neighbour_pairs.clear ();
+  built_at = x;
+  if (n < 2)
+    return;
+  for_each_grid_pair (
+      2. * *std::max_element (radius.begin (), radius.end ()) + skin,
+      [this] (const unsigned int a, const unsigned int b)
+      {
+        const Vector3      d     = x[b] - x[a];
+        const double       reach = radius[a] + radius[b] + skin;
+        const unsigned int i     = std::min (a, b);
+        if (d * d < reach * reach && i >= first_owned && i < last_owned)
+          neighbour_pairs.push_back ({i, std::max (a, b), Vector3 ()});
+      });
+}
+
+double
+RigidParticles::free_gap () const
+{
+  double gap = std::numeric_limits<double>::max ();
+  for (unsigned int i = 0; i < n; ++i)
+    for (const auto &w : walls)
+      gap = std::min (gap, (x[i] - w.point) * w.normal - radius[i]);
+  if (n < 2 || !settings.pair_contact)
+    return gap;
+  // Cells of about one particle each (and at least the contact reach):
+  // pairs in cells that are not neighbours are at least h apart.
+  const double r_max = *std::max_element (radius.begin (), radius.end ());
+  Vector3      low = x[0], high = x[0];
+  for (unsigned int i = 1; i < n; ++i)
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      low[k]  = std::min (low[k], x[i][k]);
+      high[k] = std::max (high[k], x[i][k]);
+    }
+  double volume = 1;
+  for (unsigned int k = 0; k < 3; ++k)
+    volume *= std::max (high[k] - low[k], 2 * r_max);
+  double       pair_gap = std::numeric_limits<double>::max ();
+  const double h        = for_each_grid_pair (
+      std::max (2. * r_max + skin, std::cbrt (volume / n)),
+      [&] (const unsigned int a, const unsigned int b)
+      {
+        pair_gap =
+            std::min (pair_gap, (x[b] - x[a]).norm () - radius[a] - radius[b]);
+      });
+  return std::min ({gap, pair_gap, h - 2 * r_max});
 }
 
 void

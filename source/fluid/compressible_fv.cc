@@ -273,6 +273,15 @@ CompressibleFV<dim>::setup ()
   step_count   = 0;
   if (settings.turbulence.active)
     initialise_turbulence ();
+  if (point_particles)
+  {
+    AssertThrow (!mesh.moving,
+                 ExcInputError ("point particles need a gas mesh that does "
+                                "not move (subsection Gas, Mesh motion = "
+                                "none)"));
+    fv::compute_primitive (mesh, settings, U.data (), W.begin ());
+    W.update_ghost_values ();
+  }
 }
 
 template <int dim>

@@ -66,6 +66,17 @@ CompressibleFV<dim>::boundary_mass_outflow () const
 }
 
 template <int dim>
+std::array<double, dim>
+CompressibleFV<dim>::boundary_momentum_outflow () const
+{
+  std::array<double, dim> total = momentum_outflow;
+  Utilities::MPI::sum (ArrayView<const double> (total.data (), dim),
+                       comm,
+                       ArrayView<double> (total.data (), dim));
+  return total;
+}
+
+template <int dim>
 void
 CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
 {

@@ -298,6 +298,15 @@ CompressibleFV<dim>::advance (const double max_dt)
                      (1 - a[stage]) * (U[k] + factor * residual[k]);
             }
           }
+          // Point particles' impulses J: the constant source J / dt of
+          // every stage, whose weights sum to 1, so the step adds J.
+          if (impulse_pending)
+            for (unsigned int i = 0; i < mesh.n_owned; ++i)
+              for (unsigned int c = 1; c < nc; ++c)
+              {
+                const std::size_t k = std::size_t (i) * nc + c;
+                U[k] += (1 - a[stage]) * impulse[k] / mesh.volume[i];
+              }
         }
       },
       [&] () {});
@@ -418,8 +427,12 @@ CompressibleFV<dim>::finish_step (
   // the step, with the stages' weights: what the cells lost.
   for (const double flux : step_boundary_flux)
     mass_outflow += dt * flux;
+  for (std::size_t k = 0; k < step_force.size (); ++k)
+    momentum_outflow[k % dim] += dt * step_force[k];
   closed_wall_work += dt * step_closed_power;
   step_closed_power = 0;
+  if (point_particles)
+    finish_point_particle_step ();
   current_time += dt;
   ++step_count;
   stage_count += stages;

@@ -16,8 +16,10 @@ template <int dim>
 GasPart<dim>::GasPart (MPI_Comm                                     comm,
                        ParameterHandler                            &prm,
                        const SimulationParameters                  &simulation,
-                       const std::vector<ParticleDescription<dim>> *particles)
-    : comm (comm), simulation (simulation), prefix (particles ? "gas_" : "")
+                       const std::vector<ParticleDescription<dim>> *particles,
+                       const bool with_particles)
+    : comm (comm), simulation (simulation),
+      prefix (particles || with_particles ? "gas_" : "")
 {
   // One two-dimensional model for the scene: the gas's meridian plane
   // when the bodies are axisymmetric.
@@ -95,8 +97,11 @@ GasPart<dim>::start (std::ostream &log)
 
 template <int dim>
 void
-GasPart<dim>::after_step (const double dt, std::ostream &log)
+GasPart<dim>::after_step (const double dt, std::ostream &log, const bool at_end)
 {
+  max_closed_area = std::max (max_closed_area, model->closed_area ());
+  if (at_end && first_dt > 0)
+    return;
   // A step that collapses (a near-vacuum cell of a viscous run, a
   // shrinking cell) makes the run's end unreachable without an error:
   // say once where and why.
@@ -110,8 +115,7 @@ GasPart<dim>::after_step (const double dt, std::ostream &log)
         << "first step (" << first_dt << " s), at t = " << model->time ()
         << " s; " << where << "\n";
   }
-  min_dt          = std::min (min_dt, dt);
-  max_closed_area = std::max (max_closed_area, model->closed_area ());
+  min_dt = std::min (min_dt, dt);
 }
 
 template <int dim>
@@ -128,6 +132,11 @@ GasPart<dim>::add_row (TimeSeriesRow &row)
   // constant.
   const double work = model->boundary_work ();
   row.add (prefix + "boundary_work", work);
+  // Momentum through the boundaries: momentum + boundary_impulse stays
+  // constant (without body forces and point particles).
+  const auto impulse = model->boundary_momentum_outflow ();
+  for (unsigned int d = 0; d < dim; ++d)
+    row.add (prefix + "boundary_impulse_" + axis_names[d], impulse[d]);
   // Gap closure: the area of the closed cells' walls.
   const double closed = model->closed_area ();
   max_closed_area     = std::max (max_closed_area, closed);
@@ -166,9 +175,12 @@ GasPart<dim>::add_row (TimeSeriesRow &row)
   max_energy_change = std::max (max_energy_change,
                                 std::abs (totals[dim + 1] - initial[dim + 1]) /
                                     initial[dim + 1]);
-  max_balance_error = std::max (
+  // Point particles: less the energy their impulses gave the gas.
+  const double received = model->received_impulse ()[dim];
+  max_balance_error     = std::max (
       max_balance_error,
-      std::abs (totals[dim + 1] + work - initial[dim + 1]) / initial[dim + 1]);
+      std::abs (totals[dim + 1] + work - received - initial[dim + 1]) /
+          initial[dim + 1]);
 }
 
 template <int dim>

@@ -3,6 +3,7 @@
 #include <ricochet/base/parameters.h>
 #include <ricochet/contact/contact_types.h>
 #include <ricochet/coupling/particle_gas_coupling.h>
+#include <ricochet/coupling/point_particle_coupling.h>
 #include <ricochet/dem/particle_bed.h>
 #include <ricochet/dem/rigid_particle_parameters.h>
 #include <ricochet/fluid/compressible_fv.h>
@@ -159,13 +160,6 @@ read_input_layout (const std::string &filename)
                                 std::to_string (layout.dimension),
                                 "3 for rigid particles (Particles/Model = "
                                 "rigid: spheres and ellipsoids)"));
-  AssertThrow (!layout.rigid || !layout.gas,
-               ExcBadParameter ("Gas",
-                                "Model",
-                                gas_model_choice ().name (layout.gas),
-                                "none with rigid particles (point-particle "
-                                "gas coupling is issue 32; resolved coupling "
-                                "needs Particles/Model = finite element)"));
   for (unsigned int i = 0; i < layout.material_names.size (); ++i)
     for (unsigned int j = i + 1; j < layout.material_names.size (); ++j)
       AssertThrow (layout.material_names[i] != layout.material_names[j],
@@ -186,6 +180,7 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   CompressibleFV<3>::Parameters::declare_parameters (prm);
   ParticleGasCoupling<3>::Parameters::declare_parameters (prm);
   dem::RigidParticleParameters::declare_parameters (prm);
+  PointParticleParameters::declare_parameters (prm);
   prm.enter_subsection ("Particles");
   dem::ParticleBed::declare_parameters (prm);
   for (unsigned int p = 0; p < layout.n_particles; ++p)

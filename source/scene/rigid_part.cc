@@ -19,10 +19,11 @@ namespace ricochet
 {
 using namespace dealii;
 
-RigidPart::RigidPart (MPI_Comm                    comm,
-                      ParameterHandler           &prm,
-                      const InputLayout          &layout,
-                      const SimulationParameters &simulation)
+RigidPart::RigidPart (MPI_Comm                            comm,
+                      ParameterHandler                   &prm,
+                      const InputLayout                  &layout,
+                      const SimulationParameters         &simulation,
+                      const std::vector<dem::RigidPlane> &extra_walls)
     : comm (comm), simulation (simulation)
 {
   ContactParameters contact;
@@ -131,6 +132,12 @@ RigidPart::RigidPart (MPI_Comm                    comm,
       plane.dynamic_friction = wall.friction.dynamic_friction;
       walls.push_back (plane);
     }
+  }
+  for (auto plane : extra_walls)
+  {
+    plane.static_friction  = contact.static_friction;
+    plane.dynamic_friction = contact.dynamic_friction;
+    walls.push_back (plane);
   }
 
   // No particle may start touching another or a wall (its contact would
@@ -276,7 +283,8 @@ RigidPart::add_row (TimeSeriesRow &row)
   row.add ("contact_stored_energy", stored);
   row.add ("potential_energy", potential);
   row.add ("dissipated_energy",
-           energy_at_start + model->wall_work () - ke - stored - potential);
+           energy_at_start + model->wall_work () + model->external_work () -
+               ke - stored - potential);
   for (unsigned int d = 0; d < 3; ++d)
     row.add (std::string ("momentum_") + axis_names[d], momentum[d]);
   for (unsigned int d = 0; d < 3; ++d)
@@ -352,7 +360,8 @@ RigidPart::add_summary (Summary &summary) const
                1e6 * model->step_seconds () /
                    std::max (1., double (model->n_steps ()) * np));
   summary.add ("dissipated_energy",
-               energy_at_start + model->wall_work () - total_energy ());
+               energy_at_start + model->wall_work () + model->external_work () -
+                   total_energy ());
   if (!per_particle ())
     return;
   for (unsigned int p = 0; p < np; ++p)

@@ -24,8 +24,32 @@ Scene<dim>::Scene (MPI_Comm           comm,
   AssertThrow (simulation.dimension == dim, ExcInternalError ());
   if (layout.rigid)
   {
-    // read_input_layout allows rigid particles in 3D without gas only.
-    AssertThrow (dim == 3 && !layout.gas, ExcInternalError ());
+    // read_input_layout allows rigid particles in 3D only.
+    AssertThrow (dim == 3, ExcInternalError ());
+    if constexpr (dim == 3)
+      if (layout.gas)
+      {
+        // Point particles: the gas's walls are the particles' too.
+        gas = std::make_unique<GasPart<dim>> (
+            comm, prm, simulation, nullptr, true);
+        PointParticleParameters point;
+        point.parse_parameters (prm);
+        rigid = std::make_unique<RigidPart> (
+            comm,
+            prm,
+            layout,
+            simulation,
+            point.gas_walls ? gas_box_walls (gas->parameters ())
+                            : std::vector<dem::RigidPlane> ());
+        point_particles =
+            std::make_unique<PointParticlePart> (comm, point, *rigid, *gas);
+        parts.push_back (rigid.get ());
+        parts.push_back (gas.get ());
+        parts.push_back (point_particles.get ());
+        stepper =
+            std::make_unique<RigidGasStepper> (*rigid, *gas, *point_particles);
+        return;
+      }
     rigid = std::make_unique<RigidPart> (comm, prm, layout, simulation);
     parts.push_back (rigid.get ());
     stepper = std::make_unique<RigidStepper> (*rigid);

@@ -36,6 +36,48 @@ RigidStepper::advance (const double max_dt,
   return dt;
 }
 
+double
+RigidGasStepper::time () const
+{
+  return gas.gas ().time ();
+}
+
+double
+RigidGasStepper::advance (const double max_dt,
+                          const RowDue & /*row_due*/,
+                          std::ostream &log)
+{
+  auto        &particles = rigid.particles ();
+  auto        &coupling  = point.coupling ();
+  const double gas_step  = std::min (gas.gas ().stable_step (), max_dt);
+  tried                  = gas_step;
+  // The particles may be ahead of the gas when its last step came out
+  // shorter than planned; they stop at the end of this one.
+  const double end = gas.gas ().time () + gas_step;
+  try
+  {
+    const double drag_step = coupling.stable_step ();
+    while (particles.time () < end - 1e-12 * gas_step)
+    {
+      const double h = std::min (
+          {particles.stable_step (), drag_step, end - particles.time ()});
+      tried = h;
+      particles.advance (h);
+      rigid.sample_contact (h);
+    }
+  }
+  catch (const std::runtime_error &error)
+  {
+    AssertThrow (false, ExcSolverFailure (error.what ()));
+  }
+  const std::string failure = coupling.failure ();
+  AssertThrow (failure.empty (), ExcSolverFailure (failure));
+  coupling.flush ();
+  const double dt = gas.gas ().advance (gas_step);
+  gas.after_step (dt, log, dt >= max_dt);
+  return dt;
+}
+
 template <int dim>
 double
 SolidStepper<dim>::time () const
@@ -99,7 +141,7 @@ GasStepper<dim>::advance (const double max_dt,
 {
   tried           = max_dt;
   const double dt = gas.gas ().advance (max_dt);
-  gas.after_step (dt, log);
+  gas.after_step (dt, log, dt >= max_dt);
   return dt;
 }
 
@@ -131,7 +173,7 @@ CoupledStepper<dim>::advance (const double                    max_dt,
                                       solid_step,
                                       [&solid] (const double h)
                                       { solid.sample_contact (h); });
-  gas.after_step (dt, log);
+  gas.after_step (dt, log, dt >= max_dt);
   return dt;
 }
 

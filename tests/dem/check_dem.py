@@ -40,7 +40,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                 ".."))
-from check_tools import write_study  # noqa: E402
+from check_tools import finish, named_check, write_study  # noqa: E402
 
 TOP = os.path.dirname(os.path.dirname(os.path.dirname(
     os.path.abspath(__file__))))
@@ -393,16 +393,9 @@ def ranks():
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    EXE, which = sys.argv[1:]
-    checks = {f.__name__: f for f in (
+    EXE, chosen = named_check(__doc__, [
         hertz_pair, hertz_wall, restitution, oblique_sliding,
         oblique_sticking, spin_sliding, thornton, torque_free,
-        ellipsoid_wall, ellipsoid_pair, ranks)}
-    if which not in checks:
-        sys.exit(f"FAIL: unknown check {which}; one of {', '.join(checks)}")
-    checks[which]()
-    if not results:
-        sys.exit("FAIL: no check ran")
-    sys.exit(0 if all(results) else 1)
+        ellipsoid_wall, ellipsoid_pair, ranks])
+    chosen()
+    finish(results)

@@ -7,6 +7,7 @@
 #include <mpi.h>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -122,12 +123,68 @@ public:
                   const RigidContactSettings        &settings,
                   MPI_Comm                           comm = MPI_COMM_SELF);
 
-  /// The largest step from the speeds and contacts now (settings).
+  /// The largest step from the speeds and contacts now (settings). In
+  /// free flight (no active contact) at least the step that closes no gap
+  /// between bounding spheres or to a wall by more than half.
   double
   stable_step () const;
   /// One step of size dt.
   void
   advance (double dt);
+
+  /**
+   * Forces of the particles' surroundings (the gas's drag, issue 32):
+   * called in every force evaluation with arrays [particle] of forces and
+   * torques, zero on entry, into which each rank writes those of the
+   * particles it is responsible for; the ranks' arrays are summed with
+   * the contacts'. The hook reads the particles' end-of-step positions and
+   * their predicted end-of-step velocities (predicted_velocity()). The
+   * momentum, angular momentum and work these forces give each particle
+   * through the half kicks are accumulated exactly (external_exchange())
+   * until clear_external_exchange(). Setting the hook re-evaluates the
+   * forces of the current state.
+   */
+  using ExternalForces = std::function<void (std::vector<Vector3> &force,
+                                             std::vector<Vector3> &torque)>;
+  void
+  set_external_forces (ExternalForces hook);
+  /// The velocity predicted at the end of the step being evaluated (the
+  /// velocity after the step outside an evaluation).
+  const Vector3 &
+  predicted_velocity (unsigned int i) const
+  {
+    return v_end[i];
+  }
+  /// What the external forces gave particle i since the last clear:
+  /// momentum, angular momentum and work (translational and rotational
+  /// kinetic energy), each half kick's exact share.
+  struct Exchange
+  {
+    Vector3 momentum, angular_momentum;
+    double  work = 0;
+  };
+  const Exchange &
+  external_exchange (unsigned int i) const
+  {
+    return exchange[i];
+  }
+  void
+  clear_external_exchange ()
+  {
+    std::fill (exchange.begin (), exchange.end (), Exchange ());
+  }
+  /// The work of the external forces on all particles since the start.
+  double
+  external_work () const
+  {
+    return external_work_total;
+  }
+  /// The external force on i of the last evaluation.
+  const Vector3 &
+  external_force (unsigned int i) const
+  {
+    return ext_force[i];
+  }
 
   double
   time () const
@@ -288,10 +345,21 @@ private:
   /// The sum of a value over the ranks (collective).
   double
   sum (double value) const;
+  /// Calls visit(a, b) once for every pair of particles in the same or
+  /// neighbouring cells of a grid of cells of size h (enlarged to keep the
+  /// grid at most 8 n cells); returns the size used. Pairs not visited are
+  /// more than that apart.
+  template <typename Visit>
+  double
+  for_each_grid_pair (double h, const Visit &visit) const;
   /// The Verlet list: the pairs whose bounding spheres come within the
   /// skin of each other, found with a cell grid (each pair once).
   void
   build_neighbour_list ();
+  /// A lower bound of the smallest gap between the bounding spheres of two
+  /// particles, or of one and a wall (exact where it is small).
+  double
+  free_gap () const;
   /// Resolves the contacts of the listed pairs (rebuilding the list when a
   /// particle moved half the skin).
   void
@@ -307,6 +375,10 @@ private:
       unsigned int i, unsigned int j, Contact &c, const Overlap &o, double dt);
   void
   free_rotation (unsigned int i, double dt);
+  /// Half kick of i by its force and torque over h, booking the external
+  /// forces' share in exchange[i].
+  void
+  kick (unsigned int i, double h);
   /// The midpoint free rotation of a body that is not a sphere.
   void
   free_rotation_of_body (unsigned int i, double dt);
@@ -343,13 +415,19 @@ private:
   std::vector<unsigned int>          material;
   std::vector<unsigned char>         sphere;
   double                             work_of_walls = 0;
+  /// External forces (set_external_forces): the hook, the forces and
+  /// torques of the last evaluation, and what they gave each particle.
+  ExternalForces        external;
+  std::vector<Vector3>  ext_force, ext_torque;
+  std::vector<Exchange> exchange;
+  double                external_work_total = 0;
 
   /// Contact slots [i * max_contacts + k], k < n_slots[i].
   std::vector<Contact>      contacts;
   std::vector<unsigned int> n_slots;
 
   /// The cell grid and the Verlet list (reused, no allocation once grown).
-  std::vector<unsigned int> cell_of, cell_start, cell_particles;
+  mutable std::vector<unsigned int> cell_of, cell_start, cell_particles;
   /// A pair of the Verlet list, i < j, with the last normal of its
   /// ellipsoid search (zero: none yet).
   struct NeighbourPair

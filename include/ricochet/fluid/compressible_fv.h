@@ -4,9 +4,11 @@
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/partitioner.h>
+#include <deal.II/base/tensor.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
+#include <ricochet/fluid/cell_locator.h>
 #include <ricochet/fluid/fv_kernel.h>
 #include <ricochet/fluid/gas_mesh.h>
 #include <ricochet/fluid/gas_parameters.h>
@@ -242,6 +244,14 @@ public:
   std::vector<double>
   hole_load (unsigned int h, Load kind = Load::last_stage) const;
 
+  /// The momentum that has left the gas through its boundary faces since
+  /// the start: the time integral of the force the gas exerts on them
+  /// (walls) and of the momentum flux out (open ends), with the stages'
+  /// weights. Without a body force or point particles the gas's momentum
+  /// is its initial momentum minus this to round-off. Collective.
+  std::array<double, dim>
+  boundary_momentum_outflow () const;
+
   /// The mass that has left the gas through its boundary faces since the
   /// start (negative: net inflow), from each step's Runge–Kutta-weighted
   /// mass fluxes: the gas's mass is its initial mass minus this to
@@ -371,6 +381,50 @@ public:
   /// (collective; the same text on every rank).
   std::string
   step_limit_report () const;
+
+  /**
+   * Point particles in the gas (issue 32): a coupling that reads the gas
+   * at particle positions and returns the reaction of their forces.
+   * enable_point_particles() (before setup()) keeps the primitive
+   * variables and their ghost layer at each step's end state, which
+   * cell_state() reads. The gas receives the impulses added with
+   * add_impulse() with its next step, in full (the Runge–Kutta stages
+   * share them with weights that sum to 1), whatever the step's size.
+   * A fixed mesh only.
+   */
+  void
+  enable_point_particles ();
+  /// The owned cell holding x ([dim]; -1: none on this rank; a point
+  /// inside the domain is held by exactly one rank), trying `hint` and
+  /// its neighbours first (fv::CellLocator).
+  int
+  locate (const double *x, int hint = -1) const;
+  /// The cells this rank owns (local indices 0 .. n - 1).
+  unsigned int
+  n_owned_cells () const
+  {
+    return mesh.n_owned;
+  }
+  /// The gas of an owned cell at the end of the last step.
+  struct CellState
+  {
+    double                 rho = 0, p = 0, T = 0, mu = 0, c = 0;
+    dealii::Tensor<1, dim> u, grad_p;
+    /// Volume and size V^(1/dim).
+    double volume = 0, size = 0;
+  };
+  /// The state of owned cell `cell`; grad_p is the unlimited least-squares
+  /// gradient of the pressure over the face neighbours.
+  CellState
+  cell_state (unsigned int cell) const;
+  /// Adds the impulse of momentum [N s] (dim values) and energy [J] that
+  /// owned cell `cell` receives with the next step.
+  void
+  add_impulse (unsigned int cell, const double *momentum, double energy);
+  /// The momentum (dim) and energy that the impulses gave the gas since
+  /// the start (collective): with them the totals balance to round-off.
+  std::array<double, dim + 1>
+  received_impulse () const;
 
   /// Totals over the domain: mass, momentum (dim), total energy.
   std::array<double, dim + 2>
@@ -526,6 +580,8 @@ private:
   std::vector<double> step_normal_stress, step_tangential_force;
   /// The mass that left through the boundary faces of this rank's cells.
   double mass_outflow = 0;
+  /// The momentum that left through them.
+  std::array<double, dim> momentum_outflow{};
   /// Gap closure: the step's weighted power on the closed walls and the
   /// work done on them since the start.
   double step_closed_power = 0, closed_wall_work = 0;
@@ -579,6 +635,18 @@ private:
   std::vector<double> old_position, new_position, volume0;
   double              rate_estimate  = 0;
   double              worst_jacobian = 1, worst_aspect = 1;
+  /// Point particles: the locator (built at the first locate()), the
+  /// impulses [owned cell][nc] the next step takes, whether any is
+  /// pending, and what this rank's cells received so far.
+  bool                                     point_particles = false;
+  mutable std::unique_ptr<fv::CellLocator> locator;
+  std::vector<double>                      impulse;
+  bool                                     impulse_pending = false;
+  std::array<double, dim + 1>              impulse_received{};
+  /// After a step: the impulses booked as received and cleared; the
+  /// primitive variables and ghosts at the step's end.
+  void
+  finish_point_particle_step ();
   /// The HDF5 outputs so far (the XDMF time collection).
   std::vector<dealii::XDMFEntry> xdmf_entries;
 };

@@ -28,12 +28,14 @@ namespace ricochet
 template <int dim> class GasPart : public ScenePart
 {
 public:
-  /// `particles`: the study's particles (nullptr: a gas-only study), which
-  /// `Gas/Hole centers = particles` places the holes at.
+  /// `particles`: the study's finite element particles (nullptr: none),
+  /// which `Gas/Hole centers = particles` places the holes at;
+  /// `with_particles`: the study has particles of another tier (rigid).
   GasPart (MPI_Comm                                     comm,
            dealii::ParameterHandler                    &prm,
            const SimulationParameters                  &simulation,
-           const std::vector<ParticleDescription<dim>> *particles);
+           const std::vector<ParticleDescription<dim>> *particles,
+           bool                                         with_particles = false);
 
   const typename CompressibleFV<dim>::Parameters &
   parameters () const
@@ -63,9 +65,11 @@ public:
   }
 
   /// Books the gas step `dt` just taken (smallest step, closed area) and
-  /// warns once on `log` when the step collapses below 1e-2 of the first.
+  /// warns once on `log` when the step collapses below 1e-2 of the first;
+  /// `at_end`: the step was cut to reach the End time (no warning, and not
+  /// the smallest step).
   void
-  after_step (double dt, std::ostream &log);
+  after_step (double dt, std::ostream &log, bool at_end = false);
 
   void
   add_row (TimeSeriesRow &row) override;

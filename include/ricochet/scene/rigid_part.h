@@ -30,10 +30,13 @@ namespace ricochet
 class RigidPart : public ScenePart
 {
 public:
-  RigidPart (MPI_Comm                    comm,
-             dealii::ParameterHandler   &prm,
-             const InputLayout          &layout,
-             const SimulationParameters &simulation);
+  /// `extra_walls`: planes beyond Contact's walls (the gas domain's
+  /// walls in a gas), which take Contact's friction.
+  RigidPart (MPI_Comm                            comm,
+             dealii::ParameterHandler           &prm,
+             const InputLayout                  &layout,
+             const SimulationParameters         &simulation,
+             const std::vector<dem::RigidPlane> &extra_walls = {});
 
   dem::RigidParticles &
   particles ()
@@ -61,13 +64,14 @@ public:
   void
   report (std::ostream &out) const override;
 
-private:
   /// Whether rows and the summary list every particle and pair.
   bool
   per_particle () const
   {
     return bodies.size () <= parameters.settings.pair_statistics_limit;
   }
+
+private:
   /// Kinetic + stored + potential energy now.
   double
   total_energy () const;

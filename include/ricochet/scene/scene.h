@@ -74,6 +74,8 @@ private:
   std::unique_ptr<CouplingPart<dim>> coupling;
   /// Rigid particles (Particles/Model = rigid, 3D): in place of solid.
   std::unique_ptr<RigidPart> rigid;
+  /// Rigid particles in the gas: the point-particle coupling.
+  std::unique_ptr<PointParticlePart> point_particles;
   /// The parts present, in the order solid, gas, coupling.
   std::vector<ScenePart *>          parts;
   std::unique_ptr<Stepper>          stepper;

@@ -3,6 +3,7 @@
 
 #include <ricochet/scene/coupling_part.h>
 #include <ricochet/scene/gas_part.h>
+#include <ricochet/scene/point_particle_part.h>
 #include <ricochet/scene/rigid_part.h>
 #include <ricochet/scene/solid_part.h>
 
@@ -139,8 +140,31 @@ public:
   double
   advance (double max_dt, const RowDue &row_due, std::ostream &log) override;
 
-private:
+protected:
   RigidPart &rigid;
+};
+
+/// Rigid particles in the gas as point particles (issue 32): the
+/// particles step through the gas's next step (its CFL step) with their
+/// own steps, no larger than the drag allows, in the gas state of the
+/// step's start; their kicks' reaction then enters that gas step.
+class RigidGasStepper : public RigidStepper
+{
+public:
+  RigidGasStepper (RigidPart &rigid, GasPart<3> &gas, PointParticlePart &point)
+      : RigidStepper (rigid), gas (gas), point (point)
+  {
+  }
+  /// The gas's time: the particles are ahead of it by at most the part
+  /// of a planned gas step that the gas did not take.
+  double
+  time () const override;
+  double
+  advance (double max_dt, const RowDue &row_due, std::ostream &log) override;
+
+private:
+  GasPart<3>        &gas;
+  PointParticlePart &point;
 };
 
 /// The stepper for the parts a scene has (solid and/or gas; coupling

@@ -1,0 +1,102 @@
+#ifndef ricochet_coupling_drag_law_h
+#define ricochet_coupling_drag_law_h
+
+#include <ricochet/dem/ellipsoid_geometry.h>
+
+namespace ricochet::drag
+{
+/**
+ * Drag laws of point particles (the unresolved tier, issue 32;
+ * shared/references/coupling.md and formulas.md). Re = rho_f d |u - v| /
+ * mu (times the voidage eps for the two laws with voidage), M = |u - v| / c,
+ * d the volume-equivalent diameter. The force is F = 1/2 C_D rho_f A |u -
+ * v| (u - v) f(eps), A the area the particle shows the flow.
+ */
+enum class Law
+{
+  /// Isolated sphere: C_D = 24/Re (1 + 0.15 Re^0.687), 0.44 above Re
+  /// 1000 (Schiller & Naumann 1933); f = 1.
+  schiller_naumann,
+  /// Di Felice (1994), seed 001: C_D = (0.63 + 4.8/sqrt Re)^2 and
+  /// f = eps^(2 - chi), chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2 / 2).
+  di_felice,
+  /// Hölzer & Sommerfeld (2008), seed 002: C_D from the sphericity and
+  /// the crosswise and lengthwise sphericities of the particle's
+  /// orientation to the flow, with Di Felice's voidage function as seed
+  /// 002 uses it (its eq. 5).
+  holzer_sommerfeld,
+  /// Parmar, Haselbacher & Balachandar (2010): compressible sphere drag,
+  /// Re and M; f = 1.
+  parmar,
+  /// Loth (2008), compression branch: compressible sphere drag; f = 1.
+  loth
+};
+
+/// Whether the law has a voidage function (di felice, holzer sommerfeld).
+inline bool
+uses_voidage (const Law law)
+{
+  return law == Law::di_felice || law == Law::holzer_sommerfeld;
+}
+
+/// Di Felice's exponent chi(Re).
+double
+di_felice_exponent (double reynolds);
+
+/// The shape of a particle as Hölzer & Sommerfeld need it: its
+/// sphericity, its surface, its volume-equivalent diameter.
+struct Shape
+{
+  dem::Vector3 semi_axes;
+  double       volume = 0, surface = 0, diameter = 0, sphericity = 1;
+  bool         sphere = true;
+};
+/// The shape of an ellipsoid with these semi-axes (the surface by
+/// quadrature: Gauss–Legendre in cos(theta), the midpoint rule in phi,
+/// exact to 1e-12 for aspect ratios up to 10).
+Shape
+shape_of (const dem::Vector3 &semi_axes);
+
+/// Projected area of an ellipsoid seen along unit direction w of its body
+/// frame: pi a b c sqrt(w_x^2/a^2 + w_y^2/b^2 + w_z^2/c^2).
+double
+projected_area (const dem::Vector3 &semi_axes, const dem::Vector3 &w);
+/// The mean over the directions normal to unit direction w (body frame)
+/// of the projected area (Hölzer & Sommerfeld's "mean longitudinal
+/// projected area"), by the complete elliptic integral of the second kind.
+double
+mean_longitudinal_area (const dem::Vector3 &semi_axes, const dem::Vector3 &w);
+
+/// What a law needs of the flow past one particle.
+struct Flow
+{
+  double reynolds = 0; ///< rho_f d |u - v| / mu (no voidage factor)
+  double mach     = 0;
+  double voidage  = 1;
+  /// Hölzer–Sommerfeld: the relative flow direction in the body frame.
+  dem::Vector3 direction;
+};
+
+/// C_D of `law` for the flow and shape (Re > 0).
+double
+drag_coefficient (Law law, const Flow &flow, const Shape &shape);
+
+/// The factor K of the force F = K (u - v) and the area A it uses:
+/// K = 1/2 C_D rho_f A |u - v| f(eps). Slip speed 0 gives K = 3 pi mu d
+/// f(eps) (Stokes; the laws' limit) so that K stays finite.
+struct Drag
+{
+  double factor = 0, coefficient = 0, area = 0, reynolds = 0;
+};
+Drag
+drag (Law                 law,
+      const Shape        &shape,
+      double              rho_f,
+      double              mu,
+      double              sound_speed,
+      double              slip_speed,
+      double              voidage,
+      const dem::Vector3 &body_direction);
+} // namespace ricochet::drag
+
+#endif

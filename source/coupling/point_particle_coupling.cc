@@ -1,0 +1,315 @@
+#include <ricochet/base/choice.h>
+#include <ricochet/base/exceptions.h>
+#include <ricochet/base/parameters.h>
+#include <ricochet/coupling/point_particle_coupling.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace ricochet
+{
+namespace
+{
+const Choice<drag::Law> &
+drag_law_choice ()
+{
+  static const Choice<drag::Law> c{
+      {"schiller naumann", drag::Law::schiller_naumann},
+      {"di felice", drag::Law::di_felice},
+      {"holzer sommerfeld", drag::Law::holzer_sommerfeld},
+      {"parmar", drag::Law::parmar},
+      {"loth", drag::Law::loth}};
+  return c;
+}
+const Choice<bool> &
+coupling_choice ()
+{
+  static const Choice<bool> c{{"two-way", true}, {"one-way", false}};
+  return c;
+}
+} // namespace
+
+void
+PointParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
+{
+  using namespace dealii::Patterns;
+  prm.enter_subsection ("Point particles");
+  drag_law_choice ().declare (
+      prm,
+      "Drag law",
+      drag::Law::schiller_naumann,
+      "Rigid particles in the gas (Particles/Model = rigid with a gas): the "
+      "drag of the gas in the cell that holds each particle's centre. "
+      "schiller naumann: isolated sphere, C_D = 24/Re (1 + 0.15 Re^0.687). "
+      "di felice: seed 001's law with the voidage function eps^(2 - chi). "
+      "holzer sommerfeld: seed 002's, shape and orientation (ellipsoids) "
+      "with Di Felice's voidage function. parmar (Parmar et al. 2010) and "
+      "loth (Loth 2008): compressible sphere drag, Re and Mach number. "
+      "doc/dem.md lists the formulas.");
+  coupling_choice ().declare (
+      prm,
+      "Coupling",
+      true,
+      "two-way: the gas receives the reaction of the particles' forces "
+      "(momentum and energy, conserved to round-off); one-way: the gas "
+      "does not feel the particles.");
+  prm.declare_entry ("Pressure gradient force",
+                     "true",
+                     Bool (),
+                     "The force -V grad p of the gas's pressure gradient "
+                     "on each particle (buoyancy in a gas at rest).");
+  prm.declare_entry ("Largest diameter to cell size",
+                     "0.5",
+                     Double (0),
+                     "A particle's volume-equivalent diameter over the size "
+                     "V^(1/3) of the cell that holds it may be at most this "
+                     "(> 0): a point particle must be small against its "
+                     "cell; larger ones belong to the resolved tier "
+                     "(Particles/Model = finite element).");
+  prm.declare_entry ("Relaxation fraction",
+                     "0.2",
+                     Double (0),
+                     "The particles' step is at most this fraction (> 0) "
+                     "of the shortest drag relaxation time m / K, F = K "
+                     "(u - v) (the explicit drag's stability).");
+  prm.declare_entry ("Gas walls",
+                     "true",
+                     Bool (),
+                     "The sides of a box-shaped gas domain that are walls "
+                     "(slip or no-slip) or symmetry planes are walls of the "
+                     "particles too, with Contact's friction; open sides "
+                     "(inflow, outflow, transmissive) let them leave. Walls "
+                     "of Contact/Wall N come in addition.");
+  prm.leave_subsection ();
+}
+
+std::vector<dem::RigidPlane>
+gas_box_walls (const GasParameters<3> &gas)
+{
+  std::vector<dem::RigidPlane> planes;
+  if (gas.gmsh || gas.channel_with_holes || gas.plate_with_hole)
+    return planes;
+  // Sides left, right, bottom, top, front, back: x, y, z low and high.
+  for (unsigned int slot = 0; slot < 6; ++slot)
+  {
+    const auto type = gas.boundaries[slot].type;
+    if (fv::is_open (type))
+      continue;
+    const unsigned int axis = slot / 2;
+    const bool         low  = slot % 2 == 0;
+    dem::RigidPlane    plane;
+    plane.point[axis]  = low ? gas.lower[axis] : gas.upper[axis];
+    plane.normal[axis] = low ? 1. : -1.;
+    planes.push_back (plane);
+  }
+  return planes;
+}
+
+void
+PointParticleParameters::parse_parameters (dealii::ParameterHandler &prm)
+{
+  parameters::Subsection section (prm, "Point particles");
+  law               = drag_law_choice ().get (prm, section.path (), "Drag law");
+  two_way           = coupling_choice ().get (prm, section.path (), "Coupling");
+  pressure_gradient = prm.get_bool ("Pressure gradient force");
+  largest_diameter_ratio = parameters::get_positive (
+      prm, section.path (), "Largest diameter to cell size");
+  relaxation_fraction =
+      parameters::get_positive (prm, section.path (), "Relaxation fraction");
+  gas_walls = prm.get_bool ("Gas walls");
+}
+
+PointParticleCoupling::PointParticleCoupling (
+    MPI_Comm                       comm,
+    const PointParticleParameters &parameters,
+    CompressibleFV<3>             &gas,
+    dem::RigidParticles           &particles)
+    : comm (comm), parameters (parameters), gas (gas), particles (particles)
+{
+}
+
+void
+PointParticleCoupling::setup ()
+{
+  const unsigned int n = particles.size ();
+  shape.resize (n);
+  for (unsigned int i = 0; i < n; ++i)
+    shape[i] = drag::shape_of (particles.semi_axes (i));
+  cell.assign (n, -1);
+  solid_volume.assign (gas.n_owned_cells (), 0.);
+  touched.reserve (n);
+  particles.set_external_forces ([this] (std::vector<dem::Vector3> &force,
+                                         std::vector<dem::Vector3> &torque)
+                                 { add_forces (force, torque); });
+  const std::string message = failure ();
+  AssertThrow (
+      message.empty (),
+      ExcBadParameter ("Point particles",
+                       "Largest diameter to cell size",
+                       std::to_string (parameters.largest_diameter_ratio),
+                       "a bound the particles meet at t = 0: " + message));
+}
+
+void
+PointParticleCoupling::flush ()
+{
+  // The kicks since the last evaluation used its forces, evaluated in the
+  // cells then holding the particles: those cells receive the reaction.
+  const unsigned int n = particles.size ();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    const auto &e = particles.external_exchange (i);
+    given_momentum += e.momentum;
+    given_work += e.work;
+    if (parameters.two_way && cell[i] >= 0)
+    {
+      const double J[3] = {-e.momentum[0], -e.momentum[1], -e.momentum[2]};
+      gas.add_impulse (cell[i], J, -e.work);
+    }
+  }
+  particles.clear_external_exchange ();
+}
+
+void
+PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
+                                   std::vector<dem::Vector3> & /*torque*/)
+{
+  flush ();
+  const unsigned int n = particles.size ();
+  // Where the particles are and the solid volume of each cell.
+  for (const unsigned int c : touched)
+    solid_volume[c] = 0;
+  touched.clear ();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    cell[i] = gas.locate (&particles.position (i)[0], cell[i]);
+    if (cell[i] < 0)
+      continue;
+    const unsigned int c = cell[i];
+    if (solid_volume[c] == 0)
+      touched.push_back (c);
+    solid_volume[c] += shape[i].volume;
+  }
+  found               = 0;
+  lowest_voidage      = 1;
+  highest_reynolds    = 0;
+  highest_mach        = 0;
+  shortest_relaxation = std::numeric_limits<double>::max ();
+  for (unsigned int i = 0; i < n; ++i)
+  {
+    if (cell[i] < 0)
+      continue;
+    ++found;
+    const auto   state = gas.cell_state (cell[i]);
+    const double ratio = shape[i].diameter / state.size;
+    if (ratio > parameters.largest_diameter_ratio && oversized == 0)
+    {
+      oversized       = i + 1;
+      oversized_ratio = ratio;
+    }
+    // Voidage of the cell, kept above 0.05 where particle centres crowd
+    // more solid into a cell than it holds.
+    const double voidage =
+        std::max (1 - solid_volume[cell[i]] / state.volume, 0.05);
+    dem::Vector3 slip;
+    for (unsigned int d = 0; d < 3; ++d)
+      slip[d] = state.u[d];
+    slip -= particles.predicted_velocity (i);
+    const double speed = slip.norm ();
+    dem::Vector3 body_direction;
+    if (!shape[i].sphere)
+    {
+      body_direction = speed > 0 ? slip / speed : dem::Vector3 ();
+      if (speed == 0)
+        body_direction[0] = 1;
+      body_direction = transpose (particles.rotation (i)) * body_direction;
+    }
+    const auto d = drag::drag (parameters.law,
+                               shape[i],
+                               state.rho,
+                               state.mu,
+                               state.c,
+                               speed,
+                               voidage,
+                               body_direction);
+    force[i] += d.factor * slip;
+    if (parameters.pressure_gradient)
+      for (unsigned int k = 0; k < 3; ++k)
+        force[i][k] -= shape[i].volume * state.grad_p[k];
+    lowest_voidage   = std::min (lowest_voidage, voidage);
+    highest_reynolds = std::max (highest_reynolds, d.reynolds);
+    highest_mach     = std::max (highest_mach, speed / state.c);
+    shortest_relaxation =
+        std::min (shortest_relaxation, particles.mass (i) / d.factor);
+  }
+}
+
+double
+PointParticleCoupling::stable_step () const
+{
+  return parameters.relaxation_fraction *
+         dealii::Utilities::MPI::min (shortest_relaxation, comm);
+}
+
+std::string
+PointParticleCoupling::failure () const
+{
+  const unsigned int first = dealii::Utilities::MPI::max (oversized, comm);
+  if (first == 0)
+    return "";
+  // The rank that found it says where.
+  std::string text;
+  if (oversized == first)
+  {
+    std::ostringstream out;
+    const auto        &x = particles.position (first - 1);
+    out << "rigid particle " << first - 1 << " at (" << x << ") has a diameter "
+        << oversized_ratio
+        << " times the size of the gas cell that holds it, above Point "
+           "particles/Largest diameter to cell size = "
+        << parameters.largest_diameter_ratio
+        << ": a point particle must be small against its cell; coarsen the "
+           "gas mesh, or resolve the particle (Particles/Model = finite "
+           "element)";
+    text = out.str ();
+  }
+  unsigned int length = text.size ();
+  // Broadcast from the lowest rank that has it.
+  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process (comm);
+  const unsigned int root = dealii::Utilities::MPI::min (
+      oversized == first ? rank : std::numeric_limits<unsigned int>::max (),
+      comm);
+  MPI_Bcast (&length, 1, MPI_UNSIGNED, root, comm);
+  text.resize (length);
+  MPI_Bcast (text.data (), length, MPI_CHAR, root, comm);
+  return text;
+}
+
+unsigned int
+PointParticleCoupling::n_outside () const
+{
+  return particles.size () - dealii::Utilities::MPI::sum (found, comm);
+}
+
+double
+PointParticleCoupling::min_voidage () const
+{
+  return dealii::Utilities::MPI::min (lowest_voidage, comm);
+}
+
+double
+PointParticleCoupling::max_reynolds () const
+{
+  return dealii::Utilities::MPI::max (highest_reynolds, comm);
+}
+
+double
+PointParticleCoupling::max_mach () const
+{
+  return dealii::Utilities::MPI::max (highest_mach, comm);
+}
+} // namespace ricochet

@@ -1,0 +1,123 @@
+// Point particles in the gas (issue 32): where a particle is, the gas it
+// sees, and the impulses of its reaction.
+#include <ricochet/base/exceptions.h>
+#include <ricochet/fluid/compressible_fv.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <cmath>
+
+namespace ricochet
+{
+using namespace dealii;
+
+template <int dim>
+void
+CompressibleFV<dim>::enable_point_particles ()
+{
+  point_particles = true;
+}
+
+template <int dim>
+int
+CompressibleFV<dim>::locate (const double *x, const int hint) const
+{
+  Assert (point_particles, ExcInternalError ());
+  if (!locator)
+    locator = std::make_unique<fv::CellLocator> (mesh);
+  return locator->locate (x, hint);
+}
+
+template <int dim>
+typename CompressibleFV<dim>::CellState
+CompressibleFV<dim>::cell_state (const unsigned int cell) const
+{
+  constexpr unsigned int nc = dim + 2;
+  AssertIndexRange (cell, mesh.n_owned);
+  const double *w = W.begin () + std::size_t (cell) * nc;
+  CellState     s;
+  s.rho = w[0];
+  for (unsigned int d = 0; d < dim; ++d)
+    s.u[d] = w[1 + d];
+  s.p  = w[nc - 1];
+  s.T  = s.p / (s.rho * settings.gas_constant);
+  s.mu = settings.viscosity_at (s.T);
+  s.c  = std::sqrt (settings.gamma * s.p / s.rho);
+  // Unlimited least squares over the face neighbours (a boundary face
+  // counts with the cell's own value, as in the reconstruction).
+  double        rhs[dim] = {};
+  const double *xi       = &mesh.centroid[std::size_t (cell) * dim];
+  for (unsigned int k = mesh.neighbour_start[cell];
+       k < mesh.neighbour_start[cell + 1];
+       ++k)
+  {
+    const unsigned int j  = mesh.neighbour[k];
+    const double       dp = W.begin ()[std::size_t (j) * nc + nc - 1] - s.p;
+    for (unsigned int d = 0; d < dim; ++d)
+      rhs[d] += (mesh.centroid[std::size_t (j) * dim + d] - xi[d]) * dp;
+  }
+  const double *M = &mesh.lsq_inverse[std::size_t (cell) * dim * dim];
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    double sum = 0;
+    for (unsigned int e = 0; e < dim; ++e)
+      sum += M[d * dim + e] * rhs[e];
+    s.grad_p[d] = sum;
+  }
+  s.volume = mesh.volume[cell];
+  s.size   = cell_size (cell);
+  return s;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::add_impulse (const unsigned int cell,
+                                  const double      *momentum,
+                                  const double       energy)
+{
+  constexpr unsigned int nc = dim + 2;
+  AssertIndexRange (cell, mesh.n_owned);
+  if (impulse.empty ())
+    impulse.assign (std::size_t (mesh.n_owned) * nc, 0.);
+  double *J = &impulse[std::size_t (cell) * nc];
+  for (unsigned int d = 0; d < dim; ++d)
+    J[1 + d] += momentum[d];
+  J[nc - 1] += energy;
+  impulse_pending = true;
+}
+
+template <int dim>
+std::array<double, dim + 1>
+CompressibleFV<dim>::received_impulse () const
+{
+  std::array<double, dim + 1> total = impulse_received;
+  Utilities::MPI::sum (ArrayView<const double> (total.data (), dim + 1),
+                       comm,
+                       ArrayView<double> (total.data (), dim + 1));
+  return total;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::finish_point_particle_step ()
+{
+  constexpr unsigned int nc = dim + 2;
+  if (impulse_pending)
+  {
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+      for (unsigned int c = 1; c < nc; ++c)
+      {
+        double &J = impulse[std::size_t (i) * nc + c];
+        impulse_received[c - 1] += J;
+        J = 0;
+      }
+    impulse_pending = false;
+  }
+  // The state the particles see next: the end of this step.
+  fv::compute_primitive (mesh, settings, U.data (), W.begin ());
+  W.update_ghost_values ();
+}
+
+template class CompressibleFV<2>;
+template class CompressibleFV<3>;
+} // namespace ricochet

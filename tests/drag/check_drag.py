@@ -1,0 +1,346 @@
+#!/usr/bin/python3
+"""check_drag.py RICOCHET CHECK
+
+The point-particle gas coupling of issue 32 (rigid particles in the gas,
+drag laws), against theory and published values. Each CHECK runs variants
+of tests/drag/box.prm (three particles in a closed box) or stream.prm
+(one particle at rest in a uniform stream) changed with
+check_tools.write_study.
+
+  conservation        two-way coupling in a closed box: the momentum and
+                      energy of gas plus particles change only by what the
+                      gas's boundaries took, to round-off (relative to what
+                      the drag exchanged)
+  conservation_ranks  the same on 2 ranks, and the same numbers as 1 rank
+  laws                the force on a particle at rest in a uniform stream
+                      against each law's formula (Schiller-Naumann, Di
+                      Felice, Hoelzer-Sommerfeld for a sphere) and against
+                      the implementation-check values of Parmar et al. 2010
+                      and Loth 2008 at Re = 1e4 (shared/references/
+                      coupling.md), and against tests/drag_laws.py over
+                      Re 50 - 5000, M 0.5 - 2.5; the pressure-gradient
+                      force of a linear pressure field against -V grad p
+  ellipsoid           Hoelzer-Sommerfeld on a prolate spheroid at 0, 30, 60
+                      and 90 degrees to the flow against an independent
+                      evaluation (closed-form surface, numerical averages of
+                      the projected areas); the force is along the flow
+  terminal            spheres settling in still air (one-way) reach the
+                      terminal velocity of Schiller-Naumann at Re 1 - 500
+                      within 1 % (the issue's bound), and of Di Felice
+  shock               a sphere picked up by a Mach 1.5 shock (shock.prm)
+                      against the integrated law of Parmar et al. in the
+                      exact post-shock state
+"""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                ".."))
+import drag_laws  # noqa: E402
+from check_tools import (finish, named_check, run_study,  # noqa: E402
+                         summary_value)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+BASE = os.path.join(HERE, "box.prm")
+STREAM = os.path.join(HERE, "stream.prm")
+results = []
+RHO_P = 1000.0
+
+
+def check(name, measured, reference, tolerance):
+    """Records |measured - reference| <= tolerance (a NaN fails)."""
+    ok = abs(measured - reference) <= tolerance
+    results.append(ok)
+    print(f"{'PASS' if ok else 'FAIL'} {name}: measured {measured:.10g}, "
+          f"reference {reference:.10g}, tolerance {tolerance:.3g}")
+
+
+def balances(rows):
+    """Relative momentum and energy balance errors of gas + particles:
+    the change less what left through the gas's boundaries, over what the
+    drag exchanged."""
+    first, last = rows[0], rows[-1]
+    errors = []
+    for d in "xyz":
+        change = (last[f"mixture_momentum_{d}"] +
+                  last[f"gas_boundary_impulse_{d}"] -
+                  first[f"mixture_momentum_{d}"])
+        errors.append(abs(change) / abs(last[f"drag_momentum_{d}"]))
+    change = (last["mixture_energy"] + last["gas_boundary_work"] -
+              first["mixture_energy"])
+    return errors, abs(change) / abs(last["drag_work"]), last
+
+
+def conservation(ranks=1):
+    summary, rows = run_study(EXE, BASE, ranks, {})
+    momentum, energy, last = balances(rows)
+    for d, error in zip("xyz", momentum):
+        # Round-off of the gas's momentum sums, 1e-12 (1 rank) to 2e-10
+        # (2 ranks) of the exchange.
+        check(f"{ranks} rank(s): momentum {d} balance / drag impulse",
+              error, 0, 1e-8)
+    # The gas holds 128 J of internal energy, the drag exchanges 3e-4 J:
+    # round-off of the gas's total is 1e-14 of it, 4e-9 of the exchange.
+    check(f"{ranks} rank(s): energy balance / drag work", energy, 0, 1e-7)
+    check(f"{ranks} rank(s): drag work < 0 (the still gas slows them)",
+          min(last["drag_work"], 0), last["drag_work"], 0)
+    check(f"{ranks} rank(s): gas energy balance error (gas alone, with the "
+          "received impulses)",
+          summary_value(summary, "gas_max_relative_energy_balance_error"), 0,
+          1e-13)
+    return summary
+
+
+def conservation_ranks():
+    one = conservation(1)
+    two = conservation(2)
+    for key in ("p0_final_vx", "p1_final_vy", "p2_final_vz", "drag_work",
+                "gas_final_energy"):
+        a, b = summary_value(one, key), summary_value(two, key)
+        check(f"1 vs 2 ranks: {key} (relative)", abs(a - b) / abs(a), 0,
+              1e-13)
+
+
+# One particle at rest in the middle of cell (4, 4, 4) of the 8^3 box of
+# 1 cm cells, in a uniform stream along x.
+CELL = 0.01 ** 3
+
+
+def stream(law, re, mach, d=2e-3, extra=None):
+    """Runs a particle of diameter d at rest in a stream of Re and Mach;
+    returns the force's x component at t = 0 and (rho, u, mu, A, eps)."""
+    rho, p, gamma = 1.2, 1e5, 1.4
+    u = mach * math.sqrt(gamma * p / rho)
+    mu = rho * u * d / re
+    entries = {"Gas/Initial velocity": f"{u}; 0; 0", "Gas/Viscosity": mu,
+               "Particles/Particle 0/Radius": d / 2, "Drag law": law}
+    entries.update(extra or {})
+    _, rows = run_study(EXE, STREAM, 1, entries)
+    volume = math.pi * d ** 3 / 6
+    return rows[0]["p0_gas_force_x"], (rho, u, mu, math.pi * d * d / 4,
+                                       1 - volume / CELL)
+
+
+def coefficient(law, re, mach):
+    force, (rho, u, _, area, _) = stream(law, re, mach)
+    return force / (0.5 * rho * u * u * area)
+
+
+def laws():
+    for re in (1.0, 100.0, 1e4):
+        cd = 24 / re * (1 + 0.15 * re ** 0.687) if re < 1000 else 0.44
+        check(f"schiller naumann C_D at Re {re:g}",
+              coefficient("schiller naumann", re, 0.2), cd, 1e-9 * cd)
+    for re in (1.0, 100.0, 1e4):
+        force, (rho, u, _, area, eps) = stream("di felice", re, 0.2)
+        rei = eps * re
+        chi = 3.7 - 0.65 * math.exp(-(1.5 - math.log10(rei)) ** 2 / 2)
+        cd = (0.63 + 4.8 / math.sqrt(rei)) ** 2
+        ref = 0.5 * cd * rho * area * u * u * eps ** (2 - chi)
+        check(f"di felice force at Re {re:g} (eps = {eps:.6f})", force, ref,
+              1e-9 * ref)
+        force, _ = stream("holzer sommerfeld", re, 0.2)
+        cd = 24 / rei + 3 / math.sqrt(rei) + 0.42
+        ref = 0.5 * cd * rho * area * u * u * eps ** (2 - chi)
+        check(f"holzer sommerfeld force, sphere, at Re {re:g}", force, ref,
+              1e-9 * ref)
+    # Published implementation checks, 3 digits (coupling.md).
+    for law, values in (("parmar", (0.435, 0.712, 0.941)),
+                        ("loth", (0.419, 0.841, 1.018))):
+        for mach, value in zip((0.3, 1.0, 2.0), values):
+            check(f"{law} C_D at Re 1e4, M {mach}",
+                  coefficient(law, 1e4, mach), value, 0.0006)
+    # Over the range, against the independent Python implementation of
+    # the shock-sphere check (tests/drag_laws.py).
+    for law, formula in (("parmar", drag_laws.parmar),
+                         ("loth", drag_laws.loth)):
+        for re in (50.0, 500.0, 5000.0):
+            for mach in (0.5, 0.8, 1.3, 2.5):
+                reference = formula(re, mach)
+                check(f"{law} C_D at Re {re:g}, M {mach} / tests/drag_laws.py",
+                      coefficient(law, re, mach) / reference, 1, 1e-9)
+    # A linear pressure field p = p0 (1 + x / L) at t = 0, gas and
+    # particle at rest: F = -V grad p (the least-squares gradient is exact
+    # for it in an interior cell).
+    d, L = 2e-3, 1.0
+    _, rows = run_study(EXE, STREAM, 1, {
+        "Gas/Initial velocity": "0; 0; 0",
+        "Gas/Initial pressure": f"1e5 * (1 + x / {L})"})
+    check("pressure-gradient force / (-V dp/dx)",
+          rows[0]["p0_gas_force_x"] / (-math.pi * d ** 3 / 6 * 1e5 / L), 1,
+          1e-9)
+
+
+def spheroid_reference(a, b, theta, re, rho, u, eps):
+    """Hoelzer-Sommerfeld for a prolate spheroid (semi-axes a > b = c)
+    whose axis is at theta to the flow, evaluated independently of the
+    code: closed-form surface, numerical mean of the projected area over
+    the directions normal to the flow."""
+    e = math.sqrt(1 - b * b / (a * a))
+    surface = 2 * math.pi * b * b * (1 + a / (b * e) * math.asin(e))
+    dv = 2 * (a * b * b) ** (1 / 3)
+    cross = math.pi * dv * dv / 4
+
+    def projected(angle):  # along a direction at `angle` to the axis
+        return math.pi * b * math.sqrt(a * a * math.sin(angle) ** 2 +
+                                       b * b * math.cos(angle) ** 2)
+    along = projected(theta)
+    # Directions normal to the flow: at angle acos(sin(theta) cos(psi)) to
+    # the axis.
+    n = 20000
+    mean = sum(projected(math.acos(math.sin(theta) *
+                                   math.cos(2 * math.pi * (k + 0.5) / n)))
+               for k in range(n)) / n
+    phi = math.pi * dv * dv / surface
+    phi_perp, phi_par = cross / along, cross / (surface / 2 - mean)
+    rei = eps * re
+    cd = (8 / (rei * math.sqrt(phi_par)) + 16 / (rei * math.sqrt(phi)) +
+          3 / (math.sqrt(rei) * phi ** 0.75) +
+          0.42 * 10 ** (0.4 * (-math.log10(phi)) ** 0.2) / phi_perp)
+    chi = 3.7 - 0.65 * math.exp(-(1.5 - math.log10(rei)) ** 2 / 2)
+    return 0.5 * cd * rho * along * u * u * eps ** (2 - chi)
+
+
+def ellipsoid():
+    a, b = 2e-3, 1e-3
+    dv = 2 * (a * b * b) ** (1 / 3)
+    for theta in (0, 30, 60, 90):
+        for re in (10.0, 1000.0):
+            # The spheroid's axis (body x) turned by theta about z.
+            force, (rho, u, _, _, _) = stream(
+                "holzer sommerfeld", re, 0.2, d=dv, extra={
+                    "Particles/Particle 0/Shape": "ellipsoid",
+                    "Particles/Particle 0/Semi-axes": f"{a}, {b}, {b}",
+                    "Particles/Particle 0/Orientation axis": "0, 0, 1",
+                    "Particles/Particle 0/Orientation angle": theta})
+            eps = 1 - 4 / 3 * math.pi * a * b * b / CELL
+            ref = spheroid_reference(a, b, math.radians(theta), re, rho, u,
+                                     eps)
+            check(f"holzer sommerfeld spheroid 2:1 at {theta} deg, Re {re:g}",
+                  force / ref, 1, 1e-6)
+    # Lift: the law acts along the slip only.
+    _, rows = run_study(EXE, STREAM, 1, {
+        "Drag law": "holzer sommerfeld",
+        "Particles/Particle 0/Shape": "ellipsoid",
+        "Particles/Particle 0/Semi-axes": f"{a}, {b}, {b}",
+        "Particles/Particle 0/Orientation axis": "0, 0, 1",
+        "Particles/Particle 0/Orientation angle": 45})
+    r = rows[0]
+    check("holzer sommerfeld: no force across the flow at 45 deg",
+          math.hypot(r["p0_gas_force_y"], r["p0_gas_force_z"]) /
+          r["p0_gas_force_x"], 0, 1e-12)
+
+
+def terminal_velocity(d, law, rho=1.2, mu=1.8e-5, g=9.81):
+    """The settling speed where m g = 1/2 C_D rho A v^2 f (bisection)."""
+    m, area = RHO_P * math.pi * d ** 3 / 6, math.pi * d * d / 4
+
+    def drag(v):
+        re = rho * d * v / mu
+        if law == "schiller naumann":
+            cd, f = (24 / re * (1 + 0.15 * re ** 0.687) if re < 1000
+                     else 0.44), 1
+        else:  # di felice in a gas of voidage 1 - V / V_cell ~ 1
+            cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
+            f = 1
+        return 0.5 * cd * rho * area * v * v * f
+    lo, hi = 0.0, 100.0
+    for _ in range(200):
+        v = 0.5 * (lo + hi)
+        lo, hi = (v, hi) if drag(v) < m * g else (lo, v)
+    return v, rho * d * v / mu
+
+
+def terminal():
+    # A column of still air 40 m tall in cells of 0.5 x 0.5 x 2 m,
+    # one-way: the gas stays uniform.
+    diameters = (0.085e-3, 0.2e-3, 0.5e-3, 1.4e-3)
+    for law in ("schiller naumann", "di felice"):
+        entries = {"Particles/Number of particles": len(diameters),
+                   "End time": 6.0, "Time series interval": 2000,
+                   "Gas/Lower corner": "0, 0, -40",
+                   "Gas/Upper corner": "2, 0.5, 0",
+                   "Gas/Subdivisions": "4, 1, 20", "Coupling": "one-way",
+                   "Gas/Viscosity": 1.8e-5, "Drag law": law,
+                   "Rigid particles/Gravity": "0, 0, -9.81"}
+        for i, d in enumerate(diameters):
+            entries.update({f"Particles/Particle {i}/Shape": "sphere",
+                            f"Particles/Particle {i}/Radius": d / 2,
+                            f"Particles/Particle {i}/Center":
+                                f"{0.25 + 0.5 * i}, 0.25, -1",
+                            f"Particles/Particle {i}/Velocity": "0, 0, 0",
+                            f"Particles/Particle {i}/Material": "grain"})
+        summary, _ = run_study(EXE, BASE, 1, entries)
+        for i, d in enumerate(diameters):
+            v, re = terminal_velocity(d, law)
+            check(f"{law}: settling speed / terminal, d = {d * 1e3:g} mm "
+                  f"(Re {re:.3g})",
+                  -summary_value(summary, f"p{i}_final_vz") / v, 1, 0.01)
+    # (Measured: within 1e-7 of 1 at the end, 11 settling times.)
+
+
+def shock():
+    """tests/drag/shock.prm: velocity and path of the particle after the
+    shock met it, against the integrated Parmar law in the exact
+    post-shock state (the pressure-gradient force of the passing shock
+    gives it (p2 - p1) / (rho_p W) at once)."""
+    gamma, p1, r1, mach, mu = 1.4, 1e5, 1.2, 1.5, 1.8e-5
+    c1 = math.sqrt(gamma * p1 / r1)
+    w = mach * c1
+    r2 = r1 * (gamma + 1) * mach ** 2 / ((gamma - 1) * mach ** 2 + 2)
+    p2 = p1 * (1 + 2 * gamma / (gamma + 1) * (mach ** 2 - 1))
+    u2, c2 = w * (1 - r1 / r2), math.sqrt(gamma * p2 / r2)
+    d, rho_p, x0 = 2e-4, 2500.0, 0.4
+    m, area = rho_p * math.pi * d ** 3 / 6, math.pi * d * d / 4
+    t_s = (x0 - 0.2) / w
+
+    def rate(v):
+        slip = u2 - v
+        cd = drag_laws.parmar(r2 * d * slip / mu, slip / c2)
+        return 0.5 * cd * r2 * area * slip * slip / m
+    _, rows = run_study(EXE, os.path.join(HERE, "shock.prm"), 1, {})
+    # The reference by RK4 in steps of 1e-7 s from t_s.
+    t, v, x, h = t_s, (p2 - p1) / (rho_p * w), x0, 1e-7
+    reference = []
+    while t < rows[-1]["time"]:
+        k1 = rate(v)
+        k2 = rate(v + 0.5 * h * k1)
+        k3 = rate(v + 0.5 * h * k2)
+        k4 = rate(v + h * k3)
+        x += h * (v + h * (k1 + k2 + k3) / 6)
+        v += h * (k1 + 2 * k2 + 2 * k3 + k4) / 6
+        t += h
+        reference.append((t, v, x))
+    def at(time):
+        return min(reference, key=lambda r: abs(r[0] - time))
+    # The particle sees its cell's mean state: the shock reaches it about
+    # one cell transit h / W late (h = 5 mm: 9.8 us), which the raw
+    # comparison feels early on; against the reference delayed by that
+    # time the agreement is closer.
+    lag = 0.005 / w
+    for after in (0.5e-3, 1e-3, 2e-3):
+        row = min(rows, key=lambda r: abs(r["time"] - (t_s + after)))
+        ref, late = at(row["time"]), at(row["time"] - lag)
+        print(f"  {after * 1e3:g} ms: v {row['p0_vx']:.6g}, law {ref[1]:.6g},"
+              f" law one transit late {late[1]:.6g} m/s")
+        if after >= 1e-3:
+            check(f"velocity / integrated Parmar law, {after * 1e3:g} ms "
+                  "after the shock", row["p0_vx"] / ref[1], 1, 0.01)
+            check(f"displacement / integrated law, {after * 1e3:g} ms after",
+                  (row["p0_x"] - x0) / (ref[2] - x0), 1, 0.02)
+        check(f"velocity / the law one cell transit late, {after * 1e3:g} ms",
+              row["p0_vx"] / late[1], 1, 0.005)
+        check(f"displacement / the law one cell transit late, "
+              f"{after * 1e3:g} ms", (row["p0_x"] - x0) / (late[2] - x0), 1,
+              0.01)
+    check("the gas at the particle was post-shock at the end (Mach of the "
+          "slip)", rows[-1]["max_particle_mach"],
+          (u2 - rows[-1]["p0_vx"]) / c2, 0.01)
+
+
+if __name__ == "__main__":
+    EXE, chosen = named_check(__doc__, [conservation, conservation_ranks,
+                                        laws, ellipsoid, terminal, shock])
+    chosen()
+    finish(results)
