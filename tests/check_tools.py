@@ -135,11 +135,11 @@ def summary_value(summary, name):
     return value
 
 
-def run_study(exe, template, ranks, entries, name="study"):
+def run_study(exe, template, ranks, entries, name="study", keep=False):
     """Runs `template` with `entries` changed (write_study) on `ranks` ranks
     in a new scratch folder; returns its summary.json (a dict) and
-    timeseries.csv (read_numbers). A failed run fails (SystemExit), with
-    its output."""
+    timeseries.csv (read_numbers), and with `keep` also the output
+    folder. A failed run fails (SystemExit), with its output."""
     import json
     import subprocess
     import tempfile
@@ -155,8 +155,9 @@ def run_study(exe, template, ranks, entries, name="study"):
     if r.returncode != 0:
         raise SystemExit(f"FAIL: the {name} run failed:\n{r.stdout}\n{r.stderr}")
     out = os.path.join(d, "out")
-    return (json.load(open(os.path.join(out, "summary.json"))),
-            read_numbers(os.path.join(out, "timeseries.csv")))
+    result = (json.load(open(os.path.join(out, "summary.json"))),
+              read_numbers(os.path.join(out, "timeseries.csv")))
+    return result + (out,) if keep else result
 
 
 def cube_sphere_faces(levels):

@@ -14,6 +14,10 @@ namespace ricochet
 {
 namespace
 {
+/// The smallest voidage a cell is given, where particle centres crowd more
+/// solid into it than it holds.
+constexpr double minimum_voidage = 0.05;
+
 const Choice<drag::Law> &
 drag_law_choice ()
 {
@@ -76,6 +80,18 @@ PointParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
                      "The particles' step is at most this fraction (> 0) "
                      "of the shortest drag relaxation time m / K, F = K "
                      "(u - v) (the explicit drag's stability).");
+  prm.declare_entry ("Voidage in the gas",
+                     "false",
+                     Bool (),
+                     "true: the gas's equations are the locally averaged "
+                     "ones of a gas among particles (the voidage eps of "
+                     "each cell: eps rho, eps rho u, eps rho E conserved, "
+                     "the pressure force eps grad p; the 'model A' of Zhou "
+                     "et al. 2010), for dense beds; the gas then receives "
+                     "the drag's reaction only and the balances hold to "
+                     "the discretisation error. false: the gas of the "
+                     "dilute limit (eps = 1 in its equations, the voidage in "
+                     "the drag laws only), balances to round-off.");
   prm.declare_entry ("Gas walls",
                      "true",
                      Bool (),
@@ -120,7 +136,14 @@ PointParticleParameters::parse_parameters (dealii::ParameterHandler &prm)
       prm, section.path (), "Largest diameter to cell size");
   relaxation_fraction =
       parameters::get_positive (prm, section.path (), "Relaxation fraction");
-  gas_walls = prm.get_bool ("Gas walls");
+  gas_walls   = prm.get_bool ("Gas walls");
+  gas_voidage = prm.get_bool ("Voidage in the gas");
+  parameters::require (!gas_voidage || two_way,
+                       section.path (),
+                       "Voidage in the gas",
+                       "true",
+                       "false with Coupling = one-way (the voidage is the "
+                       "particles' effect on the gas)");
 }
 
 PointParticleCoupling::PointParticleCoupling (
@@ -141,10 +164,13 @@ PointParticleCoupling::setup ()
     shape[i] = drag::shape_of (particles.semi_axes (i));
   cell.assign (n, -1);
   solid_volume.assign (gas.n_owned_cells (), 0.);
+  drag_force.assign (n, dem::Vector3 ());
   touched.reserve (n);
   particles.set_external_forces ([this] (std::vector<dem::Vector3> &force,
                                          std::vector<dem::Vector3> &torque)
                                  { add_forces (force, torque); });
+  if (parameters.gas_voidage)
+    send_voidage ();
   const std::string message = failure ();
   AssertThrow (
       message.empty (),
@@ -157,6 +183,14 @@ PointParticleCoupling::setup ()
 void
 PointParticleCoupling::flush ()
 {
+  book_exchange ();
+  if (parameters.gas_voidage)
+    send_voidage ();
+}
+
+void
+PointParticleCoupling::book_exchange ()
+{
   // The kicks since the last evaluation used its forces, evaluated in the
   // cells then holding the particles: those cells receive the reaction.
   const unsigned int n = particles.size ();
@@ -165,20 +199,38 @@ PointParticleCoupling::flush ()
     const auto &e = particles.external_exchange (i);
     given_momentum += e.momentum;
     given_work += e.work;
-    if (parameters.two_way && cell[i] >= 0)
+    if (!parameters.two_way || cell[i] < 0)
+      continue;
+    if (parameters.gas_voidage)
     {
-      const double J[3] = {-e.momentum[0], -e.momentum[1], -e.momentum[2]};
-      gas.add_impulse (cell[i], J, -e.work);
+      const dem::Vector3 J    = e.duration * drag_force[i];
+      const double       M[3] = {-J[0], -J[1], -J[2]};
+      gas.add_impulse (cell[i], M, -(drag_force[i] * e.path));
+    }
+    else
+    {
+      const double M[3] = {-e.momentum[0], -e.momentum[1], -e.momentum[2]};
+      gas.add_impulse (cell[i], M, -e.work);
     }
   }
   particles.clear_external_exchange ();
 }
 
 void
+PointParticleCoupling::send_voidage ()
+{
+  voidage.assign (gas.n_owned_cells (), 1.);
+  for (const unsigned int c : touched)
+    voidage[c] = std::max (1 - solid_volume[c] / gas.cell_state (c).volume,
+                           minimum_voidage);
+  gas.set_voidage (voidage);
+}
+
+void
 PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
                                    std::vector<dem::Vector3> & /*torque*/)
 {
-  flush ();
+  book_exchange ();
   const unsigned int n = particles.size ();
   // Where the particles are and the solid volume of each cell.
   for (const unsigned int c : touched)
@@ -211,10 +263,8 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
       oversized       = i + 1;
       oversized_ratio = ratio;
     }
-    // Voidage of the cell, kept above 0.05 where particle centres crowd
-    // more solid into a cell than it holds.
     const double voidage =
-        std::max (1 - solid_volume[cell[i]] / state.volume, 0.05);
+        std::max (1 - solid_volume[cell[i]] / state.volume, minimum_voidage);
     dem::Vector3 slip;
     for (unsigned int d = 0; d < 3; ++d)
       slip[d] = state.u[d];
@@ -228,7 +278,7 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
         body_direction[0] = 1;
       body_direction = transpose (particles.rotation (i)) * body_direction;
     }
-    const auto d = drag::drag (parameters.law,
+    const auto d  = drag::drag (parameters.law,
                                shape[i],
                                state.rho,
                                state.mu,
@@ -236,7 +286,8 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
                                speed,
                                voidage,
                                body_direction);
-    force[i] += d.factor * slip;
+    drag_force[i] = d.factor * slip;
+    force[i] += drag_force[i];
     if (parameters.pressure_gradient)
       for (unsigned int k = 0; k < 3; ++k)
         force[i][k] -= shape[i].volume * state.grad_p[k];

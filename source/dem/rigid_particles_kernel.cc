@@ -419,9 +419,12 @@ RigidParticles::kick (const unsigned int i, const double h)
   // 2: the external forces' share of it is theirs.
   const Vector3 v0 = v[i];
   v[i] += h / m[i] * force[i];
-  Exchange &e = exchange[i];
+  Exchange     &e    = exchange[i];
+  const Vector3 step = h * (0.5 * (v0 + v[i]));
   e.momentum += h * ext_force[i];
-  double work = h * ext_force[i] * (0.5 * (v0 + v[i]));
+  e.duration += h;
+  e.path += step;
+  double work = ext_force[i] * step;
   if (ext_torque[i].norm_square () > 0)
   {
     const Vector3 w0 = omega_of (i, L[i]);

@@ -124,7 +124,8 @@ CompressibleFV<dim>::cell_size (const unsigned int i) const
 {
   return std::pow (parameters.axisymmetric
                        ? mesh.meridian_area[i] / (2 * numbers::PI)
-                       : mesh.volume[i],
+                   : base_volume.empty () ? mesh.volume[i]
+                                          : base_volume[i],
                    1. / dim);
 }
 

@@ -64,9 +64,104 @@ CompressibleFV<dim>::cell_state (const unsigned int cell) const
       sum += M[d * dim + e] * rhs[e];
     s.grad_p[d] = sum;
   }
-  s.volume = mesh.volume[cell];
+  s.volume = has_voidage () ? base_volume[cell] : mesh.volume[cell];
   s.size   = cell_size (cell);
   return s;
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::set_voidage (const std::vector<double> &voidage)
+{
+  constexpr unsigned int nc = dim + 2;
+  AssertDimension (voidage.size (), mesh.n_owned);
+  Assert (point_particles, ExcInternalError ());
+  // The first call sets the voidage of the initial state (whose gas is
+  // as given): nothing to rescale.
+  const bool first = base_volume.empty ();
+  if (first)
+  {
+    base_volume        = mesh.volume;
+    base_area          = mesh.area;
+    base_boundary_area = mesh.boundary_area;
+    nozzle.assign (std::size_t (mesh.n_owned) * dim, 0.);
+    const auto cells =
+        triangulation.global_active_cell_index_partitioner ().lock ();
+    cell_voidage.reinit (cells);
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+      cell_voidage.local_element (i) = 1;
+  }
+  // Each cell keeps its gas's mass and momentum; its energy gains the
+  // work of the volume the particles took, -p d(eps) V.
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+  {
+    const double old_eps = cell_voidage.local_element (i), eps = voidage[i];
+    Assert (eps > 0 && eps <= 1, ExcInternalError ());
+    cell_voidage.local_element (i) = eps;
+    if (eps == old_eps || first)
+      continue;
+    double *u       = &U[std::size_t (i) * nc];
+    double  kinetic = 0;
+    for (unsigned int d = 0; d < dim; ++d)
+      kinetic += u[1 + d] * u[1 + d];
+    const double p = (settings.gamma - 1) * (u[nc - 1] - 0.5 * kinetic / u[0]);
+    const double work = -p * (eps - old_eps) * base_volume[i];
+    voidage_work_done += work;
+    const double scale = old_eps / eps;
+    for (unsigned int c = 0; c < nc; ++c)
+      u[c] *= scale;
+    u[nc - 1] += work / (eps * base_volume[i]);
+  }
+  cell_voidage.update_ghost_values ();
+  // The open volumes and areas, and the nozzle vectors.
+  std::fill (nozzle.begin (), nozzle.end (), 0.);
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    mesh.volume[i] = cell_voidage.local_element (i) * base_volume[i];
+  for (std::size_t f = 0; f < mesh.left.size (); ++f)
+  {
+    const double eps = 0.5 * (cell_voidage.local_element (mesh.left[f]) +
+                              cell_voidage.local_element (mesh.right[f]));
+    mesh.area[f]     = eps * base_area[f];
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const double a = mesh.area[f] * mesh.normal[f * dim + d];
+      if (mesh.left_owned[f])
+        nozzle[mesh.left[f] * dim + d] += a;
+      if (mesh.right_owned[f])
+        nozzle[mesh.right[f] * dim + d] -= a;
+    }
+  }
+  for (std::size_t f = 0; f < mesh.boundary_cell.size (); ++f)
+  {
+    const unsigned int i = mesh.boundary_cell[f];
+    mesh.boundary_area[f] =
+        cell_voidage.local_element (i) * base_boundary_area[f];
+    for (unsigned int d = 0; d < dim; ++d)
+      nozzle[i * dim + d] +=
+          mesh.boundary_area[f] * mesh.boundary_normal[f * dim + d];
+  }
+  // The primitive state the particles read, after the rescaling.
+  fv::compute_primitive (mesh, settings, U.data (), W.begin ());
+  W.update_ghost_values ();
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::add_nozzle_source ()
+{
+  constexpr unsigned int nc = dim + 2;
+  const double          *w  = W.begin ();
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    for (unsigned int d = 0; d < dim; ++d)
+      residual[std::size_t (i) * nc + 1 + d] +=
+          w[std::size_t (i) * nc + nc - 1] * nozzle[i * dim + d];
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::voidage_work () const
+{
+  return Utilities::MPI::sum (voidage_work_done, comm);
 }
 
 template <int dim>

@@ -89,6 +89,8 @@ CompressibleFV<dim>::evaluate_residual ()
       residual.data (),
       fallbacks);
   fallback_count += fallbacks;
+  if (has_voidage ())
+    add_nozzle_source ();
   return rate;
 }
 

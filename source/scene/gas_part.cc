@@ -175,9 +175,11 @@ GasPart<dim>::add_row (TimeSeriesRow &row)
   max_energy_change = std::max (max_energy_change,
                                 std::abs (totals[dim + 1] - initial[dim + 1]) /
                                     initial[dim + 1]);
-  // Point particles: less the energy their impulses gave the gas.
-  const double received = model->received_impulse ()[dim];
-  max_balance_error     = std::max (
+  // Point particles: less the energy their impulses and the voidage
+  // changes gave the gas.
+  const double received =
+      model->received_impulse ()[dim] + model->voidage_work ();
+  max_balance_error = std::max (
       max_balance_error,
       std::abs (totals[dim + 1] + work - received - initial[dim + 1]) /
           initial[dim + 1]);

@@ -30,6 +30,11 @@ check_tools.write_study.
   shock               a sphere picked up by a Mach 1.5 shock (shock.prm)
                       against the integrated law of Parmar et al. in the
                       exact post-shock state
+  voidage_rest        the voidage in the gas's equations (bed.prm, a
+                      packed bed): a gas at rest stays at rest
+  packed_bed          air driven through the bed: the pressure gradient
+                      in its interior against the drag law's, the mass
+                      flux against the open duct's (Ergun printed beside)
 """
 import math
 import os
@@ -38,8 +43,8 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                 ".."))
 import drag_laws  # noqa: E402
-from check_tools import (finish, named_check, run_study,  # noqa: E402
-                         summary_value)
+from check_tools import (finish, named_check, read_numbers,  # noqa: E402
+                         run_study, summary_value)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 BASE = os.path.join(HERE, "box.prm")
@@ -280,6 +285,82 @@ def terminal():
     # (Measured: within 1e-7 of 1 at the end, 11 settling times.)
 
 
+BED = os.path.join(HERE, "bed.prm")
+
+
+def cell_columns(path):
+    """cells.csv averaged over the planes x = const: {x: (p, u_x, rho)}."""
+    rows = read_numbers(path)
+    planes = {}
+    for r in rows:
+        planes.setdefault(round(r["x"], 6), []).append(r)
+    return {x: tuple(sum(r[k] for r in cells) / len(cells)
+                     for k in ("p", "ux", "rho"))
+            for x, cells in planes.items()}
+
+
+def voidage_rest():
+    """bed.prm at rest: the nozzle source balances the pressure flux
+    through the changes of voidage, so the gas stays at rest."""
+    summary, _, folder = run_study(EXE, BED, 1, {}, keep=True)
+    cells = read_numbers(os.path.join(folder, "cells.csv"))
+    speed = max(abs(c[k]) for c in cells for k in ("ux", "uy", "uz"))
+    check("voidage in the gas, at rest: largest gas speed after 2e-4 s [m/s]",
+          speed, 0, 1e-10)
+    pressures = [c["p"] for c in cells]
+    check("pressure spread / p", (max(pressures) - min(pressures)) / 1e5, 0,
+          1e-13)
+    check("smallest voidage (the lattice's 1 - 8 pi d^3 / 6 / h^3)",
+          summary_value(summary, "min_voidage"),
+          1 - 8 * math.pi / 6 * 4.9e-3 ** 3 / 1e-6, 1e-9)
+
+
+def packed_bed():
+    """Air driven through bed.prm's bed: in the bed's interior the gas's
+    pressure gradient is the drag the law gives, -eps dp/dx = n F_d (the
+    locally averaged momentum balance of the gas), and eps rho u is the
+    mass flux of the open duct. Ergun's correlation is printed beside it:
+    Di Felice's law, which the drag uses, lies 33 % below Ergun at this
+    voidage (0.507) and Re (1800); the two agree within 3-10 % only near
+    eps = 0.4 (doc/validation.md)."""
+    _, _, folder = run_study(EXE, BED, 1, {
+        "End time": 6e-3,
+        "Gas/Boundary left/Type": "subsonic inflow",
+        "Gas/Boundary left/Total pressure": 103000,
+        "Gas/Boundary left/Total temperature": 290.3,
+        "Gas/Boundary left/Flow direction": "1, 0, 0",
+        "Gas/Boundary right/Type": "subsonic outflow",
+        "Gas/Boundary right/Pressure": 1e5,
+        # Near the steady state from the start (the duct's acoustic modes
+        # ring for long at this Mach number).
+        "Gas/Initial velocity": "x > 0.04 && x < 0.12 ? 10.9 : 5.5; 0; 0",
+        "Gas/Initial pressure": "x < 0.04 ? 102980 : (x > 0.12 ? 100000 : "
+                                "102980 - (x - 0.04) * 37250)"}, keep=True)
+    planes = cell_columns(os.path.join(folder, "cells.csv"))
+    d, mu = 4.9e-3, 1.8e-5
+    eps = 1 - 8 * math.pi / 6 * d ** 3 / 1e-6
+    # The bed spans x 0.04 - 0.12; its interior cells 0.065 - 0.095.
+    (p1, u1, r1), (p2, u2, r2) = planes[0.065], planes[0.095]
+    gradient = -(p2 - p1) / 0.03
+    rho, u = 0.5 * (r1 + r2), 0.5 * (u1 + u2)
+    us = eps * u
+    re = rho * d * us / mu
+    chi = 3.7 - 0.65 * math.exp(-(1.5 - math.log10(re)) ** 2 / 2)
+    cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
+    force = 0.5 * cd * rho * math.pi * d * d / 4 * us * us * eps ** -chi
+    n = (1 - eps) / (math.pi * d ** 3 / 6)
+    ergun = (150 * mu * us * (1 - eps) ** 2 / (eps ** 3 * d * d) +
+             1.75 * rho * us * us * (1 - eps) / (eps ** 3 * d))
+    print(f"  bed interior: -dp/dx {gradient:.0f} Pa/m, superficial "
+          f"{us:.3f} m/s, Re {re:.0f}; n F_d / eps {n * force / eps:.0f}, "
+          f"Ergun {ergun:.0f} Pa/m")
+    check("-dp/dx in the bed / (n F_d / eps) of the drag law", gradient /
+          (n * force / eps), 1, 0.04)
+    inlet = planes[0.005]
+    check("eps rho u in the bed / rho u upstream", eps * rho * u /
+          (inlet[2] * inlet[1]), 1, 0.03)
+
+
 def shock():
     """tests/drag/shock.prm: velocity and path of the particle after the
     shock met it, against the integrated Parmar law in the exact
@@ -341,6 +422,7 @@ def shock():
 
 if __name__ == "__main__":
     EXE, chosen = named_check(__doc__, [conservation, conservation_ranks,
-                                        laws, ellipsoid, terminal, shock])
+                                        laws, ellipsoid, terminal, shock,
+                                        voidage_rest, packed_bed])
     chosen()
     finish(results)

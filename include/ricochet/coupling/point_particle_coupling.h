@@ -32,6 +32,9 @@ struct PointParticleParameters
   /// The walls and symmetry planes of a box-shaped gas domain are walls
   /// of the particles too (gas_box_walls).
   bool gas_walls = true;
+  /// The voidage enters the gas's equations (CompressibleFV::set_voidage,
+  /// "model A"); else the gas is that of the dilute limit.
+  bool gas_voidage = false;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
@@ -65,11 +68,12 @@ gas_box_walls (const GasParameters<3> &gas);
  * enters through the boundaries and by gravity, to round-off: the drag's
  * dissipation F . (u - v) stays in the gas as heat.
  *
- * Not yet: the voidage in the gas's own equations (seed 001's "model B",
- * locally averaged Navier–Stokes): the gas equations are those of the
- * dilute limit (eps = 1), so dense beds (packed, fluidized) are beyond
- * this tier's current validity; the lift and torque of non-spherical
- * particles.
+ * With Voidage in the gas, the gas's equations are the locally averaged
+ * ones (CompressibleFV::set_voidage: eps V U in the cells, eps grad p on
+ * the gas) and the gas receives the drag's reaction only; the balances
+ * then hold to the discretisation error, not to round-off (the pressure
+ * forces on gas and particles are evaluated differently). Not yet: the
+ * lift and torque of non-spherical particles.
  */
 class PointParticleCoupling
 {
@@ -86,8 +90,9 @@ public:
   setup ();
 
   /// Books the particles' kicks since the last evaluation into the gas
-  /// (two-way) and clears them: at the end of each interval of particle
-  /// steps, before the gas step.
+  /// (two-way) and clears them, and (Voidage in the gas) hands the gas
+  /// the voidage of the particles' positions: at the end of each interval
+  /// of particle steps, before the gas step.
   void
   flush ();
 
@@ -130,6 +135,15 @@ public:
   }
 
 private:
+  /// The kicks since the last evaluation into the gas (two-way): all of
+  /// the external force's reaction, or with the voidage in the gas that
+  /// of the drag alone (the gas's eps grad p is the pressure force's).
+  void
+  book_exchange ();
+  /// The voidage of each owned cell from the last evaluation's solid
+  /// volumes, to the gas.
+  void
+  send_voidage ();
   void
   add_forces (std::vector<dem::Vector3> &force,
               std::vector<dem::Vector3> &torque);
@@ -146,6 +160,10 @@ private:
   /// touched (to clear them).
   std::vector<double>       solid_volume;
   std::vector<unsigned int> touched;
+  /// The drag part of each particle's force at the last evaluation; the
+  /// voidage per owned cell handed to the gas.
+  std::vector<dem::Vector3> drag_force;
+  std::vector<double>       voidage;
   dem::Vector3              given_momentum;
   double                    given_work = 0;
   /// Of this rank's particles at the last evaluation.

@@ -162,6 +162,11 @@ public:
   {
     Vector3 momentum, angular_momentum;
     double  work = 0;
+    /// The kicks' total duration sum h and sum h (v_0 + v_1) / 2: a part
+    /// F of the external force (constant between evaluations) gave the
+    /// momentum F duration and the work F . path.
+    double  duration = 0;
+    Vector3 path;
   };
   const Exchange &
   external_exchange (unsigned int i) const

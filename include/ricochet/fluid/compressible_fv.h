@@ -425,6 +425,32 @@ public:
   /// the start (collective): with them the totals balance to round-off.
   std::array<double, dim + 1>
   received_impulse () const;
+  /**
+   * The voidage eps (gas volume fraction) of each owned cell, for the
+   * locally averaged equations of the gas among particles (issue 32, the
+   * "model A" form of Zhou et al. 2010 / seed 001): the cells hold eps V U,
+   * face fluxes pass through the open area eps_f A (eps_f the mean of the
+   * two cells', a boundary face its cell's), and the momentum gets the
+   * nozzle source p_i sum_f eps_f A_f n_f, so that the pressure force on
+   * the gas is eps grad p (a gas at rest stays at rest across a change of
+   * eps). A change of eps between steps keeps each cell's gas mass and
+   * momentum and does the work -p (eps_new - eps_old) V on its energy
+   * (the gas compressed by particles entering the cell). Call between
+   * steps (after setup()); eps in (0, 1].
+   */
+  void
+  set_voidage (const std::vector<double> &voidage);
+  /// Whether set_voidage() was called.
+  bool
+  has_voidage () const
+  {
+    return !base_volume.empty ();
+  }
+  /// The energy the voidage changes did on the gas since the start
+  /// (collective): energy + boundary work - received impulses - this
+  /// stays constant.
+  double
+  voidage_work () const;
 
   /// Totals over the domain: mass, momentum (dim), total energy.
   std::array<double, dim + 2>
@@ -643,6 +669,15 @@ private:
   std::vector<double>                      impulse;
   bool                                     impulse_pending = false;
   std::array<double, dim + 1>              impulse_received{};
+  /// Voidage: the cells' own volumes and the faces' own areas, the
+  /// voidage of the owned and ghost cells, the nozzle vector sum_f eps_f
+  /// A_f n_f per owned cell, the work of the voidage changes.
+  std::vector<double> base_volume, base_area, base_boundary_area, nozzle;
+  Vector              cell_voidage;
+  double              voidage_work_done = 0;
+  /// Adds p_i nozzle_i to the momentum residual of the owned cells.
+  void
+  add_nozzle_source ();
   /// After a step: the impulses booked as received and cleared; the
   /// primitive variables and ghosts at the step's end.
   void

@@ -161,6 +161,12 @@ public:
   time () const override;
   double
   advance (double max_dt, const RowDue &row_due, std::ostream &log) override;
+  /// cells.csv at the end (the gas's state).
+  void
+  finish (const std::string &directory) const override
+  {
+    gas.write_cells (directory);
+  }
 
 private:
   GasPart<3>        &gas;
