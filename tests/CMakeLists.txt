@@ -246,11 +246,11 @@ endforeach()
 # vibration left in the sphere), so a purely elastic run fails. At 100 and
 # 1000 V_y: the two meshes within 1 % and the N = 32 result within 1 % of
 # the converged N = 64 reference.
-# The default set runs 1.25 and 2 V_y: 1.25 against Thornton's published
-# law within 5 % (the one comparison with Thornton in the default set), 2
-# against the regression reference (the code's own converged N = 32 value);
-# the three speeds with the label long (since the normal contact damping's
-# step bound, 165 s).
+# The default set runs 1.25 V_y against Thornton's published law within 5
+# % (the one comparison with Thornton in the default set); the three
+# speeds, with the regression reference at 2 and 10 V_y, have the label
+# long (since the normal contact damping's step bound, 165 s). (Until
+# issue 32's packed and fluidized beds, the default set ran 2 V_y too.)
 add_test(NAME thornton_near_yield
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
                  --exe ${RICOCHET_EXE} --out thornton-near-yield --np 2
@@ -260,13 +260,12 @@ add_test(NAME thornton_near_yield
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
 set_tests_properties(thornton_near_yield
                      PROPERTIES LABELS long)
-add_test(NAME thornton_near_yield_1p25_2vy
+add_test(NAME thornton_near_yield_1p25vy
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
-                 --exe ${RICOCHET_EXE} --out thornton-near-yield-1p25-2vy --np 2
-                 --ratios 1.25,2 --resolutions 8,16
+                 --exe ${RICOCHET_EXE} --out thornton-near-yield-1p25vy --np 2
+                 --ratios 1.25 --resolutions 8,16
                  --check-converged 0.01 --check-thornton-below 1.5 0.05
-                 --check-plastic 0.15
-                 --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
+                 --check-plastic 0.15)
 # The default set runs 1000 V_y (about 30 s), the label long 100 V_y too.
 add_test(NAME thornton_high_speed
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/thornton-study
@@ -280,7 +279,7 @@ add_test(NAME thornton_high_speed_100vy
                  --check-reference ${TEST_DIR}/references/thornton_wall.txt 0.01)
 set_tests_properties(thornton_high_speed_100vy
                      PROPERTIES LABELS long)
-set_tests_properties(thornton_near_yield thornton_near_yield_1p25_2vy thornton_high_speed thornton_high_speed_100vy
+set_tests_properties(thornton_near_yield thornton_near_yield_1p25vy thornton_high_speed thornton_high_speed_100vy
                      PROPERTIES PROCESSORS 2)
 add_test(NAME rebound_regression_j2_3d
          COMMAND ${TEST_DIR}/rebound_regression.sh ${RICOCHET_EXE}

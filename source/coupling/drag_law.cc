@@ -255,6 +255,12 @@ drag_coefficient (const Law law, const Flow &flow, const Shape &shape)
     return parmar (re, flow.mach);
   case Law::loth:
     return loth (re, flow.mach);
+  case Law::gidaspow:
+  {
+    // Wen & Yu's branch (drag() takes Ergun's below eps = 0.8).
+    const double rei = flow.voidage * re;
+    return rei < 1000 ? 24 / rei * (1 + 0.15 * std::pow (rei, 0.687)) : 0.44;
+  }
   }
   return 0;
 }
@@ -281,8 +287,21 @@ drag (const Law           law,
   d.coefficient = drag_coefficient (law, flow, shape);
   d.area        = shape.sphere ? pi * shape.diameter * shape.diameter / 4
                                : projected_area (shape.semi_axes, body_direction);
-  double f      = 1;
-  if (uses_voidage (law))
+  if (law == Law::gidaspow && voidage < gidaspow_switch)
+  {
+    // Ergun: beta = 150 (1-eps)^2 mu / (eps d^2) + 1.75 (1-eps) rho |u-v|
+    // / d per volume of the mixture, K = beta V / (1 - eps); C_D the one
+    // that gives the same K.
+    const double dp = shape.diameter;
+    d.factor = shape.volume * (150 * (1 - voidage) * mu / (voidage * dp * dp) +
+                               1.75 * rho_f * speed / dp);
+    d.coefficient = d.factor / (0.5 * rho_f * d.area * speed);
+    return d;
+  }
+  double f = 1;
+  if (law == Law::gidaspow)
+    f = std::pow (voidage, -1.65);
+  else if (uses_voidage (law))
     f = std::pow (voidage, 2 - di_felice_exponent (voidage * flow.reynolds));
   d.factor = 0.5 * d.coefficient * rho_f * d.area * speed * f;
   return d;

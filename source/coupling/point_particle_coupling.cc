@@ -26,7 +26,8 @@ drag_law_choice ()
       {"di felice", drag::Law::di_felice},
       {"holzer sommerfeld", drag::Law::holzer_sommerfeld},
       {"parmar", drag::Law::parmar},
-      {"loth", drag::Law::loth}};
+      {"loth", drag::Law::loth},
+      {"gidaspow", drag::Law::gidaspow}};
   return c;
 }
 const Choice<bool> &
@@ -53,7 +54,8 @@ PointParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
       "holzer sommerfeld: seed 002's, shape and orientation (ellipsoids) "
       "with Di Felice's voidage function. parmar (Parmar et al. 2010) and "
       "loth (Loth 2008): compressible sphere drag, Re and Mach number. "
-      "doc/dem.md lists the formulas.");
+      "gidaspow: Ergun's packed-bed law below voidage 0.8, Wen & Yu's "
+      "above (Gidaspow 1994; dense beds). doc/dem.md lists the formulas.");
   coupling_choice ().declare (
       prm,
       "Coupling",
@@ -92,6 +94,18 @@ PointParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
                      "the discretisation error. false: the gas of the "
                      "dilute limit (eps = 1 in its equations, the voidage in "
                      "the drag laws only), balances to round-off.");
+  prm.declare_entry (
+      "Voidage smoothing length",
+      "0",
+      Double (0),
+      "0: each particle's drag reads the voidage of the cell that holds "
+      "its centre. > 0 [m]: the cells' voidage is smoothed with a "
+      "Gaussian kernel of this standard deviation (diffusion over the gas "
+      "cells, conservative: Sun & Xiao 2015), updated every gas step, and "
+      "both the drag and (Voidage in the gas) the gas's equations use it. "
+      "For beds of particles a few times smaller than the cells, about a "
+      "cell size: the cell's own voidage jumps as centres cross faces and "
+      "sorts a fluidized bed into layers one cell apart.");
   prm.declare_entry ("Gas walls",
                      "true",
                      Bool (),
@@ -136,7 +150,13 @@ PointParticleParameters::parse_parameters (dealii::ParameterHandler &prm)
       prm, section.path (), "Largest diameter to cell size");
   relaxation_fraction =
       parameters::get_positive (prm, section.path (), "Relaxation fraction");
-  gas_walls   = prm.get_bool ("Gas walls");
+  gas_walls        = prm.get_bool ("Gas walls");
+  smoothing_length = prm.get_double ("Voidage smoothing length");
+  parameters::require (smoothing_length >= 0,
+                       section.path (),
+                       "Voidage smoothing length",
+                       prm.get ("Voidage smoothing length"),
+                       "0 (the cell's own voidage) or a length > 0 [m]");
   gas_voidage = prm.get_bool ("Voidage in the gas");
   parameters::require (!gas_voidage || two_way,
                        section.path (),
@@ -166,11 +186,12 @@ PointParticleCoupling::setup ()
   solid_volume.assign (gas.n_owned_cells (), 0.);
   drag_force.assign (n, dem::Vector3 ());
   touched.reserve (n);
+  voidage.clear ();
   particles.set_external_forces ([this] (std::vector<dem::Vector3> &force,
                                          std::vector<dem::Vector3> &torque)
                                  { add_forces (force, torque); });
   if (parameters.gas_voidage)
-    send_voidage ();
+    gas.set_voidage (voidage);
   const std::string message = failure ();
   AssertThrow (
       message.empty (),
@@ -184,8 +205,9 @@ void
 PointParticleCoupling::flush ()
 {
   book_exchange ();
+  update_voidage ();
   if (parameters.gas_voidage)
-    send_voidage ();
+    gas.set_voidage (voidage);
 }
 
 void
@@ -216,14 +238,30 @@ PointParticleCoupling::book_exchange ()
   particles.clear_external_exchange ();
 }
 
-void
-PointParticleCoupling::send_voidage ()
+double
+PointParticleCoupling::own_voidage (const unsigned int c) const
 {
+  return std::max (1 - solid_volume[c] / gas.cell_volume (c), minimum_voidage);
+}
+
+void
+PointParticleCoupling::update_voidage ()
+{
+  const double length = parameters.smoothing_length;
   voidage.assign (gas.n_owned_cells (), 1.);
+  if (length == 0)
+  {
+    for (const unsigned int c : touched)
+      voidage[c] = own_voidage (c);
+    return;
+  }
+  // Smoothed from the unclamped solid fractions (a crowded cell's excess
+  // spreads to its neighbours), clamped afterwards.
   for (const unsigned int c : touched)
-    voidage[c] = std::max (1 - solid_volume[c] / gas.cell_state (c).volume,
-                           minimum_voidage);
-  gas.set_voidage (voidage);
+    voidage[c] = 1 - solid_volume[c] / gas.cell_volume (c);
+  gas.smooth_cell_field (voidage, length);
+  for (double &eps : voidage)
+    eps = std::max (eps, minimum_voidage);
 }
 
 void
@@ -246,6 +284,11 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
       touched.push_back (c);
     solid_volume[c] += shape[i].volume;
   }
+  // The first evaluation sets the voidage; later ones read the field of
+  // the last gas step (flush), smoothed or not.
+  if (voidage.empty ())
+    update_voidage ();
+  const bool smoothed = parameters.smoothing_length > 0;
   found               = 0;
   lowest_voidage      = 1;
   highest_reynolds    = 0;
@@ -264,7 +307,7 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
       oversized_ratio = ratio;
     }
     const double voidage =
-        std::max (1 - solid_volume[cell[i]] / state.volume, minimum_voidage);
+        smoothed ? this->voidage[cell[i]] : own_voidage (cell[i]);
     dem::Vector3 slip;
     for (unsigned int d = 0; d < 3; ++d)
       slip[d] = state.u[d];

@@ -95,6 +95,8 @@ CompressibleFV<dim>::write_cells_csv (const std::string &filename) const
       local.push_back (w.u[d]);
     local.push_back (w.p);
     local.push_back (mesh.volume[i]);
+    if (has_voidage ())
+      local.push_back (cell_voidage.local_element (i));
     if (turbulent ())
     {
       const double k = mesh.turbulence[2 * i], eps = mesh.turbulence[2 * i + 1];
@@ -114,9 +116,12 @@ CompressibleFV<dim>::write_cells_csv (const std::string &filename) const
   out << "rho";
   for (unsigned int d = 0; d < dim; ++d)
     out << ",u" << axes[d];
-  out << ",p,volume" << (turbulent () ? ",k,epsilon,mu_t" : "") << "\n"
+  // With the voidage in the gas: volume is the open one, eps V.
+  out << ",p,volume" << (has_voidage () ? ",voidage" : "")
+      << (turbulent () ? ",k,epsilon,mu_t" : "") << "\n"
       << std::setprecision (std::numeric_limits<double>::max_digits10);
-  const unsigned int row = dim + nc + 1 + (turbulent () ? 3 : 0);
+  const unsigned int row =
+      dim + nc + 1 + (has_voidage () ? 1 : 0) + (turbulent () ? 3 : 0);
   for (const auto &part : all)
     for (std::size_t k = 0; k + row <= part.size (); k += row)
       for (unsigned int c = 0; c < row; ++c)

@@ -5,7 +5,9 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ricochet
 {
@@ -84,6 +86,7 @@ CompressibleFV<dim>::set_voidage (const std::vector<double> &voidage)
     base_volume        = mesh.volume;
     base_area          = mesh.area;
     base_boundary_area = mesh.boundary_area;
+    mesh.boundary_voidage.assign (mesh.boundary_area.size (), 1.);
     nozzle.assign (std::size_t (mesh.n_owned) * dim, 0.);
     const auto cells =
         triangulation.global_active_cell_index_partitioner ().lock ();
@@ -133,9 +136,9 @@ CompressibleFV<dim>::set_voidage (const std::vector<double> &voidage)
   }
   for (std::size_t f = 0; f < mesh.boundary_cell.size (); ++f)
   {
-    const unsigned int i = mesh.boundary_cell[f];
-    mesh.boundary_area[f] =
-        cell_voidage.local_element (i) * base_boundary_area[f];
+    const unsigned int i     = mesh.boundary_cell[f];
+    mesh.boundary_voidage[f] = cell_voidage.local_element (i);
+    mesh.boundary_area[f]    = mesh.boundary_voidage[f] * base_boundary_area[f];
     for (unsigned int d = 0; d < dim; ++d)
       nozzle[i * dim + d] +=
           mesh.boundary_area[f] * mesh.boundary_normal[f * dim + d];
@@ -143,6 +146,72 @@ CompressibleFV<dim>::set_voidage (const std::vector<double> &voidage)
   // The primitive state the particles read, after the rescaling.
   fv::compute_primitive (mesh, settings, U.data (), W.begin ());
   W.update_ghost_values ();
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::smooth_cell_field (std::vector<double> &values,
+                                        const double         length) const
+{
+  AssertDimension (values.size (), mesh.n_owned);
+  Assert (length > 0, ExcInternalError ());
+  if (smoothing_field.size () == 0)
+    smoothing_field.reinit (
+        triangulation.global_active_cell_index_partitioner ().lock ());
+  const std::vector<double> &volume =
+      has_voidage () ? base_volume : mesh.volume;
+  const std::vector<double> &area = has_voidage () ? base_area : mesh.area;
+  // The explicit step's bound: dtau sum_f A_f / d_f <= V / 2 in every
+  // owned cell (positive coefficients: no new extrema).
+  std::vector<double> &conductance = smoothing_conductance;
+  if (conductance.empty ())
+  {
+    conductance.assign (mesh.left.size (), 0.);
+    std::vector<double> sum (mesh.n_owned, 0.);
+    for (std::size_t f = 0; f < mesh.left.size (); ++f)
+    {
+      double distance = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double dx = mesh.centroid[mesh.right[f] * dim + d] -
+                          mesh.centroid[mesh.left[f] * dim + d];
+        distance += dx * dx;
+      }
+      conductance[f] = area[f] / std::sqrt (distance);
+      if (mesh.left_owned[f])
+        sum[mesh.left[f]] += conductance[f];
+      if (mesh.right_owned[f])
+        sum[mesh.right[f]] += conductance[f];
+    }
+    double step = std::numeric_limits<double>::max ();
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+      if (sum[i] > 0)
+        step = std::min (step, 0.5 * volume[i] / sum[i]);
+    smoothing_step = Utilities::MPI::min (step, comm);
+  }
+  const double       time = 0.5 * length * length;
+  const unsigned int n_steps =
+      std::max (1., std::ceil (time / smoothing_step - 1e-12));
+  const double dtau = time / n_steps;
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    smoothing_field.local_element (i) = values[i];
+  for (unsigned int s = 0; s < n_steps; ++s)
+  {
+    smoothing_field.update_ghost_values ();
+    for (std::size_t f = 0; f < mesh.left.size (); ++f)
+    {
+      const unsigned int l = mesh.left[f], r = mesh.right[f];
+      const double       flux = dtau * conductance[f] *
+                          (smoothing_field.local_element (r) -
+                           smoothing_field.local_element (l));
+      if (mesh.left_owned[f])
+        values[l] += flux / volume[l];
+      if (mesh.right_owned[f])
+        values[r] -= flux / volume[r];
+    }
+    for (unsigned int i = 0; i < mesh.n_owned; ++i)
+      smoothing_field.local_element (i) = values[i];
+  }
 }
 
 template <int dim>

@@ -105,7 +105,8 @@ CompressibleFV<dim>::report_failure (const int local_cell) const
                                          "no-slip wall",
                                          "supersonic inflow",
                                          "subsonic inflow",
-                                         "subsonic outflow"};
+                                         "subsonic outflow",
+                                         "velocity inflow"};
   // What the cell is and touches: the facts that tell the causes apart.
   std::ostringstream where;
   bool               finite = true, at_boundary = false;

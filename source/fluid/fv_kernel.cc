@@ -309,7 +309,14 @@ residual_impl (Mesh           &mesh,
     double un = 0;
     for (int d = 0; d < dim; ++d)
       un += L.u[d] * n[d];
-    // The outside state of the Riemann problem.
+    // The outside state of the Riemann problem. An inflow's gas velocity:
+    // a velocity inflow's superficial one over the face's voidage.
+    const double voidage =
+        mesh.boundary_voidage.empty () ? 1. : mesh.boundary_voidage[f];
+    double inflow_u[dim];
+    for (int d = 0; d < dim; ++d)
+      inflow_u[d] =
+          bc.type == Boundary::velocity_inflow ? bc.u[d] / voidage : bc.u[d];
     euler::Primitive<dim> R = L;
     switch (bc.type)
     {
@@ -347,6 +354,14 @@ residual_impl (Mesh           &mesh,
         R.u[d] = speed_of_flow * bc.direction[d] - s * n[d];
       break;
     }
+    case Boundary::velocity_inflow:
+      // A prescribed mass flux (a fluidized bed's distributor): density
+      // and superficial velocity given, the pressure from the inside, so
+      // that the outgoing acoustic wave leaves.
+      R.rho = bc.rho;
+      for (int d = 0; d < dim; ++d)
+        R.u[d] = inflow_u[d] - s * n[d];
+      break;
     case Boundary::subsonic_outflow:
     {
       // Static pressure, unless the flow leaves supersonically.
@@ -377,20 +392,21 @@ residual_impl (Mesh           &mesh,
       for (int d = 0; d < dim; ++d)
         u[d] = wi[1 + d];
       const bool wall   = bc.type == Boundary::no_slip_wall;
-      const bool inflow = bc.type == Boundary::supersonic_inflow;
+      const bool inflow = bc.type == Boundary::supersonic_inflow ||
+                          bc.type == Boundary::velocity_inflow;
       const bool mirror =
           bc.type == Boundary::slip_wall || bc.type == Boundary::symmetry;
       if (wall || inflow)
       {
         for (int d = 0; d < dim; ++d)
         {
-          const double ub = wall ? u_wall[d] : bc.u[d];
+          const double ub = wall ? u_wall[d] : inflow_u[d];
           correct_along<dim> (G[d], e, ub - wi[1 + d], distance);
           u[d] = ub;
         }
         if (inflow || bc.isothermal)
         {
-          Tf = inflow ? bc.p / (bc.rho * R_gas) : bc.wall_temperature;
+          Tf = inflow ? R.p / (R.rho * R_gas) : bc.wall_temperature;
           correct_along<dim> (gT, e, Tf - Ti, distance);
         }
       }

@@ -344,7 +344,9 @@ GasParameters<dim>::declare_parameters (ParameterHandler &prm)
         "supersonic inflow: Density, Velocity, Pressure; subsonic inflow: "
         "Total pressure, Total temperature, Flow direction (static "
         "pressure from inside); subsonic outflow: static Pressure "
-        "(extrapolation where the outflow is supersonic).");
+        "(extrapolation where the outflow is supersonic); velocity "
+        "inflow: Density and Velocity (a prescribed mass flux, e.g. a "
+        "fluidized bed's distributor; pressure from inside).");
     prm.declare_entry ("Density", "1.2", Patterns::Double (), "[kg/m^3]");
     prm.declare_entry ("Velocity",
                        "0, 0, 0",
@@ -719,6 +721,16 @@ GasParameters<dim>::parse_parameters (ParameterHandler &prm)
     }
     if (bc.type == fv::Boundary::subsonic_outflow)
       bc.p = parameters::get_positive (prm, here, "Pressure");
+    if (bc.type == fv::Boundary::velocity_inflow)
+    {
+      bc.rho = parameters::get_positive (prm, here, "Density");
+      parameters::require (velocity.norm () > 0,
+                           here,
+                           "Velocity",
+                           prm.get ("Velocity"),
+                           "a nonzero velocity into the gas (a velocity "
+                           "inflow brings gas in)");
+    }
     if (bc.type == fv::Boundary::no_slip_wall)
     {
       const std::string t = prm.get ("Wall temperature");
@@ -753,7 +765,8 @@ GasParameters<dim>::parse_parameters (ParameterHandler &prm)
         bc.direction[d] = direction[d];
     }
     if (turbulence.active && (bc.type == fv::Boundary::supersonic_inflow ||
-                              bc.type == fv::Boundary::subsonic_inflow))
+                              bc.type == fv::Boundary::subsonic_inflow ||
+                              bc.type == fv::Boundary::velocity_inflow))
     {
       bc.turbulence_intensity =
           parameters::get_positive (prm, here, "Turbulence intensity");

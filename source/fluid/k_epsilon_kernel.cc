@@ -14,7 +14,7 @@ inline bool
 is_inflow (const Boundary type)
 {
   return type == Boundary::supersonic_inflow ||
-         type == Boundary::subsonic_inflow;
+         type == Boundary::subsonic_inflow || type == Boundary::velocity_inflow;
 }
 
 template <int dim>
@@ -130,7 +130,8 @@ advance_impl (const Mesh     &mesh,
           mesh.boundary_face_centroid[f * dim + d] - mesh.centroid[i * dim + d];
       distance += dx * dx;
     }
-    speed             = bc.type == Boundary::supersonic_inflow
+    speed             = bc.type == Boundary::supersonic_inflow ||
+                    bc.type == Boundary::velocity_inflow
                             ? std::sqrt (speed)
                             : std::abs (boundary_flux[f]) / (A * W[i * nc]);
     distance          = std::sqrt (distance);

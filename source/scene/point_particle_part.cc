@@ -38,12 +38,18 @@ PointParticlePart::start (std::ostream &log)
                                "Di Felice (with voidage)",
                                "Hoelzer-Sommerfeld (with Di Felice's voidage)",
                                "Parmar et al. 2010 (compressible)",
-                               "Loth 2008 (compressible)"};
+                               "Loth 2008 (compressible)",
+                               "Gidaspow (Ergun below voidage 0.8, Wen-Yu "
+                               "above)"};
   log << "  point particles in " << gas.gas ().n_cells () << " gas cells: drag "
       << laws[int (parameters.law)]
       << (parameters.pressure_gradient ? ", pressure-gradient force" : "")
-      << ", " << (parameters.two_way ? "two-way" : "one-way")
-      << " coupling; first drag step bound " << model->stable_step () << " s\n";
+      << ", " << (parameters.two_way ? "two-way" : "one-way") << " coupling";
+  if (parameters.gas_voidage)
+    log << ", the voidage in the gas's equations";
+  if (parameters.smoothing_length > 0)
+    log << ", voidage smoothed over " << parameters.smoothing_length << " m";
+  log << "; first drag step bound " << model->stable_step () << " s\n";
 }
 
 void

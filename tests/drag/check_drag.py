@@ -14,7 +14,8 @@ check_tools.write_study.
   conservation_ranks  the same on 2 ranks, and the same numbers as 1 rank
   laws                the force on a particle at rest in a uniform stream
                       against each law's formula (Schiller-Naumann, Di
-                      Felice, Hoelzer-Sommerfeld for a sphere) and against
+                      Felice, Hoelzer-Sommerfeld for a sphere, Gidaspow's
+                      Wen-Yu branch) and against
                       the implementation-check values of Parmar et al. 2010
                       and Loth 2008 at Re = 1e4 (shared/references/
                       coupling.md), and against tests/drag_laws.py over
@@ -32,9 +33,14 @@ check_tools.write_study.
                       exact post-shock state
   voidage_rest        the voidage in the gas's equations (bed.prm, a
                       packed bed): a gas at rest stays at rest
+  voidage_smoothing   one particle's voidage smoothed by the Gaussian
+                      kernel (Voidage smoothing length): its solid volume
+                      kept, its mean and variance those of the kernel
   packed_bed          air driven through the bed: the pressure gradient
                       in its interior against the drag law's, the mass
                       flux against the open duct's (Ergun printed beside)
+  packed_bed_ergun    the same with Gidaspow's law and a velocity inflow:
+                      the pressure gradient against Ergun's within 10 %
 """
 import math
 import os
@@ -150,6 +156,11 @@ def laws():
         ref = 0.5 * cd * rho * area * u * u * eps ** (2 - chi)
         check(f"holzer sommerfeld force, sphere, at Re {re:g}", force, ref,
               1e-9 * ref)
+        # Gidaspow above voidage 0.8: Wen & Yu.
+        force, _ = stream("gidaspow", re, 0.2)
+        cd = 24 / rei * (1 + 0.15 * rei ** 0.687) if rei < 1000 else 0.44
+        ref = 0.5 * cd * rho * area * u * u * eps ** -1.65
+        check(f"gidaspow (Wen-Yu) force at Re {re:g}", force, ref, 1e-9 * ref)
     # Published implementation checks, 3 digits (coupling.md).
     for law, values in (("parmar", (0.435, 0.712, 0.941)),
                         ("loth", (0.419, 0.841, 1.018))):
@@ -315,50 +326,137 @@ def voidage_rest():
           1 - 8 * math.pi / 6 * 4.9e-3 ** 3 / 1e-6, 1e-9)
 
 
-def packed_bed():
-    """Air driven through bed.prm's bed: in the bed's interior the gas's
-    pressure gradient is the drag the law gives, -eps dp/dx = n F_d (the
-    locally averaged momentum balance of the gas), and eps rho u is the
-    mass flux of the open duct. Ergun's correlation is printed beside it:
-    Di Felice's law, which the drag uses, lies 33 % below Ergun at this
-    voidage (0.507) and Re (1800); the two agree within 3-10 % only near
-    eps = 0.4 (doc/validation.md)."""
-    _, _, folder = run_study(EXE, BED, 1, {
+def voidage_smoothing():
+    """stream.prm's particle (d = 2 mm, centre (0.045, 0.045, 0.045)) in
+    a gas at rest, the box widened to 9^3 cells of 1 cm so that its cell is
+    the middle one, with the voidage in the gas's equations. Smoothed with
+    the Gaussian kernel of standard deviation L = 1 cm (Voidage smoothing
+    length): the solid volume sum V (1 - eps) is the particle's to
+    round-off (of 1 - eps), centred on its cell, and its variance along
+    each axis is that of the explicit diffusion's walk, computed here in
+    1D (the other directions' fluxes cancel in the marginal): 6 steps of
+    h^2/12 (half the stable step of a cube cell), 2 tau = L^2 less 3.8e-4
+    relative for the walls 4.5 cells away. Unsmoothed, the variance is
+    0."""
+    volume_p, h = math.pi / 6 * 2e-3 ** 3, 0.01
+
+    def walk_variance(length):
+        if length == 0:
+            return 0
+        tau = length ** 2 / 2
+        steps = math.ceil(tau / (h * h / 12) - 1e-12)
+        r = tau / steps / (h * h)
+        phi = [0.0] * 9
+        phi[4] = 1.0
+        for _ in range(steps):
+            flux = [r * (phi[i + 1] - phi[i]) for i in range(8)]
+            for i in range(8):
+                phi[i] += flux[i]
+                phi[i + 1] -= flux[i]
+        return sum(p * ((i - 4) * h) ** 2 for i, p in enumerate(phi))
+    for length in (0.01, 0):
+        variance = walk_variance(length)
+        if length > 0:
+            print(f"  L = {length:g}: the walk's variance / L^2 = "
+                  f"{variance / length ** 2:.12g}")
+        _, _, folder = run_study(EXE, STREAM, 1, {
+            "Gas/Initial velocity": "0; 0; 0",
+            "Point particles/Voidage in the gas": "true",
+            "Point particles/Voidage smoothing length": length,
+            "Gas/Upper corner": "0.09, 0.09, 0.09",
+            "Gas/Subdivisions": "9, 9, 9",
+            "End time": 1e-6}, keep=True)
+        cells = read_numbers(os.path.join(folder, "cells.csv"))
+        solid = [(1 - c["voidage"]) * CELL for c in cells]
+        total = sum(solid)
+        check(f"L = {length:g}: solid volume / the particle's", total /
+              volume_p, 1, 1e-10)
+        for axis in ("x", "y", "z"):
+            mean = sum(v * c[axis] for v, c in zip(solid, cells)) / total
+            second = sum(v * (c[axis] - mean) ** 2
+                         for v, c in zip(solid, cells)) / total
+            check(f"L = {length:g}: solid's mean {axis} [m]", mean, 0.045,
+                  1e-12)
+            check(f"L = {length:g}: solid's variance along {axis} [m^2]",
+                  second, variance, 1e-9 * 1e-4)
+
+
+def bed_flow(entries):
+    """Air driven through bed.prm's bed: in its interior (cells x 0.065 -
+    0.095 of the bed's 0.04 - 0.12), the pressure gradient -dp/dx, the
+    superficial velocity eps u, the density and the voidage; and the
+    upstream duct's plane (x 0.005)."""
+    _, _, folder = run_study(EXE, BED, 1, dict({
         "End time": 6e-3,
-        "Gas/Boundary left/Type": "subsonic inflow",
-        "Gas/Boundary left/Total pressure": 103000,
-        "Gas/Boundary left/Total temperature": 290.3,
-        "Gas/Boundary left/Flow direction": "1, 0, 0",
         "Gas/Boundary right/Type": "subsonic outflow",
         "Gas/Boundary right/Pressure": 1e5,
         # Near the steady state from the start (the duct's acoustic modes
         # ring for long at this Mach number).
-        "Gas/Initial velocity": "x > 0.04 && x < 0.12 ? 10.9 : 5.5; 0; 0",
-        "Gas/Initial pressure": "x < 0.04 ? 102980 : (x > 0.12 ? 100000 : "
-                                "102980 - (x - 0.04) * 37250)"}, keep=True)
+        "Gas/Initial velocity": "x > 0.04 && x < 0.12 ? 10.9 : 5.5; 0; 0"},
+        **entries), keep=True)
     planes = cell_columns(os.path.join(folder, "cells.csv"))
-    d, mu = 4.9e-3, 1.8e-5
+    d = 4.9e-3
     eps = 1 - 8 * math.pi / 6 * d ** 3 / 1e-6
-    # The bed spans x 0.04 - 0.12; its interior cells 0.065 - 0.095.
     (p1, u1, r1), (p2, u2, r2) = planes[0.065], planes[0.095]
-    gradient = -(p2 - p1) / 0.03
-    rho, u = 0.5 * (r1 + r2), 0.5 * (u1 + u2)
-    us = eps * u
+    return (-(p2 - p1) / 0.03, eps * 0.5 * (u1 + u2), 0.5 * (r1 + r2), eps,
+            planes[0.005])
+
+
+def ergun(us, rho, eps, d=4.9e-3, mu=1.8e-5):
+    """Ergun's (1952) pressure gradient of a packed bed [Pa/m]."""
+    return (150 * mu * us * (1 - eps) ** 2 / (eps ** 3 * d * d) +
+            1.75 * rho * us * us * (1 - eps) / (eps ** 3 * d))
+
+
+def packed_bed():
+    """Air driven through bed.prm's bed at a total pressure: in the bed's
+    interior the gas's pressure gradient is the drag the law gives, -eps
+    dp/dx = n F_d (the locally averaged momentum balance of the gas), and
+    eps rho u is the mass flux of the open duct. Ergun's correlation is
+    printed beside it: Di Felice's law, which the drag uses, lies 33 %
+    below Ergun at this voidage (0.507) and Re (1800); packed_bed_ergun
+    checks Ergun with the law built on it."""
+    gradient, us, rho, eps, inlet = bed_flow({
+        "Gas/Boundary left/Type": "subsonic inflow",
+        "Gas/Boundary left/Total pressure": 103000,
+        "Gas/Boundary left/Total temperature": 290.3,
+        "Gas/Boundary left/Flow direction": "1, 0, 0",
+        "Gas/Initial pressure": "x < 0.04 ? 102980 : (x > 0.12 ? 100000 : "
+                                "102980 - (x - 0.04) * 37250)"})
+    d, mu = 4.9e-3, 1.8e-5
     re = rho * d * us / mu
     chi = 3.7 - 0.65 * math.exp(-(1.5 - math.log10(re)) ** 2 / 2)
     cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
     force = 0.5 * cd * rho * math.pi * d * d / 4 * us * us * eps ** -chi
     n = (1 - eps) / (math.pi * d ** 3 / 6)
-    ergun = (150 * mu * us * (1 - eps) ** 2 / (eps ** 3 * d * d) +
-             1.75 * rho * us * us * (1 - eps) / (eps ** 3 * d))
     print(f"  bed interior: -dp/dx {gradient:.0f} Pa/m, superficial "
           f"{us:.3f} m/s, Re {re:.0f}; n F_d / eps {n * force / eps:.0f}, "
-          f"Ergun {ergun:.0f} Pa/m")
+          f"Ergun {ergun(us, rho, eps):.0f} Pa/m")
     check("-dp/dx in the bed / (n F_d / eps) of the drag law", gradient /
           (n * force / eps), 1, 0.04)
-    inlet = planes[0.005]
-    check("eps rho u in the bed / rho u upstream", eps * rho * u /
+    check("eps rho u in the bed / rho u upstream", us * rho /
           (inlet[2] * inlet[1]), 1, 0.03)
+
+
+def packed_bed_ergun():
+    """The bed with Gidaspow's law (Ergun's below voidage 0.8) and air
+    entering at a superficial 5.5 m/s (velocity inflow): the pressure
+    gradient in the bed's interior against Ergun's correlation within 10 %
+    (the issue's bound), and the mass flux through the bed against the
+    inflow's."""
+    gradient, us, rho, eps, inlet = bed_flow({
+        "Drag law": "gidaspow",
+        "Gas/Boundary left/Type": "velocity inflow",
+        "Gas/Boundary left/Density": 1.2,
+        "Gas/Boundary left/Velocity": "5.5, 0, 0",
+        "Gas/Initial pressure": "x < 0.04 ? 104020 : (x > 0.12 ? 100000 : "
+                                "104020 - (x - 0.04) * 50250)"})
+    reference = ergun(us, rho, eps)
+    print(f"  bed interior: -dp/dx {gradient:.0f} Pa/m, superficial "
+          f"{us:.3f} m/s, density {rho:.4f}; Ergun {reference:.0f} Pa/m")
+    check("-dp/dx in the bed / Ergun's", gradient / reference, 1, 0.1)
+    check("rho eps u in the bed / the inflow's 1.2 kg/m^3 * 5.5 m/s",
+          rho * us / (1.2 * 5.5), 1, 0.03)
 
 
 def shock():
@@ -423,6 +521,7 @@ def shock():
 if __name__ == "__main__":
     EXE, chosen = named_check(__doc__, [conservation, conservation_ranks,
                                         laws, ellipsoid, terminal, shock,
-                                        voidage_rest, packed_bed])
+                                        voidage_rest, voidage_smoothing,
+                                        packed_bed, packed_bed_ergun])
     chosen()
     finish(results)

@@ -29,15 +29,26 @@ enum class Law
   /// Re and M; f = 1.
   parmar,
   /// Loth (2008), compression branch: compressible sphere drag; f = 1.
-  loth
+  loth,
+  /// Gidaspow (1994): Ergun's packed-bed law below eps = 0.8, K = V (150
+  /// (1 - eps) mu / (eps d^2) + 1.75 rho_f |u - v| / d), so that a bed
+  /// loses Ergun's pressure drop; Wen & Yu's above, C_D = 24/(eps Re) (1
+  /// + 0.15 (eps Re)^0.687) (0.44 above eps Re = 1000), f = eps^-1.65.
+  /// (The law jumps at 0.8, as published.)
+  gidaspow
 };
 
-/// Whether the law has a voidage function (di felice, holzer sommerfeld).
+/// Whether the law has a voidage function (di felice, holzer sommerfeld,
+/// gidaspow).
 inline bool
 uses_voidage (const Law law)
 {
-  return law == Law::di_felice || law == Law::holzer_sommerfeld;
+  return law == Law::di_felice || law == Law::holzer_sommerfeld ||
+         law == Law::gidaspow;
 }
+
+/// Gidaspow's law: Ergun below this voidage, Wen & Yu above.
+constexpr double gidaspow_switch = 0.8;
 
 /// Di Felice's exponent chi(Re).
 double

@@ -35,6 +35,10 @@ struct PointParticleParameters
   /// The voidage enters the gas's equations (CompressibleFV::set_voidage,
   /// "model A"); else the gas is that of the dilute limit.
   bool gas_voidage = false;
+  /// > 0: the standard deviation [m] of the Gaussian kernel that smooths
+  /// the cells' voidage (CompressibleFV::smooth_cell_field); 0: each
+  /// cell's own.
+  double smoothing_length = 0;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
@@ -141,9 +145,13 @@ private:
   void
   book_exchange ();
   /// The voidage of each owned cell from the last evaluation's solid
-  /// volumes, to the gas.
+  /// volumes (smoothed with Voidage smoothing length > 0) into `voidage`.
+  /// Collective.
   void
-  send_voidage ();
+  update_voidage ();
+  /// Owned cell c's own voidage 1 - V_solid / V (at least 0.05).
+  double
+  own_voidage (unsigned int c) const;
   void
   add_forces (std::vector<dem::Vector3> &force,
               std::vector<dem::Vector3> &torque);

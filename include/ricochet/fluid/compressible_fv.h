@@ -394,6 +394,22 @@ public:
    */
   void
   enable_point_particles ();
+  /// Smooths a field of the owned cells (`values`, one per owned cell) by
+  /// diffusion over the cells' faces for the pseudo-time length^2 / 2,
+  /// i.e. with a Gaussian kernel of standard deviation `length` in each
+  /// direction (Sun & Xiao 2015's diffusion-based coarse graining): the
+  /// fluxes A_f (phi_j - phi_i) / |x_j - x_i| in explicit steps of at
+  /// most half the most restrictive cell's stable step, none through the
+  /// boundary, so sum V phi is kept to round-off. The geometry is the
+  /// cells' own (without voidage). Collective.
+  void
+  smooth_cell_field (std::vector<double> &values, double length) const;
+  /// Owned cell `cell`'s own volume (without voidage).
+  double
+  cell_volume (const unsigned int cell) const
+  {
+    return has_voidage () ? base_volume[cell] : mesh.volume[cell];
+  }
   /// The owned cell holding x ([dim]; -1: none on this rank; a point
   /// inside the domain is held by exactly one rank), trying `hint` and
   /// its neighbours first (fv::CellLocator).
@@ -675,6 +691,11 @@ private:
   std::vector<double> base_volume, base_area, base_boundary_area, nozzle;
   Vector              cell_voidage;
   double              voidage_work_done = 0;
+  /// smooth_cell_field's ghosted field, its faces' A_f / d_f and its
+  /// largest stable pseudo-step, set at its first call.
+  mutable Vector              smoothing_field;
+  mutable std::vector<double> smoothing_conductance;
+  mutable double              smoothing_step = 0;
   /// Adds p_i nozzle_i to the momentum residual of the owned cells.
   void
   add_nozzle_source ();

@@ -38,7 +38,8 @@ enum class Boundary : unsigned char
   no_slip_wall,      ///< the gas sticks to the wall (adiabatic/isothermal)
   supersonic_inflow, ///< all of the state prescribed
   subsonic_inflow,   ///< total pressure, total temperature, direction
-  subsonic_outflow   ///< static pressure (extrapolated when supersonic)
+  subsonic_outflow,  ///< static pressure (extrapolated when supersonic)
+  velocity_inflow    ///< density and velocity; pressure from inside
 };
 
 /// Open boundaries: the flow passes (not a wall or a mirror plane).
@@ -53,8 +54,9 @@ is_open (const Boundary type)
 struct BoundaryCondition
 {
   Boundary type = Boundary::transmissive;
-  /// Supersonic inflow: the state; no-slip wall: u is the wall velocity;
-  /// subsonic outflow: p is the static pressure.
+  /// Supersonic inflow: the state; velocity inflow: rho and u; no-slip
+  /// wall: u is the wall velocity; subsonic outflow: p is the static
+  /// pressure.
   double rho = 1, u[3] = {0, 0, 0}, p = 1;
   /// No-slip wall: isothermal at wall_temperature, else adiabatic.
   bool   isothermal       = false;
@@ -194,6 +196,11 @@ struct Mesh
   std::vector<double> boundary_normal, boundary_area, boundary_face_centroid;
   std::vector<unsigned char>     boundary_condition;
   std::vector<BoundaryCondition> conditions;
+  /// [boundary face]: the voidage of the face when the gas holds point
+  /// particles' voidage (boundary_area is then voidage times the face's
+  /// area); empty otherwise (voidage 1). A velocity inflow's Velocity is
+  /// the superficial one: the gas enters at Velocity / voidage.
+  std::vector<double> boundary_voidage;
   /// Output of compute_residual: the force per area the gas exerts on each
   /// boundary face ([face][dim]: pressure and viscous traction, i.e. the
   /// momentum flux leaving the gas).

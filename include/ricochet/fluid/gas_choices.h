@@ -88,7 +88,8 @@ boundary_type ()
       {"no-slip wall", fv::Boundary::no_slip_wall},
       {"supersonic inflow", fv::Boundary::supersonic_inflow},
       {"subsonic inflow", fv::Boundary::subsonic_inflow},
-      {"subsonic outflow", fv::Boundary::subsonic_outflow}};
+      {"subsonic outflow", fv::Boundary::subsonic_outflow},
+      {"velocity inflow", fv::Boundary::velocity_inflow}};
   return c;
 }
 } // namespace gas_choices
