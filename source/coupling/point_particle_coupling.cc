@@ -31,6 +31,12 @@ drag_law_choice ()
   return c;
 }
 const Choice<bool> &
+trilinear_choice ()
+{
+  static const Choice<bool> c{{"cell", false}, {"trilinear", true}};
+  return c;
+}
+const Choice<bool> &
 coupling_choice ()
 {
   static const Choice<bool> c{{"two-way", true}, {"one-way", false}};
@@ -94,6 +100,17 @@ PointParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
                      "the discretisation error. false: the gas of the "
                      "dilute limit (eps = 1 in its equations, the voidage in "
                      "the drag laws only), balances to round-off.");
+  trilinear_choice ().declare (
+      prm,
+      "Voidage deposition",
+      false,
+      "How a particle's volume enters the cells' voidage. cell: all of it "
+      "in the cell holding its centre (the voidage jumps when a centre "
+      "crosses a face, and with the voidage in the gas each jump is a "
+      "pressure pulse of about gamma p V_p / V_cell). trilinear: spread "
+      "over the 8 cells around it with cloud-in-cell weights, continuous "
+      "in its position (box gas domains; the voidage then follows the "
+      "particles once per gas step and the drag reads it).");
   prm.declare_entry (
       "Voidage smoothing length",
       "0",
@@ -152,6 +169,8 @@ PointParticleParameters::parse_parameters (dealii::ParameterHandler &prm)
       parameters::get_positive (prm, section.path (), "Relaxation fraction");
   gas_walls        = prm.get_bool ("Gas walls");
   smoothing_length = prm.get_double ("Voidage smoothing length");
+  trilinear =
+      trilinear_choice ().get (prm, section.path (), "Voidage deposition");
   parameters::require (smoothing_length >= 0,
                        section.path (),
                        "Voidage smoothing length",
@@ -187,6 +206,17 @@ PointParticleCoupling::setup ()
   drag_force.assign (n, dem::Vector3 ());
   touched.reserve (n);
   voidage.clear ();
+  AssertThrow (!parameters.trilinear || gas.is_box (),
+               ExcBadParameter ("Point particles",
+                                "Voidage deposition",
+                                "trilinear",
+                                "cell, unless the gas domain is a box (Lower "
+                                "corner, Upper corner, Subdivisions)"));
+  if (parameters.trilinear)
+  {
+    centres.reserve (3 * n);
+    volumes.reserve (n);
+  }
   particles.set_external_forces ([this] (std::vector<dem::Vector3> &force,
                                          std::vector<dem::Vector3> &torque)
                                  { add_forces (force, torque); });
@@ -249,6 +279,27 @@ PointParticleCoupling::update_voidage ()
 {
   const double length = parameters.smoothing_length;
   voidage.assign (gas.n_owned_cells (), 1.);
+  if (parameters.trilinear)
+  {
+    // The particles this rank holds, spread over the cells around them.
+    centres.clear ();
+    volumes.clear ();
+    for (unsigned int i = 0; i < particles.size (); ++i)
+      if (cell[i] >= 0)
+      {
+        for (unsigned int d = 0; d < 3; ++d)
+          centres.push_back (particles.position (i)[d]);
+        volumes.push_back (shape[i].volume);
+      }
+    gas.deposit_trilinear (centres, volumes, deposited);
+    for (unsigned int c = 0; c < voidage.size (); ++c)
+      voidage[c] = 1 - deposited[c] / gas.cell_volume (c);
+    if (length > 0)
+      gas.smooth_cell_field (voidage, length);
+    for (double &eps : voidage)
+      eps = std::max (eps, minimum_voidage);
+    return;
+  }
   if (length == 0)
   {
     for (const unsigned int c : touched)
@@ -288,7 +339,7 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
   // the last gas step (flush), smoothed or not.
   if (voidage.empty ())
     update_voidage ();
-  const bool smoothed = parameters.smoothing_length > 0;
+  const bool smoothed = parameters.smoothing_length > 0 || parameters.trilinear;
   found               = 0;
   lowest_voidage      = 1;
   highest_reynolds    = 0;

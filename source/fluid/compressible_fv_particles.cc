@@ -216,6 +216,79 @@ CompressibleFV<dim>::smooth_cell_field (std::vector<double> &values,
 
 template <int dim>
 void
+CompressibleFV<dim>::deposit_trilinear (const std::vector<double> &xyz,
+                                        const std::vector<double> &volume,
+                                        std::vector<double>       &solid) const
+{
+  Assert (is_box (), ExcInternalError ());
+  AssertDimension (xyz.size (), dim * volume.size ());
+  if (smoothing_field.size () == 0)
+    smoothing_field.reinit (
+        triangulation.global_active_cell_index_partitioner ().lock ());
+  double       h[dim];
+  unsigned int n[dim];
+  for (unsigned int d = 0; d < dim; ++d)
+  {
+    n[d] = parameters.subdivisions[d];
+    h[d] = (parameters.upper[d] - parameters.lower[d]) / n[d];
+  }
+  const auto key = [&] (const int *index)
+  {
+    unsigned int k = 0;
+    for (int d = dim - 1; d >= 0; --d)
+      k = k * n[d] + index[d];
+    return k;
+  };
+  if (box_cell.empty ())
+    for (unsigned int l = 0; l < mesh.n_local; ++l)
+    {
+      int index[dim];
+      for (unsigned int d = 0; d < dim; ++d)
+        index[d] = int (std::floor (
+            (mesh.centroid[l * dim + d] - parameters.lower[d]) / h[d]));
+      box_cell[key (index)] = l;
+    }
+  smoothing_field = 0;
+  smoothing_field.zero_out_ghost_values ();
+  for (std::size_t p = 0; p < volume.size (); ++p)
+  {
+    // The cell-centre lattice point below the point and the offset from
+    // it, per axis; a neighbour beyond a wall is the wall's cell itself.
+    int    base[dim];
+    double f[dim];
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const double s = (xyz[p * dim + d] - parameters.lower[d]) / h[d] - 0.5;
+      base[d]        = int (std::floor (s));
+      f[d]           = s - base[d];
+    }
+    for (unsigned int corner = 0; corner < (1u << dim); ++corner)
+    {
+      int    index[dim];
+      double weight = 1;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        const int up = (corner >> d) & 1;
+        index[d]     = std::clamp (base[d] + up, 0, int (n[d]) - 1);
+        weight *= up ? f[d] : 1 - f[d];
+      }
+      if (weight == 0)
+        continue;
+      const auto it = box_cell.find (key (index));
+      AssertThrow (it != box_cell.end (),
+                   ExcMessage ("deposit_trilinear: a cell next to an owned "
+                               "cell is not in this rank's ghost layer"));
+      smoothing_field.local_element (it->second) += weight * volume[p];
+    }
+  }
+  smoothing_field.compress (VectorOperation::add);
+  solid.resize (mesh.n_owned);
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    solid[i] = smoothing_field.local_element (i);
+}
+
+template <int dim>
+void
 CompressibleFV<dim>::add_nozzle_source ()
 {
   constexpr unsigned int nc = dim + 2;

@@ -47,6 +47,8 @@ PointParticlePart::start (std::ostream &log)
       << ", " << (parameters.two_way ? "two-way" : "one-way") << " coupling";
   if (parameters.gas_voidage)
     log << ", the voidage in the gas's equations";
+  if (parameters.trilinear)
+    log << ", trilinear voidage deposition";
   if (parameters.smoothing_length > 0)
     log << ", voidage smoothed over " << parameters.smoothing_length << " m";
   log << "; first drag step bound " << model->stable_step () << " s\n";

@@ -337,7 +337,13 @@ def voidage_smoothing():
     1D (the other directions' fluxes cancel in the marginal): 6 steps of
     h^2/12 (half the stable step of a cube cell), 2 tau = L^2 less 3.8e-4
     relative for the walls 4.5 cells away. Unsmoothed, the variance is
-    0."""
+    0. With trilinear deposition (cloud in cell) and the particle at
+    (0.0475, 0.0462, 0.045): its volume in the cells around it with the
+    weights 1 - f, f per axis (f = 0.25, 0.12, 0), so that the solid's
+    mean is the particle's centre and its variance f (1 - f) h^2, exactly
+    (cell deposition: the cell's centre and 0). Trilinear and smoothed on
+    2 ranks: the same voidage in every cell as on 1 (the ghost cells'
+    shares reach their owners)."""
     volume_p, h = math.pi / 6 * 2e-3 ** 3, 0.01
 
     def walk_variance(length):
@@ -379,6 +385,40 @@ def voidage_smoothing():
                   1e-12)
             check(f"L = {length:g}: solid's variance along {axis} [m^2]",
                   second, variance, 1e-9 * 1e-4)
+    centre = (0.0475, 0.0462, 0.045)
+
+    def trilinear(ranks, length):
+        _, _, folder = run_study(EXE, STREAM, ranks, {
+            "Gas/Initial velocity": "0; 0; 0",
+            "Point particles/Voidage in the gas": "true",
+            "Point particles/Voidage deposition": "trilinear",
+            "Point particles/Voidage smoothing length": length,
+            "Particles/Particle 0/Center": ", ".join(map(str, centre)),
+            "Gas/Upper corner": "0.09, 0.09, 0.09",
+            "Gas/Subdivisions": "9, 9, 9",
+            "End time": 1e-6}, keep=True)
+        return read_numbers(os.path.join(folder, "cells.csv"))
+    one, two = ({(round(c["x"], 6), round(c["y"], 6), round(c["z"], 6)):
+                 c["voidage"] for c in trilinear(ranks, h)}
+                for ranks in (1, 2))
+    check("trilinear, smoothed: cells on 2 ranks / 1", len(two) / len(one),
+          1, 0)
+    check("trilinear, smoothed: largest voidage difference 2 ranks - 1",
+          max(abs(one[k] - two.get(k, math.inf)) for k in one), 0, 1e-15)
+    cells = trilinear(1, 0)
+    solid = [(1 - c["voidage"]) * CELL for c in cells]
+    total = sum(solid)
+    check("trilinear: solid volume / the particle's", total / volume_p, 1,
+          1e-10)
+    for axis, x in zip(("x", "y", "z"), centre):
+        mean = sum(v * c[axis] for v, c in zip(solid, cells)) / total
+        second = sum(v * (c[axis] - mean) ** 2
+                     for v, c in zip(solid, cells)) / total
+        f = (x / h - 0.5) % 1
+        check(f"trilinear: solid's mean {axis} / the centre's", mean / x, 1,
+              1e-10)
+        check(f"trilinear: solid's variance along {axis} / f (1 - f) h^2",
+              second / h ** 2, f * (1 - f), 1e-9)
 
 
 def bed_flow(entries):

@@ -39,6 +39,10 @@ struct PointParticleParameters
   /// the cells' voidage (CompressibleFV::smooth_cell_field); 0: each
   /// cell's own.
   double smoothing_length = 0;
+  /// The particles' volumes spread over the cells around them by
+  /// trilinear weights (CompressibleFV::deposit_trilinear), else each in
+  /// its centre's cell.
+  bool trilinear = false;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
@@ -172,8 +176,11 @@ private:
   /// voidage per owned cell handed to the gas.
   std::vector<dem::Vector3> drag_force;
   std::vector<double>       voidage;
-  dem::Vector3              given_momentum;
-  double                    given_work = 0;
+  /// Trilinear deposition: the centres (3 each) and volumes of this
+  /// rank's particles, and the solid volume per owned cell.
+  std::vector<double> centres, volumes, deposited;
+  dem::Vector3        given_momentum;
+  double              given_work = 0;
   /// Of this rank's particles at the last evaluation.
   unsigned int found          = 0;
   double       lowest_voidage = 1, highest_reynolds = 0, highest_mach = 0,

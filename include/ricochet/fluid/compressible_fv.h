@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -404,6 +405,24 @@ public:
   /// cells' own (without voidage). Collective.
   void
   smooth_cell_field (std::vector<double> &values, double length) const;
+  /// Box gas domains (Lower corner, Upper corner, Subdivisions): the
+  /// volumes `volume[p]` at the points `xyz[dim p ...]` (each in a cell
+  /// this rank owns) spread over the 2^dim cells around each point with
+  /// the trilinear (cloud-in-cell) weights of its offset from their
+  /// centres, a wall's share kept in the cell next to it; the sum per
+  /// owned cell into `solid` (collective: ghost cells' shares go to their
+  /// owners). Continuous in the points' positions, and exact in total.
+  void
+  deposit_trilinear (const std::vector<double> &xyz,
+                     const std::vector<double> &volume,
+                     std::vector<double>       &solid) const;
+  /// Whether the gas domain is a box (deposit_trilinear() applies).
+  bool
+  is_box () const
+  {
+    return !parameters.gmsh && !parameters.channel_with_holes &&
+           !parameters.plate_with_hole;
+  }
   /// Owned cell `cell`'s own volume (without voidage).
   double
   cell_volume (const unsigned int cell) const
@@ -696,6 +715,9 @@ private:
   mutable Vector              smoothing_field;
   mutable std::vector<double> smoothing_conductance;
   mutable double              smoothing_step = 0;
+  /// deposit_trilinear: local cell index (owned and ghost) of each box
+  /// cell (i + n_x (j + n_y k)) this rank holds, built at its first call.
+  mutable std::unordered_map<unsigned int, unsigned int> box_cell;
   /// Adds p_i nozzle_i to the momentum residual of the owned cells.
   void
   add_nozzle_source ();
