@@ -110,7 +110,8 @@ PointParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
       "pressure pulse of about gamma p V_p / V_cell). trilinear: spread "
       "over the 8 cells around it with cloud-in-cell weights, continuous "
       "in its position (box gas domains; the voidage then follows the "
-      "particles once per gas step and the drag reads it).");
+      "particles once per gas step and each particle's drag reads it "
+      "gathered at its centre with the same weights).");
   prm.declare_entry (
       "Voidage smoothing length",
       "0",
@@ -298,6 +299,22 @@ PointParticleCoupling::update_voidage ()
       gas.smooth_cell_field (voidage, length);
     for (double &eps : voidage)
       eps = std::max (eps, minimum_voidage);
+    // Each particle's voidage: the field gathered at its centre with the
+    // weights that deposited it (the adjoint), by the rank holding it and
+    // summed, so that a particle that changes rank before the next gas
+    // step keeps it.
+    gas.with_ghosts (voidage, local_voidage);
+    particle_voidage.assign (particles.size (), 0.);
+    unsigned int corner_cells[8];
+    double       weights[8];
+    for (unsigned int i = 0; i < particles.size (); ++i)
+      if (cell[i] >= 0)
+      {
+        gas.box_corners (&particles.position (i)[0], corner_cells, weights);
+        for (unsigned int k = 0; k < 8; ++k)
+          particle_voidage[i] += weights[k] * local_voidage[corner_cells[k]];
+      }
+    dealii::Utilities::MPI::sum (particle_voidage, comm, particle_voidage);
     return;
   }
   if (length == 0)
@@ -357,8 +374,9 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
       oversized       = i + 1;
       oversized_ratio = ratio;
     }
-    const double voidage =
-        smoothed ? this->voidage[cell[i]] : own_voidage (cell[i]);
+    const double voidage = parameters.trilinear ? particle_voidage[i]
+                           : smoothed           ? this->voidage[cell[i]]
+                                                : own_voidage (cell[i]);
     dem::Vector3 slip;
     for (unsigned int d = 0; d < 3; ++d)
       slip[d] = state.u[d];

@@ -216,15 +216,11 @@ CompressibleFV<dim>::smooth_cell_field (std::vector<double> &values,
 
 template <int dim>
 void
-CompressibleFV<dim>::deposit_trilinear (const std::vector<double> &xyz,
-                                        const std::vector<double> &volume,
-                                        std::vector<double>       &solid) const
+CompressibleFV<dim>::box_corners (const double *x,
+                                  unsigned int *cells,
+                                  double       *weights) const
 {
   Assert (is_box (), ExcInternalError ());
-  AssertDimension (xyz.size (), dim * volume.size ());
-  if (smoothing_field.size () == 0)
-    smoothing_field.reinit (
-        triangulation.global_active_cell_index_partitioner ().lock ());
   double       h[dim];
   unsigned int n[dim];
   for (unsigned int d = 0; d < dim; ++d)
@@ -248,43 +244,77 @@ CompressibleFV<dim>::deposit_trilinear (const std::vector<double> &xyz,
             (mesh.centroid[l * dim + d] - parameters.lower[d]) / h[d]));
       box_cell[key (index)] = l;
     }
-  smoothing_field = 0;
-  smoothing_field.zero_out_ghost_values ();
-  for (std::size_t p = 0; p < volume.size (); ++p)
+  // The cell-centre lattice point below x and the offset from it, per
+  // axis; a neighbour beyond a wall is the wall's cell itself.
+  int    base[dim];
+  double f[dim];
+  for (unsigned int d = 0; d < dim; ++d)
   {
-    // The cell-centre lattice point below the point and the offset from
-    // it, per axis; a neighbour beyond a wall is the wall's cell itself.
-    int    base[dim];
-    double f[dim];
+    const double s = (x[d] - parameters.lower[d]) / h[d] - 0.5;
+    base[d]        = int (std::floor (s));
+    f[d]           = s - base[d];
+  }
+  for (unsigned int corner = 0; corner < (1u << dim); ++corner)
+  {
+    int    index[dim];
+    double weight = 1;
     for (unsigned int d = 0; d < dim; ++d)
     {
-      const double s = (xyz[p * dim + d] - parameters.lower[d]) / h[d] - 0.5;
-      base[d]        = int (std::floor (s));
-      f[d]           = s - base[d];
+      const int up = (corner >> d) & 1;
+      index[d]     = std::clamp (base[d] + up, 0, int (n[d]) - 1);
+      weight *= up ? f[d] : 1 - f[d];
     }
-    for (unsigned int corner = 0; corner < (1u << dim); ++corner)
-    {
-      int    index[dim];
-      double weight = 1;
-      for (unsigned int d = 0; d < dim; ++d)
-      {
-        const int up = (corner >> d) & 1;
-        index[d]     = std::clamp (base[d] + up, 0, int (n[d]) - 1);
-        weight *= up ? f[d] : 1 - f[d];
-      }
-      if (weight == 0)
-        continue;
-      const auto it = box_cell.find (key (index));
-      AssertThrow (it != box_cell.end (),
-                   ExcMessage ("deposit_trilinear: a cell next to an owned "
-                               "cell is not in this rank's ghost layer"));
-      smoothing_field.local_element (it->second) += weight * volume[p];
-    }
+    const auto it = box_cell.find (key (index));
+    AssertThrow (it != box_cell.end (),
+                 ExcMessage ("box_corners: a cell next to an owned cell is "
+                             "not in this rank's ghost layer"));
+    cells[corner]   = it->second;
+    weights[corner] = weight;
+  }
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::deposit_trilinear (const std::vector<double> &xyz,
+                                        const std::vector<double> &volume,
+                                        std::vector<double>       &solid) const
+{
+  AssertDimension (xyz.size (), dim * volume.size ());
+  if (smoothing_field.size () == 0)
+    smoothing_field.reinit (
+        triangulation.global_active_cell_index_partitioner ().lock ());
+  smoothing_field = 0;
+  smoothing_field.zero_out_ghost_values ();
+  unsigned int cells[1 << dim];
+  double       weights[1 << dim];
+  for (std::size_t p = 0; p < volume.size (); ++p)
+  {
+    box_corners (&xyz[p * dim], cells, weights);
+    for (unsigned int k = 0; k < (1u << dim); ++k)
+      smoothing_field.local_element (cells[k]) += weights[k] * volume[p];
   }
   smoothing_field.compress (VectorOperation::add);
   solid.resize (mesh.n_owned);
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
     solid[i] = smoothing_field.local_element (i);
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::with_ghosts (const std::vector<double> &owned,
+                                  std::vector<double>       &local) const
+{
+  AssertDimension (owned.size (), mesh.n_owned);
+  if (smoothing_field.size () == 0)
+    smoothing_field.reinit (
+        triangulation.global_active_cell_index_partitioner ().lock ());
+  for (unsigned int i = 0; i < mesh.n_owned; ++i)
+    smoothing_field.local_element (i) = owned[i];
+  smoothing_field.update_ghost_values ();
+  local.resize (mesh.n_local);
+  for (unsigned int l = 0; l < mesh.n_local; ++l)
+    local[l] = smoothing_field.local_element (l);
+  smoothing_field.zero_out_ghost_values ();
 }
 
 template <int dim>

@@ -341,7 +341,9 @@ def voidage_smoothing():
     (0.0475, 0.0462, 0.045): its volume in the cells around it with the
     weights 1 - f, f per axis (f = 0.25, 0.12, 0), so that the solid's
     mean is the particle's centre and its variance f (1 - f) h^2, exactly
-    (cell deposition: the cell's centre and 0). Trilinear and smoothed on
+    (cell deposition: the cell's centre and 0), and the drag reads the
+    field gathered at the centre with the same weights. Trilinear and
+    smoothed on
     2 ranks: the same voidage in every cell as on 1 (the ghost cells'
     shares reach their owners)."""
     volume_p, h = math.pi / 6 * 2e-3 ** 3, 0.01
@@ -387,8 +389,8 @@ def voidage_smoothing():
                   second, variance, 1e-9 * 1e-4)
     centre = (0.0475, 0.0462, 0.045)
 
-    def trilinear(ranks, length):
-        _, _, folder = run_study(EXE, STREAM, ranks, {
+    def trilinear(ranks, length, keep_summary=False):
+        summary, _, folder = run_study(EXE, STREAM, ranks, {
             "Gas/Initial velocity": "0; 0; 0",
             "Point particles/Voidage in the gas": "true",
             "Point particles/Voidage deposition": "trilinear",
@@ -397,7 +399,8 @@ def voidage_smoothing():
             "Gas/Upper corner": "0.09, 0.09, 0.09",
             "Gas/Subdivisions": "9, 9, 9",
             "End time": 1e-6}, keep=True)
-        return read_numbers(os.path.join(folder, "cells.csv"))
+        cells = read_numbers(os.path.join(folder, "cells.csv"))
+        return (cells, summary) if keep_summary else cells
     one, two = ({(round(c["x"], 6), round(c["y"], 6), round(c["z"], 6)):
                  c["voidage"] for c in trilinear(ranks, h)}
                 for ranks in (1, 2))
@@ -405,7 +408,23 @@ def voidage_smoothing():
           1, 0)
     check("trilinear, smoothed: largest voidage difference 2 ranks - 1",
           max(abs(one[k] - two.get(k, math.inf)) for k in one), 0, 1e-15)
-    cells = trilinear(1, 0)
+    cells, summary = trilinear(1, 0, keep_summary=True)
+    # The particle's voidage, gathered with the same weights.
+    by_position = {(round(c["x"], 6), round(c["y"], 6), round(c["z"], 6)):
+                   c["voidage"] for c in cells}
+    gathered = 0
+    for corner in range(8):
+        weight, key = 1, []
+        for axis, x in enumerate(centre):
+            s = x / h - 0.5
+            base = math.floor(s)
+            up = (corner >> axis) & 1
+            weight *= (s - base) if up else 1 - (s - base)
+            key.append(round((base + up + 0.5) * h, 6))
+        gathered += weight * by_position[tuple(key)]
+    check("trilinear: the particle's voidage (min_voidage) / the field "
+          "gathered at its centre", summary_value(summary, "min_voidage") /
+          gathered, 1, 1e-12)
     solid = [(1 - c["voidage"]) * CELL for c in cells]
     total = sum(solid)
     check("trilinear: solid volume / the particle's", total / volume_p, 1,

@@ -179,6 +179,9 @@ private:
   /// Trilinear deposition: the centres (3 each) and volumes of this
   /// rank's particles, and the solid volume per owned cell.
   std::vector<double> centres, volumes, deposited;
+  /// Trilinear deposition: the voidage of the owned and ghost cells, and
+  /// each particle's (gathered at its centre; every rank the same).
+  std::vector<double> local_voidage, particle_voidage;
   dem::Vector3        given_momentum;
   double              given_work = 0;
   /// Of this rank's particles at the last evaluation.

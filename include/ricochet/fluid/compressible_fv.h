@@ -416,6 +416,16 @@ public:
   deposit_trilinear (const std::vector<double> &xyz,
                      const std::vector<double> &volume,
                      std::vector<double>       &solid) const;
+  /// Box gas domains: the 2^dim cells (local indices, owned or ghost)
+  /// whose centres surround x (in or next to an owned cell) and their
+  /// trilinear weights (sum 1), as deposit_trilinear() uses them.
+  void
+  box_corners (const double *x, unsigned int *cells, double *weights) const;
+  /// A field of the owned cells extended to the ghost cells (`local`,
+  /// n_local values). Collective.
+  void
+  with_ghosts (const std::vector<double> &owned,
+               std::vector<double>       &local) const;
   /// Whether the gas domain is a box (deposit_trilinear() applies).
   bool
   is_box () const
