@@ -369,7 +369,10 @@ PointParticleCoupling::add_forces (std::vector<dem::Vector3> &force,
     ++found;
     const auto   state = gas.cell_state (cell[i]);
     const double ratio = shape[i].diameter / state.size;
-    if (ratio > parameters.largest_diameter_ratio && oversized == 0)
+    // (A relative 1e-12 of slack: a cell size V^(1/3) carries round-off,
+    // and a particle exactly at the bound is allowed.)
+    if (ratio > parameters.largest_diameter_ratio * (1 + 1e-12) &&
+        oversized == 0)
     {
       oversized       = i + 1;
       oversized_ratio = ratio;
