@@ -172,11 +172,6 @@ PointParticleParameters::parse_parameters (dealii::ParameterHandler &prm)
   smoothing_length = prm.get_double ("Voidage smoothing length");
   trilinear =
       trilinear_choice ().get (prm, section.path (), "Voidage deposition");
-  parameters::require (smoothing_length >= 0,
-                       section.path (),
-                       "Voidage smoothing length",
-                       prm.get ("Voidage smoothing length"),
-                       "0 (the cell's own voidage) or a length > 0 [m]");
   gas_voidage = prm.get_bool ("Voidage in the gas");
   parameters::require (!gas_voidage || two_way,
                        section.path (),
@@ -278,7 +273,8 @@ PointParticleCoupling::own_voidage (const unsigned int c) const
 void
 PointParticleCoupling::update_voidage ()
 {
-  const double length = parameters.smoothing_length;
+  // The unclamped voidage of the deposited solid (a crowded cell's excess
+  // spreads to its neighbours when smoothed), then smoothed and clamped.
   voidage.assign (gas.n_owned_cells (), 1.);
   if (parameters.trilinear)
   {
@@ -295,41 +291,32 @@ PointParticleCoupling::update_voidage ()
     gas.deposit_trilinear (centres, volumes, deposited);
     for (unsigned int c = 0; c < voidage.size (); ++c)
       voidage[c] = 1 - deposited[c] / gas.cell_volume (c);
-    if (length > 0)
-      gas.smooth_cell_field (voidage, length);
-    for (double &eps : voidage)
-      eps = std::max (eps, minimum_voidage);
-    // Each particle's voidage: the field gathered at its centre with the
-    // weights that deposited it (the adjoint), by the rank holding it and
-    // summed, so that a particle that changes rank before the next gas
-    // step keeps it.
-    gas.with_ghosts (voidage, local_voidage);
-    particle_voidage.assign (particles.size (), 0.);
-    unsigned int corner_cells[8];
-    double       weights[8];
-    for (unsigned int i = 0; i < particles.size (); ++i)
-      if (cell[i] >= 0)
-      {
-        gas.box_corners (&particles.position (i)[0], corner_cells, weights);
-        for (unsigned int k = 0; k < 8; ++k)
-          particle_voidage[i] += weights[k] * local_voidage[corner_cells[k]];
-      }
-    dealii::Utilities::MPI::sum (particle_voidage, comm, particle_voidage);
-    return;
   }
-  if (length == 0)
-  {
+  else
     for (const unsigned int c : touched)
-      voidage[c] = own_voidage (c);
-    return;
-  }
-  // Smoothed from the unclamped solid fractions (a crowded cell's excess
-  // spreads to its neighbours), clamped afterwards.
-  for (const unsigned int c : touched)
-    voidage[c] = 1 - solid_volume[c] / gas.cell_volume (c);
-  gas.smooth_cell_field (voidage, length);
+      voidage[c] = 1 - solid_volume[c] / gas.cell_volume (c);
+  if (parameters.smoothing_length > 0)
+    gas.smooth_cell_field (voidage, parameters.smoothing_length);
   for (double &eps : voidage)
     eps = std::max (eps, minimum_voidage);
+  if (!parameters.trilinear)
+    return;
+  // Each particle's voidage: the field gathered at its centre with the
+  // weights that deposited it (the adjoint), by the rank holding it and
+  // summed, so that a particle that changes rank before the next gas step
+  // keeps it.
+  gas.with_ghosts (voidage, local_voidage);
+  particle_voidage.assign (particles.size (), 0.);
+  unsigned int corner_cells[8];
+  double       weights[8];
+  for (unsigned int i = 0; i < particles.size (); ++i)
+    if (cell[i] >= 0)
+    {
+      gas.box_corners (&particles.position (i)[0], corner_cells, weights);
+      for (unsigned int k = 0; k < 8; ++k)
+        particle_voidage[i] += weights[k] * local_voidage[corner_cells[k]];
+    }
+  dealii::Utilities::MPI::sum (particle_voidage, comm, particle_voidage);
 }
 
 void
