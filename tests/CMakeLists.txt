@@ -901,3 +901,18 @@ add_test(NAME bad_input_gas_k_epsilon_zero_initial_k
 # channel at Re_tau 180, wall cell at y+ 1.0 (90 cells): C_f against Dean
 # within 6 % (measured -5.0 %), u+ at 30 <= y+ <= 0.3 Re_tau within 5 % of
 # the log law (measured 4.1 %). About 100 s.
+
+# The measured run time of each test (tests/ctest-costs.txt, "name
+# seconds", copied from a build's Testing/Temporary/CTestCostData.txt)
+# as its COST: a fresh clone has no cost data of its own, and ctest -j
+# then starts tests in declaration order, leaving the longest ones to run
+# alone at the end. With the costs it starts the longest first.
+file(STRINGS ${TEST_DIR}/ctest-costs.txt cost_lines)
+get_property(registered DIRECTORY PROPERTY TESTS)
+foreach(line IN LISTS cost_lines)
+  if(line MATCHES "^([^ ]+) ([0-9.]+)$")
+    if(CMAKE_MATCH_1 IN_LIST registered)
+      set_tests_properties(${CMAKE_MATCH_1} PROPERTIES COST ${CMAKE_MATCH_2})
+    endif()
+  endif()
+endforeach()
