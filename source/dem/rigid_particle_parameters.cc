@@ -66,15 +66,16 @@ RigidParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
       "contact (method of dimensionality reduction; doc/dem.md): the "
       "oblique impact of Maw, Barber & Fawcett (1976), which table 1 "
       "misses by up to 0.35 in the normalised rebound angle at shallow "
-      "incidence. It costs Tangential springs x 24 bytes per contact slot "
-      "(32 per particle) and that many operations per contact and step.");
+      "incidence. It costs Tangential springs x 24 bytes per pair of the "
+      "neighbour list and per particle and wall, and that many operations "
+      "per contact and step.");
   prm.declare_entry ("Tangential springs",
                      "16",
                      Integer (4, 1024),
                      "Tangential law = mindlin deresiewicz: springs per "
                      "contact along its radius (16 give Maw, Barber & "
-                     "Fawcett's oblique impact to 0.003 in the normalised "
-                     "rebound angle).");
+                     "Fawcett's oblique impact to 0.005 in the normalised "
+                     "rebound angle: tests/dem/oblique_sweep.prm).");
   prm.declare_entry ("Restitution coefficient",
                      "1",
                      Double (0, 1),

@@ -105,12 +105,11 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
   // lower particle of a pair, whose slot keeps the history).
   first_owned = (std::size_t (n) * rank) / ranks;
   last_owned  = (std::size_t (n) * (rank + 1)) / ranks;
-  contacts.resize (std::size_t (n) * max_contacts);
-  n_slots.assign (n, 0);
+  wall_contact.resize (std::size_t (n) * walls.size ());
   if (settings.mindlin_springs > 0)
   {
     mindlin.n = settings.mindlin_springs;
-    springs.resize ((std::size_t (n) * max_contacts + 1) * mindlin.n);
+    wall_springs.resize (wall_contact.size () * mindlin.n);
   }
   if (n <= settings.pair_statistics_limit)
   {
@@ -198,34 +197,45 @@ RigidParticles::potential_energy () const
   return e;
 }
 
+template <typename Visit>
+void
+RigidParticles::for_each_active_contact (const Visit &visit) const
+{
+  for (std::size_t k = 0; k < pair_contact.size (); ++k)
+    if (pair_contact[k].active)
+      visit (pair_contact[k],
+             pair_springs.empty () ? nullptr : &pair_springs[k * mindlin.n]);
+  for (std::size_t k = 0; k < wall_contact.size (); ++k)
+    if (wall_contact[k].active)
+      visit (wall_contact[k],
+             wall_springs.empty () ? nullptr : &wall_springs[k * mindlin.n]);
+}
+
 double
 RigidParticles::stored_energy () const
 {
   double e = 0;
-  for (unsigned int i = 0; i < n; ++i)
-    for (unsigned int k = 0; k < n_slots[i]; ++k)
-    {
-      const Contact &c = contacts[i * max_contacts + k];
-      e += normal_stored_energy (
-          c.properties.law, c.properties, c.delta, c.history);
-      if (!springs.empty ())
+  for_each_active_contact (
+      [&] (const Contact &c, const Vector3 *springs_of_c)
       {
-        e += mindlin.energy (
-            &springs[(std::size_t (i) * max_contacts + k) * mindlin.n],
-            c.grid_radius,
-            c.properties.G_star);
-        continue;
-      }
-      // Table 1's spring: the integral of mu_s f_cn (1 - (1 - xi)^{3/2}).
-      const double dmax = c.properties.slip_ratio * c.delta;
-      const double s    = c.spring.norm ();
-      if (dmax > 0 && s > 0)
-      {
-        const double xi = std::min (1., s / dmax);
-        e += c.properties.static_friction * c.normal_force *
-             (s - 0.4 * dmax * (1. - std::pow (1. - xi, 2.5)));
-      }
-    }
+        e += normal_stored_energy (
+            c.properties.law, c.properties, c.delta, c.history);
+        if (springs_of_c != nullptr)
+        {
+          e +=
+              mindlin.energy (springs_of_c, c.grid_radius, c.properties.G_star);
+          return;
+        }
+        // Table 1's spring: the integral of mu_s f_cn (1 - (1 - xi)^{3/2}).
+        const double dmax = c.properties.slip_ratio * c.delta;
+        const double s    = c.spring.norm ();
+        if (dmax > 0 && s > 0)
+        {
+          const double xi = std::min (1., s / dmax);
+          e += c.properties.static_friction * c.normal_force *
+               (s - 0.4 * dmax * (1. - std::pow (1. - xi, 2.5)));
+        }
+      });
   return sum (e);
 }
 
@@ -233,8 +243,7 @@ unsigned int
 RigidParticles::n_contacts () const
 {
   unsigned int count = 0;
-  for (unsigned int i = 0; i < n; ++i)
-    count += n_slots[i];
+  for_each_active_contact ([&] (const Contact &, const Vector3 *) { ++count; });
   return static_cast<unsigned int> (std::lround (sum (count)));
 }
 
@@ -242,12 +251,9 @@ double
 RigidParticles::max_overlap () const
 {
   double largest = 0;
-  for (unsigned int i = 0; i < n; ++i)
-    for (unsigned int k = 0; k < n_slots[i]; ++k)
-    {
-      const Contact &c = contacts[i * max_contacts + k];
-      largest          = std::max (largest, c.delta / c.properties.R_star);
-    }
+  for_each_active_contact (
+      [&] (const Contact &c, const Vector3 *)
+      { largest = std::max (largest, c.delta / c.properties.R_star); });
   if (n_ranks > 1)
     MPI_Allreduce (MPI_IN_PLACE, &largest, 1, MPI_DOUBLE, MPI_MAX, comm);
   return largest;
@@ -476,49 +482,24 @@ RigidParticles::pose (const unsigned int i) const
   return {x[i], rotation_of (q[i]), axes[i]};
 }
 
-RigidParticles::Contact &
-RigidParticles::slot (const unsigned int i, const unsigned int partner)
+void
+RigidParticles::touch (Contact &c, Vector3 *const springs_of_c)
 {
-  Contact *first = &contacts[std::size_t (i) * max_contacts];
-  for (unsigned int k = 0; k < n_slots[i]; ++k)
-    if (first[k].partner == partner)
-    {
-      first[k].touched = true;
-      return first[k];
-    }
-  if (n_slots[i] == max_contacts)
-  {
-    // Reported after the step's reduction, on every rank together.
-    overfull = overfull > 0 ? overfull : i + 1;
-    return spare;
-  }
-  Contact &c = first[n_slots[i]++];
-  c          = Contact ();
-  c.partner  = partner;
-  c.touched  = true;
-  if (!springs.empty ())
-    mindlin.clear (springs_of (c));
-  return c;
-}
-
-MindlinSprings::State
-RigidParticles::springs_of (Contact &c)
-{
-  const std::size_t s =
-      &c == &spare ? contacts.size () : std::size_t (&c - contacts.data ());
-  return {&springs[s * mindlin.n], c.grid_radius};
+  if (c.active)
+    return;
+  c        = Contact ();
+  c.active = true;
+  if (springs_of_c != nullptr)
+    mindlin.clear ({springs_of_c, c.grid_radius});
 }
 
 void
 RigidParticles::compute_forces (const double dt)
 {
-  overfull = 0;
   for (unsigned int i = 0; i < n; ++i)
   {
     force[i]  = Vector3 ();
     torque[i] = Vector3 ();
-    for (unsigned int k = 0; k < n_slots[i]; ++k)
-      contacts[i * max_contacts + k].touched = false;
   }
   softest_contact = std::numeric_limits<double>::max ();
   std::fill (pair_force.begin (), pair_force.end (), Vector3 ());
@@ -527,23 +508,6 @@ RigidParticles::compute_forces (const double dt)
   std::fill (wall_area.begin (), wall_area.end (), 0.);
   pair_contacts (dt);
   wall_contacts (dt);
-  // Contacts not touched this step have ended: their history goes.
-  for (unsigned int i = first_owned; i < last_owned; ++i)
-  {
-    Contact     *first = &contacts[std::size_t (i) * max_contacts];
-    unsigned int kept  = 0;
-    for (unsigned int k = 0; k < n_slots[i]; ++k)
-      if (first[k].touched)
-      {
-        if (kept < k && !springs.empty ())
-          std::copy_n (
-              &springs[(std::size_t (i) * max_contacts + k) * mindlin.n],
-              mindlin.n,
-              &springs[(std::size_t (i) * max_contacts + kept) * mindlin.n]);
-        first[kept++] = first[k];
-      }
-    n_slots[i] = kept;
-  }
   if (external)
   {
     std::fill (ext_force.begin (), ext_force.end (), Vector3 ());
@@ -560,12 +524,6 @@ RigidParticles::compute_forces (const double dt)
       force[i] += ext_force[i];
       torque[i] += ext_torque[i];
     }
-  if (overfull > 0)
-    throw std::runtime_error (
-        "rigid particle " + std::to_string (overfull - 1) +
-        " touches more than " + std::to_string (max_contacts) +
-        " others at once: the overlaps are far too large (a time step or "
-        "a stiffness problem)");
 }
 
 void
@@ -608,7 +566,6 @@ RigidParticles::sum_over_ranks ()
       a = *b++;
   // Minima and maxima do not depend on the order.
   MPI_Allreduce (MPI_IN_PLACE, &softest_contact, 1, MPI_DOUBLE, MPI_MIN, comm);
-  MPI_Allreduce (MPI_IN_PLACE, &overfull, 1, MPI_UNSIGNED, MPI_MAX, comm);
   if (!pair_max_overlap.empty ())
   {
     MPI_Allreduce (MPI_IN_PLACE,
@@ -734,20 +691,58 @@ RigidParticles::for_each_grid_pair (double h, const Visit &visit) const
 void
 RigidParticles::build_neighbour_list ()
 {
+  // The contacts in progress, in the list's (sorted) order.
+  carried_pairs.clear ();
+  carried_contacts.clear ();
+  carried_springs.clear ();
+  for (std::size_t k = 0; k < neighbour_pairs.size (); ++k)
+    if (pair_contact[k].active)
+    {
+      carried_pairs.push_back (neighbour_pairs[k]);
+      carried_contacts.push_back (pair_contact[k]);
+      if (!pair_springs.empty ())
+        carried_springs.insert (carried_springs.end (),
+                                &pair_springs[k * mindlin.n],
+                                &pair_springs[(k + 1) * mindlin.n]);
+    }
   neighbour_pairs.clear ();
   built_at = x;
-  if (n < 2)
-    return;
-  for_each_grid_pair (
-      2. * *std::max_element (radius.begin (), radius.end ()) + skin,
-      [this] (const unsigned int a, const unsigned int b)
-      {
-        const Vector3      d     = x[b] - x[a];
-        const double       reach = radius[a] + radius[b] + skin;
-        const unsigned int i     = std::min (a, b);
-        if (d * d < reach * reach && i >= first_owned && i < last_owned)
-          neighbour_pairs.push_back ({i, std::max (a, b), Vector3 ()});
-      });
+  if (n >= 2)
+    for_each_grid_pair (
+        2. * *std::max_element (radius.begin (), radius.end ()) + skin,
+        [this] (const unsigned int a, const unsigned int b)
+        {
+          const Vector3      d     = x[b] - x[a];
+          const double       reach = radius[a] + radius[b] + skin;
+          const unsigned int i     = std::min (a, b);
+          if (d * d < reach * reach && i >= first_owned && i < last_owned)
+            neighbour_pairs.push_back ({i, std::max (a, b), Vector3 ()});
+        });
+  // Sorted, the contact loop walks the particles in order (and the result
+  // does not depend on the grid's traversal).
+  std::sort (neighbour_pairs.begin (), neighbour_pairs.end ());
+  pair_contact.assign (neighbour_pairs.size (), Contact ());
+  if (settings.mindlin_springs > 0)
+    pair_springs.assign (neighbour_pairs.size () * mindlin.n, Vector3 ());
+  // A contact in progress is in the new list unless its particles moved
+  // apart beyond the skin since it was last resolved (then it has ended).
+  std::size_t k = 0;
+  for (std::size_t c = 0; c < carried_pairs.size (); ++c)
+  {
+    while (k < neighbour_pairs.size () && neighbour_pairs[k] < carried_pairs[c])
+      ++k;
+    if (k == neighbour_pairs.size ())
+      break;
+    if (neighbour_pairs[k].i != carried_pairs[c].i ||
+        neighbour_pairs[k].j != carried_pairs[c].j)
+      continue;
+    neighbour_pairs[k].normal = carried_pairs[c].normal;
+    pair_contact[k]           = carried_contacts[c];
+    if (!pair_springs.empty ())
+      std::copy_n (&carried_springs[c * mindlin.n],
+                   mindlin.n,
+                   &pair_springs[k * mindlin.n]);
+  }
 }
 
 double
@@ -795,13 +790,18 @@ RigidParticles::pair_contacts (const double dt)
     moved = std::max (moved, (x[i] - built_at[i]).norm_square ());
   if (built_at.empty () || 4. * moved >= skin * skin)
     build_neighbour_list ();
-  for (auto &pair : neighbour_pairs)
+  for (std::size_t k = 0; k < neighbour_pairs.size (); ++k)
   {
+    NeighbourPair     &pair = neighbour_pairs[k];
+    Contact           &c    = pair_contact[k];
     const unsigned int i = pair.i, j = pair.j;
     const Vector3      d     = x[j] - x[i];
     const double       reach = radius[i] + radius[j];
     if (d * d >= reach * reach)
+    {
+      c.active = false;
       continue;
+    }
     Overlap o;
     if (sphere[i] && sphere[j])
       o = sphere_overlap (x[i], axes[i][0], x[j], axes[j][0]);
@@ -811,17 +811,19 @@ RigidParticles::pair_contacts (const double dt)
       // contact's normal after a rebuild of the list, else the centres).
       Vector3 guess = pair.normal;
       if (guess.norm_square () == 0)
-      {
-        guess = d;
-        for (unsigned int k = 0; k < n_slots[i]; ++k)
-          if (contacts[i * max_contacts + k].partner == j)
-            guess = contacts[i * max_contacts + k].normal;
-      }
+        guess = c.active ? c.normal : d;
       o           = ellipsoid_overlap (pose (i), pose (j), guess);
       pair.normal = o.normal;
     }
     if (o.touching)
-      resolve (i, j, slot (i, j), o, dt);
+    {
+      Vector3 *const springs_of_c =
+          pair_springs.empty () ? nullptr : &pair_springs[k * mindlin.n];
+      touch (c, springs_of_c);
+      resolve (i, j, c, springs_of_c, o, dt);
+    }
+    else
+      c.active = false;
   }
 }
 
@@ -832,8 +834,13 @@ RigidParticles::wall_contacts (const double dt)
     for (unsigned int w = 0; w < walls.size (); ++w)
     {
       const RigidPlane &wall = walls[w];
+      const std::size_t slot = std::size_t (i) * walls.size () + w;
+      Contact          &c    = wall_contact[slot];
       if ((x[i] - wall.point) * wall.normal >= radius[i])
+      {
+        c.active = false;
         continue;
+      }
       const Overlap o =
           sphere[i] ? [&] {
             Overlap s;
@@ -849,7 +856,14 @@ RigidParticles::wall_contacts (const double dt)
           }()
                     : plane_overlap (pose (i), wall.point, wall.normal);
       if (o.touching)
-        resolve (i, n + w, slot (i, n + w), o, dt);
+      {
+        Vector3 *const springs_of_c =
+            wall_springs.empty () ? nullptr : &wall_springs[slot * mindlin.n];
+        touch (c, springs_of_c);
+        resolve (i, n + w, c, springs_of_c, o, dt);
+      }
+      else
+        c.active = false;
     }
 }
 
@@ -857,6 +871,7 @@ void
 RigidParticles::resolve (const unsigned int i,
                          const unsigned int j,
                          Contact           &c,
+                         Vector3 *const     springs_of_c,
                          const Overlap     &o,
                          const double       dt)
 {
@@ -901,12 +916,14 @@ RigidParticles::resolve (const unsigned int i,
   // Table 1's tangential law with f_cn the whole normal force (elastic
   // plus damping), so that a sliding contact takes mu (1 + e) m v_n of
   // tangential impulse, as rigid-body theory.
-  if (p.slip_ratio > 0 && fn > 0 && !springs.empty ())
+  const bool    tangential = p.slip_ratio > 0 && fn > 0;
+  const Vector3 vt         = tangential ? relative - vn * nn : Vector3 ();
+  const Vector3 vt_half =
+      tangential ? relative_half - (relative_half * nn) * nn : Vector3 ();
+  if (tangential && springs_of_c != nullptr)
   {
     // Mindlin-Deresiewicz's springs; a new contact's grid from Hertz's
     // largest contact radius at the closing speed (mindlin_springs.h).
-    const Vector3 vt      = relative - vn * nn;
-    const Vector3 vt_half = relative_half - (relative_half * nn) * nn;
     // (Only a new contact needs it: no pow in the loop otherwise.)
     const double closing = std::max (0., -vn);
     const double start_radius =
@@ -918,7 +935,7 @@ RigidParticles::resolve (const unsigned int i,
                                        (16. * p.E_star * std::sqrt (p.R_star)),
                                    0.4));
     double  k_t = 0;
-    Vector3 ft  = mindlin.force (springs_of (c),
+    Vector3 ft  = mindlin.force ({springs_of_c, c.grid_radius},
                                 nn,
                                 dt * vt_half,
                                 o.depth,
@@ -932,37 +949,41 @@ RigidParticles::resolve (const unsigned int i,
     if (settings.tangential_damping > 0 && k_t > 0)
       ft += settings.tangential_damping * std::sqrt (4. * p.m_star * k_t) * vt;
     // Coulomb: the static limit also bounds the damped force.
-    const double size = ft.norm ();
-    if (size > p.static_friction * fn)
-      ft *= p.dynamic_friction * fn / size;
+    // (Squares compared: no root on the common, sticking path.)
+    const double limit = p.static_friction * fn;
+    if (ft.norm_square () > limit * limit)
+      ft *= p.dynamic_friction * fn / ft.norm ();
     fi += ft;
   }
-  else if (p.slip_ratio > 0 && fn > 0)
+  else if (tangential)
   {
-    const Vector3 vt      = relative - vn * nn;
-    const Vector3 vt_half = relative_half - (relative_half * nn) * nn;
     turn_into_plane (c.spring, nn);
     c.spring += dt * vt_half;
     const double dmax = p.slip_ratio * o.depth;
     const double s    = c.spring.norm ();
     if (s > 0)
     {
-      const Vector3 e      = c.spring / s;
-      const double  xi     = s / dmax;
+      // (Reciprocals and the damping's factor off the chain of roots.)
+      const double inverse_dmax = 1. / dmax;
+      const double damping_factor =
+          settings.tangential_damping > 0
+              ? settings.tangential_damping *
+                    std::sqrt (6. * p.static_friction * p.m_star * fn *
+                               inverse_dmax)
+              : 0.;
+      const Vector3 e      = (1. / s) * c.spring;
+      const double  xi     = s * inverse_dmax;
       bool          slides = xi >= 1;
       Vector3       ft;
       if (!slides)
       {
         const double root    = std::sqrt (1. - xi);
-        const double damping = settings.tangential_damping > 0
-                                   ? settings.tangential_damping *
-                                         std::sqrt (6. * p.static_friction *
-                                                    p.m_star * fn * root / dmax)
-                                   : 0.;
+        const double damping = damping_factor * std::sqrt (root);
         ft =
             p.static_friction * fn * (1. - (1. - xi) * root) * e + damping * vt;
         // Coulomb: the static limit also bounds the damped force.
-        slides = ft.norm () > p.static_friction * fn;
+        const double limit = p.static_friction * fn;
+        slides             = ft.norm_square () > limit * limit;
       }
       if (slides)
       {

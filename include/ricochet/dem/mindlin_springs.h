@@ -36,7 +36,7 @@ namespace ricochet::dem
  * when the contact starts (1.25 times Hertz's largest contact radius at
  * the closing speed, and at least twice the present radius); a contact
  * that outgrows it is regridded to 1.5 a (linear interpolation of the
- * displacements). 16 springs give the oblique impact of MBF to 0.003 in
+ * displacements). 16 springs give the oblique impact of MBF to 0.005 in
  * the normalised rebound angle (doc/dem.md). The springs turn with the
  * contact plane, keeping their lengths.
  */

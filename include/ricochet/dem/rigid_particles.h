@@ -94,9 +94,12 @@ struct RigidContactSettings
  * finds the pairs whose bounding spheres overlap (O(n) per step); their
  * overlap is exact for spheres and the common-normal penetration depth
  * for ellipsoids (ellipsoid_geometry.h). Each contact keeps its history
- * (tangential spring, Thornton's largest load, the last normal) in a slot
- * of the lower-numbered particle (at most max_contacts each), so the time
- * loop allocates nothing once the slots exist. Forces, as seed 002's
+ * (tangential spring, Thornton's largest load, the last normal) beside its
+ * pair in the Verlet list, which is sorted by particle and carries the
+ * contacts in progress over when it is rebuilt (a particle-wall contact
+ * in a slot per particle and wall): the contact loop reads its history in
+ * order and searches for nothing, and the time loop allocates nothing once
+ * the list has grown. Forces, as seed 002's
  * Table 1: normal (contact_law.h); tangential spring f_t = mu_s f_cn (1 -
  * (1 - xi)^{3/2}) with xi = |delta_t| / delta_t,max, delta_t,max = mu_s
  * (2 - nu) / (2 (1 - nu)) delta_n, and damping c_t (6 mu_s m* f_cn sqrt(1
@@ -118,8 +121,6 @@ struct RigidContactSettings
 class RigidParticles
 {
 public:
-  static constexpr unsigned int max_contacts = 32;
-
   /// Collective on comm: every rank passes the same particles.
   RigidParticles (const std::vector<RigidBodyInput> &bodies,
                   const std::vector<RigidMaterial>  &materials,
@@ -337,8 +338,8 @@ public:
 private:
   struct Contact
   {
-    unsigned int   partner = 0; ///< j > i, or n + wall
-    bool           touched = false;
+    /// Touching at the last force evaluation (else no history).
+    bool           active = false;
     Vector3        normal, spring;
     NormalHistory  history;
     PairProperties properties;
@@ -378,13 +379,24 @@ private:
   pair_contacts (double dt);
   void
   wall_contacts (double dt);
-  /// The slot of i's contact with `partner`, new if none (touched).
-  Contact &
-  slot (unsigned int i, unsigned int partner);
-  /// Forces of one touching contact on i (and j < n), from its overlap.
+  /// Starts or continues contact c (touching now): a new one starts
+  /// without history.
   void
-  resolve (
-      unsigned int i, unsigned int j, Contact &c, const Overlap &o, double dt);
+  touch (Contact &c, Vector3 *springs_of_c);
+  /// Forces of one touching contact on i (and j < n), from its overlap;
+  /// springs_of_c: its Mindlin-Deresiewicz springs (nullptr: Table 1).
+  void
+  resolve (unsigned int   i,
+           unsigned int   j,
+           Contact       &c,
+           Vector3       *springs_of_c,
+           const Overlap &o,
+           double         dt);
+  /// Calls visit(c, springs of c) for every contact in progress on this
+  /// rank, pairs and walls.
+  template <typename Visit>
+  void
+  for_each_active_contact (const Visit &visit) const;
   void
   free_rotation (unsigned int i, double dt);
   /// Half kick of i by its force and torque over h, booking the external
@@ -434,16 +446,12 @@ private:
   std::vector<Exchange> exchange;
   double                external_work_total = 0;
 
-  /// Contact slots [i * max_contacts + k], k < n_slots[i].
-  std::vector<Contact>      contacts;
-  std::vector<unsigned int> n_slots;
-  /// Mindlin-Deresiewicz's law: the springs of slot s at [s * n, (s + 1)
-  /// n), the spare slot's last (empty with Table 1's law).
+  /// Mindlin-Deresiewicz's law (else its arrays stay empty): contact k's
+  /// springs at [k * n, (k + 1) n) of pair_springs or wall_springs.
   MindlinSprings       mindlin;
-  std::vector<Vector3> springs;
-  /// The springs of a contact slot.
-  MindlinSprings::State
-  springs_of (Contact &c);
+  std::vector<Vector3> pair_springs, wall_springs;
+  /// Contacts with the walls [i * n_walls + w].
+  std::vector<Contact> wall_contact;
 
   /// The cell grid and the Verlet list (reused, no allocation once grown).
   mutable std::vector<unsigned int> cell_of, cell_start, cell_particles;
@@ -453,17 +461,25 @@ private:
   {
     unsigned int i, j;
     Vector3      normal;
+    bool
+    operator<(const NeighbourPair &other) const
+    {
+      return i < other.i || (i == other.i && j < other.j);
+    }
   };
+  /// The list sorted by (i, j), and each pair's contact (and springs).
   std::vector<NeighbourPair> neighbour_pairs;
+  std::vector<Contact>       pair_contact;
+  /// The contacts in progress while the list is rebuilt (reused).
+  std::vector<NeighbourPair> carried_pairs;
+  std::vector<Contact>       carried_contacts;
+  std::vector<Vector3>       carried_springs;
   std::vector<Vector3>       built_at;
   double                     skin = 0;
 
   std::vector<Vector3> pair_force, wall_force;
-  /// The reduction's buffers (reused); the slot handed out when a
-  /// particle's slots are full (the step then fails on every rank).
+  /// The reduction's buffers (reused).
   std::vector<double> reduce_buffer, reduced;
-  Contact             spare;
-  unsigned int        overfull = 0;
   std::vector<double> pair_area, wall_area, pair_max_overlap, pair_permanent;
 };
 } // namespace ricochet::dem
