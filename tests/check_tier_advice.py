@@ -9,6 +9,11 @@ levels (axi-q1-L2), and on a study outside it (a wall: nothing printed):
  - the tier and material of each pair are named as selected;
  - the tier named cheapest within 1 % has every printed error <= 1 %
    (the plastic strain aside: the reference does not converge it).
+The gas family (scripts/trade-study --family gas) on
+parameter_files/coupled-collision.prm (tier gas-G3-L2, J2) and on it with
+one-way coupling (gas-G3-L2-one-way): the tier is named, and the tier
+named cheapest within the smallest bound (1, 3 or 10 %) that one meets
+has all seven printed errors within it.
 """
 import os
 import re
@@ -71,6 +76,45 @@ if cheapest.group(1) != "none":
         r"\n  ([a-z ]+): ([0-9.]+) %", text) if name != "largest plastic strain"]
     checks.append((f"{name}: its largest printed error <= 1 %",
                    max(errors) if errors else 1e9, 0, 1.0))
+coupled = os.path.join(top, "parameter_files", "coupled-collision.prm")
+text = advice(coupled)
+print(text)
+checks.append(("coupled-collision.prm: tier gas-G3-L2, elastic-plastic",
+               1.0 if "selects tier gas-G3-L2 (elastic-plastic, 100 m/s"
+               in text else 0.0, 1, 0))
+one_way = os.path.join(folder, "one-way.prm")
+write_study(coupled, one_way, {"Coupling/Mode": "one-way"})
+checks.append(("coupled-collision.prm with one-way coupling: tier "
+               "gas-G3-L2-one-way",
+               1.0 if "selects tier gas-G3-L2-one-way (elastic-plastic"
+               in advice(one_way) else 0.0, 1, 0))
+# The smallest bound a studied tier meets: build that tier's study and
+# check what it prints against the bound.
+named = [(float(b), t) for b, t in re.findall(
+    r"cheapest studied tier within ([0-9.]+) % on every modelled quantity: "
+    r"(\S+)", text) if t != "none"]
+if len(re.findall(r"cheapest studied tier within", text)) != 3 or not named:
+    sys.exit("FAIL: the gas advice names no cheapest tier within 1, 3 or "
+             "10 %")
+bound, name = min(named)
+print(f"cheapest gas tier within {bound:g} %: {name}")
+m = re.match(r"gas-G(\d)-L(\d)(-one-way|-every-gas-step|-first-order)?$",
+             name)
+if not m:
+    sys.exit(f"FAIL: cannot build the study of gas tier {name}")
+edits = {"Gas/Global refinement": m.group(1),
+         "Local refinement levels": m.group(2)}
+edits.update({None: {}, "-one-way": {"Coupling/Mode": "one-way"},
+              "-every-gas-step": {"Coupling/Load exchange":
+                                  "every gas step"},
+              "-first-order": {"Gas/Order": 1}}[m.group(3)])
+write_study(coupled, study, edits)
+printed = advice(study)
+errors = [float(x) for x in re.findall(r"\n  [a-z ,()]+: ([0-9.e+-]+) %",
+                                       printed)]
+checks.append((f"{name}: its largest printed error <= {bound:g} % "
+               f"({len(errors)} printed)",
+               max(errors) if len(errors) == 7 else 1e9, 0, bound))
 wall = advice(os.path.join(top, "parameter_files", "hertz-sphere-wall.prm"))
 checks.append(("a sphere on a wall: no tier advice printed",
                1.0 if "tier accuracy" in wall else 0.0, 0, 0))

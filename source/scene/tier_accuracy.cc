@@ -10,8 +10,58 @@
 
 namespace ricochet
 {
+namespace tier_accuracy
+{
+std::vector<double>
+numbers (const std::string &list)
+{
+  std::vector<double> v;
+  for (const auto &s : dealii::Utilities::split_string_list (list))
+    v.push_back (dealii::Utilities::string_to_double (s));
+  v.resize (3, 0.);
+  return v;
+}
+
+bool
+near (const double value, const double studied)
+{
+  return std::abs (value - studied) <= 0.01 * std::abs (studied);
+}
+
+std::string
+percent (const double e)
+{
+  if (e < 0)
+    return "not modelled";
+  if (std::isinf (e))
+    return "a run stopped (unstable)";
+  std::ostringstream s;
+  s.precision (e < 0.01 ? 1 : 2);
+  s << 100 * e << " %";
+  return s.str ();
+}
+
+void
+print_conditions (const bool    studied_material,
+                  const double  radius,
+                  const double  speed,
+                  std::ostream &out)
+{
+  if (!studied_material || !near (radius, 1e-3))
+    out << "  the study used R = 1 mm and the material below (this file: "
+           "another): the numbers below are indicative\n";
+  if (speed < 50 || speed > 150)
+    out << "  the study covered 50-150 m/s each: outside it the numbers "
+           "below are indicative\n";
+}
+} // namespace tier_accuracy
+
 namespace
 {
+using tier_accuracy::near;
+using tier_accuracy::numbers;
+using tier_accuracy::percent;
+
 /// One tier and material of the trade study: the largest relative error
 /// over 50, 100 and 150 m/s of each quantity (< 0: not modelled; infinity:
 /// a run stopped) and the mean core-seconds of one collision.
@@ -161,16 +211,6 @@ worst_error (const StudiedTier &t)
   return worst;
 }
 
-std::vector<double>
-numbers (const std::string &list)
-{
-  std::vector<double> v;
-  for (const auto &s : dealii::Utilities::split_string_list (list))
-    v.push_back (dealii::Utilities::string_to_double (s));
-  v.resize (3, 0.);
-  return v;
-}
-
 /// What the tier advice reads of a two-particle study.
 struct StudyScene
 {
@@ -187,12 +227,6 @@ struct StudyScene
   /// and a linear hardening modulus) within 1 %.
   bool studied_material = false;
 };
-
-bool
-near (const double value, const double studied)
-{
-  return std::abs (value - studied) <= 0.01 * std::abs (studied);
-}
 
 /// Particles `first` and `first + 1` and the study's controls.
 StudyScene
@@ -250,18 +284,6 @@ read_scene (dealii::ParameterHandler &prm, const unsigned int first)
   return s;
 }
 
-std::string
-percent (const double e)
-{
-  if (e < 0)
-    return "not modelled";
-  if (std::isinf (e))
-    return "a run stopped (unstable)";
-  std::ostringstream s;
-  s.precision (e < 0.01 ? 1 : 2);
-  s << 100 * e << " %";
-  return s.str ();
-}
 } // namespace
 
 namespace
@@ -345,12 +367,8 @@ print_pair (dealii::ParameterHandler &prm,
   if (!layout.rigid && global != 3)
     out << "  the study used Global refinement = 3 (this file: " << global
         << "): the numbers below are indicative\n";
-  if (!scene.studied_material || !near (radius[0], 1e-3))
-    out << "  the study used R = 1 mm and the material below (this file: "
-           "another): the numbers below are indicative\n";
-  if (speed < 50 || speed > 150)
-    out << "  the study covered 50-150 m/s each: outside it the numbers "
-           "below are indicative\n";
+  tier_accuracy::print_conditions (
+      scene.studied_material, radius[0], speed, out);
   out << "  studied: two steel spheres (R = 1 mm, E = 200 GPa, nu = 0.3; J2: "
          "yield 1.2 GPa, linear hardening 2 GPa) head-on at 50-150 m/s each, "
          "errors against axisymmetric Q1 at 5 local levels\n";
@@ -378,18 +396,13 @@ print_pair (dealii::ParameterHandler &prm,
     out << "  cost: about " << row->core_seconds
         << " core-seconds per collision (measured on the study's machine)\n";
   }
-  for (const double bound : {0.01, 0.03})
-  {
-    const StudiedTier *cheapest = nullptr;
-    for (const auto &t : studied_tiers ())
-      if (t.plastic == plastic && worst_error (t) <= bound &&
-          (cheapest == nullptr || t.core_seconds < cheapest->core_seconds))
-        cheapest = &t;
-    out << "  cheapest studied tier within " << 100 * bound
-        << " % on every modelled quantity but the plastic strain: "
-        << (cheapest ? std::string (cheapest->tier) : std::string ("none"))
-        << '\n';
-  }
+  tier_accuracy::print_cheapest (
+      studied_tiers (),
+      plastic,
+      {0.01, 0.03},
+      worst_error,
+      "every modelled quantity but the plastic strain",
+      out);
 }
 } // namespace
 
@@ -400,7 +413,12 @@ print_tier_accuracy (dealii::ParameterHandler &prm,
 {
   // Pairs (0, 1), (2, 3), ... as the default study and
   // scripts/reference-study set them up.
-  if (layout.gas || layout.n_walls != 0 || layout.n_particles % 2 != 0)
+  if (layout.gas)
+  {
+    print_gas_tier_accuracy (prm, layout, out);
+    return;
+  }
+  if (layout.n_walls != 0 || layout.n_particles % 2 != 0)
     return;
   for (unsigned int first = 0; first < layout.n_particles; first += 2)
     print_pair (prm, layout, first, out);
