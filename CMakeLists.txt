@@ -23,8 +23,12 @@ file(GLOB_RECURSE RICOCHET_SOURCES CONFIGURE_DEPENDS
 list(REMOVE_ITEM RICOCHET_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 file(GLOB RICOCHET_KERNEL_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/source/*/*_kernel.cc)
-# The gas metrics are recomputed every stage on a moving mesh.
-list(APPEND RICOCHET_KERNEL_SOURCES ${CMAKE_SOURCE_DIR}/source/fluid/fv_geometry.cc)
+# The gas metrics are recomputed every stage on a moving mesh; the rigid
+# particles' normal laws and ellipsoid overlaps run for every contact at
+# every step.
+list(APPEND RICOCHET_KERNEL_SOURCES ${CMAKE_SOURCE_DIR}/source/fluid/fv_geometry.cc
+     ${CMAKE_SOURCE_DIR}/source/dem/contact_law.cc
+     ${CMAKE_SOURCE_DIR}/source/dem/ellipsoid_geometry.cc)
 set_source_files_properties(${RICOCHET_KERNEL_SOURCES} PROPERTIES
                             COMPILE_OPTIONS "${RICOCHET_KERNEL_FLAGS}")
 

@@ -94,25 +94,6 @@ contact_radius (const Matrix3 &curvature_sum, const Vector3 &n)
 }
 
 Overlap
-sphere_overlap (const Vector3 &ca,
-                const double   ra,
-                const Vector3 &cb,
-                const double   rb)
-{
-  Overlap       o;
-  const Vector3 d        = cb - ca;
-  const double  distance = d.norm ();
-  o.depth                = ra + rb - distance;
-  if (o.depth <= 0 || distance == 0)
-    return o;
-  o.touching = true;
-  o.normal   = d / distance;
-  o.point    = ca + (ra - 0.5 * o.depth) * o.normal;
-  o.R_star   = ra * rb / (ra + rb);
-  return o;
-}
-
-Overlap
 plane_overlap (const EllipsoidPose &e,
                const Vector3       &point,
                const Vector3       &normal)

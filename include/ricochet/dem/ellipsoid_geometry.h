@@ -71,9 +71,26 @@ ellipsoid_overlap (const EllipsoidPose &a,
                    const EllipsoidPose &b,
                    const Vector3       &guess);
 
-/// A sphere against a sphere (closed form).
-Overlap
-sphere_overlap (const Vector3 &ca, double ra, const Vector3 &cb, double rb);
+/// A sphere against a sphere (closed form; inline: the contact loop calls
+/// it for every listed pair at every step).
+inline Overlap
+sphere_overlap (const Vector3 &ca,
+                const double   ra,
+                const Vector3 &cb,
+                const double   rb)
+{
+  Overlap       o;
+  const Vector3 d        = cb - ca;
+  const double  distance = d.norm ();
+  o.depth                = ra + rb - distance;
+  if (o.depth <= 0 || distance == 0)
+    return o;
+  o.touching = true;
+  o.normal   = d / distance;
+  o.point    = ca + (ra - 0.5 * o.depth) * o.normal;
+  o.R_star   = ra * rb / (ra + rb);
+  return o;
+}
 
 /// An ellipsoid against the plane through `point` with unit `normal`
 /// pointing to the side where the body belongs; the returned normal is
