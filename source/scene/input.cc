@@ -11,6 +11,7 @@
 #include <ricochet/material/solid_material.h>
 #include <ricochet/scene/input.h>
 #include <ricochet/solid/explicit_solid.h>
+#include <ricochet/solid/mixed_fidelity.h>
 
 #include <deal.II/base/utilities.h>
 
@@ -177,6 +178,7 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   SimulationParameters::declare_parameters (prm);
   // The solid module's entries do not depend on the dimension.
   ExplicitSolid<3>::Parameters::declare_parameters (prm);
+  MixedFidelity<3>::Parameters::declare_parameters (prm);
   CompressibleFV<3>::Parameters::declare_parameters (prm);
   ParticleGasCoupling<3>::Parameters::declare_parameters (prm);
   dem::RigidParticleParameters::declare_parameters (prm);

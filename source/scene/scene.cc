@@ -1,4 +1,5 @@
 #include <ricochet/base/exceptions.h>
+#include <ricochet/base/parameters.h>
 #include <ricochet/base/progress.h>
 #include <ricochet/scene/scene.h>
 
@@ -24,6 +25,15 @@ Scene<dim>::Scene (MPI_Comm           comm,
   AssertThrow (simulation.dimension == dim, ExcInternalError ());
   if (layout.rigid)
   {
+    typename MixedFidelity<dim>::Parameters fidelity;
+    fidelity.parse_parameters (prm);
+    parameters::require (!fidelity.enabled,
+                         "Mixed fidelity",
+                         "Enabled",
+                         "true",
+                         "false for rigid particles (mixed fidelity turns "
+                         "finite-element particles rigid while they fly: "
+                         "Particles/Model = finite element)");
     // read_input_layout allows rigid particles in 3D only.
     AssertThrow (dim == 3, ExcInternalError ());
     if constexpr (dim == 3)

@@ -1,4 +1,5 @@
 #include <ricochet/base/exceptions.h>
+#include <ricochet/base/parameters.h>
 #include <ricochet/base/units.h>
 #include <ricochet/geometry/particle_mesh.h>
 #include <ricochet/scene/solid_part.h>
@@ -25,6 +26,26 @@ SolidPart<dim>::SolidPart (MPI_Comm                    comm,
 {
   solid_parameters.parse_parameters (prm);
   solid_parameters.axisymmetric = simulation.axisymmetric;
+  fidelity_parameters.parse_parameters (prm);
+  if (fidelity_parameters.enabled)
+  {
+    parameters::require (!coupled,
+                         "Mixed fidelity",
+                         "Enabled",
+                         "true",
+                         "false in a scene with a gas (the coupling moves "
+                         "the gas with the particles' finite-element "
+                         "surfaces; mixed fidelity in the gas is not "
+                         "implemented)");
+    parameters::require (solid_parameters.mass_damping == 0,
+                         "Mixed fidelity",
+                         "Enabled",
+                         "true",
+                         "false with Solid/Mass damping > 0 (mass damping "
+                         "slows the rigid motion of finite-element bodies, "
+                         "which rigid ones would not follow)");
+    solid_parameters.batches_by_particle = true;
+  }
 
   std::map<std::string, SolidMaterial> by_name;
   prm.enter_subsection ("Materials");
@@ -247,6 +268,19 @@ SolidPart<dim>::start (std::ostream &log)
   initial_states = current_states;
   monitor.emplace (energy_at_start);
   report_body_errors (log);
+  if (fidelity_parameters.enabled)
+  {
+    std::vector<typename MixedFidelity<dim>::Plane> planes;
+    for (const auto &wall : walls)
+      planes.push_back ({wall.point, wall.normal, wall.velocity});
+    fidelity =
+        std::make_unique<MixedFidelity<dim>> (fidelity_parameters, planes);
+    fidelity->update (*model, dt, log);
+    log << "  mixed fidelity: " << fidelity->n_deformable () << " of "
+        << descriptions.size ()
+        << " particles start as finite-element bodies, the others rigid"
+        << std::endl;
+  }
 
   // Time constant of the contact-force filter: 100 initial steps unless
   // given (the ringing of surface nodes on their penalty springs has a
@@ -346,7 +380,7 @@ SolidPart<dim>::energy_balance_error () const
   double energy = 0;
   for (const auto &s : current_states)
     energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
-              s.damping_work - s.external_work;
+              s.damping_work - s.external_work + s.discarded_energy;
   return energy_at_start > 0 ? (energy - energy_at_start) / energy_at_start
                              : energy;
 }
@@ -391,6 +425,14 @@ SolidPart<dim>::add_row (TimeSeriesRow &row)
   row.add ("total_internal_energy", ie);
   row.add ("total_energy", ke + ie);
   row.add ("total_damping_work", damping);
+  if (fidelity)
+  {
+    double discarded = 0;
+    for (const auto &s : states)
+      discarded += s.discarded_energy;
+    row.add ("n_deformable", double (fidelity->n_deformable ()));
+    row.add ("discarded_energy", discarded);
+  }
   const double balance = energy_balance_error ();
   row.add ("energy_balance_error", balance);
   max_energy_error = std::max (max_energy_error, std::abs (balance));
@@ -466,6 +508,19 @@ SolidPart<dim>::add_summary (Summary &summary) const
   summary.add ("instability_detected", unstable () ? 1. : 0.);
   summary.add ("force_filter_time", filter_time);
   summary.add ("max_energy_created", monitor->max_relative_creation ());
+  if (fidelity)
+  {
+    double discarded = 0;
+    for (const auto &s : states)
+      discarded += s.discarded_energy;
+    summary.add ("mixed_fidelity_to_deformable",
+                 double (fidelity->switches_to_deformable ()));
+    summary.add ("mixed_fidelity_to_rigid",
+                 double (fidelity->switches_to_rigid ()));
+    summary.add ("mixed_fidelity_deformable_fraction",
+                 fidelity->deformable_fraction ());
+    summary.add ("mixed_fidelity_discarded_energy", discarded);
+  }
   const auto extents = model->particle_extents ();
   for (unsigned int p = 0; p < descriptions.size (); ++p)
   {
@@ -584,6 +639,13 @@ SolidPart<dim>::report (std::ostream &out) const
             << " at the end time: its rebound ratios are not final values "
                "(increase Simulation/End time)\n";
     }
+  if (fidelity)
+    out << "  mixed fidelity: " << fidelity->switches_to_deformable ()
+        << " switches to finite-element bodies, "
+        << fidelity->switches_to_rigid ()
+        << " to rigid ones (those at the start included); "
+        << 100 * fidelity->deformable_fraction ()
+        << " % of the particle-steps were finite-element ones\n";
   out << "  largest energy balance error " << max_energy_error
       << " (relative)\n";
 }

@@ -107,6 +107,7 @@ SolidStepper<dim>::advance (const double  max_dt,
     solid.solid ().record_deformation_next_step ();
   solid.solid ().step (dt);
   solid.sample_contact (dt);
+  solid.update_fidelity (dt, log);
   return dt;
 }
 

@@ -208,6 +208,12 @@ ExplicitSolid<dim>::setup ()
   min_det_per_lane.assign (
       std::size_t (elements.n_batches) * kernel::simd_width, 1.);
   force = 0;
+  bodies.assign (particles.size (), RigidBody ());
+  any_rigid = false;
+  discarded_energy.assign (particles.size (), 0.);
+  particle_nodes.assign (particles.size (), {});
+  for (unsigned int n = 0; n < node_dofs.size (); ++n)
+    particle_nodes[node_particle[n]].push_back (n);
   internal_energy_local.assign (particles.size (), 0.);
   damping_work_local.assign (particles.size (), 0.);
   external_work_local.assign (particles.size (), 0.);
@@ -355,15 +361,36 @@ ExplicitSolid<dim>::setup_kernel_data ()
         elements.shape_gradients[(q * nn + a) * dim + k] = g[k];
     }
 
+  // Cells in batches of W, packed in mesh order, or (mixed fidelity) one
+  // particle per batch, so that a particle's batches can be skipped;
+  // padding lanes (end ()) fill the last batch of each.
   batch_cells.clear ();
-  for (const auto &cell : dof_handler.active_cell_iterators ())
-    if (cell->is_locally_owned ())
-      batch_cells.push_back (cell);
-  const unsigned int n_cells = batch_cells.size ();
-  elements.n_batches         = (n_cells + W - 1) / W;
+  {
+    std::vector<typename DoFHandler<dim>::active_cell_iterator> owned;
+    for (const auto &cell : dof_handler.active_cell_iterators ())
+      if (cell->is_locally_owned ())
+        owned.push_back (cell);
+    if (parameters.batches_by_particle)
+      std::stable_sort (owned.begin (),
+                        owned.end (),
+                        [] (const auto &a, const auto &b)
+                        { return a->material_id () < b->material_id (); });
+    for (unsigned int c = 0; c < owned.size (); ++c)
+    {
+      const bool new_particle =
+          parameters.batches_by_particle && c > 0 &&
+          owned[c]->material_id () != owned[c - 1]->material_id ();
+      if (new_particle)
+        batch_cells.resize ((batch_cells.size () + W - 1) / W * W,
+                            dof_handler.end ());
+      batch_cells.push_back (owned[c]);
+    }
+  }
+  elements.n_batches = (batch_cells.size () + W - 1) / W;
   batch_cells.resize (std::size_t (elements.n_batches) * W, dof_handler.end ());
 
   const unsigned int nb = elements.n_batches;
+  particle_batches.assign (particles.size (), {});
   elements.dof_index.resize (std::size_t (nb) * dim * nn * W);
   elements.inverse_jacobian.resize (std::size_t (nb) * nq * dim * dim * W);
   elements.jxw.resize (std::size_t (nb) * nq * W);
@@ -389,7 +416,14 @@ ExplicitSolid<dim>::setup_kernel_data ()
   const auto                          &partitioner = *u.get_partitioner ();
   for (unsigned int b = 0; b < nb; ++b)
   {
-    elements.n_lanes[b] = std::min (W, n_cells - b * W);
+    elements.n_lanes[b] = 0;
+    while (elements.n_lanes[b] < W &&
+           batch_cells[std::size_t (b) * W + elements.n_lanes[b]] !=
+               dof_handler.end ())
+      ++elements.n_lanes[b];
+    if (parameters.batches_by_particle)
+      particle_batches[batch_cells[std::size_t (b) * W]->material_id ()]
+          .push_back (b);
     for (unsigned int l = 0; l < W; ++l)
     {
       // Padding lanes repeat lane 0 with zero weight.

@@ -164,6 +164,8 @@ ExplicitSolid<dim>::particle_states () const
     state.contact_stored       = s[19];
     state.max_plastic_strain   = max_strain[p];
     state.damping_work         = s[20];
+    state.discarded_energy     = discarded_energy[p];
+    state.rigid                = is_rigid (p);
     for (unsigned int d = 0; d < 3; ++d)
       state.angular_momentum[d] = s[8 + d];
     // About the centroid: H_c = H - M xc x vc, I_c = I - M (|xc|^2 1 - xc xc).

@@ -349,6 +349,9 @@ ExplicitSolid<dim>::step (const double dt)
   const double *mm   = mass.begin ();
   for (const auto &run : dof_runs)
   {
+    // A rigid body's nodes follow its free flight (move_rigid_bodies).
+    if (any_rigid && bodies[run.particle].rigid)
+      continue;
     double power = 0; // f^n . v^{n+1/2}
     if (beta > 0)
     {
@@ -373,6 +376,8 @@ ExplicitSolid<dim>::step (const double dt)
     // f_ext^n . v^{n+1/2}: the external share of the power above.
     add_external_work (run, dt);
   }
+  if (any_rigid)
+    move_rigid_bodies (dt);
   u.update_ghost_values ();
   v.update_ghost_values ();
   distribute_constraints (u);
@@ -424,6 +429,8 @@ ExplicitSolid<dim>::step (const double dt)
   double check = 0;
   for (const auto &run : dof_runs)
   {
+    if (any_rigid && bodies[run.particle].rigid)
+      continue;
     double power = 0; // f^{n+1} . v^{n+1/2}
     add_external_work (run, dt);
     for (unsigned int i = run.begin; i < run.end; ++i)

@@ -413,8 +413,12 @@ add_internal_forces_impl (const ElementData  &data,
   const Batch dt             = splat (dt_scalar);
   const Batch half_dt        = splat (0.5 * dt_scalar);
   Batch       min_det        = splat (std::numeric_limits<double>::max ());
+  const unsigned char *active =
+      data.batch_active.empty () ? nullptr : data.batch_active.data ();
   for (unsigned int b = 0; b < data.n_batches; ++b)
   {
+    if (active && !active[b])
+      continue;
     // The batch's variant: [mean dilatation][plastic].
     variants[data.batch_mean_dilatation[b]][data.batch_plastic[b]](
         data,

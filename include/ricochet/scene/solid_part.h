@@ -11,6 +11,7 @@
 #include <ricochet/scene/input.h>
 #include <ricochet/scene/scene_part.h>
 #include <ricochet/solid/explicit_solid.h>
+#include <ricochet/solid/mixed_fidelity.h>
 #include <ricochet/solid/step_control.h>
 
 #include <memory>
@@ -77,6 +78,14 @@ public:
   /// Books the contact forces of the solid step just taken.
   void
   sample_contact (double step);
+  /// Mixed fidelity: switches particles between rigid and finite-element
+  /// bodies after the step just taken (nothing without Mixed fidelity).
+  void
+  update_fidelity (double step, std::ostream &log)
+  {
+    if (fidelity)
+      fidelity->update (*model, step, log);
+  }
 
   /// The particle states of the last row.
   const std::vector<ParticleState<dim>> &
@@ -143,7 +152,9 @@ private:
   std::vector<RigidWall<dim>>             walls;
   std::unique_ptr<ExplicitSolid<dim>>     model;
   /// Walls and particle pairs (null without either): a load of model.
-  std::shared_ptr<PenaltyContact<dim>> contact;
+  std::shared_ptr<PenaltyContact<dim>>    contact;
+  typename MixedFidelity<dim>::Parameters fidelity_parameters;
+  std::unique_ptr<MixedFidelity<dim>>     fidelity;
 
   TimeStepReport<dim>                       step_report;
   std::optional<SolidStepControl<dim>>      step_control;

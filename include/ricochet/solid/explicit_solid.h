@@ -65,6 +65,26 @@ template <int dim> struct ParticleState
   double damping_work = 0;
   /// Work done on the particle by the external surface loads (the gas).
   double external_work = 0;
+  /// Kinetic energy of its deformation discarded when the particle became a
+  /// rigid body (mixed fidelity, ExplicitSolid::freeze), summed over its
+  /// switches.
+  double discarded_energy = 0;
+  /// The particle moves as a rigid body now (mixed fidelity).
+  bool rigid = false;
+};
+
+/// Per particle: the box of its current nodes, a sphere around them and
+/// its momentum (ExplicitSolid::particle_boxes).
+template <int dim> struct ParticleBox
+{
+  dealii::Point<dim> low, high;
+  /// Given: the sphere's centre (any point; near the centroid it is
+  /// tight). Returned: the largest distance of a node from it.
+  dealii::Point<dim> reference;
+  double             radius = 0;
+  /// The mass centroid and the momentum.
+  dealii::Point<dim>     centroid;
+  dealii::Tensor<1, dim> momentum;
 };
 
 /// What limits the explicit time step, for the start-up report.
@@ -124,6 +144,10 @@ public:
     /// 2D only: bodies of revolution about the x axis, y = radius >= 0
     /// (set from Simulation/Two-dimensional model, not a Solid entry).
     bool axisymmetric = false;
+    /// Kernel batches hold the cells of one particle each, so that a
+    /// particle can leave the kernel (set where Mixed fidelity is on, not
+    /// a Solid entry; off, the cells are packed in mesh order).
+    bool batches_by_particle = false;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -342,6 +366,45 @@ public:
   unsigned int
   n_boundary_faces () const;
 
+  /// Per particle: the axis-aligned box of its current nodes, their
+  /// largest distance from boxes[p].reference, the centroid and the
+  /// momentum (collective, one pass over the owned nodes; allocates
+  /// nothing once `boxes` has its size; a new entry's reference is the
+  /// origin).
+  void
+  particle_boxes (std::vector<ParticleBox<dim>> &boxes) const;
+
+  /**
+   * Mixed fidelity (issue 33 item 4; MixedFidelity): particle p moves as a
+   * rigid body from now on. Its nodes take the rigid velocity field of
+   * `state` (particle_states () of now), which keeps the momentum and the
+   * angular momentum about the centroid exactly (the lumped inertia
+   * projection); the kinetic energy of the deformation is discarded and
+   * booked (ParticleState::discarded_energy). Its current shape, stresses
+   * and plastic state are kept; its cells leave the kernel. Free flight
+   * only: nothing may touch it. Needs Parameters::batches_by_particle.
+   * Collective.
+   */
+  void
+  freeze (unsigned int p, const ParticleState<dim> &state);
+
+  /**
+   * Particle p is a finite-element body again, at its rigid motion's
+   * current state: its nodes are already there, its kept stresses are
+   * turned with the body (sigma <- R sigma R^T, R the rotation since
+   * freeze), and its internal forces at this state become the step's f^n
+   * so that velocity Verlet goes on as if it had never stopped.
+   * Collective.
+   */
+  void
+  thaw (unsigned int p);
+
+  bool
+  is_rigid (unsigned int p) const
+  {
+    return !bodies.empty () && bodies[p].rigid;
+  }
+
   /// Per particle: extent (max - min) of its current node positions along
   /// each axis, [particle][axis] (collective). After a head-on collision
   /// along x, 2R - extent_x is the permanent flattening.
@@ -373,6 +436,13 @@ private:
   condense (VectorType &vector) const;
   void
   report_failure (double min_det) const;
+  /// Moves the rigid bodies by dt (free flight) and writes their owned
+  /// nodes' u and v.
+  void
+  move_rigid_bodies (double dt);
+  /// u and v of particle p's owned nodes from its rigid body.
+  void
+  set_rigid_field (unsigned int p);
 
   MPI_Comm                                          comm;
   Parameters                                        parameters;
@@ -466,6 +536,37 @@ private:
   double
          damped_critical_step (double omega_max, double omega_penalty) const;
   double contact_time = 0;
+
+  /// Mixed fidelity: a particle moving as a rigid body (freeze, thaw).
+  struct RigidBody
+  {
+    bool                   rigid = false;
+    dealii::Point<dim>     centre;
+    dealii::Tensor<1, dim> velocity;
+    /// Angular momentum about the centre, angular velocity (world; 2D: z
+    /// only), principal moments of the lumped inertia and the principal
+    /// axes now and at freeze (world from body, 3D).
+    dealii::Tensor<1, 3> momentum, angular_velocity, principal_inertia;
+    dealii::Tensor<2, 3> axes, axes_at_freeze;
+    /// 2D: angle turned since freeze.
+    double angle = 0;
+    /// Rotation since freeze.
+    dealii::Tensor<2, dim> rotation;
+  };
+  std::vector<RigidBody> bodies;
+  bool                   any_rigid = false;
+  /// Per particle: kinetic energy discarded at its freezes (the same on
+  /// every rank).
+  std::vector<double> discarded_energy;
+  /// Per particle: its owned nodes (indices into node_dofs) and its kernel
+  /// batches.
+  std::vector<std::vector<unsigned int>> particle_nodes, particle_batches;
+  /// Node positions relative to the centre at freeze, laid out like u
+  /// (owned entries of rigid particles).
+  VectorType shape_at_freeze;
+  /// Scratch of particle_boxes: [particle][high, -low, radius] and
+  /// [particle][sum m x, sum m v].
+  mutable std::vector<double> box_extremes, box_sums;
 };
 } // namespace ricochet
 

@@ -55,6 +55,9 @@ struct ElementData
   std::vector<double> mean_dilatation;
   /// [batch]: any plastic lane / any mean-dilatation lane.
   std::vector<unsigned char> batch_plastic, batch_mean_dilatation;
+  /// [batch]: 0 where the batch's cells are skipped (a particle moving as a
+  /// rigid body, mixed fidelity); empty: every batch is computed.
+  std::vector<unsigned char> batch_active;
   /// [q][node][k]: reference shape-function gradients dN/dxi_k.
   std::vector<double> shape_gradients;
   /// Axisymmetric only: [q][node] shape values and [batch][q][lane] the
