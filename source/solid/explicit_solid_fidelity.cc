@@ -16,51 +16,63 @@ using namespace dealii;
 
 template <int dim>
 void
-ExplicitSolid<dim>::particle_boxes (std::vector<ParticleBox<dim>> &boxes) const
+ExplicitSolid<dim>::bounding_spheres (
+    std::vector<BoundingSphere<dim>> &spheres) const
 {
-  // Per particle: [high, -low, largest squared distance] and [sum m x,
-  // sum m v, sum m].
-  const unsigned int     np = particles.size ();
-  constexpr unsigned int ne = 2 * dim + 1, ns = 2 * dim + 1;
-  std::vector<double>   &extremes = box_extremes;
-  extremes.assign (np * ne, -std::numeric_limits<double>::max ());
-  std::vector<double> &sums = box_sums;
+  const unsigned int     np    = particles.size ();
+  constexpr unsigned int ns    = 2 * dim + 1;
+  std::vector<double>   &radii = sphere_radii;
+  radii.assign (np, 0.);
+  std::vector<double> &sums = sphere_sums;
   sums.assign (np * ns, 0.);
-  boxes.resize (np);
+  spheres.resize (np);
   const double *uu = u.begin ();
   const double *vv = v.begin ();
   const double *mm = mass.begin ();
-  for (unsigned int n = 0; n < node_dofs.size (); ++n)
+  // A rigid body's sphere follows from its motion (below); only
+  // finite-element bodies are passed over.
+  for (unsigned int p = 0; p < np; ++p)
   {
-    const unsigned int p  = node_particle[n];
-    double            *e  = &extremes[p * ne];
-    double            *s  = &sums[p * ns];
-    const double       m  = mm[node_dofs[n][0]];
-    double             r2 = 0;
-    for (unsigned int d = 0; d < dim; ++d)
+    if (bodies[p].rigid)
+      continue;
+    double *s = &sums[p * ns];
+    for (const unsigned int n : particle_nodes[p])
     {
-      const double x = node_position[n][d] + uu[node_dofs[n][d]];
-      e[d]           = std::max (e[d], x);
-      e[dim + d]     = std::max (e[dim + d], -x);
-      s[d] += m * x;
-      s[dim + d] += m * vv[node_dofs[n][d]];
-      r2 += (x - boxes[p].reference[d]) * (x - boxes[p].reference[d]);
+      const double m  = mm[node_dofs[n][0]];
+      double       r2 = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double x = node_position[n][d] + uu[node_dofs[n][d]];
+        const double r = x - spheres[p].reference[d];
+        s[d] += m * x;
+        s[dim + d] += m * vv[node_dofs[n][d]];
+        r2 += r * r;
+      }
+      radii[p] = std::max (radii[p], r2);
+      s[2 * dim] += m;
     }
-    e[2 * dim] = std::max (e[2 * dim], r2);
-    s[2 * dim] += m;
   }
-  Utilities::MPI::max (extremes, comm, extremes);
+  Utilities::MPI::max (radii, comm, radii);
   Utilities::MPI::sum (sums, comm, sums);
   for (unsigned int p = 0; p < np; ++p)
   {
+    auto            &sphere = spheres[p];
+    const RigidBody &body   = bodies[p];
+    if (body.rigid)
+    {
+      // The same on every rank: the body's radius about its centre, so
+      // about the reference one distance more.
+      sphere.radius   = body.radius + body.centre.distance (sphere.reference);
+      sphere.centroid = body.centre;
+      sphere.momentum = body.mass * body.velocity;
+      continue;
+    }
     for (unsigned int d = 0; d < dim; ++d)
     {
-      boxes[p].high[d]     = extremes[p * ne + d];
-      boxes[p].low[d]      = -extremes[p * ne + dim + d];
-      boxes[p].centroid[d] = sums[p * ns + d] / sums[p * ns + 2 * dim];
-      boxes[p].momentum[d] = sums[p * ns + dim + d];
+      sphere.centroid[d] = sums[p * ns + d] / sums[p * ns + 2 * dim];
+      sphere.momentum[d] = sums[p * ns + dim + d];
     }
-    boxes[p].radius = std::sqrt (extremes[p * ne + 2 * dim]);
+    sphere.radius = std::sqrt (radii[p]);
   }
 }
 
@@ -116,11 +128,22 @@ ExplicitSolid<dim>::freeze (const unsigned int        p,
 
   if (shape_at_freeze.size () == 0)
     shape_at_freeze.reinit (u);
-  const double *uu = u.begin ();
+  const double *uu      = u.begin ();
+  double        largest = 0;
   for (const unsigned int n : particle_nodes[p])
+  {
+    double r2 = 0;
     for (unsigned int d = 0; d < dim; ++d)
-      shape_at_freeze.local_element (node_dofs[n][d]) =
+    {
+      const double r =
           node_position[n][d] + uu[node_dofs[n][d]] - body.centre[d];
+      shape_at_freeze.local_element (node_dofs[n][d]) = r;
+      r2 += r * r;
+    }
+    largest = std::max (largest, r2);
+  }
+  body.mass   = state.mass;
+  body.radius = std::sqrt (Utilities::MPI::max (largest, comm));
   set_rigid_field (p);
   v.update_ghost_values ();
   distribute_constraints (v);
@@ -236,23 +259,36 @@ template <int dim>
 void
 ExplicitSolid<dim>::set_rigid_field (const unsigned int p)
 {
+  // Flat copies of the motion, so that the node loop is plain arithmetic.
   const RigidBody &body = bodies[p];
-  double          *uu   = u.begin ();
-  double          *vv   = v.begin ();
+  double           R[dim][dim], c[dim], V[dim], w[3];
+  for (unsigned int i = 0; i < dim; ++i)
+  {
+    for (unsigned int j = 0; j < dim; ++j)
+      R[i][j] = body.rotation[i][j];
+    c[i] = body.centre[i];
+    V[i] = body.velocity[i];
+  }
+  for (unsigned int i = 0; i < 3; ++i)
+    w[i] = body.angular_velocity[i];
+  double       *uu = u.begin ();
+  double       *vv = v.begin ();
+  const double *r0 = shape_at_freeze.begin ();
   for (const unsigned int n : particle_nodes[p])
   {
-    Tensor<1, dim> r0;
-    for (unsigned int d = 0; d < dim; ++d)
-      r0[d] = shape_at_freeze.local_element (node_dofs[n][d]);
-    const Tensor<1, dim> r = body.rotation * r0;
-    Tensor<1, 3>         r3;
-    for (unsigned int d = 0; d < dim; ++d)
-      r3[d] = r[d];
-    const Tensor<1, 3> spin = cross_product_3d (body.angular_velocity, r3);
+    const auto &dofs = node_dofs[n];
+    double      r[3] = {0, 0, 0};
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = 0; j < dim; ++j)
+        r[i] += R[i][j] * r0[dofs[j]];
+    // omega x r (2D: omega along z).
+    const double spin[3] = {w[1] * r[2] - w[2] * r[1],
+                            w[2] * r[0] - w[0] * r[2],
+                            w[0] * r[1] - w[1] * r[0]};
     for (unsigned int d = 0; d < dim; ++d)
     {
-      uu[node_dofs[n][d]] = body.centre[d] + r[d] - node_position[n][d];
-      vv[node_dofs[n][d]] = body.velocity[d] + spin[d];
+      uu[dofs[d]] = c[d] + r[d] - node_position[n][d];
+      vv[dofs[d]] = V[d] + spin[d];
     }
   }
 }

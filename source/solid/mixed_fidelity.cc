@@ -31,10 +31,10 @@ MixedFidelity<dim>::Parameters::declare_parameters (ParameterHandler &prm)
   prm.declare_entry ("Switch gap",
                      "0",
                      Patterns::Double (),
-                     "Smallest gap [m] (>= 0) between the boxes of two "
-                     "particles' nodes, or of a particle and a wall, at which "
-                     "both stay rigid; the larger of this and the lead "
-                     "distance is used.");
+                     "Smallest gap [m] (>= 0) between the spheres around two "
+                     "particles' nodes, or between a particle's sphere and a "
+                     "wall, at which both stay rigid; the larger of this and "
+                     "the lead distance is used.");
   prm.declare_entry ("Lead steps",
                      "20",
                      Patterns::Integer (0),
@@ -97,22 +97,6 @@ MixedFidelity<dim>::MixedFidelity (const Parameters         &parameters,
 }
 
 template <int dim>
-double
-MixedFidelity<dim>::gap_between (const ParticleBox<dim> &a,
-                                 const ParticleBox<dim> &b)
-{
-  // The largest separation of the boxes along an axis (no point of one box
-  // is nearer the other), or the gap between the spheres around the nodes
-  // (exact for balls; the boxes are better for long bodies along an axis):
-  // both are lower bounds of the particles' distance.
-  double gap = -std::numeric_limits<double>::max ();
-  for (unsigned int d = 0; d < dim; ++d)
-    gap = std::max ({gap, b.low[d] - a.high[d], a.low[d] - b.high[d]});
-  return std::max (gap,
-                   a.reference.distance (b.reference) - a.radius - b.radius);
-}
-
-template <int dim>
 void
 MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
                             const double        dt,
@@ -138,13 +122,13 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
     for (unsigned int p = 0; p < n; ++p)
       deformable_steps += rigid[p] ? 0 : 1;
   }
-  solid.particle_boxes (boxes);
+  solid.bounding_spheres (spheres);
   if (first)
   {
     // The spheres about the centroids (the first call's are about 0).
-    for (auto &box : boxes)
-      box.reference = box.centroid;
-    solid.particle_boxes (boxes);
+    for (auto &sphere : spheres)
+      sphere.reference = sphere.centroid;
+    solid.bounding_spheres (spheres);
   }
   const double elapsed = t - last_time;
   last_time            = t;
@@ -157,9 +141,13 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
     c.clear ();
   cause.resize (n);
   // Pair p, q (q = n + w: wall w).
+  // approach: the closing speed of the centroids; speed: their relative
+  // speed (a pair that has just separated must first move apart by twice
+  // the lead distance at it before it may be rigid again).
   const auto test = [&] (const unsigned int index,
                          const double       gap,
                          const double       approach,
+                         const double       speed,
                          const unsigned int p,
                          const unsigned int q)
   {
@@ -185,49 +173,65 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
         cause[i] = s.str ();
       }
       need[i] |= gap < threshold;
-      near[i] |= gap <= 0 || gap < 2 * threshold;
+      near[i] |=
+          gap <= 0 ||
+          gap < 2 * std::max (threshold, parameters.lead_steps * dt * speed);
     }
   };
   for (unsigned int p = 0; p < n; ++p)
   {
-    const Tensor<1, dim> vp = boxes[p].momentum / mass[p];
+    const Tensor<1, dim> vp = spheres[p].momentum / mass[p];
     for (unsigned int q = p + 1; q < n; ++q)
     {
-      const Tensor<1, dim> d  = boxes[q].centroid - boxes[p].centroid;
-      const Tensor<1, dim> dv = boxes[q].momentum / mass[q] - vp;
+      const Tensor<1, dim> d  = spheres[q].centroid - spheres[p].centroid;
+      const Tensor<1, dim> dv = spheres[q].momentum / mass[q] - vp;
       const double         approach =
           d.norm () > 0 ? std::max (0., -dv * d / d.norm ()) : dv.norm ();
-      test (p * n + q, gap_between (boxes[p], boxes[q]), approach, p, q);
+      // The gap between the spheres around the nodes: a lower bound of the
+      // particles' distance, exact for balls.
+      test (p * n + q,
+            spheres[p].reference.distance (spheres[q].reference) -
+                spheres[p].radius - spheres[q].radius,
+            approach,
+            dv.norm (),
+            p,
+            q);
     }
     for (unsigned int w = 0; w < nw; ++w)
     {
-      // The box corner deepest towards the wall, or the sphere.
       const auto      &wall = walls[w];
       const Point<dim> at   = wall.point + t * wall.velocity;
-      double           gap  = (boxes[p].low - at) * wall.normal;
-      for (unsigned int d = 0; d < dim; ++d)
-        gap += std::min (0.,
-                         (boxes[p].high[d] - boxes[p].low[d]) * wall.normal[d]);
-      gap = std::max (
-          gap, (boxes[p].reference - at) * wall.normal - boxes[p].radius);
       test (n * n + p * nw + w,
-            gap,
+            (spheres[p].reference - at) * wall.normal - spheres[p].radius,
             std::max (0., -(vp - wall.velocity) * wall.normal),
+            std::abs ((vp - wall.velocity) * wall.normal),
             p,
             n + w);
     }
   }
 
   // The next spheres about today's centroids (tight: a step moves little).
-  for (auto &box : boxes)
-    box.reference = box.centroid;
+  for (auto &sphere : spheres)
+    sphere.reference = sphere.centroid;
 
+  // A switch changes how a particle's sphere is measured (nodes or rigid
+  // motion): its gaps start afresh, so that the change is not taken for
+  // a closing speed.
+  const auto forget_gaps = [&] (const unsigned int p)
+  {
+    for (unsigned int q = 0; q < n; ++q)
+      last_gap[std::min (p, q) * n + std::max (p, q)] =
+          -std::numeric_limits<double>::infinity ();
+    for (unsigned int w = 0; w < nw; ++w)
+      last_gap[n * n + p * nw + w] = -std::numeric_limits<double>::infinity ();
+  };
   for (unsigned int p = 0; p < n; ++p)
     if (rigid[p] && need[p])
     {
+      forget_gaps (p);
       solid.thaw (p);
       rigid[p]          = false;
-      largest_energy[p] = 0.5 * boxes[p].momentum.norm_square () / mass[p];
+      largest_energy[p] = 0.5 * spheres[p].momentum.norm_square () / mass[p];
       ++to_deformable;
       log << "  t = " << t << " s: particle " << p
           << " becomes a finite-element body (" << cause[p] << ")" << std::endl;
@@ -254,6 +258,7 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
     const double vibration = s.kinetic_energy - rigid_energy + s.strain_energy;
     if (vibration > parameters.vibration_fraction * largest_energy[p])
       continue;
+    forget_gaps (p);
     solid.freeze (p, s);
     rigid[p] = true;
     ++to_rigid;

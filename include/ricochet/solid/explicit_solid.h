@@ -73,11 +73,10 @@ template <int dim> struct ParticleState
   bool rigid = false;
 };
 
-/// Per particle: the box of its current nodes, a sphere around them and
-/// its momentum (ExplicitSolid::particle_boxes).
-template <int dim> struct ParticleBox
+/// Per particle: a sphere around its current nodes, its centroid and its
+/// momentum (ExplicitSolid::bounding_spheres).
+template <int dim> struct BoundingSphere
 {
-  dealii::Point<dim> low, high;
   /// Given: the sphere's centre (any point; near the centroid it is
   /// tight). Returned: the largest distance of a node from it.
   dealii::Point<dim> reference;
@@ -366,13 +365,13 @@ public:
   unsigned int
   n_boundary_faces () const;
 
-  /// Per particle: the axis-aligned box of its current nodes, their
-  /// largest distance from boxes[p].reference, the centroid and the
-  /// momentum (collective, one pass over the owned nodes; allocates
-  /// nothing once `boxes` has its size; a new entry's reference is the
-  /// origin).
+  /// Per particle: the largest distance of its current nodes from
+  /// spheres[p].reference, its centroid and its momentum (collective, one
+  /// pass over the owned nodes of finite-element bodies; a rigid body's
+  /// follow from its motion; allocates nothing once `spheres` has its size;
+  /// a new entry's reference is the origin).
   void
-  particle_boxes (std::vector<ParticleBox<dim>> &boxes) const;
+  bounding_spheres (std::vector<BoundingSphere<dim>> &spheres) const;
 
   /**
    * Mixed fidelity (issue 33 item 4; MixedFidelity): particle p moves as a
@@ -550,6 +549,9 @@ private:
     dealii::Tensor<2, 3> axes, axes_at_freeze;
     /// 2D: angle turned since freeze.
     double angle = 0;
+    /// Mass, and the largest distance of a node from the centre (the
+    /// shape is fixed while rigid).
+    double mass = 0, radius = 0;
     /// Rotation since freeze.
     dealii::Tensor<2, dim> rotation;
   };
@@ -564,9 +566,9 @@ private:
   /// Node positions relative to the centre at freeze, laid out like u
   /// (owned entries of rigid particles).
   VectorType shape_at_freeze;
-  /// Scratch of particle_boxes: [particle][high, -low, radius] and
-  /// [particle][sum m x, sum m v].
-  mutable std::vector<double> box_extremes, box_sums;
+  /// Scratch of bounding_spheres: per particle the largest squared
+  /// distance and [sum m x, sum m v, sum m].
+  mutable std::vector<double> sphere_radii, sphere_sums;
 };
 } // namespace ricochet
 

@@ -19,15 +19,15 @@ namespace ricochet
  * has settled. A rigid particle costs one pass over its nodes per step
  * instead of the internal-force kernel over its cells.
  *
- * Switching. After every step, each particle's box and bounding sphere
- * (of its current nodes, the sphere about its last centroid) are compared
- * with every other particle's and every wall; a pair whose gap
+ * Switching. After every step, each particle's bounding sphere (of its
+ * current nodes, about its last centroid) is compared with every other
+ * particle's and every wall; a pair whose gap
  * is below the switch gap g_s = max(Switch gap, Lead steps x dt x closing
  * speed) makes both finite-element bodies (the closing speed is the larger
  * of the approach of the centroids along the line between them and the
  * rate at which the gap shrank over the last step, which sees rotation
- * too). The gap (the larger of the boxes' and the spheres') is a lower
- * bound of the true one, so the switch is never late. A finite-element particle
+ * too). The spheres' gap is a lower bound of the true one (exact for
+ * balls), so the switch is never late. A finite-element particle
  * whose gaps are all above 2 g_s (and above zero: nothing touches it) becomes
  * rigid once its vibration energy, the kinetic energy of its motion relative to
  * the rigid field plus its strain energy, is at most `Vibration energy
@@ -96,20 +96,15 @@ public:
   deformable_fraction () const;
 
 private:
-  /// Lower bound of the distance between two particles (<= 0: they may
-  /// touch), from their boxes and spheres.
-  static double
-  gap_between (const ParticleBox<dim> &a, const ParticleBox<dim> &b);
-
   Parameters         parameters;
   std::vector<Plane> walls;
   std::vector<bool>  rigid;
   /// Per update: within the switch gap of something; within twice that
   /// (or touching), so not yet allowed back to rigid; what switched it.
-  std::vector<unsigned char>    need, near;
-  std::vector<std::string>      cause;
-  std::vector<ParticleBox<dim>> boxes;
-  std::vector<double>           mass, largest_energy;
+  std::vector<unsigned char>       need, near;
+  std::vector<std::string>         cause;
+  std::vector<BoundingSphere<dim>> spheres;
+  std::vector<double>              mass, largest_energy;
   /// Gaps at the last update, pairs [p * n + q] and walls [n * n + p *
   /// n_walls + w]; negative infinity before the first.
   std::vector<double> last_gap;
