@@ -23,20 +23,21 @@ cayley (const Vector3 &h)
 }
 
 Vector3
-step (Matrix3       &axes,
-      const Vector3 &momentum,
-      const Vector3 &inertia,
-      const double   dt)
+cayley_rotate (const Vector3 &h, const Vector3 &u)
 {
-  const Vector3 Lb = dealii::transpose (axes) * momentum;
-  Vector3       omega;
+  const Vector3 hu = dealii::cross_product_3d (h, u);
+  return u + 2. / (1. + h * h) * (hu + dealii::cross_product_3d (h, hu));
+}
+
+Vector3
+midpoint_body_rate (const Vector3 &Lb, const Vector3 &inertia, const double dt)
+{
+  Vector3 omega;
   for (unsigned int k = 0; k < 3; ++k)
     omega[k] = Lb[k] / inertia[k];
-  // Omega = I^{-1} (L_b + L_b') / 2, L_b' = cay(-dt Omega / 2) L_b: a
-  // contraction for dt |Omega| small; converges in a few iterations.
   for (unsigned int it = 0; it < 50; ++it)
   {
-    const Vector3 next = cayley (-0.5 * dt * omega) * Lb;
+    const Vector3 next = cayley_rotate (-0.5 * dt * omega, Lb);
     Vector3       w;
     for (unsigned int k = 0; k < 3; ++k)
       w[k] = 0.5 * (Lb[k] + next[k]) / inertia[k];
@@ -45,6 +46,17 @@ step (Matrix3       &axes,
     if (change <= 1e-15 * omega.norm ())
       break;
   }
+  return omega;
+}
+
+Vector3
+step (Matrix3       &axes,
+      const Vector3 &momentum,
+      const Vector3 &inertia,
+      const double   dt)
+{
+  const Vector3 omega =
+      midpoint_body_rate (dealii::transpose (axes) * momentum, inertia, dt);
   axes = axes * cayley (0.5 * dt * omega);
   // The Cayley transform is orthogonal; Gram–Schmidt on the columns keeps
   // round-off from accumulating over many steps.

@@ -1,5 +1,6 @@
 // The rigid-particle stepping and contact loop, compiled with the kernel
 // flags (CMakeLists.txt: source/*/*_kernel.cc).
+#include <ricochet/base/free_rotation.h>
 #include <ricochet/dem/rigid_particles.h>
 
 #include <mpi.h>
@@ -40,15 +41,6 @@ multiply (const std::array<double, 4> &p, const std::array<double, 4> &r)
            p[0] * r[1] + p[1] * r[0] + p[2] * r[3] - p[3] * r[2],
            p[0] * r[2] - p[1] * r[3] + p[2] * r[0] + p[3] * r[1],
            p[0] * r[3] + p[1] * r[2] - p[2] * r[1] + p[3] * r[0]}};
-}
-
-/// The Cayley rotation cay(dt Omega) applied to u (inverse: -w).
-Vector3
-cayley_rotate (const Vector3 &w, const Vector3 &u)
-{
-  // cay(W) u = u + 2 / (1 + |w|^2) (w x u + w x (w x u)), w = dt Omega / 2.
-  const Vector3 wu = dealii::cross_product_3d (w, u);
-  return u + 2. / (1. + w * w) * (wu + dealii::cross_product_3d (w, wu));
 }
 } // namespace
 
@@ -384,24 +376,12 @@ RigidParticles::free_rotation (const unsigned int i, const double dt)
 void
 RigidParticles::free_rotation_of_body (const unsigned int i, const double dt)
 {
-  const Matrix3  R  = rotation_of (q[i]);
-  const Vector3  Lb = dealii::transpose (R) * L[i];
-  const Vector3 &I  = inertia[i];
-  // Omega = I^{-1} (L_b + L_b') / 2, L_b' = cay(-dt Omega) L_b: fixed point.
-  Vector3 omega ({Lb[0] / I[0], Lb[1] / I[1], Lb[2] / I[2]});
-  for (unsigned int it = 0; it < 50; ++it)
-  {
-    const Vector3 next = cayley_rotate (-0.5 * dt * omega, Lb);
-    Vector3       w;
-    for (unsigned int k = 0; k < 3; ++k)
-      w[k] = 0.5 * (Lb[k] + next[k]) / I[k];
-    const double change = (w - omega).norm ();
-    omega               = w;
-    if (change <= 1e-15 * omega.norm ())
-      break;
-  }
-  const Vector3 h = 0.5 * dt * omega;
-  q[i]            = multiply (q[i], {{1., h[0], h[1], h[2]}});
+  const Matrix3 R  = rotation_of (q[i]);
+  const Vector3 Lb = dealii::transpose (R) * L[i];
+  // Omega = I^{-1} (L_b + L_b') / 2, L_b' = cay(-dt Omega) L_b.
+  const Vector3 omega = free_rotation::midpoint_body_rate (Lb, inertia[i], dt);
+  const Vector3 h     = 0.5 * dt * omega;
+  q[i]                = multiply (q[i], {{1., h[0], h[1], h[2]}});
 }
 
 void

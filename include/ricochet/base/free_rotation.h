@@ -24,6 +24,21 @@ using Matrix3 = dealii::Tensor<2, 3>;
 Matrix3
 cayley (const Vector3 &h);
 
+/// cay(h) u = u + 2 / (1 + |h|^2) (h x u + h x (h x u)), without the
+/// matrix.
+Vector3
+cayley_rotate (const Vector3 &h, const Vector3 &u);
+
+/**
+ * The body-frame angular velocity of one midpoint step of size dt,
+ * Omega = I^{-1} (L_b + L_b') / 2 with L_b' = cay(-dt Omega / 2) L_b, by
+ * fixed-point iteration (a contraction for dt |Omega| small); `momentum`
+ * is L_b, `inertia` the principal moments. The body then turns by
+ * cay(dt Omega / 2).
+ */
+Vector3
+midpoint_body_rate (const Vector3 &momentum, const Vector3 &inertia, double dt);
+
 /**
  * One step of size dt: `axes` (world from body, its columns the principal
  * axes) is turned, `momentum` (the world angular momentum about the
