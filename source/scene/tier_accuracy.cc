@@ -54,6 +54,47 @@ print_conditions (const bool    studied_material,
     out << "  the study covered 50-150 m/s each: outside it the numbers "
            "below are indicative\n";
 }
+StudiedPair
+read_pair (dealii::ParameterHandler &prm, const unsigned int first)
+{
+  StudiedPair p;
+  prm.enter_subsection ("Particles");
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    prm.enter_subsection ("Particle " + std::to_string (first + i));
+    p.x[i]        = numbers (prm.get ("Center"));
+    p.v[i]        = numbers (prm.get ("Velocity"));
+    p.shape[i]    = prm.get ("Shape");
+    p.radius[i]   = prm.get_double ("Radius");
+    p.material[i] = prm.get ("Material");
+    if (i == 0)
+    {
+      p.global = prm.get_integer ("Global refinement");
+      p.levels = prm.get_integer ("Local refinement levels");
+    }
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+  prm.enter_subsection ("Materials");
+  p.studied_material = true;
+  for (unsigned int i = 0; i < 2; ++i)
+  {
+    prm.enter_subsection (p.material[i]);
+    p.model[i]         = prm.get ("Model");
+    p.studied_material = p.studied_material &&
+                         near (prm.get_double ("Young's modulus"), 200e9) &&
+                         near (prm.get_double ("Poisson's ratio"), 0.3) &&
+                         near (prm.get_double ("Density"), 7850);
+    if (p.model[i] == "J2 plasticity")
+      p.studied_material = p.studied_material &&
+                           near (prm.get_double ("Yield stress"), 1.2e9) &&
+                           prm.get ("Hardening law") == "linear" &&
+                           near (prm.get_double ("Hardening modulus"), 2e9);
+    prm.leave_subsection ();
+  }
+  prm.leave_subsection ();
+  return p;
+}
 } // namespace tier_accuracy
 
 namespace
@@ -214,18 +255,10 @@ worst_error (const StudiedTier &t)
 /// What the tier advice reads of a two-particle study.
 struct StudyScene
 {
-  struct Particles
-  {
-    std::array<std::vector<double>, 2> x, v;
-    std::array<std::string, 2>         shape, material, model;
-    std::array<double, 2>              radius{};
-  } particles;
-  int    global = 0, levels = 0, dimension = 3, degree = 1;
-  bool   axisymmetric = false;
-  double damping      = 0;
-  /// The material is the study's: E, nu, rho (and for J2 the yield stress
-  /// and a linear hardening modulus) within 1 %.
-  bool studied_material = false;
+  tier_accuracy::StudiedPair particles;
+  int                        dimension = 3, degree = 1;
+  bool                       axisymmetric = false;
+  double                     damping      = 0;
 };
 
 /// Particles `first` and `first + 1` and the study's controls.
@@ -233,24 +266,7 @@ StudyScene
 read_scene (dealii::ParameterHandler &prm, const unsigned int first)
 {
   StudyScene s;
-  auto      &p = s.particles;
-  prm.enter_subsection ("Particles");
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    prm.enter_subsection ("Particle " + std::to_string (first + i));
-    p.x[i]        = numbers (prm.get ("Center"));
-    p.v[i]        = numbers (prm.get ("Velocity"));
-    p.shape[i]    = prm.get ("Shape");
-    p.radius[i]   = prm.get_double ("Radius");
-    p.material[i] = prm.get ("Material");
-    if (i == 0)
-    {
-      s.global = prm.get_integer ("Global refinement");
-      s.levels = prm.get_integer ("Local refinement levels");
-    }
-    prm.leave_subsection ();
-  }
-  prm.leave_subsection ();
+  s.particles = tier_accuracy::read_pair (prm, first);
   prm.enter_subsection ("Simulation");
   s.dimension = prm.get_integer ("Dimension");
   s.axisymmetric =
@@ -261,25 +277,6 @@ read_scene (dealii::ParameterHandler &prm, const unsigned int first)
   prm.leave_subsection ();
   prm.enter_subsection ("Contact");
   s.damping = prm.get_double ("Normal damping ratio");
-  prm.leave_subsection ();
-  prm.enter_subsection ("Materials");
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    prm.enter_subsection (p.material[i]);
-    p.model[i] = prm.get ("Model");
-    if (i == 0)
-    {
-      s.studied_material = near (prm.get_double ("Young's modulus"), 200e9) &&
-                           near (prm.get_double ("Poisson's ratio"), 0.3) &&
-                           near (prm.get_double ("Density"), 7850);
-      if (p.model[i] == "J2 plasticity")
-        s.studied_material = s.studied_material &&
-                             near (prm.get_double ("Yield stress"), 1.2e9) &&
-                             prm.get ("Hardening law") == "linear" &&
-                             near (prm.get_double ("Hardening modulus"), 2e9);
-    }
-    prm.leave_subsection ();
-  }
   prm.leave_subsection ();
   return s;
 }
@@ -304,9 +301,12 @@ print_pair (dealii::ParameterHandler &prm,
   {
     return; // an entry this layout does not declare: not a studied scene
   }
-  const auto &[x, v, shape, material, model, radius] = scene.particles;
+  const auto  &pair = scene.particles;
+  const auto  &x = pair.x, &v = pair.v;
+  const auto  &shape = pair.shape, &model = pair.model;
+  const auto  &radius    = pair.radius;
   const int    dimension = scene.dimension, degree = scene.degree;
-  const int    global = scene.global, levels = scene.levels;
+  const int    global = pair.global, levels = pair.levels;
   const bool   axisymmetric = scene.axisymmetric;
   const double damping      = scene.damping;
 
@@ -368,7 +368,7 @@ print_pair (dealii::ParameterHandler &prm,
     out << "  the study used Global refinement = 3 (this file: " << global
         << "): the numbers below are indicative\n";
   tier_accuracy::print_conditions (
-      scene.studied_material, radius[0], speed, out);
+      pair.studied_material, radius[0], speed, out);
   out << "  studied: two steel spheres (R = 1 mm, E = 200 GPa, nu = 0.3; J2: "
          "yield 1.2 GPa, linear hardening 2 GPa) head-on at 50-150 m/s each, "
          "errors against axisymmetric Q1 at 5 local levels\n";

@@ -194,54 +194,23 @@ print_gas_tier_accuracy (dealii::ParameterHandler &prm,
            "parameter_files/coupled-collision.prm)\n";
     return;
   }
-  std::array<std::vector<double>, 2> x, v;
-  std::array<std::string, 2>         shape, material, model;
-  std::array<double, 2>              radius{};
-  int                                levels = 0, solid_global = 0;
+  tier_accuracy::StudiedPair pair;
   try
   {
-    prm.enter_subsection ("Particles");
-    for (unsigned int i = 0; i < 2; ++i)
-    {
-      prm.enter_subsection ("Particle " + std::to_string (i));
-      x[i]        = numbers (prm.get ("Center"));
-      v[i]        = numbers (prm.get ("Velocity"));
-      shape[i]    = prm.get ("Shape");
-      radius[i]   = prm.get_double ("Radius");
-      material[i] = prm.get ("Material");
-      if (i == 0)
-      {
-        levels       = prm.get_integer ("Local refinement levels");
-        solid_global = prm.get_integer ("Global refinement");
-      }
-      prm.leave_subsection ();
-    }
-    prm.leave_subsection ();
+    pair = tier_accuracy::read_pair (prm, 0);
   }
   catch (const dealii::ExceptionBase &)
   {
     return; // an entry this layout does not declare: not a studied scene
   }
+  const auto &x = pair.x, &v = pair.v;
+  const auto &shape = pair.shape, &model = pair.model;
+  const auto &radius           = pair.radius;
+  const int   levels           = pair.levels;
+  const int   solid_global     = pair.global;
+  const bool  studied_material = pair.studied_material;
   prm.enter_subsection ("Simulation");
   const bool plane_strain = prm.get ("Two-dimensional model") == "plane strain";
-  prm.leave_subsection ();
-  prm.enter_subsection ("Materials");
-  bool studied_material = true;
-  for (unsigned int i = 0; i < 2; ++i)
-  {
-    prm.enter_subsection (material[i]);
-    model[i]         = prm.get ("Model");
-    studied_material = studied_material &&
-                       near (prm.get_double ("Young's modulus"), 200e9) &&
-                       near (prm.get_double ("Poisson's ratio"), 0.3) &&
-                       near (prm.get_double ("Density"), 7850);
-    if (model[i] == "J2 plasticity")
-      studied_material = studied_material &&
-                         near (prm.get_double ("Yield stress"), 1.2e9) &&
-                         prm.get ("Hardening law") == "linear" &&
-                         near (prm.get_double ("Hardening modulus"), 2e9);
-    prm.leave_subsection ();
-  }
   prm.leave_subsection ();
   prm.enter_subsection ("Gas");
   const std::string   domain      = prm.get ("Domain");

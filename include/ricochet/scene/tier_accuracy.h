@@ -62,6 +62,22 @@ print_conditions (bool          studied_material,
                   double        radius,
                   double        speed,
                   std::ostream &out);
+/// What the advice reads of particles `first` and `first + 1`.
+struct StudiedPair
+{
+  std::array<std::vector<double>, 2> x, v;
+  std::array<std::string, 2>         shape, material, model;
+  std::array<double, 2>              radius{};
+  /// Of the first particle.
+  int global = 0, levels = 0;
+  /// Both materials are the study's: E, nu, rho (and for J2 the yield
+  /// stress and a linear hardening modulus) within 1 %.
+  bool studied_material = false;
+};
+/// Reads the pair (throws dealii::ExceptionBase where the layout declares
+/// no such particle).
+StudiedPair
+read_pair (dealii::ParameterHandler &prm, unsigned int first);
 /// For each bound, the cheapest row of the table (rows with .tier,
 /// .plastic and .core_seconds) of the material whose worst(row) is
 /// within it.
