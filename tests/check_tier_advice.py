@@ -9,6 +9,8 @@ levels (axi-q1-L2), and on a study outside it (a wall: nothing printed):
  - the tier and material of each pair are named as selected;
  - the tier named cheapest within 1 % has every printed error <= 1 %
    (the plastic strain aside: the reference does not converge it).
+At 400 m/s each the J2 pair is warned that no finite-element tier of the
+stability study finished at 500 m/s (doc/trade-study.md); at 100 m/s not.
 The gas family (scripts/trade-study --family gas) on
 parameter_files/coupled-collision.prm (tier gas-G3-L2, J2) and on it with
 one-way coupling (gas-G3-L2-one-way): the tier is named, and the tier
@@ -76,6 +78,19 @@ if cheapest.group(1) != "none":
         r"\n  ([a-z ]+): ([0-9.]+) %", text) if name != "largest plastic strain"]
     checks.append((f"{name}: its largest printed error <= 1 %",
                    max(errors) if errors else 1e9, 0, 1.0))
+# Beyond the study's speeds, the stability study's finding (doc/trade-
+# study.md): a J2 pair at 400 m/s each is warned, the one at 100 m/s not.
+fast = os.path.join(folder, "fast.prm")
+write_study(generated, fast, {"Particles/Particle 0/Velocity": "400, 0",
+                              "Particles/Particle 1/Velocity": "-400, 0"})
+warning = "WARNING: above 300 m/s each expect this J2 pair to stop"
+fast_advice = advice(fast)
+checks.append(("axi-q1-L2 J2 at 400 m/s each: named, and warned that it "
+               "is likely to stop",
+               1.0 if warning in fast_advice and "selects tier axi-q1-L2 "
+               "(elastic-plastic, 400 m/s" in fast_advice else 0.0, 1, 0))
+checks.append(("axi-q1-L2 J2 at 100 m/s each: no such warning",
+               1.0 if warning in axi else 0.0, 0, 0))
 coupled = os.path.join(top, "parameter_files", "coupled-collision.prm")
 text = advice(coupled)
 print(text)

@@ -369,6 +369,26 @@ print_pair (dealii::ParameterHandler &prm,
         << "): the numbers below are indicative\n";
   tier_accuracy::print_conditions (
       pair.studied_material, radius[0], speed, out);
+  if (speed > 150)
+  {
+    // The stability study beyond the speeds (doc/trade-study.md, issue 33
+    // item 5; measured only).
+    out << "  measured at 300 and 500 m/s each (doc/trade-study.md): ";
+    if (plastic)
+      out << "the J2 finite-element tiers ran at 300 m/s and none finished "
+             "at 500 m/s (energy created, or cells crushed); rigid "
+             "particles (Thornton) ran, 40 % off in rebound at 300 m/s\n";
+    else
+      out << "the elastic finite-element tiers ran at both speeds with the "
+             "contact damping; without it (Contact/Normal damping ratio = "
+             "0) they created energy\n";
+    if (plastic && speed > 300 && tier != "rigid")
+      out << "WARNING: above 300 m/s each expect this J2 pair to stop: no "
+             "finite-element tier of that study finished at 500 m/s\n";
+    if (!plastic && damping == 0 && tier != "rigid")
+      out << "WARNING: undamped contact created energy at 300 and 500 m/s "
+             "each in that study: keep Contact/Normal damping ratio > 0\n";
+  }
   out << "  studied: two steel spheres (R = 1 mm, E = 200 GPa, nu = 0.3; J2: "
          "yield 1.2 GPa, linear hardening 2 GPa) head-on at 50-150 m/s each, "
          "errors against axisymmetric Q1 at 5 local levels\n";
