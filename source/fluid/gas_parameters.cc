@@ -730,6 +730,23 @@ GasParameters<dim>::parse_parameters (ParameterHandler &prm)
                            prm.get ("Velocity"),
                            "a nonzero velocity into the gas (a velocity "
                            "inflow brings gas in)");
+      // A side of a box domain (left, right, bottom, top, front, back:
+      // x, y, z low and high) knows its inward normal; a Gmsh boundary's
+      // is not known here.
+      const unsigned int slot =
+          std::find (names.begin (), names.end (), name) - names.begin ();
+      if (!gmsh && slot < 2 * dim)
+      {
+        const double inward = (slot % 2 == 0 ? 1. : -1.) * velocity[slot / 2];
+        parameters::require (inward > 0,
+                             here,
+                             "Velocity",
+                             prm.get ("Velocity"),
+                             std::string ("a velocity into the gas: a ") +
+                                 (slot % 2 == 0 ? "positive " : "negative ") +
+                                 "xyz"[slot / 2] + " component on the " + name +
+                                 " side");
+      }
     }
     if (bc.type == fv::Boundary::no_slip_wall)
     {
