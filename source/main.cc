@@ -110,12 +110,16 @@ main (int argc, char *argv[])
       ricochet::Scene<2> scene (comm, prm, layout);
       if (!check_only)
         scene.run ();
+      else if (root)
+        scene.check_report (std::cout);
     }
     else
     {
       ricochet::Scene<3> scene (comm, prm, layout);
       if (!check_only)
         scene.run ();
+      else if (root)
+        scene.check_report (std::cout);
     }
     if (check_only && root)
     {

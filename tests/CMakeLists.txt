@@ -125,6 +125,7 @@ ricochet_cxx_test(kernel_consistency)
 ricochet_cxx_test(spinning_particle)
 ricochet_cxx_test(free_vibration)
 ricochet_cxx_test(mixed_fidelity_transfer)
+ricochet_cxx_test(contact_sizing)
 ricochet_cxx_test(j2_material_point)
 # Choices declared once and time-series rows by name (issue 30).
 ricochet_cxx_test(choices_and_rows)

@@ -2,8 +2,8 @@
 """check_trade_study.py [--family gas]  (issue 33)
 
 Runs `scripts/trade-study --quick` (the reference collision at 100 m/s,
-elastic and J2; tiers rigid, axi-q1-L1/L2, axi-q2-L1, axi-q1-L1-undamped;
-reference axi-q1-L3) and checks its table:
+elastic and J2; tiers rigid, axi-q1-L1/L2, axi-q2-L1, axi-q1-L1-undamped,
+axi-q1-auto; reference axi-q1-L3) and checks its table:
 
  - every tier, material and speed has its row, with finite numbers where
    the quantity is modelled (a NaN elsewhere: none is skipped silently);
@@ -118,6 +118,9 @@ def vacuum_checks():
         ("axi-q1-L1-undamped", "elastic"): (0.0004, 0.0761, 0.0056, None, None),
         ("axi-q1-L1-undamped", "elastic-plastic"): (0.0173, 0.0094, 0.0051,
                                                     0.0057, 0.3274),
+        ("axi-q1-auto", "elastic"): (0.0001, 0.0033, 0.0027, None, None),
+        ("axi-q1-auto", "elastic-plastic"): (0.0128, 0.0146, 0.0154, 0.0059,
+                                             0.0689),
     }
     # The reference's convergence (axi-q1-L2 against L3), asserted separately.
     CONVERGENCE = {"rebound_ratio": 0.01, "peak_force_N": 0.015,

@@ -101,23 +101,36 @@ ParticleDescription<dim>::declare_parameters (dealii::ParameterHandler &prm)
                      "2",
                      Integer (0, 12),
                      "Number of uniform refinements of the coarse mesh.");
-  prm.declare_entry ("Local refinement levels",
-                     "0",
-                     Integer (0, 12),
-                     "Extra refinements of the cells near the point of the "
-                     "surface in the direction 'Local refinement direction' "
-                     "from the center (the expected contact zone).");
+  prm.declare_entry (
+      "Local refinement levels",
+      "0",
+      Anything (),
+      "Extra refinements (an integer 0-12) of the cells near the point of "
+      "the surface in the direction 'Local refinement direction' from the "
+      "center (the expected contact zone), or 'auto': refine there until "
+      "the surface elements are at most the predicted contact radius over "
+      "'Elements per contact radius' (a sphere or disk; the prediction, "
+      "from the particles' and walls' initial motion, is in the log; "
+      "doc/contact-sizing.md).");
   prm.declare_entry (
       "Local refinement direction",
       "1, 0, 0",
-      parameters::vector_pattern (),
-      "Direction from the center to the expected contact point.");
+      Anything (),
+      "Direction from the center to the expected contact point, or 'auto': "
+      "toward the predicted contact with the largest contact radius.");
   prm.declare_entry ("Local refinement radius",
                      "0.3",
-                     Double (),
+                     Anything (),
                      "Cells that reach within this distance of the "
                      "contact point are refined, as a fraction of the particle "
-                     "size, > 0.");
+                     "size, > 0; or 'auto': 3 predicted contact radii.");
+  prm.declare_entry ("Elements per contact radius",
+                     "6",
+                     Double (),
+                     "With 'Local refinement levels = auto': surface "
+                     "elements across the predicted contact radius, > 0 "
+                     "(6: the elastic peak force and contact time within "
+                     "1 % of the converged mesh, doc/contact-sizing.md).");
   prm.declare_entry ("Local refinement grading",
                      "1",
                      Double (),
@@ -248,13 +261,43 @@ ParticleDescription<dim>::parse_parameters (const dealii::ParameterHandler &prm,
       angular_velocity[d] = w[d];
   }
 
-  material                = prm.get ("Material");
-  global_refinement       = prm.get_integer ("Global refinement");
-  local_refinement_levels = prm.get_integer ("Local refinement levels");
-  local_refinement_direction =
-      parameters::get_direction<dim> (prm, where, "Local refinement direction");
-  local_refinement_radius =
-      parameters::get_positive (prm, where, "Local refinement radius");
+  material                 = prm.get ("Material");
+  global_refinement        = prm.get_integer ("Global refinement");
+  const std::string levels = prm.get ("Local refinement levels");
+  auto_levels              = levels == "auto";
+  if (!auto_levels)
+  {
+    const bool integer =
+        !levels.empty () &&
+        levels.find_first_not_of ("0123456789") == std::string::npos &&
+        levels.size () <= 2;
+    parameters::require (integer && std::stoi (levels) <= 12,
+                         where,
+                         "Local refinement levels",
+                         levels,
+                         "an integer from 0 to 12, or auto");
+    local_refinement_levels = std::stoi (levels);
+  }
+  auto_direction = prm.get ("Local refinement direction") == "auto";
+  if (!auto_direction)
+    local_refinement_direction = parameters::get_direction<dim> (
+        prm, where, "Local refinement direction");
+  auto_radius = prm.get ("Local refinement radius") == "auto";
+  if (!auto_radius)
+    local_refinement_radius =
+        parameters::get_positive (prm, where, "Local refinement radius");
+  elements_per_contact_radius =
+      parameters::get_positive (prm, where, "Elements per contact radius");
+  const std::string automatic = auto_levels      ? "Local refinement levels"
+                                : auto_direction ? "Local refinement direction"
+                                                 : "Local refinement radius";
+  parameters::require (shape == Shape::ball ||
+                           !(auto_levels || auto_direction || auto_radius),
+                       where,
+                       automatic,
+                       "auto",
+                       "numbers, not auto, for a box or mesh file (the "
+                       "contact radius is predicted for spheres and disks)");
   local_refinement_grading = prm.get_double ("Local refinement grading");
   parameters::require (local_refinement_grading > 0 &&
                            local_refinement_grading <= 1,

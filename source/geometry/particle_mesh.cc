@@ -1,11 +1,13 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/geometry/particle_mesh.h>
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -136,7 +138,7 @@ initial_bounding_box (const ParticleDescription<dim> &particle)
 } // namespace
 
 template <int dim>
-void
+std::vector<LocalRefinement>
 create_particle_triangulation (
     const std::vector<ParticleDescription<dim>>       &particles,
     dealii::parallel::distributed::Triangulation<dim> &triangulation,
@@ -202,12 +204,9 @@ create_particle_triangulation (
     triangulation.set_manifold (interior_manifold_id, interior);
   }
 
-  unsigned int max_global = 0, max_local = 0;
+  unsigned int max_global = 0;
   for (const auto &p : particles)
-  {
     max_global = std::max (max_global, p.global_refinement);
-    max_local  = std::max (max_local, p.local_refinement_levels);
-  }
 
   // Uniform refinement per particle, then local refinement toward the
   // expected contact point of each particle.
@@ -239,8 +238,27 @@ create_particle_triangulation (
         particles[p].center + reach * particles[p].local_refinement_direction;
     extents[p] = size;
   }
-  for (unsigned int level = 0; level < max_local; ++level)
+  // Local levels: as many as given, or ('auto') until the surface
+  // elements (interior cells: their edge) in the zone are at most
+  // contact_element_size long.
+  const auto element_length = [] (const auto &cell)
   {
+    double length = cell->diameter () / std::sqrt (double (dim));
+    if (cell->at_boundary ())
+    {
+      length = 0;
+      for (const auto f : cell->face_indices ())
+        if (cell->face (f)->at_boundary ())
+          length = std::max (length,
+                             cell->face (f)->diameter () /
+                                 std::sqrt (double (dim - 1)));
+    }
+    return length;
+  };
+  std::vector<unsigned int> levels (particles.size (), 0);
+  for (unsigned int level = 0;; ++level)
+  {
+    std::vector<unsigned int> refined (particles.size (), 0);
     for (const auto &cell : triangulation.active_cell_iterators ())
     {
       if (!cell->is_locally_owned ())
@@ -248,16 +266,73 @@ create_particle_triangulation (
       const auto &p = particles[cell->material_id ()];
       // Cells that reach into the ball of the given radius about the
       // contact point (center distance less than radius + half diameter).
-      if (level < p.local_refinement_levels &&
-          cell->center ().distance (targets[cell->material_id ()]) <
-              p.local_refinement_radius *
-                      std::pow (p.local_refinement_grading, level) *
-                      extents[cell->material_id ()] +
-                  0.5 * cell->diameter ())
+      const bool wanted = p.contact_element_size > 0
+                              ? element_length (cell) > p.contact_element_size
+                              : level < p.local_refinement_levels;
+      if (wanted && cell->center ().distance (targets[cell->material_id ()]) <
+                        p.local_refinement_radius *
+                                std::pow (p.local_refinement_grading, level) *
+                                extents[cell->material_id ()] +
+                            0.5 * cell->diameter ())
+      {
         cell->set_refine_flag ();
+        refined[cell->material_id ()] = 1;
+      }
+    }
+    {
+      const std::vector<unsigned int> here = refined;
+      dealii::Utilities::MPI::max (dealii::make_array_view (here),
+                                   triangulation.get_communicator (),
+                                   dealii::make_array_view (refined));
+    }
+    if (std::none_of (refined.begin (),
+                      refined.end (),
+                      [] (const unsigned int r) { return r > 0; }))
+      break;
+    for (unsigned int p = 0; p < particles.size (); ++p)
+    {
+      levels[p] += refined[p];
+      AssertThrow (
+          levels[p] <= 12,
+          ExcInputError ("Particles/Particle " + std::to_string (p) +
+                         ": 'Local refinement levels = auto' needs more than "
+                         "12 levels to reach surface elements of " +
+                         std::to_string (particles[p].contact_element_size) +
+                         " m (a tiny predicted contact radius: a slow "
+                         "collision); give the levels as a number"));
     }
     triangulation.execute_coarsening_and_refinement ();
   }
+
+  // The surface element nearest each contact point, over all ranks.
+  std::vector<LocalRefinement>           result (particles.size ());
+  std::vector<std::pair<double, double>> nearest (
+      particles.size (), {std::numeric_limits<double>::max (), 0.});
+  for (const auto &cell : triangulation.active_cell_iterators ())
+    if (cell->is_locally_owned () && cell->at_boundary ())
+      for (const auto f : cell->face_indices ())
+        if (cell->face (f)->at_boundary ())
+        {
+          const unsigned int p = cell->material_id ();
+          const double d = cell->face (f)->center ().distance (targets[p]);
+          if (d < nearest[p].first)
+            nearest[p] = {
+                d, cell->face (f)->diameter () / std::sqrt (double (dim - 1))};
+        }
+  const auto all = dealii::Utilities::MPI::all_gather (
+      triangulation.get_communicator (), nearest);
+  for (unsigned int p = 0; p < particles.size (); ++p)
+  {
+    result[p].levels = levels[p];
+    double best      = std::numeric_limits<double>::max ();
+    for (const auto &rank : all)
+      if (rank[p].first < best)
+      {
+        best                      = rank[p].first;
+        result[p].contact_element = rank[p].second;
+      }
+  }
+  return result;
 }
 
 template <int dim>
@@ -313,12 +388,12 @@ distance_above_plane (const ParticleDescription<dim> &particle,
   return lowest;
 }
 
-template void
+template std::vector<LocalRefinement>
 create_particle_triangulation<2> (
     const std::vector<ParticleDescription<2>> &,
     dealii::parallel::distributed::Triangulation<2> &,
     bool);
-template void
+template std::vector<LocalRefinement>
 create_particle_triangulation<3> (
     const std::vector<ParticleDescription<3>> &,
     dealii::parallel::distributed::Triangulation<3> &,

@@ -173,6 +173,14 @@ Scene<dim>::collapse_message (const double dt) const
 
 template <int dim>
 void
+Scene<dim>::check_report (std::ostream &out) const
+{
+  if (solid)
+    solid->check_report (out);
+}
+
+template <int dim>
+void
 Scene<dim>::run ()
 {
   const auto wall_start = std::chrono::steady_clock::now ();

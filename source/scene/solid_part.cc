@@ -1,6 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/base/units.h>
+#include <ricochet/contact/contact_sizing.h>
 #include <ricochet/geometry/particle_mesh.h>
 #include <ricochet/scene/solid_part.h>
 
@@ -140,6 +141,28 @@ SolidPart<dim>::SolidPart (MPI_Comm                    comm,
     }
   }
   prm.leave_subsection ();
+
+  // 'auto' refinement entries, from the predicted contacts.
+  std::ostringstream sizing;
+  size_contact_zones (descriptions,
+                      materials,
+                      walls,
+                      contact_parameters.particle_contact,
+                      simulation.axisymmetric,
+                      sizing);
+  contact_sizing_log = sizing.str ();
+  contact_warnings   = severity_warnings (descriptions,
+                                        materials,
+                                        walls,
+                                        contact_parameters.particle_contact,
+                                        simulation.axisymmetric);
+}
+
+template <int dim>
+void
+SolidPart<dim>::check_report (std::ostream &out) const
+{
+  out << contact_sizing_log << contact_warnings;
 }
 
 template <int dim>
@@ -238,6 +261,17 @@ SolidPart<dim>::start (std::ostream &log)
       << report.location << "), smallest vertex distance "
       << report.min_vertex_distance << " m, P-wave speed " << report.wave_speed
       << " m/s: omega_elements = " << report.omega_elements << " rad/s\n";
+  log << contact_warnings;
+  if (!contact_sizing_log.empty ())
+  {
+    log << contact_sizing_log;
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+      if (descriptions[p].auto_levels)
+        log << "  contact sizing, particle " << p << ": "
+            << model->local_levels ()[p].levels
+            << " local levels, surface element at the contact point "
+            << model->local_levels ()[p].contact_element << " m\n";
+  }
   if (report.omega_penalty > 0)
     // Penalty contact (k = factor E* / h) adds a surface node on its
     // spring, omega_penalty = sqrt(k / m_node); omega_max holds both. Stated
@@ -497,6 +531,12 @@ SolidPart<dim>::add_summary (Summary &summary) const
   summary.add ("n_cells", double (model->n_cells ()));
   summary.add ("n_dofs", double (model->n_dofs ()));
   summary.add ("fe_degree", double (solid_parameters.degree));
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+    summary.add ("p" + std::to_string (p) + "_local_levels",
+                 double (model->local_levels ()[p].levels));
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+    summary.add ("p" + std::to_string (p) + "_contact_element",
+                 model->local_levels ()[p].contact_element);
   summary.add ("time_step", step_control->current_step ());
   summary.add ("critical_time_step", step_report.critical_step);
   summary.add ("min_time_step", step_control->min_step ());

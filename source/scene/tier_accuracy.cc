@@ -69,8 +69,9 @@ read_pair (dealii::ParameterHandler &prm, const unsigned int first)
     p.material[i] = prm.get ("Material");
     if (i == 0)
     {
-      p.global = prm.get_integer ("Global refinement");
-      p.levels = prm.get_integer ("Local refinement levels");
+      p.global                 = prm.get_integer ("Global refinement");
+      const std::string levels = prm.get ("Local refinement levels");
+      p.levels                 = levels == "auto" ? -1 : std::stoi (levels);
     }
     prm.leave_subsection ();
   }
@@ -221,6 +222,18 @@ studied_tiers ()
        not_modelled,
        67.3},
       {"axi-q1-L4", true, 0.00121, 0.004394, 0.0002089, 0.0002442, 0.1084, 128},
+      // Local refinement levels and radius = auto (doc/contact-sizing.md):
+      // `scripts/trade-study --tiers axi-q1-auto`, elastic against L5, J2
+      // against L4 (within 0.44 % of L5).
+      {"axi-q1-auto",
+       false,
+       0.0004,
+       0.0225,
+       0.0040,
+       not_modelled,
+       not_modelled,
+       2.0},
+      {"axi-q1-auto", true, 0.0183, 0.0155, 0.0133, 0.0057, 0.2307, 1.67},
   };
   return table;
 }
@@ -355,7 +368,8 @@ print_pair (dealii::ParameterHandler &prm,
   }
   else
     tier = std::string (axisymmetric ? "axi" : "3d") + "-q" +
-           std::to_string (degree) + "-L" + std::to_string (levels) +
+           std::to_string (degree) +
+           (levels < 0 ? "-auto" : "-L" + std::to_string (levels)) +
            (damping == 0 ? "-undamped" : "");
   const StudiedTier *row = nullptr;
   for (const auto &t : studied_tiers ())

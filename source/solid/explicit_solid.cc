@@ -130,7 +130,7 @@ template <int dim>
 void
 ExplicitSolid<dim>::setup ()
 {
-  create_particle_triangulation (
+  local_levels_used = create_particle_triangulation (
       particles, triangulation, parameters.axisymmetric);
   mapping.initialize (MappingQ<dim> (parameters.degree), triangulation);
   dof_handler.distribute_dofs (fe);

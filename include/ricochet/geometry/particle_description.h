@@ -45,6 +45,13 @@ template <int dim> struct ParticleDescription
   double                 local_refinement_radius = 0.3;
   /// Radius of local level k: local_refinement_radius * grading^k.
   double local_refinement_grading = 1;
+  /// Entries given as 'auto': contact_sizing.h sets the direction and the
+  /// radius, and the element size below, before the mesh is built.
+  bool   auto_levels = false, auto_direction = false, auto_radius = false;
+  double elements_per_contact_radius = 6;
+  /// > 0: local levels are added until the surface elements in the zone
+  /// are at most this long [m] (instead of local_refinement_levels).
+  double contact_element_size = 0;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);

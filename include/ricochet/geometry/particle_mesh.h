@@ -9,6 +9,16 @@
 
 namespace ricochet
 {
+/// What a particle's local refinement gave: the levels (its Local
+/// refinement levels, or with contact_element_size > 0 as many as that
+/// size needed) and the length of the surface element nearest the expected
+/// contact point [m].
+struct LocalRefinement
+{
+  unsigned int levels          = 0;
+  double       contact_element = 0;
+};
+
 /**
  * Builds all finite-element particles as disconnected pieces of one
  * distributed triangulation. Every cell's material id is its particle id.
@@ -20,9 +30,11 @@ namespace ricochet
  * Axisymmetric (2D only): each body is its meridian half y >= 0 about the x
  * axis, a half disk for a ball (a sphere), the rectangle [x +- h_x] x
  * [0, h_y] for a box (a cylinder); a mesh file must lie in y >= 0.
+ *
+ * Returns per particle what its contact zone received.
  */
 template <int dim>
-void
+std::vector<LocalRefinement>
 create_particle_triangulation (
     const std::vector<ParticleDescription<dim>>       &particles,
     dealii::parallel::distributed::Triangulation<dim> &triangulation,

@@ -43,6 +43,12 @@ public:
   void
   run ();
 
+  /// What `ricochet --check` says of the scene beyond its validity: the
+  /// finite-element particles' predicted contacts, their sizing and
+  /// warnings (SolidPart::check_report).
+  void
+  check_report (std::ostream &out) const;
+
 private:
   /// Builds, sets up and starts every part, creates the output directory
   /// and the time series.

@@ -46,6 +46,13 @@ public:
   std::vector<double>
   densities () const;
 
+  /// The contact sizing's lines ('auto' entries) and the warnings from the
+  /// predicted contacts: a pair closing faster than the stability sweep's
+  /// range (doc/trade-study.md) relative to the softer body's bar-wave
+  /// speed. start () logs the same.
+  void
+  check_report (std::ostream &out) const;
+
   /// Builds the solid and its contact; setup() follows (after a coupling
   /// registered with the solid).
   void
@@ -150,7 +157,10 @@ private:
   std::vector<SolidMaterial>              materials;
   ContactParameters                       contact_parameters;
   std::vector<RigidWall<dim>>             walls;
-  std::unique_ptr<ExplicitSolid<dim>>     model;
+  /// What size_contact_zones said of the 'auto' entries (start () logs it).
+  std::string                         contact_sizing_log;
+  std::string                         contact_warnings;
+  std::unique_ptr<ExplicitSolid<dim>> model;
   /// Walls and particle pairs (null without either): a load of model.
   std::shared_ptr<PenaltyContact<dim>>    contact;
   typename MixedFidelity<dim>::Parameters fidelity_parameters;

@@ -69,7 +69,7 @@ struct StudiedPair
   std::array<std::string, 2>         shape, material, model;
   std::array<double, 2>              radius{};
   /// Of the first particle.
-  int global = 0, levels = 0;
+  int global = 0, levels = 0; ///< levels -1: Local refinement levels = auto
   /// Both materials are the study's: E, nu, rho (and for J2 the yield
   /// stress and a linear hardening modulus) within 1 %.
   bool studied_material = false;

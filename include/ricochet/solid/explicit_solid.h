@@ -15,6 +15,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <ricochet/geometry/particle_description.h>
+#include <ricochet/geometry/particle_mesh.h>
 #include <ricochet/material/solid_material.h>
 #include <ricochet/solid/internal_force_kernel.h>
 #include <ricochet/solid/surface_load.h>
@@ -275,6 +276,13 @@ public:
     return triangulation.n_global_active_cells ();
   }
 
+  /// What each particle's contact zone received (setup ()).
+  const std::vector<LocalRefinement> &
+  local_levels () const
+  {
+    return local_levels_used;
+  }
+
   dealii::types::global_dof_index
   n_dofs () const
   {
@@ -448,6 +456,7 @@ private:
   std::vector<ParticleDescription<dim>>             particles;
   std::vector<SolidMaterial>                        materials;
   dealii::parallel::distributed::Triangulation<dim> triangulation;
+  std::vector<LocalRefinement>                      local_levels_used;
   dealii::FESystem<dim>                             fe;
   // Reference geometry of degree p from the manifolds, cached once.
   dealii::MappingQCache<dim>        mapping;
