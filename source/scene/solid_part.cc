@@ -166,6 +166,16 @@ SolidPart<dim>::check_report (std::ostream &out) const
 }
 
 template <int dim>
+unsigned int
+SolidPart<dim>::n_deformable () const
+{
+  unsigned int n = 0;
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+    n += model->is_rigid (p) ? 0 : 1;
+  return n;
+}
+
+template <int dim>
 void
 SolidPart<dim>::check_axisymmetric_particles () const
 {
@@ -310,7 +320,7 @@ SolidPart<dim>::start (std::ostream &log)
     fidelity =
         std::make_unique<MixedFidelity<dim>> (fidelity_parameters, planes);
     fidelity->update (*model, dt, log);
-    log << "  mixed fidelity: " << fidelity->n_deformable () << " of "
+    log << "  mixed fidelity: " << n_deformable () << " of "
         << descriptions.size ()
         << " particles start as finite-element bodies, the others rigid"
         << std::endl;
@@ -464,7 +474,7 @@ SolidPart<dim>::add_row (TimeSeriesRow &row)
     double discarded = 0;
     for (const auto &s : states)
       discarded += s.discarded_energy;
-    row.add ("n_deformable", double (fidelity->n_deformable ()));
+    row.add ("n_deformable", double (n_deformable ()));
     row.add ("discarded_energy", discarded);
   }
   const double balance = energy_balance_error ();

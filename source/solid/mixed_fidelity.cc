@@ -105,10 +105,9 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
   const unsigned int n     = solid.n_particles ();
   const unsigned int nw    = walls.size ();
   const double       t     = solid.time ();
-  const bool         first = rigid.empty ();
+  const bool         first = largest_energy.empty ();
   if (first)
   {
-    rigid.assign (n, false);
     largest_energy.assign (n, 0.);
     last_gap.assign (n * n + n * nw, -std::numeric_limits<double>::infinity ());
     const auto states = solid.particle_states ();
@@ -120,7 +119,7 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
   {
     particle_steps += n;
     for (unsigned int p = 0; p < n; ++p)
-      deformable_steps += rigid[p] ? 0 : 1;
+      deformable_steps += solid.is_rigid (p) ? 0 : 1;
   }
   solid.bounding_spheres (spheres);
   if (first)
@@ -163,7 +162,7 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
       if (i >= n)
         continue;
       // Only a rigid particle's switch is logged.
-      if (gap < threshold && rigid[i] && cause[i].empty ())
+      if (gap < threshold && solid.is_rigid (i) && cause[i].empty ())
       {
         const unsigned int other = i == p ? q : p;
         std::ostringstream s;
@@ -226,11 +225,10 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
       last_gap[n * n + p * nw + w] = -std::numeric_limits<double>::infinity ();
   };
   for (unsigned int p = 0; p < n; ++p)
-    if (rigid[p] && need[p])
+    if (solid.is_rigid (p) && need[p])
     {
       forget_gaps (p);
       solid.thaw (p);
-      rigid[p]          = false;
       largest_energy[p] = 0.5 * spheres[p].momentum.norm_square () / mass[p];
       ++to_deformable;
       log << "  t = " << t << " s: particle " << p
@@ -239,14 +237,14 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
 
   bool candidates = false;
   for (unsigned int p = 0; p < n; ++p)
-    candidates = candidates || (!rigid[p] && !near[p]);
+    candidates = candidates || (!solid.is_rigid (p) && !near[p]);
   if (!candidates || ++steps_since_check < parameters.check_interval)
     return;
   steps_since_check = 0;
   const auto states = solid.particle_states ();
   for (unsigned int p = 0; p < n; ++p)
   {
-    if (rigid[p])
+    if (solid.is_rigid (p))
       continue;
     const auto &s     = states[p];
     largest_energy[p] = std::max (largest_energy[p], s.kinetic_energy);
@@ -260,7 +258,6 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
       continue;
     forget_gaps (p);
     solid.freeze (p, s);
-    rigid[p] = true;
     ++to_rigid;
     if (t > 0)
       log << "  t = " << t << " s: particle " << p
@@ -268,13 +265,6 @@ MixedFidelity<dim>::update (ExplicitSolid<dim> &solid,
           << " J, kinetic energy of the deformation discarded "
           << s.kinetic_energy - rigid_energy << " J)" << std::endl;
   }
-}
-
-template <int dim>
-unsigned int
-MixedFidelity<dim>::n_deformable () const
-{
-  return std::count (rigid.begin (), rigid.end (), false);
 }
 
 template <int dim>

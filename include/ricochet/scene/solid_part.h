@@ -53,6 +53,11 @@ public:
   void
   check_report (std::ostream &out) const;
 
+  /// Particles that are finite-element bodies now (all without mixed
+  /// fidelity).
+  unsigned int
+  n_deformable () const;
+
   /// Builds the solid and its contact; setup() follows (after a coupling
   /// registered with the solid).
   void

@@ -77,9 +77,6 @@ public:
   void
   update (ExplicitSolid<dim> &solid, double dt, std::ostream &log);
 
-  /// Particles that are finite-element bodies now.
-  unsigned int
-  n_deformable () const;
   unsigned long
   switches_to_deformable () const
   {
@@ -98,7 +95,6 @@ public:
 private:
   Parameters         parameters;
   std::vector<Plane> walls;
-  std::vector<bool>  rigid;
   /// Per update: within the switch gap of something; within twice that
   /// (or touching), so not yet allowed back to rigid; what switched it.
   std::vector<unsigned char>       need, near;
