@@ -17,6 +17,10 @@ Meshes sized by the physics: 'Local refinement levels / direction / radius
        below, with the same force filter time 1e-8 s; measured by the
        command in doc/contact-sizing.md), although the auto mesh has 3 to
        1 levels as the speed grows.
+     With the file's own mesh (numbers) at 0.1 m/s: the reported
+     predicted contact radius is Hertz's (1e-9) and the surface elements it
+     spans, p0_contact_elements_per_radius, are a / p0_contact_element
+     (1e-9).
   2. Plane strain, the same disk onto the wall at 1 m/s: the largest
      contact half-width (contact area / 2) within 5 % of the Hertz line
      contact predicted here (Johnson 1985, eq. 5.36, with scipy) and the
@@ -81,6 +85,23 @@ for v, (force_ref, time_ref) in converged.items():
                    "mesh's (relative)", ratio / time_ref - 1, 0, 0.01))
     print(f"{name}: {summary_value(s, 'p0_local_levels'):.0f} local levels, "
           f"{summary_value(s, 'n_cells'):.0f} cells", flush=True)
+
+# 1b. The study's own mesh (numbers, not auto) at 0.1 m/s: the run reports
+# the predicted (Hertz) contact radius and how many surface elements it
+# spans at the predicted contact point (3.1 here: no warning below 3).
+v = 0.1
+delta = (15 * mass * v * v / (16 * E_prime * math.sqrt(R))) ** 0.4
+a = math.sqrt(R * delta)
+s, _ = run_study(exe, wall_file, 1, {"Velocity": f"{-v}, 0", "End time": "2e-7"},
+                 "study's mesh")
+name = "study's mesh at 0.1 m/s"
+checks.append((f"{name}: p0_predicted_contact_radius over Hertz's a "
+               "(relative)",
+               summary_value(s, "p0_predicted_contact_radius") / a - 1, 0, 1e-9))
+checks.append((f"{name}: p0_contact_elements_per_radius against "
+               "a / p0_contact_element (relative)",
+               summary_value(s, "p0_contact_elements_per_radius")
+               / (a / summary_value(s, "p0_contact_element")) - 1, 0, 1e-9))
 
 # 2. Plane strain: the line contact of a disk on a rigid wall at 1 m/s.
 v, m = 1.0, rho * math.pi * R * R

@@ -304,32 +304,45 @@ create_particle_triangulation (
     triangulation.execute_coarsening_and_refinement ();
   }
 
-  // The surface element nearest each contact point, over all ranks.
-  std::vector<LocalRefinement>           result (particles.size ());
+  const auto elements = surface_elements_near (triangulation, targets);
+  std::vector<LocalRefinement> result (particles.size ());
+  for (unsigned int p = 0; p < particles.size (); ++p)
+    result[p] = {levels[p], elements[p]};
+  return result;
+}
+
+template <int dim>
+std::vector<double>
+surface_elements_near (
+    const dealii::parallel::distributed::Triangulation<dim> &triangulation,
+    const std::vector<dealii::Point<dim>>                   &points)
+{
+  // Per particle (material id): distance to the nearest boundary face
+  // centre and that face's length, then the nearest over all ranks.
   std::vector<std::pair<double, double>> nearest (
-      particles.size (), {std::numeric_limits<double>::max (), 0.});
+      points.size (), {std::numeric_limits<double>::max (), 0.});
   for (const auto &cell : triangulation.active_cell_iterators ())
     if (cell->is_locally_owned () && cell->at_boundary ())
       for (const auto f : cell->face_indices ())
         if (cell->face (f)->at_boundary ())
         {
           const unsigned int p = cell->material_id ();
-          const double d = cell->face (f)->center ().distance (targets[p]);
+          const double       d = cell->face (f)->center ().distance (points[p]);
           if (d < nearest[p].first)
             nearest[p] = {
                 d, cell->face (f)->diameter () / std::sqrt (double (dim - 1))};
         }
   const auto all = dealii::Utilities::MPI::all_gather (
       triangulation.get_communicator (), nearest);
-  for (unsigned int p = 0; p < particles.size (); ++p)
+  std::vector<double> result (points.size (), 0.);
+  for (unsigned int p = 0; p < points.size (); ++p)
   {
-    result[p].levels = levels[p];
-    double best      = std::numeric_limits<double>::max ();
+    double best = std::numeric_limits<double>::max ();
     for (const auto &rank : all)
       if (rank[p].first < best)
       {
-        best                      = rank[p].first;
-        result[p].contact_element = rank[p].second;
+        best      = rank[p].first;
+        result[p] = rank[p].second;
       }
   }
   return result;
@@ -398,6 +411,14 @@ create_particle_triangulation<3> (
     const std::vector<ParticleDescription<3>> &,
     dealii::parallel::distributed::Triangulation<3> &,
     bool);
+template std::vector<double>
+surface_elements_near<2> (
+    const dealii::parallel::distributed::Triangulation<2> &,
+    const std::vector<dealii::Point<2>> &);
+template std::vector<double>
+surface_elements_near<3> (
+    const dealii::parallel::distributed::Triangulation<3> &,
+    const std::vector<dealii::Point<3>> &);
 template void
 check_no_initial_overlap<2> (const std::vector<ParticleDescription<2>> &);
 template void

@@ -151,6 +151,11 @@ SolidPart<dim>::SolidPart (MPI_Comm                    comm,
                       simulation.axisymmetric,
                       sizing);
   contact_sizing_log = sizing.str ();
+  predicted          = predict_contacts (descriptions,
+                                materials,
+                                walls,
+                                contact_parameters.particle_contact,
+                                simulation.axisymmetric);
   contact_warnings   = severity_warnings (descriptions,
                                         materials,
                                         walls,
@@ -272,6 +277,35 @@ SolidPart<dim>::start (std::ostream &log)
       << report.min_vertex_distance << " m, P-wave speed " << report.wave_speed
       << " m/s: omega_elements = " << report.omega_elements << " rad/s\n";
   log << contact_warnings;
+  // How many surface elements the predicted contact radius spans where the
+  // contact is predicted (auto sizing asks 'Elements per contact radius';
+  // below 3 the Hertz scene is off by 1 % or more, doc/contact-sizing.md).
+  {
+    std::vector<Point<dim>> points (descriptions.size ());
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+      points[p] = descriptions[p].center +
+                  descriptions[p].radius * predicted[p].direction;
+    const auto elements =
+        surface_elements_near (model->get_triangulation (), points);
+    contact_resolution.assign (descriptions.size (), 0.);
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+    {
+      if (!predicted[p].found || elements[p] <= 0)
+        continue;
+      contact_resolution[p] = predicted[p].contact_radius / elements[p];
+      log << "  contact resolution, particle " << p
+          << ": the predicted contact radius " << predicted[p].contact_radius
+          << " m spans " << contact_resolution[p]
+          << " surface elements at the predicted contact point\n";
+      if (contact_resolution[p] < 3)
+        log << "WARNING: particle " << p << "'s predicted contact radius "
+            << "spans only " << contact_resolution[p]
+            << " surface elements: expect its contact force and time off "
+               "by 1 % or more (2 elements: up to 2 % on the Hertz scene); "
+               "Local refinement levels = auto sizes the mesh for it "
+               "(doc/contact-sizing.md)\n";
+    }
+  }
   if (!contact_sizing_log.empty ())
   {
     log << contact_sizing_log;
@@ -547,6 +581,14 @@ SolidPart<dim>::add_summary (Summary &summary) const
   for (unsigned int p = 0; p < descriptions.size (); ++p)
     summary.add ("p" + std::to_string (p) + "_contact_element",
                  model->local_levels ()[p].contact_element);
+  for (unsigned int p = 0; p < descriptions.size (); ++p)
+    if (predicted[p].found)
+    {
+      summary.add ("p" + std::to_string (p) + "_predicted_contact_radius",
+                   predicted[p].contact_radius);
+      summary.add ("p" + std::to_string (p) + "_contact_elements_per_radius",
+                   contact_resolution[p]);
+    }
   summary.add ("time_step", step_control->current_step ());
   summary.add ("critical_time_step", step_report.critical_step);
   summary.add ("min_time_step", step_control->min_step ());

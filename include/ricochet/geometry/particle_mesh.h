@@ -41,6 +41,17 @@ create_particle_triangulation (
     bool                                               axisymmetric = false);
 
 /**
+ * Per particle p (material id), the length of the boundary face whose
+ * centre is nearest points[p] [m] (a 3D face: its diameter / sqrt 2), over
+ * all ranks (collective).
+ */
+template <int dim>
+std::vector<double>
+surface_elements_near (
+    const dealii::parallel::distributed::Triangulation<dim> &triangulation,
+    const std::vector<dealii::Point<dim>>                   &points);
+
+/**
  * Fails with ExcInputError when two particles overlap at t = 0. Two balls
  * are compared exactly; otherwise the axis-aligned bounding boxes of the
  * particles (of a ball: center +- radius; of a box or mesh: its vertices)

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <ricochet/contact/contact_sizing.h>
 #include <ricochet/contact/contact_types.h>
 #include <ricochet/contact/penalty_contact.h>
 #include <ricochet/geometry/particle_description.h>
@@ -163,8 +164,12 @@ private:
   ContactParameters                       contact_parameters;
   std::vector<RigidWall<dim>>             walls;
   /// What size_contact_zones said of the 'auto' entries (start () logs it).
-  std::string                         contact_sizing_log;
-  std::string                         contact_warnings;
+  std::string contact_sizing_log;
+  std::string contact_warnings;
+  /// Each particle's largest predicted contact, and how many surface
+  /// elements its contact radius spans on the mesh (start ()).
+  std::vector<PredictedContact<dim>>  predicted;
+  std::vector<double>                 contact_resolution;
   std::unique_ptr<ExplicitSolid<dim>> model;
   /// Walls and particle pairs (null without either): a load of model.
   std::shared_ptr<PenaltyContact<dim>>    contact;
