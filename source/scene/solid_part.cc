@@ -279,7 +279,7 @@ SolidPart<dim>::start (std::ostream &log)
   log << contact_warnings;
   // How many surface elements the predicted contact radius spans where the
   // contact is predicted (auto sizing asks 'Elements per contact radius';
-  // below 3 the Hertz scene is off by 1 % or more, doc/contact-sizing.md).
+  // below 2 the Hertz scene is off by 2 % or more, doc/contact-sizing.md).
   {
     std::vector<Point<dim>> points (descriptions.size ());
     for (unsigned int p = 0; p < descriptions.size (); ++p)
@@ -297,13 +297,13 @@ SolidPart<dim>::start (std::ostream &log)
           << ": the predicted contact radius " << predicted[p].contact_radius
           << " m spans " << contact_resolution[p]
           << " surface elements at the predicted contact point\n";
-      if (contact_resolution[p] < 3)
+      if (contact_resolution[p] < 2)
         log << "WARNING: particle " << p << "'s predicted contact radius "
             << "spans only " << contact_resolution[p]
             << " surface elements: expect its contact force and time off "
-               "by 1 % or more (2 elements: up to 2 % on the Hertz scene); "
-               "Local refinement levels = auto sizes the mesh for it "
-               "(doc/contact-sizing.md)\n";
+               "by 2 % or more (2 elements: up to 2.1 % on the Hertz "
+               "scene, 3: 0.7 %, 6: 0.6 %); Local refinement levels = auto "
+               "sizes the mesh for it (doc/contact-sizing.md)\n";
     }
   }
   if (!contact_sizing_log.empty ())
