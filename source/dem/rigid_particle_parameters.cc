@@ -36,6 +36,17 @@ tangential_law_choice ()
       {"mindlin deresiewicz", TangentialChoice::mindlin_deresiewicz}};
   return c;
 }
+
+/// Rigid particles/Decomposition.
+const Choice<RigidParticleParameters::DecompositionChoice> &
+decomposition_choice ()
+{
+  using D = RigidParticleParameters::DecompositionChoice;
+  static const Choice<D> c{{"automatic", D::automatic},
+                           {"replicated", D::replicated},
+                           {"spatial", D::spatial}};
+  return c;
+}
 } // namespace
 
 void
@@ -131,6 +142,20 @@ RigidParticleParameters::declare_parameters (dealii::ParameterHandler &prm)
                      "and the per-particle time-series columns for every "
                      "pair of at most this many particles; larger scenes "
                      "report totals only.");
+  decomposition_choice ().declare (
+      prm,
+      "Decomposition",
+      RigidParticleParameters::DecompositionChoice::automatic,
+      "How the MPI ranks share the particles (doc/dem.md). replicated: "
+      "every rank holds and steps every particle and resolves the contacts "
+      "of a share of them; the forces are summed over the ranks each step "
+      "(6 numbers per particle). spatial: each rank holds the particles of "
+      "its slab of space (slabs cut at equal particle counts along the "
+      "particles' longest extent, recut as they move) and ghost copies of "
+      "those within the contact reach of it; particles move between ranks "
+      "with their contact histories. spatial needs more particles than the "
+      "Pair statistics limit and no gas. automatic: spatial on more than "
+      "one rank when it applies, else replicated.");
   prm.leave_subsection ();
 }
 
@@ -172,5 +197,7 @@ RigidParticleParameters::parse_parameters (dealii::ParameterHandler &prm,
               TangentialChoice::mindlin_deresiewicz
           ? prm.get_integer ("Tangential springs")
           : 0;
+  decomposition =
+      decomposition_choice ().get (prm, rigid.path (), "Decomposition");
 }
 } // namespace ricochet::dem

@@ -92,11 +92,43 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
   int rank = 0, ranks = 1;
   MPI_Comm_rank (comm, &rank);
   MPI_Comm_size (comm, &ranks);
-  n_ranks = ranks;
+  n_ranks   = ranks;
+  this_rank = rank;
+  n_global  = n;
+  spatial   = settings.decomposition == Decomposition::spatial;
+  if (spatial && n <= settings.pair_statistics_limit)
+    throw std::invalid_argument (
+        "Rigid particles/Decomposition = spatial needs more particles than "
+        "the Pair statistics limit (" +
+        std::to_string (settings.pair_statistics_limit) +
+        "): the per-pair statistics need every particle on every rank");
+  gid.resize (n);
+  for (unsigned int i = 0; i < n; ++i)
+    gid[i] = i;
+  owned.assign (n, 1);
   // This rank resolves the contacts of the particles [first, last) (the
-  // lower particle of a pair, whose slot keeps the history).
+  // lower particle of a pair, whose slot keeps the history). spatial:
+  // these are the particles it owns until the first redistribution.
   first_owned = (std::size_t (n) * rank) / ranks;
   last_owned  = (std::size_t (n) * (rank + 1)) / ranks;
+  if (spatial)
+  {
+    for (unsigned int i = 0; i < n; ++i)
+      owned[i] = i >= first_owned && i < last_owned;
+    first_owned = 0;
+    last_owned  = n;
+    // The slabs run along the particles' longest extent.
+    Vector3 low = x[0], high = x[0];
+    for (unsigned int i = 1; i < n; ++i)
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        low[k]  = std::min (low[k], x[i][k]);
+        high[k] = std::max (high[k], x[i][k]);
+      }
+    for (unsigned int k = 1; k < 3; ++k)
+      if (high[k] - low[k] > high[slab_axis] - low[slab_axis])
+        slab_axis = k;
+  }
   wall_contact.resize (std::size_t (n) * walls.size ());
   if (settings.mindlin_springs > 0)
   {
@@ -122,6 +154,7 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
   w_end = w_half;
   // The Verlet list's skin: a fifth of the smallest bounding radius.
   skin = 0.2 * *std::min_element (radius.begin (), radius.end ());
+  halo = 2. * *std::max_element (radius.begin (), radius.end ()) + skin;
   // The step bounds that depend on the particles only.
   rayleigh_step        = std::numeric_limits<double>::max ();
   hertz_overlap_factor = std::numeric_limits<double>::max ();
@@ -148,6 +181,8 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
                   0.4));
   }
   compute_forces (0.);
+  if (spatial)
+    reduce_step_bounds ();
 }
 
 Matrix3
@@ -185,16 +220,47 @@ RigidParticles::potential_energy () const
 {
   double e = 0;
   for (unsigned int i = 0; i < n; ++i)
-    e -= m[i] * (settings.gravity * x[i]);
-  return e;
+    if (counts (i))
+      e -= m[i] * (settings.gravity * x[i]);
+  return sum (e);
+}
+
+RigidParticles::Totals
+RigidParticles::totals () const
+{
+  double values[7] = {0, 0, 0, 0, 0, 0, 0};
+  for (unsigned int i = 0; i < n; ++i)
+    if (counts (i))
+    {
+      values[0] += kinetic_energy (i);
+      const Vector3 p = m[i] * v[i];
+      const Vector3 l = L[i] + dealii::cross_product_3d (x[i], p);
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        values[1 + k] += p[k];
+        values[4 + k] += l[k];
+      }
+    }
+  if (n_ranks > 1)
+    MPI_Allreduce (MPI_IN_PLACE, values, 7, MPI_DOUBLE, MPI_SUM, comm);
+  Totals t;
+  t.kinetic_energy = values[0];
+  for (unsigned int k = 0; k < 3; ++k)
+  {
+    t.momentum[k]         = values[1 + k];
+    t.angular_momentum[k] = values[4 + k];
+  }
+  return t;
 }
 
 template <typename Visit>
 void
 RigidParticles::for_each_active_contact (const Visit &visit) const
 {
+  // A pair's contact is counted by the rank that owns its lower particle
+  // (spatial: another rank may hold a copy).
   for (std::size_t k = 0; k < pair_contact.size (); ++k)
-    if (pair_contact[k].active)
+    if (pair_contact[k].active && owned[neighbour_pairs[k].i])
       visit (pair_contact[k],
              pair_springs.empty () ? nullptr : &pair_springs[k * mindlin.n]);
   for (std::size_t k = 0; k < wall_contact.size (); ++k)
@@ -333,14 +399,15 @@ RigidParticles::stable_step () const
     // hold until one can begin. Close no gap by more than half within the
     // step, with the largest closing speed 2 |v|_max + the walls' and
     // closing acceleration 2 |F/m|_max: 1/2 a dt^2 + V dt = gap / 2.
-    double acceleration = 0, wall_speed = 0;
-    for (unsigned int i = 0; i < n; ++i)
-      acceleration = std::max (acceleration, force[i].norm () / m[i]);
+    double acceleration = acceleration_max, wall_speed = 0;
+    if (!spatial)
+      for (unsigned int i = 0; i < n; ++i)
+        acceleration = std::max (acceleration, force[i].norm () / m[i]);
     for (const auto &w : walls)
       wall_speed = std::max (wall_speed, w.velocity.norm ());
-    const double gap = 0.5 * free_gap (), V = 2 * fastest + wall_speed,
-                 a = 2 * acceleration;
-    double free    = std::numeric_limits<double>::max ();
+    const double gap = 0.5 * (spatial ? gap_global : free_gap ()),
+                 V = 2 * fastest + wall_speed, a = 2 * acceleration;
+    double free = std::numeric_limits<double>::max ();
     if (gap <= 0)
       free = 0;
     else if (a > 0)
@@ -390,6 +457,8 @@ RigidParticles::advance (const double dt)
   const auto start = std::chrono::steady_clock::now ();
   for (unsigned int i = 0; i < n; ++i)
   {
+    if (!owned[i])
+      continue;
     kick (i, 0.5 * dt);
     x[i] += dt * v[i];
     free_rotation (i, dt);
@@ -404,10 +473,14 @@ RigidParticles::advance (const double dt)
   fastest = 0;
   for (unsigned int i = 0; i < n; ++i)
   {
+    if (!owned[i])
+      continue;
     kick (i, 0.5 * dt);
     fastest = std::max (fastest,
                         v[i].norm () + omega_of (i, L[i]).norm () * radius[i]);
   }
+  if (spatial)
+    reduce_step_bounds ();
   seconds +=
       std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
           .count ();
@@ -449,6 +522,10 @@ RigidParticles::kick (const unsigned int i, const double h)
 void
 RigidParticles::set_external_forces (ExternalForces hook)
 {
+  if (spatial)
+    throw std::invalid_argument (
+        "Rigid particles/Decomposition = spatial does not take external "
+        "forces (point particles in a gas): use replicated");
   external = std::move (hook);
   ext_force.assign (n, Vector3 ());
   ext_torque.assign (n, Vector3 ());
@@ -476,6 +553,8 @@ RigidParticles::touch (Contact &c, Vector3 *const springs_of_c)
 void
 RigidParticles::compute_forces (const double dt)
 {
+  if (spatial)
+    exchange_particles ();
   for (unsigned int i = 0; i < n; ++i)
   {
     force[i]  = Vector3 ();
@@ -494,7 +573,15 @@ RigidParticles::compute_forces (const double dt)
     std::fill (ext_torque.begin (), ext_torque.end (), Vector3 ());
     external (ext_force, ext_torque);
   }
-  if (n_ranks > 1)
+  if (spatial)
+  {
+    // Each owned particle's forces are complete on its owner; ghosts'
+    // are discarded.
+    if (n_ranks > 1)
+      MPI_Allreduce (
+          MPI_IN_PLACE, &softest_contact, 1, MPI_DOUBLE, MPI_MIN, comm);
+  }
+  else if (n_ranks > 1)
     sum_over_ranks ();
   for (unsigned int i = 0; i < n; ++i)
     force[i] += m[i] * settings.gravity;
@@ -671,6 +758,13 @@ RigidParticles::for_each_grid_pair (double h, const Visit &visit) const
 void
 RigidParticles::build_neighbour_list ()
 {
+  carry_active_contacts ();
+  list_pairs_and_merge ();
+}
+
+void
+RigidParticles::carry_active_contacts ()
+{
   // The contacts in progress, in the list's (sorted) order.
   carried_pairs.clear ();
   carried_contacts.clear ();
@@ -685,9 +779,14 @@ RigidParticles::build_neighbour_list ()
                                 &pair_springs[k * mindlin.n],
                                 &pair_springs[(k + 1) * mindlin.n]);
     }
+}
+
+void
+RigidParticles::list_pairs_and_merge ()
+{
   neighbour_pairs.clear ();
   built_at = x;
-  if (n >= 2)
+  if (n >= 2 && settings.pair_contact)
     for_each_grid_pair (
         2. * *std::max_element (radius.begin (), radius.end ()) + skin,
         [this] (const unsigned int a, const unsigned int b)
@@ -695,7 +794,8 @@ RigidParticles::build_neighbour_list ()
           const Vector3      d     = x[b] - x[a];
           const double       reach = radius[a] + radius[b] + skin;
           const unsigned int i     = std::min (a, b);
-          if (d * d < reach * reach && i >= first_owned && i < last_owned)
+          if (d * d < reach * reach && i >= first_owned && i < last_owned &&
+              (owned[a] || owned[b]))
             neighbour_pairs.push_back ({i, std::max (a, b), Vector3 ()});
         });
   // Sorted, the contact loop walks the particles in order (and the result
@@ -730,8 +830,14 @@ RigidParticles::free_gap () const
 {
   double gap = std::numeric_limits<double>::max ();
   for (unsigned int i = 0; i < n; ++i)
-    for (const auto &w : walls)
-      gap = std::min (gap, (x[i] - w.point) * w.normal - radius[i]);
+    if (owned[i])
+      for (const auto &w : walls)
+        gap = std::min (gap, (x[i] - w.point) * w.normal - radius[i]);
+  // spatial: two particles that no rank holds together were a halo apart
+  // along the slab axis at the last rebuild and have each moved at most
+  // moved_since_build since.
+  if (spatial && settings.pair_contact)
+    gap = std::min (gap, skin - 2. * moved_since_build);
   if (n < 2 || !settings.pair_contact)
     return gap;
   // Cells of about one particle each (and at least the contact reach):
@@ -765,10 +871,11 @@ RigidParticles::pair_contacts (const double dt)
     return;
   // A Verlet list: the pairs whose bounding spheres are within the skin,
   // rebuilt when a particle has moved half the skin since it was built.
+  // (spatial: exchange_particles() rebuilt it.)
   double moved = 0;
-  for (unsigned int i = 0; i < n && !built_at.empty (); ++i)
+  for (unsigned int i = 0; i < n && !built_at.empty () && !spatial; ++i)
     moved = std::max (moved, (x[i] - built_at[i]).norm_square ());
-  if (built_at.empty () || 4. * moved >= skin * skin)
+  if (!spatial && (built_at.empty () || 4. * moved >= skin * skin))
     build_neighbour_list ();
   for (std::size_t k = 0; k < neighbour_pairs.size (); ++k)
   {
@@ -811,7 +918,7 @@ void
 RigidParticles::wall_contacts (const double dt)
 {
   for (unsigned int i = first_owned; i < last_owned; ++i)
-    for (unsigned int w = 0; w < walls.size (); ++w)
+    for (unsigned int w = 0; w < walls.size () && owned[i]; ++w)
     {
       const RigidPlane &wall = walls[w];
       const std::size_t slot = std::size_t (i) * walls.size () + w;

@@ -23,7 +23,8 @@ RigidPart::RigidPart (MPI_Comm                            comm,
                       ParameterHandler                   &prm,
                       const InputLayout                  &layout,
                       const SimulationParameters         &simulation,
-                      const std::vector<dem::RigidPlane> &extra_walls)
+                      const std::vector<dem::RigidPlane> &extra_walls,
+                      const bool                          in_gas)
     : comm (comm), simulation (simulation)
 {
   ContactParameters contact;
@@ -174,6 +175,35 @@ RigidPart::RigidPart (MPI_Comm                            comm,
       AssertThrow (!o.touching, ExcInputError (message.str ()));
     }
   }
+
+  // How the ranks share the particles.
+  using Choice             = dem::RigidParticleParameters::DecompositionChoice;
+  const unsigned int limit = parameters.settings.pair_statistics_limit;
+  if (parameters.decomposition == Choice::spatial)
+  {
+    AssertThrow (!in_gas,
+                 ExcBadParameter ("Rigid particles",
+                                  "Decomposition",
+                                  "spatial",
+                                  "replicated or automatic in a gas (point "
+                                  "particles need every particle on every "
+                                  "rank)"));
+    AssertThrow (bodies.size () > limit,
+                 ExcBadParameter ("Rigid particles",
+                                  "Decomposition",
+                                  "spatial",
+                                  "replicated or automatic for at most Pair "
+                                  "statistics limit (" +
+                                      std::to_string (limit) +
+                                      ") particles, whose per-pair statistics "
+                                      "need every particle on every rank"));
+  }
+  const bool spatial =
+      parameters.decomposition == Choice::spatial ||
+      (parameters.decomposition == Choice::automatic && !in_gas &&
+       bodies.size () > limit && Utilities::MPI::n_mpi_processes (comm) > 1);
+  parameters.settings.decomposition =
+      spatial ? dem::Decomposition::spatial : dem::Decomposition::replicated;
 }
 
 void
@@ -186,10 +216,8 @@ RigidPart::build ()
 double
 RigidPart::total_energy () const
 {
-  double e = model->stored_energy () + model->potential_energy ();
-  for (unsigned int i = 0; i < model->size (); ++i)
-    e += model->kinetic_energy (i);
-  return e;
+  return model->stored_energy () + model->potential_energy () +
+         model->totals ().kinetic_energy;
 }
 
 void
@@ -227,7 +255,10 @@ RigidPart::start (std::ostream &log)
   log << "Ricochet: 3D, " << np << " rigid particle(s) (" << np - n_ellipsoids
       << " spheres, " << n_ellipsoids << " ellipsoids), " << walls.size ()
       << " wall(s), " << Utilities::MPI::n_mpi_processes (comm)
-      << " MPI rank(s) (each steps every particle)\n"
+      << " MPI rank(s) ("
+      << (model->distributed () ? "spatial decomposition: each owns a slab"
+                                : "replicated: each steps every particle")
+      << ")\n"
       << "  normal law "
       << (s.law_from_materials
               ? "from the materials (thornton with a J2 one, else hertz)"
@@ -254,21 +285,17 @@ RigidPart::sample_contact (const double dt)
 void
 RigidPart::add_row (TimeSeriesRow &row)
 {
-  const unsigned int np = model->size ();
-  double             ke = 0;
-  Tensor<1, 3>       momentum, angular;
-  for (unsigned int p = 0; p < np; ++p)
+  const unsigned int np       = model->n_particles ();
+  const auto         totals   = model->totals ();
+  const double       ke       = totals.kinetic_energy;
+  const Tensor<1, 3> momentum = totals.momentum,
+                     angular  = totals.angular_momentum;
+  for (unsigned int p = 0; p < np && per_particle (); ++p)
   {
+    // (Replicated: every rank holds particle p at local index p.)
     const double       kinetic = model->kinetic_energy (p);
     const Tensor<1, 3> w       = model->angular_velocity (p);
-    ke += kinetic;
-    momentum += model->mass (p) * model->velocity (p);
-    angular += model->angular_momentum (p) +
-               model->mass (p) *
-                   cross_product_3d (model->position (p), model->velocity (p));
-    if (!per_particle ())
-      continue;
-    const std::string pre = "p" + std::to_string (p) + "_";
+    const std::string  pre     = "p" + std::to_string (p) + "_";
     for (unsigned int d = 0; d < 3; ++d)
       row.add (pre + axis_names[d], model->position (p)[d]);
     for (unsigned int d = 0; d < 3; ++d)
@@ -315,28 +342,20 @@ RigidPart::add_row (TimeSeriesRow &row)
 void
 RigidPart::write_fields (const std::string &directory, const unsigned int index)
 {
+  const std::vector<double> states = model->gathered_states ();
   if (Utilities::MPI::this_mpi_process (comm) != 0)
     return;
   // One line per particle (ParaView: CSV reader, Table To Points, and a
-  // glyph scaled by the semi-axes).
+  // glyph scaled by the semi-axes), every digit of a double.
   std::ofstream out (directory + "/particles-" +
                      Utilities::int_to_string (index, 4) + ".csv");
   out << "id,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,a,b,c\n"
-      << std::setprecision (10);
-  for (unsigned int p = 0; p < model->size (); ++p)
+      << std::setprecision (17);
+  for (std::size_t p = 0; p < states.size () / 16; ++p)
   {
-    const auto w = model->angular_velocity (p);
     out << p;
-    for (unsigned int d = 0; d < 3; ++d)
-      out << ',' << model->position (p)[d];
-    for (unsigned int d = 0; d < 3; ++d)
-      out << ',' << model->velocity (p)[d];
-    for (unsigned int d = 0; d < 3; ++d)
-      out << ',' << w[d];
-    for (const double c : model->orientation (p))
-      out << ',' << c;
-    for (unsigned int d = 0; d < 3; ++d)
-      out << ',' << model->semi_axes (p)[d];
+    for (unsigned int k = 0; k < 16; ++k)
+      out << ',' << states[p * 16 + k];
     out << '\n';
   }
 }
@@ -344,17 +363,24 @@ RigidPart::write_fields (const std::string &directory, const unsigned int index)
 void
 RigidPart::add_summary (Summary &summary) const
 {
-  const unsigned int np = model->size ();
+  const unsigned int np = model->n_particles ();
   summary.add ("rigid_particles", 1.);
   summary.add ("n_particles", double (np));
   summary.add ("n_steps", double (model->n_steps ()));
   summary.add ("time_step", model->stable_step ());
   summary.add ("initial_energy", energy_at_start);
-  double ke = 0;
-  for (unsigned int p = 0; p < np; ++p)
-    ke += model->kinetic_energy (p);
-  summary.add ("final_kinetic_energy", ke);
+  summary.add ("final_kinetic_energy", model->totals ().kinetic_energy);
   summary.add ("final_n_contacts", double (model->n_contacts ()));
+  if (model->distributed ())
+  {
+    // The spatial decomposition's balance at the end.
+    const auto b = model->balance ();
+    summary.add ("rank_owned_particles_min", double (b[0]));
+    summary.add ("rank_owned_particles_max", double (b[1]));
+    summary.add ("ghost_particles", double (b[2]));
+    summary.add ("redistributions", double (model->n_redistributions ()));
+    summary.add ("particle_migrations", double (model->n_migrations ()));
+  }
   summary.add ("step_seconds", model->step_seconds ());
   summary.add ("microseconds_per_particle_step",
                1e6 * model->step_seconds () /
@@ -413,7 +439,7 @@ RigidPart::add_summary (Summary &summary) const
 void
 RigidPart::report (std::ostream &out) const
 {
-  const unsigned int np = model->size ();
+  const unsigned int np = model->n_particles ();
   out << "  rigid particles: " << model->n_steps () << " steps, "
       << model->n_contacts () << " contacts at the end, "
       << 1e6 * model->step_seconds () /

@@ -50,7 +50,8 @@ Scene<dim>::Scene (MPI_Comm           comm,
             layout,
             simulation,
             point.gas_walls ? gas_box_walls (gas->parameters ())
-                            : std::vector<dem::RigidPlane> ());
+                            : std::vector<dem::RigidPlane> (),
+            true);
         point_particles =
             std::make_unique<PointParticlePart> (comm, point, *rigid, *gas);
         parts.push_back (rigid.get ());

@@ -20,6 +20,16 @@ struct RigidParticleParameters
   double restitution = 1;
   /// Thornton's law: p_y = factor x the material's initial yield stress.
   double yield_pressure_factor = 1.6;
+  /// Decomposition: automatic is resolved by the scene (spatial on more
+  /// than one rank without a gas and with more particles than the Pair
+  /// statistics limit).
+  enum class DecompositionChoice
+  {
+    automatic,
+    replicated,
+    spatial
+  };
+  DecompositionChoice decomposition = DecompositionChoice::automatic;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);

@@ -42,6 +42,17 @@ struct RigidPlane
   double  static_friction = 0, dynamic_friction = 0;
 };
 
+/// How the ranks share the particles (Rigid particles/Decomposition).
+enum class Decomposition
+{
+  /// Every rank holds and steps every particle and resolves a share of
+  /// the contacts; the forces are summed over the ranks.
+  replicated,
+  /// Each rank holds the particles of its slab of space (the particles
+  /// move between ranks) and copies of those near it (ghosts).
+  spatial
+};
+
 /// How the particles interact and step (subsection Rigid particles).
 struct RigidContactSettings
 {
@@ -72,6 +83,9 @@ struct RigidContactSettings
   bool pair_contact = true;
   /// Particles at most this many: collision statistics for every pair.
   unsigned int pair_statistics_limit = 16;
+  /// spatial needs more than pair_statistics_limit particles and no
+  /// external forces.
+  Decomposition decomposition = Decomposition::replicated;
 };
 
 /**
@@ -114,9 +128,18 @@ struct RigidContactSettings
  * volume-equivalent diameter), capped so that it cannot reverse that
  * rotation within a step.
  *
- * Every rank holds and steps every particle (the results do not depend
- * on the rank count, by construction); distribution over ranks is future
- * work (doc/dem.md).
+ * Ranks (settings.decomposition). replicated: every rank holds and steps
+ * every particle and resolves the contacts of a share of them; the forces
+ * are summed on rank 0 and sent to all. spatial: the ranks own the
+ * particles of slabs of space along one axis, cut where the counts are
+ * equal (recut at every rebuild of the Verlet list, when the particles
+ * that crossed a cut move to their new owner with their contact
+ * histories); each rank also holds ghost copies of the particles within
+ * the contact reach 2 r_max + skin of its slab, refreshed every step from
+ * their owners. A contact is resolved by every rank that owns one of its
+ * particles, with the same inputs and in the same (global) order, so the
+ * copies agree; each rank steps the particles it owns. Local indices
+ * follow the global ones (sorted), so a pair (i < j) is i < j globally.
  */
 class RigidParticles
 {
@@ -213,11 +236,65 @@ public:
   {
     return seconds;
   }
+  /// The particles this rank holds (all of them when replicated; owned
+  /// and ghosts when spatial): the range of the local index i of the
+  /// per-particle queries below.
   unsigned int
   size () const
   {
     return n;
   }
+  /// The particles of the scene (all ranks).
+  unsigned int
+  n_particles () const
+  {
+    return n_global;
+  }
+  /// The scene's index of local particle i.
+  unsigned int
+  global_index (unsigned int i) const
+  {
+    return gid[i];
+  }
+  /// Whether this rank counts local particle i in sums over particles:
+  /// the particles it owns (spatial), every particle on rank 0
+  /// (replicated). Each particle is counted by exactly one rank.
+  bool
+  counts (unsigned int i) const
+  {
+    return spatial ? owned[i] != 0 : this_rank == 0;
+  }
+  bool
+  distributed () const
+  {
+    return spatial;
+  }
+  /// Sums over all particles (collective).
+  struct Totals
+  {
+    double  kinetic_energy = 0;
+    Vector3 momentum, angular_momentum;
+  };
+  Totals
+  totals () const;
+  /// Every particle's state on rank 0 in the scene's order, 16 numbers
+  /// each: position, velocity, angular velocity, quaternion, semi-axes
+  /// (collective; empty on the other ranks).
+  std::vector<double>
+  gathered_states () const;
+  /// The particles each rank owns and the ghosts it holds, over all
+  /// ranks: smallest and largest owned count, total ghosts (collective).
+  std::array<unsigned int, 3>
+  balance () const;
+  /// spatial: the redistributions so far, and the particles that moved to
+  /// another rank in them (all ranks).
+  unsigned long
+  n_redistributions () const
+  {
+    return redistributions;
+  }
+  unsigned long
+  n_migrations () const;
   unsigned int
   n_walls () const
   {
@@ -358,6 +435,39 @@ private:
   /// The sum of a value over the ranks (collective).
   double
   sum (double value) const;
+
+  /// spatial: after the drift, moves the particles to their owners and
+  /// rebuilds the ghosts and the Verlet list when a particle moved half
+  /// the skin (on any rank), else refreshes the ghosts.
+  void
+  exchange_particles ();
+  /// spatial: recut the slabs, send each particle to its owner and to the
+  /// ranks it is a ghost of, the contacts in progress with them, and
+  /// rebuild the ghost links and the Verlet list.
+  void
+  redistribute ();
+  /// spatial: the ghosts' positions, orientations and velocities from
+  /// their owners.
+  void
+  update_ghosts ();
+  /// spatial: the cuts that share the owned particles equally.
+  void
+  choose_cuts ();
+  /// spatial: the rank whose slab holds coordinate c along the slab axis.
+  unsigned int
+  owner_of (double c) const;
+  /// spatial: the largest speed and acceleration and (in free flight) the
+  /// smallest gap over all ranks, for stable_step().
+  void
+  reduce_step_bounds ();
+  /// Keeps the contacts in progress of the list (carried_*) before a
+  /// rebuild.
+  void
+  carry_active_contacts ();
+  /// Lists the pairs within the reach and merges the carried contacts into
+  /// the new list.
+  void
+  list_pairs_and_merge ();
   /// Calls visit(a, b) once for every pair of particles in the same or
   /// neighbouring cells of a grid of cells of size h (enlarged to keep the
   /// grid at most 8 n cells); returns the size used. Pairs not visited are
@@ -412,8 +522,40 @@ private:
   EllipsoidPose
   pose (unsigned int i) const;
 
-  MPI_Comm                   comm;
-  unsigned int               n_ranks = 1, first_owned = 0, last_owned = 0;
+  MPI_Comm     comm;
+  unsigned int n_ranks = 1, first_owned = 0, last_owned = 0;
+  int          this_rank = 0;
+  unsigned int n_global  = 0;
+  bool         spatial   = false;
+  /// The scene's index of each local particle (ascending), and whether
+  /// this rank owns it (replicated: all).
+  std::vector<unsigned int>  gid;
+  std::vector<unsigned char> owned;
+  /// spatial: the slabs along the axis, rank r holding [cuts[r - 1],
+  /// cuts[r]); the ghost reach 2 r_max + skin; the largest move since
+  /// the last rebuild (all ranks); the step bounds over all ranks.
+  unsigned int        slab_axis = 0;
+  std::vector<double> cuts;
+  double              halo = 0, moved_since_build = 0;
+  double              acceleration_max = 0, gap_global = 0;
+  /// spatial: the particles this rank sends to (send) and receives from
+  /// (receive) each neighbour every step, local indices in global order.
+  struct GhostLink
+  {
+    int                       rank;
+    std::vector<unsigned int> send, receive;
+  };
+  std::vector<GhostLink>   ghost_links;
+  std::vector<double>      ghost_out, ghost_in;
+  std::vector<MPI_Request> ghost_requests;
+  /// spatial: the redistribution's buffers (reused).
+  std::vector<double> outgoing, incoming, contacts_out, contacts_in;
+  std::vector<int> send_counts, send_offsets, receive_counts, receive_offsets,
+      contact_send_counts, contact_receive_counts;
+  std::vector<unsigned int>  order;
+  unsigned long              redistributions = 0, migrated = 0;
+  std::vector<int>           cursor;
+  std::vector<double>        histogram;
   RigidContactSettings       settings;
   std::vector<RigidMaterial> materials;
   std::vector<RigidPlane>    walls;

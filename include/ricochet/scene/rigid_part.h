@@ -24,8 +24,8 @@ namespace ricochet
  * normal_force, pair0_1_contact_duration, p0_rebound_ratio, ...), so a
  * study compares the tiers column by column; the rigid tier adds
  * pair<p>_<q>_max_overlap and _permanent_overlap (Thornton), the contact
- * count and the energy the contacts dissipated. Every rank steps every
- * particle; rank 0 writes.
+ * count and the energy the contacts dissipated. The ranks share the
+ * particles as Rigid particles/Decomposition says; rank 0 writes.
  */
 class RigidPart : public ScenePart
 {
@@ -36,7 +36,8 @@ public:
              dealii::ParameterHandler           &prm,
              const InputLayout                  &layout,
              const SimulationParameters         &simulation,
-             const std::vector<dem::RigidPlane> &extra_walls = {});
+             const std::vector<dem::RigidPlane> &extra_walls = {},
+             bool                                in_gas      = false);
 
   dem::RigidParticles &
   particles ()
