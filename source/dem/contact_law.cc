@@ -26,6 +26,8 @@ normal_force (const NormalLaw       law,
               double               &stiffness,
               double               &elastic)
 {
+  if (law == NormalLaw::hertz)
+    return hertz_normal_force (pair, delta, delta_dot, stiffness, elastic);
   elastic = 0;
   if (delta <= 0)
   {
@@ -34,9 +36,7 @@ normal_force (const NormalLaw       law,
   }
   const double E = pair.E_star, R = pair.R_star;
   stiffness = 2. * E * std::sqrt (R * delta);
-  if (law == NormalLaw::hertz)
-    elastic = hertz_force (E, R, delta);
-  else
+  // Thornton's law.
   {
     const double delta_y = yield_overlap (pair);
     if (delta >= history.delta_max)
@@ -73,11 +73,7 @@ normal_force (const NormalLaw       law,
       elastic = hertz_force (E, R, delta);
   }
   const double damping =
-      pair.damping > 0
-          ? pair.damping *
-                std::sqrt (8. * pair.m_star * E * std::sqrt (R * delta)) *
-                delta_dot
-          : 0.;
+      normal_damping_force (pair, std::sqrt (R * delta), delta_dot);
   return std::max (0., elastic + damping);
 }
 

@@ -991,8 +991,12 @@ RigidParticles::resolve (const unsigned int i,
   const double          vn            = relative * nn;
   const PairProperties &p             = c.properties;
   double                elastic       = 0;
-  const double          fn =
-      normal_force (p.law, p, o.depth, -vn, c.history, c.stiffness, elastic);
+  // (Hertz's law inline: the common case of the loop.)
+  const double fn =
+      p.law == NormalLaw::hertz
+          ? hertz_normal_force (p, o.depth, -vn, c.stiffness, elastic)
+          : normal_force (
+                p.law, p, o.depth, -vn, c.history, c.stiffness, elastic);
   c.normal_force = fn;
   if (c.stiffness > 0)
     softest_contact = std::min (softest_contact, p.m_star / c.stiffness);

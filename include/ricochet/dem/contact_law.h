@@ -1,6 +1,7 @@
 #ifndef ricochet_dem_contact_law_h
 #define ricochet_dem_contact_law_h
 
+#include <algorithm>
 #include <cmath>
 
 namespace ricochet::dem
@@ -65,6 +66,39 @@ hertz_energy (const double E_star, const double R, const double delta)
 {
   return delta > 0 ? 8. / 15. * E_star * std::sqrt (R * delta) * delta * delta
                    : 0.;
+}
+
+/// The viscous part of the normal force: c_n (8 m* E* sqrt(R delta))^{1/2}
+/// delta_dot (seed 002's Table 1), from root = sqrt(R delta).
+inline double
+normal_damping_force (const PairProperties &pair,
+                      const double          root,
+                      const double          delta_dot)
+{
+  return pair.damping > 0
+             ? pair.damping *
+                   std::sqrt (8. * pair.m_star * pair.E_star * root) * delta_dot
+             : 0.;
+}
+
+/// normal_force() of Hertz's law (inline, for the contact loop): one root
+/// sqrt(R delta) serves the force, the stiffness and the damping.
+inline double
+hertz_normal_force (const PairProperties &pair,
+                    const double          delta,
+                    const double          delta_dot,
+                    double               &stiffness,
+                    double               &elastic)
+{
+  if (delta <= 0)
+  {
+    stiffness = elastic = 0;
+    return 0;
+  }
+  const double root = std::sqrt (pair.R_star * delta);
+  stiffness         = 2. * pair.E_star * root;
+  elastic           = 4. / 3. * pair.E_star * root * delta;
+  return std::max (0., elastic + normal_damping_force (pair, root, delta_dot));
 }
 
 /**

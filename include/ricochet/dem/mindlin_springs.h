@@ -45,11 +45,12 @@ namespace ricochet::dem
 inline void
 turn_into_plane (Vector3 &u, const Vector3 &normal)
 {
-  const double length = u.norm ();
+  // (One root: the ratio of the squared lengths.)
+  const double length = u.norm_square ();
   u -= (u * normal) * normal;
-  const double projected = u.norm ();
+  const double projected = u.norm_square ();
   if (projected > 0)
-    u *= length / projected;
+    u *= std::sqrt (length / projected);
 }
 
 struct MindlinSprings
