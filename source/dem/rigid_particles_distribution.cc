@@ -111,14 +111,16 @@ void
 RigidParticles::exchange_particles ()
 {
   double moved = 0;
-  if (!built_at.empty ())
+  if (redistributions > 0)
     for (unsigned int i = 0; i < n; ++i)
       if (owned[i])
         moved = std::max (moved, (x[i] - built_at[i]).norm_square ());
   if (n_ranks > 1)
     MPI_Allreduce (MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, comm);
   moved_since_build = std::sqrt (moved);
-  if (built_at.empty () || 4. * moved >= skin * skin)
+  // (A collective decision: every rank has redistributed as often, and
+  // moved is the same on all.)
+  if (redistributions == 0 || 4. * moved >= skin * skin)
   {
     redistribute ();
     moved_since_build = 0;

@@ -833,13 +833,22 @@ RigidParticles::free_gap () const
     if (owned[i])
       for (const auto &w : walls)
         gap = std::min (gap, (x[i] - w.point) * w.normal - radius[i]);
-  // spatial: two particles that no rank holds together were a halo apart
-  // along the slab axis at the last rebuild and have each moved at most
-  // moved_since_build since.
-  if (spatial && settings.pair_contact)
-    gap = std::min (gap, skin - 2. * moved_since_build);
   if (n < 2 || !settings.pair_contact)
     return gap;
+  if (spatial)
+  {
+    // The pairs of the Verlet list exactly; every other pair was more
+    // than the skin apart at the last rebuild, and each particle has
+    // moved at most moved_since_build since. This bound does not depend
+    // on how the ranks share the particles (the minimum over the ranks'
+    // lists is the minimum over the scene's), so neither do the steps.
+    gap = std::min (gap, skin - 2. * moved_since_build);
+    for (const auto &pair : neighbour_pairs)
+      gap = std::min (gap,
+                      (x[pair.j] - x[pair.i]).norm () - radius[pair.i] -
+                          radius[pair.j]);
+    return gap;
+  }
   // Cells of about one particle each (and at least the contact reach):
   // pairs in cells that are not neighbours are at least h apart.
   const double r_max = *std::max_element (radius.begin (), radius.end ());
