@@ -208,18 +208,48 @@ check_severity ()
   particles[1].velocity[0] = -100;
   std::vector<SolidMaterial>      materials (2, steel (false));
   const std::vector<RigidWall<2>> walls;
+  const auto warnings = [&] (const std::vector<RigidWall<2>> &w)
+  {
+    return severity_warnings (
+        particles,
+        materials,
+        predict_touches (particles, materials, w, true, true));
+  };
   check_below (
-      "steel pair at 100 m/s each: no warning",
-      severity_warnings (particles, materials, walls, true, true).size (),
-      0);
+      "steel pair at 100 m/s each: no warning", warnings (walls).size (), 0);
   materials[1].youngs_modulus = E / 100;
-  const auto text = severity_warnings (particles, materials, walls, true, true);
+  const auto text             = warnings (walls);
   std::cout << text;
   check_below ("steel against E / 100 at 100 m/s each: one warning naming "
                "0.396 of 504.8 m/s",
                std::count (text.begin (), text.end (), '\n') == 1 &&
                        text.find ("0.396") != std::string::npos &&
                        text.find ("504.7") != std::string::npos
+                   ? 0
+                   : 1,
+               0);
+
+  // Every predicted touch is judged (predict_touches), each once: with a
+  // rigid wall that particle 1 (E / 100) meets at 100 m/s (0.198 of its
+  // bar-wave speed, below 0.3), the largest contact of particle 1, the
+  // pair (now 200 m/s relative) still gives the one warning.
+  std::vector<RigidWall<2>> wall (1);
+  wall[0].point[0]         = 2.0e-3 + 2e-4;
+  wall[0].normal[0]        = -1;
+  particles[1].velocity[0] = 100;
+  particles[0].velocity[0] = 300;
+  const auto largest       = largest_contacts (
+      predict_touches (particles, materials, wall, true, true), 2);
+  check_below ("particle 1's largest contact is the wall (2)",
+               largest[1].partner == 2 ? 0 : 1,
+               0);
+  const auto all = warnings (wall);
+  std::cout << all;
+  check_below ("one warning, the pair 0-1 at 200 m/s (0.396 of 504.8 m/s)",
+               std::count (all.begin (), all.end (), '\n') == 1 &&
+                       all.find ("particle 0 and particle 1") !=
+                           std::string::npos &&
+                       all.find ("0.396") != std::string::npos
                    ? 0
                    : 1,
                0);

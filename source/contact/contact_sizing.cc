@@ -166,16 +166,16 @@ contact_radius_at_speed (const ContactBody &first,
 
 template <int dim>
 std::vector<PredictedContact<dim>>
-predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
-                  const std::vector<SolidMaterial>            &materials,
-                  const std::vector<RigidWall<dim>>           &walls,
-                  const bool                                   particle_contact,
-                  const bool                                   axisymmetric)
+predict_touches (const std::vector<ParticleDescription<dim>> &particles,
+                 const std::vector<SolidMaterial>            &materials,
+                 const std::vector<RigidWall<dim>>           &walls,
+                 const bool                                   particle_contact,
+                 const bool                                   axisymmetric)
 {
   using Shape = typename ParticleDescription<dim>::Shape;
   const bool                         plane_strain = dim == 2 && !axisymmetric;
   const auto                         n            = particles.size ();
-  std::vector<PredictedContact<dim>> result (n);
+  std::vector<PredictedContact<dim>> result;
   for (unsigned int i = 0; i < n; ++i)
   {
     if (particles[i].shape != Shape::ball)
@@ -206,12 +206,10 @@ predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
           contact.closing_speed,
           plane_strain,
           contact.plastic);
+      contact.particle  = i;
       contact.partner   = j;
       contact.direction = normal;
-      keep_larger (result[i], contact);
-      contact.partner   = i;
-      contact.direction = -normal;
-      keep_larger (result[j], contact);
+      result.push_back (contact);
     }
     for (unsigned int k = 0; k < walls.size (); ++k)
     {
@@ -224,6 +222,7 @@ predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
         continue;
       PredictedContact<dim> contact;
       contact.found         = true;
+      contact.particle      = i;
       contact.partner       = n + k;
       contact.time          = std::max (gap, 0.) / speed;
       contact.closing_speed = speed;
@@ -234,28 +233,53 @@ predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
                                    speed,
                                    plane_strain,
                                    contact.plastic);
-      keep_larger (result[i], contact);
+      result.push_back (contact);
     }
   }
   return result;
 }
 
 template <int dim>
-void
-size_contact_zones (std::vector<ParticleDescription<dim>> &particles,
-                    const std::vector<SolidMaterial>      &materials,
-                    const std::vector<RigidWall<dim>>     &walls,
-                    const bool                             particle_contact,
-                    const bool                             axisymmetric,
-                    std::ostream                          &log)
+std::vector<PredictedContact<dim>>
+largest_contacts (const std::vector<PredictedContact<dim>> &touches,
+                  const unsigned int                        n_particles)
 {
-  bool any = false;
-  for (const auto &p : particles)
-    any = any || p.auto_levels || p.auto_direction || p.auto_radius;
-  if (!any)
-    return;
-  const auto predicted = predict_contacts (
-      particles, materials, walls, particle_contact, axisymmetric);
+  std::vector<PredictedContact<dim>> result (n_particles);
+  for (auto contact : touches)
+  {
+    keep_larger (result[contact.particle], contact);
+    if (contact.partner < n_particles)
+    {
+      // The pair seen from its partner.
+      std::swap (contact.particle, contact.partner);
+      contact.direction = -contact.direction;
+      keep_larger (result[contact.particle], contact);
+    }
+  }
+  return result;
+}
+
+template <int dim>
+std::vector<PredictedContact<dim>>
+predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
+                  const std::vector<SolidMaterial>            &materials,
+                  const std::vector<RigidWall<dim>>           &walls,
+                  const bool                                   particle_contact,
+                  const bool                                   axisymmetric)
+{
+  return largest_contacts (
+      predict_touches (
+          particles, materials, walls, particle_contact, axisymmetric),
+      particles.size ());
+}
+
+template <int dim>
+void
+size_contact_zones (std::vector<ParticleDescription<dim>>    &particles,
+                    const std::vector<PredictedContact<dim>> &predicted,
+                    const bool                                axisymmetric,
+                    std::ostream                             &log)
+{
   for (unsigned int i = 0; i < particles.size (); ++i)
   {
     auto &p = particles[i];
@@ -303,26 +327,18 @@ template <int dim>
 std::string
 severity_warnings (const std::vector<ParticleDescription<dim>> &particles,
                    const std::vector<SolidMaterial>            &materials,
-                   const std::vector<RigidWall<dim>>           &walls,
-                   const bool   particle_contact,
-                   const bool   axisymmetric,
-                   const double elastic_limit,
-                   const double plastic_limit)
+                   const std::vector<PredictedContact<dim>>    &touches,
+                   const double                                 elastic_limit,
+                   const double                                 plastic_limit)
 {
-  const auto predicted = predict_contacts (
-      particles, materials, walls, particle_contact, axisymmetric);
   const auto bar_speed = [&] (const unsigned int i)
   { return std::sqrt (materials[i].youngs_modulus / materials[i].density); };
   std::ostringstream out;
-  for (unsigned int i = 0; i < particles.size (); ++i)
+  for (const auto &c : touches)
   {
-    const auto &c = predicted[i];
-    if (!c.found)
-      continue;
-    const bool         wall = c.partner >= particles.size ();
-    const unsigned int j    = wall ? i : c.partner;
-    if (!wall && j < i && predicted[j].found && predicted[j].partner == i)
-      continue; // the pair was reported from j
+    const unsigned int i      = c.particle;
+    const bool         wall   = c.partner >= particles.size ();
+    const unsigned int j      = wall ? i : c.partner;
     const unsigned int softer = bar_speed (j) < bar_speed (i) ? j : i;
     const bool         plastic =
         materials[i].plastic || (!wall && materials[j].plastic);
@@ -347,46 +363,33 @@ severity_warnings (const std::vector<ParticleDescription<dim>> &particles,
 
 template struct PredictedContact<2>;
 template struct PredictedContact<3>;
-template std::vector<PredictedContact<2>>
-predict_contacts (const std::vector<ParticleDescription<2>> &,
-                  const std::vector<SolidMaterial> &,
-                  const std::vector<RigidWall<2>> &,
-                  bool,
-                  bool);
-template std::vector<PredictedContact<3>>
-predict_contacts (const std::vector<ParticleDescription<3>> &,
-                  const std::vector<SolidMaterial> &,
-                  const std::vector<RigidWall<3>> &,
-                  bool,
-                  bool);
-template std::string
-severity_warnings (const std::vector<ParticleDescription<2>> &,
-                   const std::vector<SolidMaterial> &,
-                   const std::vector<RigidWall<2>> &,
-                   bool,
-                   bool,
-                   double,
-                   double);
-template std::string
-severity_warnings (const std::vector<ParticleDescription<3>> &,
-                   const std::vector<SolidMaterial> &,
-                   const std::vector<RigidWall<3>> &,
-                   bool,
-                   bool,
-                   double,
-                   double);
-template void
-size_contact_zones (std::vector<ParticleDescription<2>> &,
-                    const std::vector<SolidMaterial> &,
-                    const std::vector<RigidWall<2>> &,
-                    bool,
-                    bool,
-                    std::ostream &);
-template void
-size_contact_zones (std::vector<ParticleDescription<3>> &,
-                    const std::vector<SolidMaterial> &,
-                    const std::vector<RigidWall<3>> &,
-                    bool,
-                    bool,
-                    std::ostream &);
+#define RICOCHET_INSTANTIATE(dim)                                              \
+  template std::vector<PredictedContact<dim>> predict_touches (                \
+      const std::vector<ParticleDescription<dim>> &,                           \
+      const std::vector<SolidMaterial> &,                                      \
+      const std::vector<RigidWall<dim>> &,                                     \
+      bool,                                                                    \
+      bool);                                                                   \
+  template std::vector<PredictedContact<dim>> largest_contacts (               \
+      const std::vector<PredictedContact<dim>> &, unsigned int);               \
+  template std::vector<PredictedContact<dim>> predict_contacts (               \
+      const std::vector<ParticleDescription<dim>> &,                           \
+      const std::vector<SolidMaterial> &,                                      \
+      const std::vector<RigidWall<dim>> &,                                     \
+      bool,                                                                    \
+      bool);                                                                   \
+  template std::string severity_warnings (                                     \
+      const std::vector<ParticleDescription<dim>> &,                           \
+      const std::vector<SolidMaterial> &,                                      \
+      const std::vector<PredictedContact<dim>> &,                              \
+      double,                                                                  \
+      double);                                                                 \
+  template void size_contact_zones (                                           \
+      std::vector<ParticleDescription<dim>> &,                                 \
+      const std::vector<PredictedContact<dim>> &,                              \
+      bool,                                                                    \
+      std::ostream &);
+RICOCHET_INSTANTIATE (2)
+RICOCHET_INSTANTIATE (3)
+#undef RICOCHET_INSTANTIATE
 } // namespace ricochet

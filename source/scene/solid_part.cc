@@ -143,24 +143,17 @@ SolidPart<dim>::SolidPart (MPI_Comm                    comm,
   prm.leave_subsection ();
 
   // 'auto' refinement entries, from the predicted contacts.
-  std::ostringstream sizing;
-  size_contact_zones (descriptions,
-                      materials,
-                      walls,
-                      contact_parameters.particle_contact,
-                      simulation.axisymmetric,
-                      sizing);
-  contact_sizing_log = sizing.str ();
-  predicted          = predict_contacts (descriptions,
-                                materials,
-                                walls,
-                                contact_parameters.particle_contact,
-                                simulation.axisymmetric);
-  contact_warnings   = severity_warnings (descriptions,
+  // (One prediction serves the sizing, the warnings and the report.)
+  const auto touches = predict_touches (descriptions,
                                         materials,
                                         walls,
                                         contact_parameters.particle_contact,
                                         simulation.axisymmetric);
+  predicted          = largest_contacts (touches, descriptions.size ());
+  std::ostringstream sizing;
+  size_contact_zones (descriptions, predicted, simulation.axisymmetric, sizing);
+  contact_sizing_log = sizing.str ();
+  contact_warnings   = severity_warnings (descriptions, materials, touches);
 }
 
 template <int dim>

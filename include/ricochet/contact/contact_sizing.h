@@ -23,6 +23,7 @@ namespace ricochet
 template <int dim> struct PredictedContact
 {
   bool         found          = false;
+  unsigned int particle       = 0; ///< whose contact this is
   unsigned int partner        = 0; ///< a particle, or n_particles + wall index
   double       time           = 0; ///< of the first touch [s]
   double       closing_speed  = 0; ///< normal relative speed then [m/s]
@@ -64,7 +65,24 @@ contact_radius_at_speed (const ContactBody &first,
                          bool               plane_strain,
                          bool              &plastic);
 
-/// Per particle, its predicted contact with the largest contact radius.
+/// Every predicted first touch: each pair of spheres or disks that
+/// closes (particle < partner) and each sphere–wall pair that closes.
+template <int dim>
+std::vector<PredictedContact<dim>>
+predict_touches (const std::vector<ParticleDescription<dim>> &particles,
+                 const std::vector<SolidMaterial>            &materials,
+                 const std::vector<RigidWall<dim>>           &walls,
+                 bool                                         particle_contact,
+                 bool                                         axisymmetric);
+
+/// Per particle of n_particles, its touch (of `touches`) with the largest
+/// contact radius, seen from it (found = false: none).
+template <int dim>
+std::vector<PredictedContact<dim>>
+largest_contacts (const std::vector<PredictedContact<dim>> &touches,
+                  unsigned int                              n_particles);
+
+/// largest_contacts (predict_touches (...)).
 template <int dim>
 std::vector<PredictedContact<dim>>
 predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
@@ -75,7 +93,7 @@ predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
 
 /**
  * Resolves the 'auto' refinement entries of every particle from its
- * predicted contact: the direction toward it, a zone of
+ * predicted contact (largest_contacts): the direction toward it, a zone of
  * `zone_factor` contact radii, and surface elements of at most a / N
  * (N = Elements per contact radius). One line per such particle goes to
  * `log`; a particle with an 'auto' entry and no predicted contact is an
@@ -83,15 +101,14 @@ predict_contacts (const std::vector<ParticleDescription<dim>> &particles,
  */
 template <int dim>
 void
-size_contact_zones (std::vector<ParticleDescription<dim>> &particles,
-                    const std::vector<SolidMaterial>      &materials,
-                    const std::vector<RigidWall<dim>>     &walls,
-                    bool                                   particle_contact,
-                    bool                                   axisymmetric,
-                    std::ostream                          &log);
+size_contact_zones (std::vector<ParticleDescription<dim>>    &particles,
+                    const std::vector<PredictedContact<dim>> &predicted,
+                    bool                                      axisymmetric,
+                    std::ostream                             &log);
 
 /**
- * Warnings (one line each, empty if none) for predicted contacts whose
+ * Warnings (one line each, empty if none) for the predicted touches
+ * (predict_touches: every one, not only each particle's largest) whose
  * closing speed exceeds `elastic_limit` (J2 materials: `plastic_limit`) of
  * the softer body's bar-wave speed sqrt(E / rho): beyond the range where
  * scripts/stability-sweep saw finite-element pairs run (doc/trade-study.md).
@@ -100,9 +117,7 @@ template <int dim>
 std::string
 severity_warnings (const std::vector<ParticleDescription<dim>> &particles,
                    const std::vector<SolidMaterial>            &materials,
-                   const std::vector<RigidWall<dim>>           &walls,
-                   bool   particle_contact,
-                   bool   axisymmetric,
+                   const std::vector<PredictedContact<dim>>    &touches,
                    double elastic_limit = 0.3,
                    double plastic_limit = 0.15);
 
