@@ -1063,20 +1063,21 @@ RigidParticles::resolve (const unsigned int i,
     const double s    = c.spring.norm ();
     if (s > 0)
     {
-      // (Reciprocals and the damping's factor off the chain of roots.)
-      const double inverse_dmax = 1. / dmax;
-      const double damping_factor =
-          settings.tangential_damping > 0
-              ? settings.tangential_damping *
-                    std::sqrt (6. * p.static_friction * p.m_star * fn *
-                               inverse_dmax)
-              : 0.;
-      const Vector3 e      = (1. / s) * c.spring;
-      const double  xi     = s * inverse_dmax;
-      bool          slides = xi >= 1;
+      // (Reciprocals off the chain of roots.)
+      const double  inverse_dmax = 1. / dmax;
+      const Vector3 e            = (1. / s) * c.spring;
+      const double  xi           = s * inverse_dmax;
+      bool          slides       = xi >= 1;
       Vector3       ft;
       if (!slides)
       {
+        // (The damping's factor only where the contact sticks.)
+        const double damping_factor =
+            settings.tangential_damping > 0
+                ? settings.tangential_damping *
+                      std::sqrt (6. * p.static_friction * p.m_star * fn *
+                                 inverse_dmax)
+                : 0.;
         const double root    = std::sqrt (1. - xi);
         const double damping = damping_factor * std::sqrt (root);
         ft =
