@@ -297,17 +297,7 @@ RigidParticles::redistribute ()
                       incoming[std::size_t (b) * particle_words];
              });
   n = received;
-  for (auto *field :
-       {&x, &v, &L, &force, &torque, &axes, &inertia, &v_end, &w_half, &w_end})
-    field->resize (n);
-  q.resize (n);
-  m.resize (n);
-  radius.resize (n);
-  diameter.resize (n);
-  material.resize (n);
-  sphere.resize (n);
-  gid.resize (n);
-  owned.resize (n);
+  resize_particle_arrays ();
   for (unsigned int i = 0; i < n; ++i)
   {
     const double *b = &incoming[std::size_t (order[i]) * particle_words];

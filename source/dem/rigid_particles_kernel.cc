@@ -52,20 +52,7 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
     : comm (comm), settings (settings), materials (materials), walls (walls),
       n (bodies.size ())
 {
-  x.resize (n);
-  v.resize (n);
-  L.resize (n);
-  force.resize (n);
-  torque.resize (n);
-  v_end.resize (n);
-  axes.resize (n);
-  inertia.resize (n);
-  q.resize (n);
-  m.resize (n);
-  radius.resize (n);
-  diameter.resize (n);
-  material.resize (n);
-  sphere.resize (n);
+  resize_particle_arrays ();
   for (unsigned int i = 0; i < n; ++i)
   {
     const auto &b  = bodies[i];
@@ -102,7 +89,6 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
         "the Pair statistics limit (" +
         std::to_string (settings.pair_statistics_limit) +
         "): the per-pair statistics need every particle on every rank");
-  gid.resize (n);
   for (unsigned int i = 0; i < n; ++i)
     gid[i] = i;
   owned.assign (n, 1);
@@ -145,7 +131,6 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
     wall_area.resize (n * walls.size ());
   }
   v_end = v;
-  w_half.resize (n);
   for (unsigned int i = 0; i < n; ++i)
   {
     w_half[i] = omega_of (i, L[i]);
@@ -183,6 +168,22 @@ RigidParticles::RigidParticles (const std::vector<RigidBodyInput> &bodies,
   compute_forces (0.);
   if (spatial)
     reduce_step_bounds ();
+}
+
+void
+RigidParticles::resize_particle_arrays ()
+{
+  for (auto *field :
+       {&x, &v, &L, &force, &torque, &axes, &inertia, &v_end, &w_half, &w_end})
+    field->resize (n);
+  q.resize (n);
+  m.resize (n);
+  radius.resize (n);
+  diameter.resize (n);
+  material.resize (n);
+  sphere.resize (n);
+  gid.resize (n);
+  owned.resize (n);
 }
 
 Matrix3

@@ -426,6 +426,9 @@ private:
     double grid_radius = 0;
   };
 
+  /// Every per-particle array to n entries (the new ones unset).
+  void
+  resize_particle_arrays ();
   void
   compute_forces (double dt);
   /// The forces and torques (and the tracked pair and wall statistics) of
