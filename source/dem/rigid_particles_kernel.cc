@@ -833,7 +833,8 @@ RigidParticles::free_gap () const
   for (unsigned int i = 0; i < n; ++i)
     if (owned[i])
       for (const auto &w : walls)
-        gap = std::min (gap, (x[i] - w.point) * w.normal - radius[i]);
+        gap = std::min (
+            gap, (x[i] - (w.point + t * w.velocity)) * w.normal - radius[i]);
   if (n < 2 || !settings.pair_contact)
     return gap;
   if (spatial)
@@ -933,7 +934,10 @@ RigidParticles::wall_contacts (const double dt)
       const RigidPlane &wall = walls[w];
       const std::size_t slot = std::size_t (i) * walls.size () + w;
       Contact          &c    = wall_contact[slot];
-      if ((x[i] - wall.point) * wall.normal >= radius[i])
+      // The plane moves with its velocity: Point is its position at t = 0
+      // (Contact/Wall N, as in the finite element tier).
+      const Vector3 point = wall.point + t * wall.velocity;
+      if ((x[i] - point) * wall.normal >= radius[i])
       {
         c.active = false;
         continue;
@@ -941,7 +945,7 @@ RigidParticles::wall_contacts (const double dt)
       const Overlap o =
           sphere[i] ? [&] {
             Overlap s;
-            s.depth = axes[i][0] - (x[i] - wall.point) * wall.normal;
+            s.depth = axes[i][0] - (x[i] - point) * wall.normal;
             if (s.depth > 0)
             {
               s.touching = true;
@@ -951,7 +955,7 @@ RigidParticles::wall_contacts (const double dt)
             }
             return s;
           }()
-                    : plane_overlap (pose (i), wall.point, wall.normal);
+                    : plane_overlap (pose (i), point, wall.normal);
       if (o.touching)
       {
         Vector3 *const springs_of_c =
@@ -1106,7 +1110,8 @@ RigidParticles::resolve (const unsigned int i,
     torque[j] -= dealii::cross_product_3d (rj, fi);
   }
   else
-    work_of_walls -= dt * (fi * walls[j - n].velocity);
+    // The wall's work on i: the force on i along the wall's motion.
+    work_of_walls += dt * (fi * walls[j - n].velocity);
 
   // Rolling friction on the relative rolling rotation (not the twist).
   if (p.rolling_arm > 0 && dt > 0 && fn > 0)

@@ -8,6 +8,8 @@ series or the particle fields with a formula and a stated tolerance.
 
   hertz_pair, hertz_wall   normal impact against Hertz (Chung & Ooi 2011,
                            tests 1-2): peak force and duration
+  moving_wall              a wall moving at V hits a sphere at rest: it
+                           leaves at 2 V with the wall's work as energy
   restitution              the restitution set is the restitution measured,
                            e = 0.3, 0.6, 0.9 at 0.2 and 5 m/s
   oblique_sliding          impacts steep enough to slide throughout: the
@@ -128,6 +130,28 @@ def hertz_wall():
               s["wall0_p0_peak_normal_force"] / force, 1, 3e-3)
         check(f"wall contact duration / Hertz at {v} m/s",
               s["wall0_p0_contact_duration"] / duration, 1, 3e-3)
+
+
+def moving_wall():
+    # A sphere at rest hit by a wall moving at V along its normal (the plane
+    # at Point + t Velocity), elastic and frictionless: it leaves at 2 V,
+    # and the wall's work equals its kinetic energy, 2 m V^2.
+    V = 1.0
+    s, _, _ = run({"Particles/Particle 0/Velocity": "0, 0, 0",
+                   "Particles/Particle 0/Center": "0, 0, 1.2e-3",
+                   "Contact/Wall 0/Velocity": f"0, 0, {V}",
+                   "End time": 4e-4})
+    check("sphere hit by a wall at 1 m/s: final v_z / 2 V",
+          s["p0_final_vz"] / (2 * V), 1, 3e-3)
+    check("kinetic energy / 2 m V^2",
+          s["p0_final_kinetic_energy"] / (2 * MASS * V * V), 1, 3e-3)
+    # dissipated = initial energy + wall work - energy now: the wall's work
+    # (sum of dt F . V over the force evaluations, the impulses' schedule)
+    # is the energy the sphere took (e = 1), to the time discretisation.
+    check("(wall work - kinetic energy) / 2 m V^2",
+          s["dissipated_energy"] / (2 * MASS * V * V), 0, 2e-3)
+    check("the contact ended (duration > 0, the pair apart at the end)",
+          min(1.0, s["wall0_p0_contact_duration"] / 1e-7), 1, 0)
 
 
 def restitution():
@@ -444,7 +468,7 @@ def ranks():
 
 if __name__ == "__main__":
     EXE, chosen = named_check(__doc__, [
-        hertz_pair, hertz_wall, restitution, oblique_sliding,
+        hertz_pair, hertz_wall, moving_wall, restitution, oblique_sliding,
         oblique_sticking, oblique_mbf, spin_sliding, thornton, torque_free,
         ellipsoid_wall, ellipsoid_pair, ranks])
     chosen()
