@@ -14,6 +14,7 @@
 //  - a superposed rigid spin rotates the stress and changes nothing else.
 #include <ricochet/material/flow_curve.h>
 #include <ricochet/material/jaumann_update.h>
+#include <ricochet/material/thermal_properties.h>
 
 #include "test_tools.h"
 
@@ -127,8 +128,10 @@ uniaxial_strain (const Law &law)
       "max |q - sigma_y| / sigma_y in plastic steps" + tag, worst, 1e-12);
 }
 
+// scale: a factor on the flow curve (thermal softening), the same in the
+// radial return and in the analytic answer.
 void
-uniaxial_stress (const Law &law)
+uniaxial_stress (const Law &law, const double scale = 1.)
 {
   double       s[6] = {}, e = 0;
   const double eps_end = 0.05, dt = 1e-6;
@@ -147,7 +150,7 @@ uniaxial_stress (const Law &law)
       L[0][0]        = rate;
       L[1][1] = L[2][2] = x;
       jaumann::update_elastic<double, 3> (trial, L, dt, lambda, 2 * G);
-      j2::radial_return<6> (trial, trial_e, G, law.curve);
+      j2::radial_return<6> (trial, trial_e, G, law.curve, scale);
       return trial[1];
     };
     const double x = solve (lateral, -rate, 0.);
@@ -156,18 +159,25 @@ uniaxial_stress (const Law &law)
     std::copy (trial, trial + 6, s);
     e = trial_e;
     if (plastic)
-      worst = std::max (worst,
-                        std::abs (yield_residual (s, e, law.curve)) /
-                            law.curve.flow_stress (e));
+    {
+      double dev[6];
+      worst = std::max (
+          worst,
+          std::abs (j2::deviator (s, dev) - scale * law.curve.flow_stress (e)) /
+              (scale * law.curve.flow_stress (e)));
+    }
   }
-  // Analytic: eps = sigma_y(e_p)/E + e_p.
-  const double ep = solve (
-      [&] (double y) { return law.curve.flow_stress (y) / E + y - eps_end; },
-      0.,
-      eps_end);
-  const std::string tag = " (" + law.name + ", uniaxial stress)";
+  // Analytic: eps = scale sigma_y(e_p)/E + e_p.
+  const double ep =
+      solve ([&] (double y)
+             { return scale * law.curve.flow_stress (y) / E + y - eps_end; },
+             0.,
+             eps_end);
+  const std::string tag =
+      " (" + law.name + ", uniaxial stress" +
+      (scale != 1. ? ", softened by " + std::to_string (scale) + ")" : ")");
   check_close ("sigma_xx / sigma_y(e_p) - 1" + tag,
-               s[0] / law.curve.flow_stress (ep) - 1,
+               s[0] / (scale * law.curve.flow_stress (ep)) - 1,
                0,
                1e-8);
   check_close ("e_p / analytic - 1" + tag, e / ep - 1, 0, 1e-8);
@@ -185,6 +195,33 @@ main ()
     uniaxial_strain<3> (law);
     uniaxial_strain<2> (law);
     uniaxial_stress (law);
+  }
+
+  // Johnson–Cook thermal softening: the factor (1 - T*^m) at T_r, halfway
+  // and at T_m, and the radial return with the softened curve under
+  // uniaxial stress (sigma = factor sigma_y(e_p), eps = sigma / E + e_p).
+  {
+    ThermalProperties jc;
+    jc.softening             = ThermalProperties::Softening::johnson_cook;
+    jc.reference_temperature = 300;
+    jc.melting_temperature   = 1800;
+    jc.softening_exponent    = 2;
+    check_close ("Johnson-Cook factor at T_r", jc.softening_factor (300), 1, 0);
+    check_close (
+        "Johnson-Cook factor below T_r", jc.softening_factor (200), 1, 0);
+    check_close ("Johnson-Cook factor halfway, m = 2",
+                 jc.softening_factor (1050),
+                 0.75,
+                 1e-15);
+    check_close (
+        "Johnson-Cook factor at T_m", jc.softening_factor (1800), 0, 0);
+    check_close (
+        "Johnson-Cook factor above T_m", jc.softening_factor (2500), 0, 0);
+    ThermalProperties none = jc;
+    none.softening         = ThermalProperties::Softening::none;
+    check_close ("no softening at 1050 K", none.softening_factor (1050), 1, 0);
+    for (const auto &law : laws ())
+      uniaxial_stress (law, jc.softening_factor (1050));
   }
 
   // Large simple shear, elastic-perfectly plastic. With the Jaumann rate

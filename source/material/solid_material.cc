@@ -39,6 +39,7 @@ SolidMaterial::declare_parameters (dealii::ParameterHandler &prm)
                      Double (),
                      "Poisson's ratio nu, in the open interval (-1, 0.5).");
   J2Plasticity::declare_parameters (prm);
+  ThermalProperties::declare_parameters (prm);
 }
 
 void
@@ -52,6 +53,7 @@ SolidMaterial::parse_parameters (const dealii::ParameterHandler &prm,
   plastic = model_choice ().get (prm, where, "Model");
   if (plastic)
     plasticity.parse_parameters (prm, where);
+  thermal.parse_parameters (prm, where);
 }
 
 double

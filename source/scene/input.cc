@@ -8,6 +8,7 @@
 #include <ricochet/dem/rigid_particle_parameters.h>
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/geometry/particle_description.h>
+#include <ricochet/heat/particle_heat.h>
 #include <ricochet/material/solid_material.h>
 #include <ricochet/scene/input.h>
 #include <ricochet/solid/explicit_solid.h>
@@ -187,6 +188,7 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
   // The solid module's entries do not depend on the dimension.
   ExplicitSolid<3>::Parameters::declare_parameters (prm);
   MixedFidelity<3>::Parameters::declare_parameters (prm);
+  ParticleHeat<3>::Parameters::declare_parameters (prm);
   CompressibleFV<3>::Parameters::declare_parameters (prm);
   ParticleGasCoupling<3>::Parameters::declare_parameters (prm);
   dem::RigidParticleParameters::declare_parameters (prm);

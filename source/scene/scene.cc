@@ -1,6 +1,7 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/base/progress.h>
+#include <ricochet/heat/particle_heat.h>
 #include <ricochet/scene/scene.h>
 
 #include <deal.II/base/mpi.h>
@@ -33,6 +34,15 @@ Scene<dim>::Scene (MPI_Comm           comm,
                          "true",
                          "false for rigid particles (mixed fidelity turns "
                          "finite-element particles rigid while they fly: "
+                         "Particles/Model = finite element)");
+    typename ParticleHeat<dim>::Parameters heat;
+    heat.parse_parameters (prm);
+    parameters::require (!heat.enabled,
+                         "Heat",
+                         "Enabled",
+                         "true",
+                         "false for rigid particles (the temperature lives "
+                         "on the finite-element particles' meshes: "
                          "Particles/Model = finite element)");
     // read_input_layout allows rigid particles in 3D only.
     AssertThrow (dim == 3, ExcInternalError ());

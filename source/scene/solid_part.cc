@@ -7,6 +7,7 @@
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/numerics/data_out.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +29,7 @@ SolidPart<dim>::SolidPart (MPI_Comm                    comm,
   solid_parameters.parse_parameters (prm);
   solid_parameters.axisymmetric = simulation.axisymmetric;
   fidelity_parameters.parse_parameters (prm);
+  heat_parameters.parse_parameters (prm);
   if (fidelity_parameters.enabled)
   {
     parameters::require (!coupled,
@@ -238,6 +240,13 @@ SolidPart<dim>::build ()
                                                      simulation.axisymmetric);
     model->add_surface_load (contact);
   }
+  if (heat_parameters.enabled)
+    heat = std::make_unique<ParticleHeat<dim>> (comm,
+                                                heat_parameters,
+                                                materials,
+                                                *model,
+                                                solid_parameters.degree,
+                                                simulation.axisymmetric);
 }
 
 template <int dim>
@@ -245,6 +254,8 @@ void
 SolidPart<dim>::setup ()
 {
   model->setup ();
+  if (heat)
+    heat->setup ();
 }
 
 template <int dim>
@@ -332,6 +343,24 @@ SolidPart<dim>::start (std::ostream &log)
     log << "  " << std::ceil (simulation.end_time / dt)
         << " steps to t = " << simulation.end_time << " s" << std::endl;
 
+  if (heat)
+  {
+    log << "  heat: conduction step " << heat->stable_step ()
+        << " s = " << heat->stable_step () / dt
+        << " solid steps (Heat/Time step safety factor = "
+        << heat_parameters.safety_factor << " of the Gershgorin bound), "
+        << "updated every " << heat_parameters.update_interval
+        << " solid steps at most; surface "
+        << (heat_parameters.surface ==
+                    ParticleHeat<dim>::Parameters::Surface::insulated
+                ? "insulated"
+                : "held at 'Surface temperature'")
+        << std::endl;
+    current_temperatures = heat->particle_temperatures ();
+    peak_temperature.assign (descriptions.size (), 0.);
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+      peak_temperature[p] = current_temperatures[p].max;
+  }
   current_states  = model->particle_states ();
   energy_at_start = 0;
   for (const auto &s : current_states)
@@ -383,6 +412,30 @@ SolidPart<dim>::start (std::ostream &log)
     pair_statistics =
         std::make_unique<ContactStatistics<dim>> (normals, filter_time);
   }
+}
+
+template <int dim>
+void
+SolidPart<dim>::after_step (const double step)
+{
+  sample_contact (step);
+  if (heat)
+    heat->after_step ();
+}
+
+template <int dim>
+double
+SolidPart<dim>::heat_balance_error () const
+{
+  // Relative to the heat put in (absolute before any).
+  double content = 0, put_in = 0, scale = 0;
+  for (const auto &t : current_temperatures)
+  {
+    content += t.heat;
+    put_in += t.plastic_heat + t.surface_heat;
+    scale += std::abs (t.plastic_heat) + std::abs (t.surface_heat);
+  }
+  return scale > 0 ? (content - put_in) / scale : content - put_in;
 }
 
 template <int dim>
@@ -462,6 +515,11 @@ SolidPart<dim>::sample ()
 {
   current_states = model->particle_states ();
   monitor->update (current_states, model->n_steps (), model->time ());
+  if (heat)
+  {
+    heat->update ();
+    current_temperatures = heat->particle_temperatures ();
+  }
 }
 
 template <int dim>
@@ -512,6 +570,27 @@ SolidPart<dim>::add_row (TimeSeriesRow &row)
   for (unsigned int d = (dim == 2 ? 2 : 0); d < 3; ++d)
     row.add (std::string ("angular_momentum_") + axis_names[d], angular[d]);
   row.add ("max_von_mises_stress", model->max_von_mises_stress ());
+  if (heat)
+  {
+    double content = 0;
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+    {
+      const auto       &t   = current_temperatures[p];
+      const std::string pre = "p" + std::to_string (p) + "_";
+      row.add (pre + "mean_temperature", t.mean);
+      row.add (pre + "max_temperature", t.max);
+      row.add (pre + "heat", t.heat);
+      row.add (pre + "plastic_heat", t.plastic_heat);
+      row.add (pre + "surface_heat", t.surface_heat);
+      content += t.heat;
+      peak_temperature[p] = std::max (peak_temperature[p], t.max);
+    }
+    row.add ("total_heat", content);
+    const double balance = heat_balance_error ();
+    row.add ("heat_balance_error", balance);
+    max_heat_balance_error =
+        std::max (max_heat_balance_error, std::abs (balance));
+  }
   if (!walls.empty ())
   {
     const auto forces = contact->wall_forces ();
@@ -550,7 +629,15 @@ SolidPart<dim>::write_fields (const std::string &directory,
     contact->write_contact_points (directory + "/contact-points-" +
                                    Utilities::int_to_string (index, 4) +
                                    ".csv");
-  pvd.emplace_back (model->time (), model->write_fields (directory, index));
+  std::function<void (DataOut<dim> &)> add_temperature;
+  if (heat)
+    add_temperature = [this] (DataOut<dim> &data_out)
+    {
+      data_out.add_data_vector (
+          heat->get_dof_handler (), heat->temperature (), "temperature");
+    };
+  pvd.emplace_back (model->time (),
+                    model->write_fields (directory, index, add_temperature));
   if (Utilities::MPI::this_mpi_process (comm) == 0)
   {
     std::ofstream out (directory + "/solid.pvd");
@@ -605,6 +692,25 @@ SolidPart<dim>::add_summary (Summary &summary) const
     summary.add ("mixed_fidelity_deformable_fraction",
                  fidelity->deformable_fraction ());
     summary.add ("mixed_fidelity_discarded_energy", discarded);
+  }
+  if (heat)
+  {
+    summary.add ("heat_time_step", heat->stable_step ());
+    summary.add ("n_conduction_steps", double (heat->n_conduction_steps ()));
+    summary.add ("heat_balance_error_max", max_heat_balance_error);
+    for (unsigned int p = 0; p < descriptions.size (); ++p)
+    {
+      const auto       &t   = current_temperatures[p];
+      const std::string pre = "p" + std::to_string (p) + "_";
+      summary.add (pre + "final_mean_temperature", t.mean);
+      summary.add (pre + "final_max_temperature", t.max);
+      summary.add (pre + "final_min_temperature", t.min);
+      summary.add (pre + "peak_temperature", peak_temperature[p]);
+      summary.add (pre + "heat_capacity", t.capacity);
+      summary.add (pre + "final_heat", t.heat);
+      summary.add (pre + "plastic_heat", t.plastic_heat);
+      summary.add (pre + "surface_heat", t.surface_heat);
+    }
   }
   const auto extents = model->particle_extents ();
   for (unsigned int p = 0; p < descriptions.size (); ++p)
@@ -731,6 +837,15 @@ SolidPart<dim>::report (std::ostream &out) const
         << " to rigid ones (those at the start included); "
         << 100 * fidelity->deformable_fraction ()
         << " % of the particle-steps were finite-element ones\n";
+  for (unsigned int p = 0; heat && p < np; ++p)
+    out << "  particle " << p << " heat: mean temperature "
+        << current_temperatures[p].mean << " K, peak " << peak_temperature[p]
+        << " K, plastic heat " << current_temperatures[p].plastic_heat << " "
+        << joule << ", through the surface "
+        << current_temperatures[p].surface_heat << " " << joule << "\n";
+  if (heat)
+    out << "  heat balance error " << max_heat_balance_error
+        << " (relative, largest)\n";
   out << "  largest energy balance error " << max_energy_error
       << " (relative)\n";
 }

@@ -106,7 +106,7 @@ SolidStepper<dim>::advance (const double  max_dt,
   if (row_due (time () + dt))
     solid.solid ().record_deformation_next_step ();
   solid.solid ().step (dt);
-  solid.sample_contact (dt);
+  solid.after_step (dt);
   solid.update_fidelity (dt, log);
   return dt;
 }
@@ -170,10 +170,8 @@ CoupledStepper<dim>::advance (const double                    max_dt,
   // the step's first subcycle.
   if (row_due (this->time ()))
     solid.solid ().record_deformation_next_step ();
-  const double dt = coupling.advance (max_dt,
-                                      solid_step,
-                                      [&solid] (const double h)
-                                      { solid.sample_contact (h); });
+  const double dt = coupling.advance (
+      max_dt, solid_step, [&solid] (const double h) { solid.after_step (h); });
   gas.after_step (dt, log, dt >= max_dt);
   return dt;
 }

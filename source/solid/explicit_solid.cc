@@ -143,28 +143,15 @@ ExplicitSolid<dim>::setup ()
   DoFTools::make_hanging_node_constraints (dof_handler, constraints);
   constraints.close ();
 
-  // Ghosts: every dof of a locally owned cell, and the masters of the
-  // constrained ones among them.
-  IndexSet ghosts;
-  DoFTools::extract_locally_active_dofs (dof_handler, ghosts);
-  {
-    std::vector<types::global_dof_index> masters;
-    for (const auto i : ghosts)
-      if (constraints.is_constrained (i))
-        for (const auto &entry : *constraints.get_constraint_entries (i))
-          masters.push_back (entry.first);
-    std::sort (masters.begin (), masters.end ());
-    masters.erase (std::unique (masters.begin (), masters.end ()),
-                   masters.end ());
-    ghosts.add_indices (masters.begin (), masters.end ());
-  }
+  const IndexSet ghosts =
+      LocalConstraints::cell_ghosts (dof_handler, constraints);
   u.reinit (owned_dofs, ghosts, comm);
   v.reinit (u);
   force.reinit (u);
   mass.reinit (u);
   inverse_mass.reinit (u);
 
-  setup_constraint_tables ();
+  local_constraints.reinit (constraints, *u.get_partitioner ());
   setup_reference_geometry ();
   setup_kernel_data ();
   setup_mass ();
@@ -230,6 +217,35 @@ ExplicitSolid<dim>::setup ()
 
 template <int dim>
 void
+ExplicitSolid<dim>::set_thermal_softening (const std::vector<double> &factor)
+{
+  constexpr unsigned int W = kernel::simd_width;
+  AssertThrow (factor.empty () ||
+                   factor.size () == std::size_t (elements.n_batches) * W,
+               ExcInternalError ());
+  thermal_softening = factor;
+  if (plastic_strain.empty ())
+    return;
+  for (unsigned int b = 0; b < elements.n_batches; ++b)
+    for (unsigned int l = 0; l < W; ++l)
+    {
+      const int curve = elements.flow_curve[std::size_t (b) * W + l];
+      if (curve < 0)
+        continue;
+      const double scale =
+          factor.empty () ? 1. : factor[std::size_t (b) * W + l];
+      for (unsigned int q = 0; q < elements.n_q_points; ++q)
+      {
+        const std::size_t i =
+            (std::size_t (b) * elements.n_q_points + q) * W + l;
+        flow_stress[i] =
+            scale * elements.flow_curves[curve].flow_stress (plastic_strain[i]);
+      }
+    }
+}
+
+template <int dim>
+void
 ExplicitSolid<dim>::set_velocity (const Function<dim> &velocity)
 {
   v.zero_out_ghost_values ();
@@ -269,62 +285,6 @@ ExplicitSolid<dim>::setup_reference_geometry ()
   distribute_constraints (position);
   mapping.initialize (
       MappingQ<dim> (parameters.degree), dof_handler, position, false);
-}
-
-template <int dim>
-void
-ExplicitSolid<dim>::setup_constraint_tables ()
-{
-  const auto &partitioner = *u.get_partitioner ();
-  slave_index.clear ();
-  master_index.clear ();
-  master_weight.clear ();
-  master_start.assign (1, 0);
-  for (const auto &line : constraints.get_lines ())
-  {
-    if (!partitioner.in_local_range (line.index) &&
-        !partitioner.is_ghost_entry (line.index))
-      continue;
-    slave_index.push_back (partitioner.global_to_local (line.index));
-    for (const auto &entry : line.entries)
-    {
-      AssertThrow (partitioner.in_local_range (entry.first) ||
-                       partitioner.is_ghost_entry (entry.first),
-                   ExcInternalError ());
-      master_index.push_back (partitioner.global_to_local (entry.first));
-      master_weight.push_back (entry.second);
-    }
-    master_start.push_back (master_index.size ());
-  }
-}
-
-template <int dim>
-void
-ExplicitSolid<dim>::distribute_constraints (VectorType &vector) const
-{
-  double *values = vector.begin ();
-  for (unsigned int s = 0; s < slave_index.size (); ++s)
-  {
-    double sum = 0;
-    for (unsigned int j = master_start[s]; j < master_start[s + 1]; ++j)
-      sum += master_weight[j] * values[master_index[j]];
-    values[slave_index[s]] = sum;
-  }
-}
-
-template <int dim>
-void
-ExplicitSolid<dim>::condense (VectorType &vector) const
-{
-  // Linear in the rank's partial sums, so it commutes with compress(add).
-  double *values = vector.begin ();
-  for (unsigned int s = 0; s < slave_index.size (); ++s)
-  {
-    const double slave_value = values[slave_index[s]];
-    for (unsigned int j = master_start[s]; j < master_start[s + 1]; ++j)
-      values[master_index[j]] += master_weight[j] * slave_value;
-    values[slave_index[s]] = 0;
-  }
 }
 
 template <int dim>

@@ -212,9 +212,7 @@ ExplicitSolid<dim>::thaw (const unsigned int p)
                                v.begin (),
                                0.,
                                stress.data (),
-                               kernel::PlasticState{plastic_strain.data (),
-                                                    flow_stress.data (),
-                                                    plastic_work.data ()},
+                               plastic_state (),
                                force.begin ());
   for (const unsigned int b : particle_batches[p])
     active[b] = 1;

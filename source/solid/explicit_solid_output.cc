@@ -242,8 +242,10 @@ ExplicitSolid<dim>::max_von_mises_stress () const
 
 template <int dim>
 std::string
-ExplicitSolid<dim>::write_fields (const std::string &directory,
-                                  const unsigned int index) const
+ExplicitSolid<dim>::write_fields (
+    const std::string                                       &directory,
+    const unsigned int                                       index,
+    const std::function<void (dealii::DataOut<dim, dim> &)> &add_fields) const
 {
   constexpr unsigned int      W       = kernel::simd_width;
   const unsigned int          ns      = elements.n_stress;
@@ -320,6 +322,8 @@ ExplicitSolid<dim>::write_fields (const std::string &directory,
   data_out.add_data_vector (cell_plastic_strain,
                             "equivalent_plastic_strain",
                             DataOut<dim>::type_cell_data);
+  if (add_fields)
+    add_fields (data_out);
   data_out.build_patches (mapping, parameters.degree);
   return data_out.write_vtu_with_pvtu_record (
       directory + "/", "solid", index, comm, 4);

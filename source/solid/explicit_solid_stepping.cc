@@ -394,8 +394,7 @@ ExplicitSolid<dim>::step (const double dt)
       vv,
       dt,
       stress.data (),
-      kernel::PlasticState{
-          plastic_strain.data (), flow_stress.data (), plastic_work.data ()},
+      plastic_state (),
       ff,
       kernel::PointOutput{record_point_det ? point_det.data () : nullptr});
   record_point_det = false;

@@ -289,14 +289,18 @@ batch_forces (const ElementData  &data,
           for (int i = 0; i < ns; ++i)
             sigma[i] = sv[i][l];
           double      &strain = plastic_state.strain[qp * W + l];
-          const double work   = j2::radial_return<ns> (
-              sigma, strain, 0.5 * mu2[l], data.flow_curves[curve]);
+          const double scale =
+              plastic_state.softening == nullptr
+                  ? 1.
+                  : plastic_state.softening[std::size_t (b) * W + l];
+          const double work = j2::radial_return<ns> (
+              sigma, strain, 0.5 * mu2[l], data.flow_curves[curve], scale);
           if (work > 0)
           {
             for (int i = 0; i < ns; ++i)
               sv[i][l] = sigma[i];
             plastic_state.work[std::size_t (b) * W + l] += work * jv[l];
-            yield[l] = data.flow_curves[curve].flow_stress (strain);
+            yield[l] = scale * data.flow_curves[curve].flow_stress (strain);
           }
         }
         for (int i = 0; i < ns; ++i)

@@ -134,32 +134,35 @@ deviator (const double (&sigma)[ns], double (&s)[ns])
  * which brackets the root for any non-decreasing flow curve), scale the
  * deviator by (1 - 3 G de / q) and keep the pressure. Updates e and returns
  * the plastic work per unit volume, sigma_y(e_{n+1}) de (= s : d eps_p).
+ * `scale` multiplies the flow curve (thermal softening, held over the
+ * step: ThermalProperties::softening_factor).
  */
 template <int ns>
 inline double
 radial_return (double (&sigma)[ns],
                double          &e,
                const double     shear_modulus,
-               const FlowCurve &curve)
+               const FlowCurve &curve,
+               const double     scale = 1.)
 {
   double       s[ns];
   const double q = deviator (sigma, s);
-  const double f = q - curve.flow_stress (e);
+  const double f = q - scale * curve.flow_stress (e);
   if (!(f > 0))
     return 0.;
   const double G3 = 3. * shear_modulus;
   double       lo = 0, hi = f / G3;
-  double       de = f / (G3 + curve.slope (e));
+  double       de = f / (G3 + scale * curve.slope (e));
   for (int it = 0; it < 60; ++it)
   {
     if (!(de > lo && de < hi))
       de = 0.5 * (lo + hi);
-    const double g = q - G3 * de - curve.flow_stress (e + de);
+    const double g = q - G3 * de - scale * curve.flow_stress (e + de);
     if (g > 0)
       lo = de;
     else
       hi = de;
-    const double step = g / (G3 + curve.slope (e + de));
+    const double step = g / (G3 + scale * curve.slope (e + de));
     de += step;
     if (std::abs (step) <= 1e-15 * de || hi - lo <= 1e-15 * hi)
       break;
@@ -170,7 +173,7 @@ radial_return (double (&sigma)[ns],
   for (int i = 0; i < ns; ++i)
     sigma[i] = fac * s[i] + (i < 3 ? p : 0.);
   e += de;
-  return curve.flow_stress (e) * de;
+  return scale * curve.flow_stress (e) * de;
 }
 } // namespace j2
 } // namespace ricochet

@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <ricochet/material/j2_plasticity.h>
+#include <ricochet/material/thermal_properties.h>
 
 #include <string>
 
@@ -23,6 +24,9 @@ struct SolidMaterial
   /// Model = J2 plasticity (else elastic).
   bool         plastic = false;
   J2Plasticity plasticity;
+  /// Conductivity, heat capacity, Taylor–Quinney factor, softening (used
+  /// with Heat/Enabled = true).
+  ThermalProperties thermal;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);

@@ -7,6 +7,7 @@
 #include <ricochet/contact/contact_types.h>
 #include <ricochet/contact/penalty_contact.h>
 #include <ricochet/geometry/particle_description.h>
+#include <ricochet/heat/particle_heat.h>
 #include <ricochet/material/solid_material.h>
 #include <ricochet/postprocess/contact_statistics.h>
 #include <ricochet/scene/input.h>
@@ -88,9 +89,10 @@ public:
   {
     return step_control->next_step (*model, log);
   }
-  /// Books the contact forces of the solid step just taken.
+  /// After every solid step: books its contact forces and updates the
+  /// particles' heat when due.
   void
-  sample_contact (double step);
+  after_step (double step);
   /// Mixed fidelity: switches particles between rigid and finite-element
   /// bodies after the step just taken (nothing without Mixed fidelity).
   void
@@ -137,6 +139,9 @@ public:
   report (std::ostream &out) const override;
 
 private:
+  /// Books the contact forces of the solid step just taken.
+  void
+  sample_contact (double step);
   /// Fails unless every particle is a body of revolution about the x axis
   /// moving along it (axisymmetric scenes).
   void
@@ -175,6 +180,18 @@ private:
   std::shared_ptr<PenaltyContact<dim>>    contact;
   typename MixedFidelity<dim>::Parameters fidelity_parameters;
   std::unique_ptr<MixedFidelity<dim>>     fidelity;
+
+  /// The particles' temperature (null without Heat/Enabled).
+  typename ParticleHeat<dim>::Parameters heat_parameters;
+  std::unique_ptr<ParticleHeat<dim>>     heat;
+  std::vector<typename ParticleHeat<dim>::ParticleTemperature>
+                      current_temperatures;
+  std::vector<double> peak_temperature;
+  double              max_heat_balance_error = 0;
+  /// (heat content - plastic heat - surface heat) / their scale, the
+  /// particles summed (last sample).
+  double
+  heat_balance_error () const;
 
   TimeStepReport<dim>                       step_report;
   std::optional<SolidStepControl<dim>>      step_control;

@@ -14,6 +14,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <ricochet/base/local_constraints.h>
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/geometry/particle_mesh.h>
 #include <ricochet/material/solid_material.h>
@@ -26,6 +27,11 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+namespace dealii
+{
+template <int dim, int spacedim> class DataOut;
+}
 
 namespace ricochet
 {
@@ -250,9 +256,14 @@ public:
   particle_states () const;
 
   /// Writes VTU/PVTU of displacement, velocity, stress, von Mises stress and
-  /// particle id; returns the name of the .pvtu record (collective).
+  /// particle id, and what `add_fields` adds (fields of other modules on
+  /// this mesh: the temperature); returns the name of the .pvtu record
+  /// (collective).
   std::string
-  write_fields (const std::string &directory, unsigned int index) const;
+  write_fields (const std::string &directory,
+                unsigned int       index,
+                const std::function<void (dealii::DataOut<dim, dim> &)>
+                    &add_fields = {}) const;
 
   /// Largest von Mises stress over all quadrature points (collective).
   double
@@ -354,6 +365,20 @@ public:
     return plastic_strain;
   }
 
+  /// Plastic work of each cell so far, [batch][lane] (empty when no
+  /// material is plastic).
+  const std::vector<double> &
+  cell_plastic_work () const
+  {
+    return plastic_work;
+  }
+
+  /// Thermal softening (ParticleHeat): from now on the flow curve of the
+  /// cell behind each lane is multiplied by factor[batch * simd_width +
+  /// lane], and the cached flow stresses follow. Empty: no softening.
+  void
+  set_thermal_softening (const std::vector<double> &factor);
+
   /// Cost split of the last steps, for the benchmark.
   double
   kernel_seconds () const
@@ -420,8 +445,6 @@ public:
 
 private:
   void
-  setup_constraint_tables ();
-  void
   setup_reference_geometry ();
   void
   setup_kernel_data ();
@@ -438,9 +461,15 @@ private:
   void
   setup_surface_points ();
   void
-  distribute_constraints (VectorType &vector) const;
+  distribute_constraints (VectorType &vector) const
+  {
+    local_constraints.distribute (vector);
+  }
   void
-  condense (VectorType &vector) const;
+  condense (VectorType &vector) const
+  {
+    local_constraints.condense (vector);
+  }
   void
   report_failure (double min_det) const;
   /// Moves the rigid bodies by dt (free flight) and writes their owned
@@ -477,11 +506,8 @@ private:
   bool                                           has_tractions = false;
   bool                                           has_springs   = false;
 
-  // Hanging-node constraints on local storage: slave[i] =
-  // sum_j weight[j] * value[master[j]], j in [master_start[i],
-  // master_start[i+1]).
-  std::vector<unsigned int> slave_index, master_start, master_index;
-  std::vector<double>       master_weight;
+  /// The hanging-node constraints on the vectors' local storage.
+  LocalConstraints local_constraints;
 
   kernel::ElementData elements;
   std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator>
@@ -492,6 +518,19 @@ private:
   std::vector<double> plastic_strain, flow_stress;
   /// [batch][lane]: plastic work of each cell.
   std::vector<double> plastic_work;
+  /// [batch][lane]: factor on the flow curves (set_thermal_softening;
+  /// empty: 1).
+  std::vector<double> thermal_softening;
+  /// The kernel's view of the plastic state.
+  kernel::PlasticState
+  plastic_state ()
+  {
+    return kernel::PlasticState{
+        plastic_strain.data (),
+        flow_stress.data (),
+        plastic_work.data (),
+        thermal_softening.empty () ? nullptr : thermal_softening.data ()};
+  }
   std::vector<double> min_det_per_lane;
   /// [batch][q][lane]: det F at the last step that recorded it (current
   /// volumes; 1 before the first).

@@ -91,6 +91,8 @@ struct PlasticState
   double *flow_stress = nullptr;
   /// [batch][lane]: plastic work of each cell, added to.
   double *work = nullptr;
+  /// [batch][lane]: factor on the flow curve (thermal softening); null: 1.
+  const double *softening = nullptr;
 };
 
 /// Written by the kernel where not null: det F at t_{n+1} of every

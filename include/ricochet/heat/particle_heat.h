@@ -1,0 +1,188 @@
+#ifndef ricochet_heat_particle_heat_h
+#define ricochet_heat_particle_heat_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/la_parallel_vector.h>
+
+#include <ricochet/base/local_constraints.h>
+#include <ricochet/material/solid_material.h>
+#include <ricochet/solid/explicit_solid.h>
+
+#include <vector>
+
+namespace ricochet
+{
+/**
+ * The temperature of the finite-element particles (issue 34 item 4): a
+ * scalar FE_Q field of the solid's degree on the solid's mesh, advanced by
+ * explicit conduction with a lumped heat capacity,
+ *
+ *   C dT/dt = -K T + q_plastic + q_surface,
+ *
+ * C_i = rho c int N_i dV (nodal Gauss–Lobatto rule), K_ij = int k grad N_i
+ * . grad N_j dV, both on the reference configuration (total Lagrangian:
+ * conduction in the deformed body differs by the strain, and over a
+ * collision's microseconds heat diffuses a few micrometres). Sources: the
+ * Taylor–Quinney fraction beta of each cell's plastic work (laid on the
+ * cell's nodes in proportion to their lumped volumes, so that a uniform
+ * heating gives a uniform temperature), and at a fixed-temperature surface
+ * the heat that holds it there. With Johnson–Cook softening each plastic
+ * cell's flow curve is scaled at its mean temperature
+ * (ExplicitSolid::set_thermal_softening).
+ *
+ * The solid's step is far shorter than the conduction's stable step
+ * (steel, 10 µm cells: ~2 ns against ~1 µs), so the heat is updated every
+ * 'Update interval' solid steps or when a conduction step is due, taking
+ * as many equal forward-Euler steps as the stable step asks for over the
+ * time since the last update. Conduction conserves the heat content to
+ * round-off (the rows of K sum to zero), so heat content = plastic heat +
+ * surface heat is a round-off check (heat_balance_error).
+ */
+template <int dim> class ParticleHeat
+{
+public:
+  using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
+
+  struct Parameters
+  {
+    bool   enabled             = false;
+    double initial_temperature = 293.15;
+    enum class Surface
+    {
+      insulated,
+      fixed_temperature
+    };
+    Surface      surface             = Surface::insulated;
+    double       surface_temperature = 293.15;
+    double       safety_factor       = 0.5;
+    unsigned int update_interval     = 10;
+
+    static void
+    declare_parameters (dealii::ParameterHandler &prm);
+    void
+    parse_parameters (dealii::ParameterHandler &prm);
+  };
+
+  /// One particle's heat at one instant.
+  struct ParticleTemperature
+  {
+    /// sum C_i (T_i - T_0) [J] and the capacity sum C_i [J/K].
+    double heat = 0, capacity = 0;
+    /// Capacity-weighted mean, smallest and largest nodal temperature [K].
+    double mean = 0, min = 0, max = 0;
+    /// Heat from plastic work, and through the surface (into the body).
+    double plastic_heat = 0, surface_heat = 0;
+  };
+
+  /// The materials are the solid's (one per particle), `degree` its
+  /// finite-element degree.
+  ParticleHeat (MPI_Comm                          comm,
+                const Parameters                 &parameters,
+                const std::vector<SolidMaterial> &materials,
+                ExplicitSolid<dim>               &solid,
+                unsigned int                      degree,
+                bool                              axisymmetric);
+
+  /// After the solid's setup(): dofs, capacity, conduction matrices, the
+  /// stable step, the initial temperature.
+  void
+  setup ();
+
+  /// After every solid step: updates the heat when due.
+  void
+  after_step ();
+
+  /// Brings the temperature to the solid's time (collective).
+  void
+  update ();
+
+  /// The stable conduction step 2 safety / lambda, lambda the Gershgorin
+  /// bound of the largest eigenvalue of C^{-1} K (infinite without
+  /// conduction).
+  double
+  stable_step () const
+  {
+    return conduction_step;
+  }
+
+  unsigned long
+  n_conduction_steps () const
+  {
+    return conduction_steps;
+  }
+
+  /// Per particle, at the last update (collective).
+  std::vector<ParticleTemperature>
+  particle_temperatures () const;
+
+  /// Nodal temperature (ghosts current after update()).
+  const VectorType &
+  temperature () const
+  {
+    return T;
+  }
+
+  const dealii::DoFHandler<dim> &
+  get_dof_handler () const
+  {
+    return dof_handler;
+  }
+
+private:
+  /// Adds the plastic heat since the last update to the temperature.
+  void
+  add_plastic_heat ();
+  /// n forward-Euler conduction steps of size h.
+  void
+  conduct (double h);
+  /// Thermal softening of the plastic cells at their mean temperature.
+  void
+  update_softening ();
+
+  MPI_Comm                          comm;
+  Parameters                        parameters;
+  std::vector<SolidMaterial>        materials;
+  ExplicitSolid<dim>               &solid;
+  bool                              axisymmetric;
+  dealii::FE_Q<dim>                 fe;
+  dealii::DoFHandler<dim>           dof_handler;
+  dealii::AffineConstraints<double> constraints;
+  LocalConstraints                  local_constraints;
+
+  VectorType T, work, capacity;
+  /// 1 / C_i at owned unconstrained entries, else 0.
+  std::vector<double> inverse_capacity;
+
+  /// Locally owned cells, flat: [cell][node] local dof index, [cell][node]
+  /// node's share of the cell's lumped volume, [cell][i][j] conduction
+  /// matrix, [cell] particle.
+  unsigned int              nodes_per_cell = 0;
+  std::vector<unsigned int> cell_dofs;
+  std::vector<double>       cell_share, cell_conduction;
+  std::vector<unsigned int> cell_particle;
+  /// [batch][lane] of the solid's kernel: the cell (index above) or -1,
+  /// and its plastic work at the last update.
+  std::vector<int>    lane_cell;
+  std::vector<double> lane_work;
+  /// [batch][lane]: softening factors handed to the solid.
+  std::vector<double> lane_softening;
+  bool                any_softening  = false;
+  bool                any_conduction = false;
+  /// Owned entries: the particle, and whether the entry is a surface node
+  /// held at the surface temperature.
+  std::vector<int>          owned_particle;
+  std::vector<unsigned int> surface_entries;
+
+  double        conduction_step  = 0;
+  double        heat_time        = 0;
+  unsigned int  steps_since      = 0;
+  unsigned long conduction_steps = 0;
+  /// Per particle, this rank's share.
+  std::vector<double> plastic_heat_local, surface_heat_local;
+};
+} // namespace ricochet
+
+#endif

@@ -1,0 +1,208 @@
+#!/usr/bin/python3
+"""check_heat.py RICOCHET CHECK  (tests/heat/heat.test)
+
+The particles' temperature (issue 34 item 4, heat/particle_heat.h), one
+named check per test:
+
+adiabatic            parameter_files/plastic-heating.prm with Thermal
+                     conductivity = 0: the block's mean temperature rise
+                     equals beta W_p / (rho c V) (V = the block's exact
+                     volume) to 1e-11, the heat balance to 1e-11.
+insulated            the same study with conduction (k = 45): the mean rise
+                     is the same formula to 1e-11 (conduction conserves the
+                     heat content, the surface is insulated), the heat
+                     balance to 1e-11, and the peak temperature is below
+                     the adiabatic run's (conduction spreads the heat).
+johnson_cook         the same study at a uniform 1050 K with Johnson-Cook
+                     softening (T_r 300 K, T_m 1800 K, m = 2: factor 0.75)
+                     and no heating (beta = 0): the largest von Mises stress
+                     of the perfectly plastic block is 0.75 sigma_y to
+                     1e-9 (the kernel's radial return uses the softened
+                     curve), and sigma_y without softening.
+sphere_series        parameter_files/sphere-conduction.prm (axisymmetric
+                     ball, surface held at T_s) at 3 and 4 global
+                     refinements: the mean and centre temperatures against
+                     the series solution at every row with Fo >= FO_MIN;
+                     the finer mesh within the stated bounds, and the error
+                     falling by at least 2.5 from one mesh to the next
+                     (second order: 4).
+cylinder_series      the same scene in plane strain: an infinite cylinder,
+                     the J0 series.
+ball_3d              the 3D ball at 2 and 3 global refinements against the
+                     sphere series, as sphere_series (its cube-sphere cells
+                     are coarser and distorted: larger bounds).
+"""
+import math
+import os
+import sys
+
+import numpy as np
+from scipy.special import j1, jn_zeros
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+from check_tools import (finish, named_check, read_entries,  # noqa: E402
+                         recorder, run_study, summary_value)
+
+TOP = os.path.dirname(os.path.dirname(HERE))
+HEATING = os.path.join(TOP, "parameter_files", "plastic-heating.prm")
+SPHERE = os.path.join(TOP, "parameter_files", "sphere-conduction.prm")
+FO_MIN = 0.03
+results = []
+check = recorder(results)
+
+
+def number(entries, key):
+    if key not in entries:
+        sys.exit(f"FAIL: the study does not set {key}")
+    return float(entries[key])
+
+
+def heating_reference(summary, entries):
+    """beta W_p / (rho c V) of the block, V its exact (straight-sided)
+    volume per unit depth."""
+    m = "Materials/steel/"
+    rho, c = number(entries, m + "Density"), number(entries, m + "Specific heat")
+    beta = number(entries, m + "Taylor-Quinney factor")
+    hw = [float(x) for x in
+          entries["Particles/Particle 0/Half widths"].split(",")]
+    volume = 4 * hw[0] * hw[1]
+    work = summary_value(summary, "p0_plastic_work")
+    if not work > 0:
+        sys.exit("FAIL: no plastic work: the study does not test heating")
+    return beta * work / (rho * c * volume)
+
+
+def heating_run(exe, conductivity):
+    entries = read_entries(HEATING)
+    summary, _ = run_study(
+        exe, HEATING, 1,
+        {"Materials/steel/Thermal conductivity": conductivity},
+        "plastic heating")
+    T0 = number(entries, "Heat/Initial temperature")
+    rise = summary_value(summary, "p0_final_mean_temperature") - T0
+    reference = heating_reference(summary, entries)
+    print(f"k = {conductivity}: mean rise {rise:.12g} K, beta W_p/(rho c V) "
+          f"{reference:.12g} K, peak {summary_value(summary, 'p0_peak_temperature'):.6g} K")
+    check(f"k = {conductivity}: mean temperature rise / (beta W_p / (rho c V))",
+          rise / reference, 1.0, 1e-11)
+    check(f"k = {conductivity}: heat balance error (largest)",
+          summary_value(summary, "heat_balance_error_max"), 0.0, 1e-11)
+    return summary
+
+
+def adiabatic(exe):
+    heating_run(exe, "0")
+    finish(results)
+
+
+def insulated(exe):
+    cold = heating_run(exe, "0")
+    warm = heating_run(exe, "45")
+    peak_cold = summary_value(cold, "p0_peak_temperature")
+    peak_warm = summary_value(warm, "p0_peak_temperature")
+    check("peak temperature with conduction below the adiabatic one (1: yes)",
+          float(peak_warm < peak_cold), 1.0, 0.0)
+    finish(results)
+
+
+def johnson_cook(exe):
+    entries = read_entries(HEATING)
+    sigma_y = number(entries, "Materials/steel/Yield stress")
+    m = "Materials/steel/"
+    for softening, factor in (("none", 1.0), ("Johnson-Cook", 0.75)):
+        summary, rows = run_study(exe, HEATING, 1, {
+            "Heat/Initial temperature": "1050",
+            m + "Taylor-Quinney factor": "0",
+            m + "Thermal conductivity": "0",
+            m + "Thermal softening": softening,
+            m + "Reference temperature": "300",
+            m + "Melting temperature": "1800",
+            m + "Thermal softening exponent": "2"}, "softening")
+        peak = max(r["max_von_mises_stress"] for r in rows)
+        check(f"{softening}: largest von Mises stress / ({factor} sigma_y)",
+              peak / (factor * sigma_y), 1.0, 1e-9)
+    finish(results)
+
+
+def sphere_theta(fo, centre):
+    n = np.arange(1, 400)
+    if centre:
+        return float(np.sum(2 * (-1.0) ** (n + 1) * np.exp(-(n * math.pi) ** 2 * fo)))
+    return float(np.sum(6 / (n * math.pi) ** 2 * np.exp(-(n * math.pi) ** 2 * fo)))
+
+
+def cylinder_theta(fo, centre):
+    lam = jn_zeros(0, 200)
+    if centre:
+        return float(np.sum(2 / (lam * j1(lam)) * np.exp(-lam ** 2 * fo)))
+    return float(np.sum(4 / lam ** 2 * np.exp(-lam ** 2 * fo)))
+
+
+def series_errors(exe, entries_changed, theta):
+    """The largest |theta_FE - theta_series| of the mean and the centre over
+    the rows with Fo >= FO_MIN."""
+    entries = read_entries(SPHERE)
+    m = "Materials/conductor/"
+    alpha = number(entries, m + "Thermal conductivity") / (
+        number(entries, m + "Density") * number(entries, m + "Specific heat"))
+    R = number(entries, "Particles/Particle 0/Radius")
+    T0 = number(entries, "Heat/Initial temperature")
+    Ts = number(entries, "Heat/Surface temperature")
+    summary, rows = run_study(exe, SPHERE, 1, entries_changed, "conduction")
+    errors = {"mean": 0.0, "centre": 0.0}
+    used = 0
+    for r in rows:
+        fo = alpha * r["time"] / R ** 2
+        if fo < FO_MIN:
+            continue
+        used += 1
+        for key, column in (("mean", "p0_mean_temperature"),
+                            ("centre", "p0_max_temperature")):
+            measured = (r[column] - Ts) / (T0 - Ts)
+            errors[key] = max(errors[key],
+                              abs(measured - theta(fo, key == "centre")))
+    if used < 10:
+        sys.exit(f"FAIL: only {used} rows with Fo >= {FO_MIN}")
+    print(f"{entries_changed}: largest errors in theta over {used} rows: "
+          f"mean {errors['mean']:.3e}, centre {errors['centre']:.3e}; "
+          f"{summary_value(summary, 'n_conduction_steps'):.0f} conduction steps")
+    return errors
+
+
+def convergence(exe, label, base, levels, theta, bounds):
+    errors = [series_errors(exe, dict(base, **{"Global refinement": str(n)}),
+                            theta) for n in levels]
+    for key in ("mean", "centre"):
+        check(f"{label}: largest error of the {key} temperature "
+              f"({levels[1]} levels)", errors[1][key], 0.0, bounds[key])
+        ratio = errors[0][key] / errors[1][key]
+        check(f"{label}: {key} error ratio {levels[0]} / {levels[1]} levels "
+              f"= {ratio:.3g} >= 2.5 (1: yes)", float(ratio >= 2.5), 1.0, 0.0)
+    finish(results)
+
+
+def sphere_series(exe):
+    convergence(exe, "axisymmetric",
+                {"Simulation/Two-dimensional model": "axisymmetric"}, (3, 4),
+                sphere_theta, {"mean": 2e-3, "centre": 2e-3})
+
+
+def cylinder_series(exe):
+    convergence(exe, "plane strain",
+                {"Simulation/Two-dimensional model": "plane strain"}, (3, 4),
+                cylinder_theta, {"mean": 2.5e-3, "centre": 2.5e-3})
+
+
+def ball_3d(exe):
+    convergence(exe, "3D ball",
+                {"Dimension": "3", "Center": "0, 0, 0", "Shape": "sphere",
+                 "Simulation/Two-dimensional model": "plane strain"}, (2, 3),
+                sphere_theta, {"mean": 1.5e-2, "centre": 2.5e-2})
+
+
+if __name__ == "__main__":
+    exe, run = named_check(__doc__, [adiabatic, insulated, johnson_cook,
+                                     sphere_series,
+                                     cylinder_series, ball_3d])
+    run(exe)
