@@ -96,6 +96,7 @@ ParticleContact<dim>::initialize (const SurfacePoints &surface,
   previous_damping.assign (surface.size (), Tensor<1, dim> ());
   face_velocity.assign (surface.size (), Tensor<1, dim> ());
   sliding.assign (surface.size (), 0);
+  last_kt.assign (surface.size (), 0.);
   record_size = header_size + 2 * faces.nodes_per_face * dim;
   counts.resize (Utilities::MPI::n_mpi_processes (comm));
   offsets.resize (counts.size ());
@@ -180,7 +181,8 @@ ParticleContact<dim>::add_forces (const double *X,
                                   const double *u,
                                   const double *v,
                                   const double  dt,
-                                  double       *force)
+                                  double       *force,
+                                  double       *heat)
 {
   const unsigned int np   = n_particles;
   const unsigned int nn   = faces.nodes_per_face;
@@ -283,7 +285,9 @@ ParticleContact<dim>::add_forces (const double *X,
                   MPI_DOUBLE,
                   comm);
   const unsigned int n_shared = total / record_size;
-  reaction.assign (std::size_t (n_shared) * nn * dim, 0.);
+  // The faces' nodal reactions, then (with heat) their nodal heat.
+  const std::size_t heat_offset = std::size_t (n_shared) * nn * dim;
+  reaction.assign (heat_offset + (heat != nullptr ? n_shared * nn : 0), 0.);
 
   // 4. R-tree of the shared faces' bounding boxes (widened by the margin).
   std::vector<std::pair<BoundingBox<dim>, unsigned int>> leaves;
@@ -357,9 +361,12 @@ ParticleContact<dim>::add_forces (const double *X,
         }
       }
     }
-    Tensor<1, dim> t, damping;
-    unsigned int   other       = p;
-    double        *face_record = nullptr;
+    Tensor<1, dim>       t, damping;
+    unsigned int         other       = p;
+    double              *face_record = nullptr;
+    const Tensor<1, dim> tau_old     = tangential[q];
+    double               phi[9]      = {};
+    bool                 touching    = false;
     if (best >= 0)
     {
       face_record      = &shared[std::size_t (best) * record_size];
@@ -379,7 +386,7 @@ ParticleContact<dim>::add_forces (const double *X,
         for (unsigned int i = 0; i < dim - 1; ++i)
           xi[i] = closest.xi[i];
         const double *vel = face_record + header_size + nn * dim;
-        double        phi[9], grad[9][2];
+        double        grad[9][2];
         face_shape (&xi[0], phi, grad);
         for (unsigned int a = 0; a < nn; ++a)
           for (unsigned int c = 0; c < dim; ++c)
@@ -394,7 +401,7 @@ ParticleContact<dim>::add_forces (const double *X,
                                                2 * k,
                                                mp * mf / (mp + mf));
         double       energy = 0, damping_pressure = 0;
-        t       = penalty_traction<dim> (parameters,
+        t          = penalty_traction<dim> (parameters,
                                    k,
                                    c,
                                    gap,
@@ -405,7 +412,9 @@ ParticleContact<dim>::add_forces (const double *X,
                                    sliding[q],
                                    energy,
                                    damping_pressure);
-        damping = damping_pressure * closest.normal;
+        damping    = damping_pressure * closest.normal;
+        last_kt[q] = parameters.tangential_penalty_ratio * k;
+        touching   = true;
         this->energy.stored[p] += w * energy;
         areas[p * np + other] += 0.5 * w;
         areas[other * np + p] += 0.5 * w;
@@ -423,6 +432,29 @@ ParticleContact<dim>::add_forces (const double *X,
     {
       tangential[q] = Tensor<1, dim> ();
       sliding[q]    = 0;
+    }
+    if (heat != nullptr &&
+        tau_old.norm_square () + tangential[q].norm_square () > 0)
+    {
+      // Split by the particles' weights; the partner's share goes to the
+      // face's nodes at the projection (with the reaction; a contact that
+      // just ended puts all of its spring's energy into this particle).
+      const double h =
+          w *
+          friction_heat<dim> (
+              tangential[q], tau_old, vq - face_velocity[q], dt, last_kt[q]);
+      const double wp = heat_weight.empty () ? 1. : heat_weight[p];
+      const double wo = heat_weight.empty () ? 1. : heat_weight[other];
+      const double own =
+          touching && other != p ? (wp + wo > 0 ? wp / (wp + wo) : 0.5) : 1.;
+      for (unsigned int a = 0; a < npf; ++a)
+        heat[id[a * dim]] += N[a] * own * h;
+      if (own < 1)
+      {
+        double *r = &reaction[heat_offset + std::size_t (best) * nn];
+        for (unsigned int a = 0; a < nn; ++a)
+          r[a] += phi[a] * (1 - own) * h;
+      }
     }
     // Work taken out of the point's particle (trapezoidal rule); the
     // damper's share is booked on the point's particle.
@@ -457,6 +489,10 @@ ParticleContact<dim>::add_forces (const double *X,
         for (unsigned int c = 0; c < dim; ++c)
           force[faces.dof_index[(local * nn + a) * dim + c]] +=
               reaction[(std::size_t (f) * nn + a) * dim + c];
+      if (heat != nullptr)
+        for (unsigned int a = 0; a < nn; ++a)
+          heat[faces.dof_index[(local * nn + a) * dim]] +=
+              reaction[heat_offset + std::size_t (f) * nn + a];
     }
   }
 }

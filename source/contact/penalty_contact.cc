@@ -107,14 +107,25 @@ template <int dim>
 void
 PenaltyContact<dim>::add_forces (const State &state, VectorType &force)
 {
-  const double *X  = state.reference_position.begin ();
-  const double *u  = state.displacement.begin ();
-  const double *v  = state.velocity.begin ();
-  double       *ff = force.begin ();
+  const double *X    = state.reference_position.begin ();
+  const double *u    = state.displacement.begin ();
+  const double *v    = state.velocity.begin ();
+  double       *ff   = force.begin ();
+  double       *heat = friction_heat ? friction_heat->begin () : nullptr;
   if (wall_contact)
-    wall_contact->add_forces (X, u, v, state.time, state.dt, ff);
+    wall_contact->add_forces (X, u, v, state.time, state.dt, ff, heat);
   if (particle_contact)
-    particle_contact->add_forces (X, u, v, state.dt, ff);
+    particle_contact->add_forces (X, u, v, state.dt, ff, heat);
+}
+
+template <int dim>
+void
+PenaltyContact<dim>::set_friction_heat (VectorType                &heat,
+                                        const std::vector<double> &weights)
+{
+  friction_heat = &heat;
+  if (particle_contact)
+    particle_contact->set_heat_partition (weights);
 }
 
 template <int dim>

@@ -36,7 +36,8 @@ WallContact<dim>::add_forces (const double *reference_position,
                               const double *v,
                               const double  time,
                               const double  dt,
-                              double       *force)
+                              double       *force,
+                              double       *heat)
 {
   const unsigned int nw = walls.size ();
   const unsigned int nn = points.nodes_per_face;
@@ -70,7 +71,8 @@ WallContact<dim>::add_forces (const double *reference_position,
       const std::size_t s    = std::size_t (q) * nw + wi;
       const double      gap =
           (x - (wall.point + time * wall.velocity)) * wall.normal;
-      Tensor<1, dim> t, damping;
+      Tensor<1, dim>       t, damping;
+      const Tensor<1, dim> tau_old = tangential[s];
       if (gap < 0)
       {
         // The wall is rigid: the point's own surface layer on the spring.
@@ -99,6 +101,18 @@ WallContact<dim>::add_forces (const double *reference_position,
       {
         tangential[s] = Tensor<1, dim> ();
         sliding[s]    = 0;
+      }
+      if (heat != nullptr &&
+          tau_old.norm_square () + tangential[s].norm_square () > 0)
+      {
+        const double h =
+            w * friction_heat<dim> (tangential[s],
+                                    tau_old,
+                                    vq - wall.velocity,
+                                    dt,
+                                    wall.friction.tangential_penalty_ratio * k);
+        for (unsigned int a = 0; a < nn; ++a)
+          heat[id[a * dim]] += N[a] * h;
       }
       // Work taken out of the particle over the step (trapezoidal rule).
       energy.absorbed[p] -= 0.5 * dt * w * ((t + previous_traction[s]) * vq);

@@ -308,6 +308,7 @@ ParticleHeat<dim>::setup ()
   T.update_ghost_values ();
   local_constraints.distribute (T);
   plastic_heat_local.assign (np, 0.);
+  friction_heat_local.assign (np, 0.);
   surface_heat_local.assign (np, 0.);
   // Heat put in by holding the surface at its temperature from the start.
   for (const auto i : surface_entries)
@@ -318,6 +319,76 @@ ParticleHeat<dim>::setup ()
   steps_since      = 0;
   conduction_steps = 0;
   update_softening ();
+}
+
+template <int dim>
+void
+ParticleHeat<dim>::take_friction_heat (PenaltyContact<dim> &contact)
+{
+  contact_heat.reinit (solid.displacement ());
+  contact_heat = 0;
+  std::vector<double> weights;
+  for (const auto &m : materials)
+    weights.push_back (std::sqrt (m.thermal.conductivity * m.density *
+                                  m.thermal.specific_heat));
+  contact.set_friction_heat (contact_heat, weights);
+  has_contact_heat = true;
+
+  // The x component of each solid node is the temperature's node: the
+  // same base element on the same cells.
+  const auto                          &solid_dofs = solid.get_dof_handler ();
+  const auto                          &fe_system  = solid_dofs.get_fe ();
+  const auto                          &from = *contact_heat.get_partitioner ();
+  const auto                          &to   = *T.get_partitioner ();
+  std::vector<types::global_dof_index> system_dofs (
+      fe_system.n_dofs_per_cell ()),
+      dofs (fe.n_dofs_per_cell ());
+  contact_to_heat.clear ();
+  for (const auto &cell : dof_handler.active_cell_iterators ())
+    if (cell->is_locally_owned ())
+    {
+      const typename DoFHandler<dim>::active_cell_iterator solid_cell (
+          &solid.get_triangulation (),
+          cell->level (),
+          cell->index (),
+          &solid_dofs);
+      solid_cell->get_dof_indices (system_dofs);
+      cell->get_dof_indices (dofs);
+      for (unsigned int i = 0; i < system_dofs.size (); ++i)
+      {
+        const auto [component, node] = fe_system.system_to_component_index (i);
+        if (component != 0 || !from.in_local_range (system_dofs[i]))
+          continue;
+        AssertThrow (to.in_local_range (dofs[node]),
+                     ExcMessage ("a solid node and its temperature node "
+                                 "are owned by different ranks"));
+        contact_to_heat.emplace_back (from.global_to_local (system_dofs[i]),
+                                      to.global_to_local (dofs[node]));
+      }
+    }
+  std::sort (contact_to_heat.begin (), contact_to_heat.end ());
+  contact_to_heat.erase (
+      std::unique (contact_to_heat.begin (), contact_to_heat.end ()),
+      contact_to_heat.end ());
+}
+
+template <int dim>
+void
+ParticleHeat<dim>::add_friction_heat ()
+{
+  if (!has_contact_heat)
+    return;
+  solid.sum_nodal_load (contact_heat);
+  for (const auto &[from, to] : contact_to_heat)
+  {
+    const double h = contact_heat.local_element (from);
+    if (h == 0)
+      continue;
+    T.local_element (to) += h * inverse_capacity[to];
+    if (owned_particle[to] >= 0)
+      friction_heat_local[owned_particle[to]] += h;
+  }
+  contact_heat = 0;
 }
 
 template <int dim>
@@ -336,6 +407,7 @@ ParticleHeat<dim>::update ()
 {
   steps_since = 0;
   add_plastic_heat ();
+  add_friction_heat ();
   const double span = solid.time () - heat_time;
   if (any_conduction && span > 0)
   {
@@ -447,9 +519,10 @@ template <int dim>
 std::vector<typename ParticleHeat<dim>::ParticleTemperature>
 ParticleHeat<dim>::particle_temperatures () const
 {
-  const unsigned int  np = materials.size ();
-  const double        T0 = parameters.initial_temperature;
-  std::vector<double> sums (4 * np, 0.), lows (np, 1e300), highs (np, -1e300);
+  const unsigned int     np = materials.size ();
+  const double           T0 = parameters.initial_temperature;
+  constexpr unsigned int S  = 5;
+  std::vector<double> sums (S * np, 0.), lows (np, 1e300), highs (np, -1e300);
   for (unsigned int i = 0; i < T.locally_owned_size (); ++i)
   {
     const int p = owned_particle[i];
@@ -457,15 +530,16 @@ ParticleHeat<dim>::particle_temperatures () const
       continue;
     const double Ti = T.local_element (i);
     const double Ci = capacity.local_element (i);
-    sums[4 * p] += Ci * (Ti - T0);
-    sums[4 * p + 1] += Ci;
+    sums[S * p] += Ci * (Ti - T0);
+    sums[S * p + 1] += Ci;
     lows[p]  = std::min (lows[p], Ti);
     highs[p] = std::max (highs[p], Ti);
   }
   for (unsigned int p = 0; p < np; ++p)
   {
-    sums[4 * p + 2] = plastic_heat_local[p];
-    sums[4 * p + 3] = surface_heat_local[p];
+    sums[S * p + 2] = plastic_heat_local[p];
+    sums[S * p + 3] = surface_heat_local[p];
+    sums[S * p + 4] = friction_heat_local[p];
   }
   Utilities::MPI::sum (sums, comm, sums);
   Utilities::MPI::min (lows, comm, lows);
@@ -473,14 +547,15 @@ ParticleHeat<dim>::particle_temperatures () const
   std::vector<ParticleTemperature> result (np);
   for (unsigned int p = 0; p < np; ++p)
   {
-    auto &r        = result[p];
-    r.heat         = sums[4 * p];
-    r.capacity     = sums[4 * p + 1];
-    r.mean         = T0 + (r.capacity > 0 ? r.heat / r.capacity : 0.);
-    r.min          = lows[p];
-    r.max          = highs[p];
-    r.plastic_heat = sums[4 * p + 2];
-    r.surface_heat = sums[4 * p + 3];
+    auto &r         = result[p];
+    r.heat          = sums[S * p];
+    r.capacity      = sums[S * p + 1];
+    r.friction_heat = sums[S * p + 4];
+    r.mean          = T0 + (r.capacity > 0 ? r.heat / r.capacity : 0.);
+    r.min           = lows[p];
+    r.max           = highs[p];
+    r.plastic_heat  = sums[S * p + 2];
+    r.surface_heat  = sums[S * p + 3];
   }
   return result;
 }

@@ -255,7 +255,11 @@ SolidPart<dim>::setup ()
 {
   model->setup ();
   if (heat)
+  {
     heat->setup ();
+    if (contact)
+      heat->take_friction_heat (*contact);
+  }
 }
 
 template <int dim>
@@ -427,13 +431,18 @@ template <int dim>
 double
 SolidPart<dim>::heat_balance_error () const
 {
-  // Relative to the heat put in (absolute before any).
+  // Relative to the heat put in, or, while that is smaller, to the heat
+  // of a rise of the mean temperature by 1e-6 T_0 (the round-off of sum
+  // C_i (T_i - T_0) is about 1e-16 C T_0 per update).
   double content = 0, put_in = 0, scale = 0;
   for (const auto &t : current_temperatures)
   {
+    scale = std::max (scale,
+                      1e-6 * t.capacity * heat_parameters.initial_temperature);
     content += t.heat;
-    put_in += t.plastic_heat + t.surface_heat;
-    scale += std::abs (t.plastic_heat) + std::abs (t.surface_heat);
+    put_in += t.plastic_heat + t.friction_heat + t.surface_heat;
+    scale += std::abs (t.plastic_heat) + std::abs (t.friction_heat) +
+             std::abs (t.surface_heat);
   }
   return scale > 0 ? (content - put_in) / scale : content - put_in;
 }
@@ -581,6 +590,7 @@ SolidPart<dim>::add_row (TimeSeriesRow &row)
       row.add (pre + "max_temperature", t.max);
       row.add (pre + "heat", t.heat);
       row.add (pre + "plastic_heat", t.plastic_heat);
+      row.add (pre + "friction_heat", t.friction_heat);
       row.add (pre + "surface_heat", t.surface_heat);
       content += t.heat;
       peak_temperature[p] = std::max (peak_temperature[p], t.max);
@@ -709,6 +719,7 @@ SolidPart<dim>::add_summary (Summary &summary) const
       summary.add (pre + "heat_capacity", t.capacity);
       summary.add (pre + "final_heat", t.heat);
       summary.add (pre + "plastic_heat", t.plastic_heat);
+      summary.add (pre + "friction_heat", t.friction_heat);
       summary.add (pre + "surface_heat", t.surface_heat);
     }
   }
@@ -841,7 +852,8 @@ SolidPart<dim>::report (std::ostream &out) const
     out << "  particle " << p << " heat: mean temperature "
         << current_temperatures[p].mean << " K, peak " << peak_temperature[p]
         << " K, plastic heat " << current_temperatures[p].plastic_heat << " "
-        << joule << ", through the surface "
+        << joule << ", friction heat " << current_temperatures[p].friction_heat
+        << " " << joule << ", through the surface "
         << current_temperatures[p].surface_heat << " " << joule << "\n";
   if (heat)
     out << "  heat balance error " << max_heat_balance_error

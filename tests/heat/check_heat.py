@@ -6,12 +6,14 @@ named check per test:
 
 adiabatic            parameter_files/plastic-heating.prm with Thermal
                      conductivity = 0: the block's mean temperature rise
-                     equals beta W_p / (rho c V) (V = the block's exact
-                     volume) to 1e-11, the heat balance to 1e-11.
+                     equals (beta W_p + Q_friction) / (rho c V) (V = the
+                     block's exact volume; Q_friction, 1e-9 of beta W_p, is
+                     the sticking walls' friction heat) to 1e-11, the heat
+                     balance to 1e-10.
 insulated            the same study with conduction (k = 45): the mean rise
                      is the same formula to 1e-11 (conduction conserves the
                      heat content, the surface is insulated), the heat
-                     balance to 1e-11, and the peak temperature is below
+                     balance to 1e-10, and the peak temperature is below
                      the adiabatic run's (conduction spreads the heat).
 johnson_cook         the same study at a uniform 1050 K with Johnson-Cook
                      softening (T_r 300 K, T_m 1800 K, m = 2: factor 0.75)
@@ -19,6 +21,18 @@ johnson_cook         the same study at a uniform 1050 K with Johnson-Cook
                      of the perfectly plastic block is 0.75 sigma_y to
                      1e-9 (the kernel's radial return uses the softened
                      curve), and sigma_y without softening.
+friction_wall        parameter_files/sliding-block.prm with heat: the
+                     friction heat the contact points put into the block
+                     (-dt/2 (tau^{n+1} + tau^n) . v_rel - the stick spring's
+                     energy change, per point) equals the friction work
+                     the contact books from its energy residual within
+                     1e-5 (measured 8e-8), the heat balance to 1e-10.
+friction_pair        parameter_files/oblique-pair.prm as disks (2D): the
+                     sliding pair's friction heat equals their friction work
+                     within 1e-4 (measured 1.4e-5), the equal particles get
+                     half each to 1e-9, and with particle 1's conductivity
+                     4 times particle 0's (effusivity ratio 2) particle 1
+                     gets 2/3 of it to 1e-9 (Blok's partition).
 sphere_series        parameter_files/sphere-conduction.prm (axisymmetric
                      ball, surface held at T_s) at 3 and 4 global
                      refinements: the mean and centre temperatures against
@@ -48,6 +62,10 @@ TOP = os.path.dirname(os.path.dirname(HERE))
 HEATING = os.path.join(TOP, "parameter_files", "plastic-heating.prm")
 SPHERE = os.path.join(TOP, "parameter_files", "sphere-conduction.prm")
 FO_MIN = 0.03
+# Round-off of the heat balance: each update adds about 1e-16 C T_0 to the
+# heat content's error; over a run's ~1000 updates that is ~1e-11 of the
+# heat put in here.
+BALANCE = 1e-10
 results = []
 check = recorder(results)
 
@@ -59,8 +77,9 @@ def number(entries, key):
 
 
 def heating_reference(summary, entries):
-    """beta W_p / (rho c V) of the block, V its exact (straight-sided)
-    volume per unit depth."""
+    """(beta W_p + Q_friction) / (rho c V) of the block, V its exact
+    (straight-sided) volume per unit depth; the friction heat of the rough
+    walls, where the block sticks, is 1e-9 of the plastic heat."""
     m = "Materials/steel/"
     rho, c = number(entries, m + "Density"), number(entries, m + "Specific heat")
     beta = number(entries, m + "Taylor-Quinney factor")
@@ -70,7 +89,8 @@ def heating_reference(summary, entries):
     work = summary_value(summary, "p0_plastic_work")
     if not work > 0:
         sys.exit("FAIL: no plastic work: the study does not test heating")
-    return beta * work / (rho * c * volume)
+    friction = summary_value(summary, "p0_friction_heat")
+    return (beta * work + friction) / (rho * c * volume)
 
 
 def heating_run(exe, conductivity):
@@ -87,7 +107,7 @@ def heating_run(exe, conductivity):
     check(f"k = {conductivity}: mean temperature rise / (beta W_p / (rho c V))",
           rise / reference, 1.0, 1e-11)
     check(f"k = {conductivity}: heat balance error (largest)",
-          summary_value(summary, "heat_balance_error_max"), 0.0, 1e-11)
+          summary_value(summary, "heat_balance_error_max"), 0.0, BALANCE)
     return summary
 
 
@@ -122,6 +142,52 @@ def johnson_cook(exe):
         peak = max(r["max_von_mises_stress"] for r in rows)
         check(f"{softening}: largest von Mises stress / ({factor} sigma_y)",
               peak / (factor * sigma_y), 1.0, 1e-9)
+    finish(results)
+
+
+SLIDING = os.path.join(TOP, "parameter_files", "sliding-block.prm")
+PAIR = os.path.join(TOP, "parameter_files", "oblique-pair.prm")
+
+
+def friction_wall(exe):
+    summary, _ = run_study(exe, SLIDING, 1, {"Heat/Enabled": "true"}, "sliding")
+    heat = summary_value(summary, "p0_friction_heat")
+    work = summary_value(summary, "p0_friction_work")
+    if not work > 0:
+        sys.exit("FAIL: no friction work: the study does not test friction heat")
+    check("sliding block: friction heat / friction work", heat / work, 1.0, 1e-5)
+    check("sliding block: heat balance error (largest)",
+          summary_value(summary, "heat_balance_error_max"), 0.0, BALANCE)
+    finish(results)
+
+
+def friction_pair(exe):
+    disks = {"Heat/Enabled": "true", "Dimension": "2", "Shape": "disk",
+             "Global refinement": "3"}
+    for p, sign in ((0, -1), (1, 1)):
+        pre = f"Particles/Particle {p}/"
+        disks.update({pre + "Center": f"{sign * 1.002e-3}, 0",
+                      pre + "Velocity": f"{-sign * 5}, {-sign * 10}",
+                      pre + "Local refinement direction": f"{-sign}, 0"})
+    copper = {"Materials/Names": "steel, copper",
+              "Particles/Particle 1/Material": "copper",
+              "Materials/copper/Density": "7850",
+              "Materials/copper/Young's modulus": "200e9",
+              "Materials/copper/Poisson's ratio": "0.3",
+              "Materials/copper/Thermal conductivity": "180"}
+    for label, entries, share in (("equal", {}, 0.5),
+                                  ("effusivity ratio 2", copper, 2 / 3)):
+        summary, _ = run_study(exe, PAIR, 1, dict(disks, **entries), "pair")
+        heat = [summary_value(summary, f"p{p}_friction_heat") for p in (0, 1)]
+        work = sum(summary_value(summary, f"p{p}_friction_work") for p in (0, 1))
+        if not work > 0:
+            sys.exit("FAIL: no friction work: the study does not test friction heat")
+        check(f"{label}: friction heat / friction work", sum(heat) / work,
+              1.0, 1e-4)
+        check(f"{label}: particle 1's share of the friction heat",
+              heat[1] / sum(heat), share, 1e-9)
+        check(f"{label}: heat balance error (largest)",
+              summary_value(summary, "heat_balance_error_max"), 0.0, BALANCE)
     finish(results)
 
 
@@ -203,6 +269,7 @@ def ball_3d(exe):
 
 if __name__ == "__main__":
     exe, run = named_check(__doc__, [adiabatic, insulated, johnson_cook,
+                                     friction_wall, friction_pair,
                                      sphere_series,
                                      cylinder_series, ball_3d])
     run(exe)

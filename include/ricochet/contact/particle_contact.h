@@ -48,7 +48,17 @@ public:
               const double *u,
               const double *v,
               double        dt,
-              double       *force);
+              double       *force,
+              double       *heat = nullptr);
+
+  /// Where add_forces gets `heat`: each particle's share weight of the
+  /// friction heat made between two surfaces (its thermal effusivity
+  /// sqrt(k rho c), Blok's partition; equal weights halve it).
+  void
+  set_heat_partition (const std::vector<double> &weights)
+  {
+    heat_weight = weights;
+  }
 
   /// Per particle: the energy booked by particle contact (this rank;
   /// boundary_work stays zero).
@@ -118,6 +128,9 @@ private:
   std::vector<dealii::Tensor<1, dim>> tangential, previous, previous_damping,
       face_velocity;
   std::vector<unsigned char> sliding;
+  /// [point]: stick-spring stiffness of its last contact (friction heat
+  /// when it ends), and the particles' heat share weights.
+  std::vector<double> last_kt, heat_weight;
 
   // Work arrays, kept between calls.
   std::vector<double>       boxes;  // [particle][2 dim] (-min, max)

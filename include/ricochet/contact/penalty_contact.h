@@ -47,6 +47,14 @@ public:
   void
   add_forces (const State &state, VectorType &force) override;
 
+  /// From now on every add_forces adds each contact point's friction heat
+  /// (penalty_law.h, friction_heat) [J] to the x entries of its nodes in
+  /// `heat` (laid out like u; owned and ghost entries, not condensed),
+  /// between particles split by `weights` (one per particle: the thermal
+  /// effusivity), at walls all into the particle.
+  void
+  set_friction_heat (VectorType &heat, const std::vector<double> &weights);
+
   bool
   books_own_energy () const override
   {
@@ -112,6 +120,8 @@ public:
   write_contact_points (const std::string &file_name) const;
 
 private:
+  /// Friction heat output (set_friction_heat; null: none).
+  VectorType                 *friction_heat = nullptr;
   MPI_Comm                    comm;
   ContactParameters           parameters;
   std::vector<RigidWall<dim>> walls;

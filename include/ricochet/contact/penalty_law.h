@@ -95,6 +95,30 @@ penalty_traction (const ContactParameters      &parameters,
   return pressure * normal + tangential;
 }
 
+/**
+ * Heat made by friction at one contact point over a step, per unit area:
+ * the work of the tangential (stick-spring) traction on the relative
+ * velocity, by the trapezoidal rule as the energy books take it, less the
+ * change of the energy the stick spring holds,
+ *   -dt/2 (tau^{n+1} + tau^n) . v_rel - (|tau^{n+1}|^2 - |tau^n|^2) / (2 k_t).
+ * Zero while the point sticks on a plane that does not turn (tau^{n+1} =
+ * tau^n - k_t dt v_rel), the Coulomb dissipation while it slides, and the
+ * spring's energy when the point leaves the contact (tau^{n+1} = 0).
+ */
+template <int dim>
+inline double
+friction_heat (const dealii::Tensor<1, dim> &tau_new,
+               const dealii::Tensor<1, dim> &tau_old,
+               const dealii::Tensor<1, dim> &relative_velocity,
+               const double                  dt,
+               const double                  kt)
+{
+  if (!(kt > 0))
+    return 0.;
+  return -0.5 * dt * ((tau_new + tau_old) * relative_velocity) -
+         (tau_new.norm_square () - tau_old.norm_square ()) / (2 * kt);
+}
+
 /// Appends one contact-point record (see contact_point_record_size).
 template <int dim>
 inline void

@@ -37,7 +37,10 @@ public:
    * X + u (t_{n+1}), velocities v_{n+1/2}; `time` is t_{n+1}. Accumulates,
    * per particle, the work the walls take out of the particle (trapezoidal,
    * consistent with the solid's energy bookkeeping) and, per particle and
-   * wall, the normal and tangential force.
+   * wall, the normal and tangential force. Where `heat` is given (laid
+   * out like u), each point's friction heat (friction_heat) goes to its
+   * nodes' x entries, all of it into the particle (the walls are rigid
+   * and take no heat).
    */
   void
   add_forces (const double *reference_position,
@@ -45,7 +48,8 @@ public:
               const double *v,
               double        time,
               double        dt,
-              double       *force);
+              double       *force,
+              double       *heat = nullptr);
 
   unsigned int
   n_walls () const

@@ -8,6 +8,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 
 #include <ricochet/base/local_constraints.h>
+#include <ricochet/contact/penalty_contact.h>
 #include <ricochet/material/solid_material.h>
 #include <ricochet/solid/explicit_solid.h>
 
@@ -73,8 +74,9 @@ public:
     double heat = 0, capacity = 0;
     /// Capacity-weighted mean, smallest and largest nodal temperature [K].
     double mean = 0, min = 0, max = 0;
-    /// Heat from plastic work, and through the surface (into the body).
-    double plastic_heat = 0, surface_heat = 0;
+    /// Heat from plastic work, from friction at contacts, and through
+    /// the surface (into the body).
+    double plastic_heat = 0, friction_heat = 0, surface_heat = 0;
   };
 
   /// The materials are the solid's (one per particle), `degree` its
@@ -90,6 +92,12 @@ public:
   /// stable step, the initial temperature.
   void
   setup ();
+
+  /// After setup(): the contact's friction heat becomes a source (split
+  /// between two particles by their effusivities sqrt(k rho c), at walls
+  /// all into the particle).
+  void
+  take_friction_heat (PenaltyContact<dim> &contact);
 
   /// After every solid step: updates the heat when due.
   void
@@ -135,6 +143,9 @@ private:
   /// Adds the plastic heat since the last update to the temperature.
   void
   add_plastic_heat ();
+  /// Adds the friction heat the contact gathered since the last update.
+  void
+  add_friction_heat ();
   /// n forward-Euler conduction steps of size h.
   void
   conduct (double h);
@@ -180,8 +191,14 @@ private:
   double        heat_time        = 0;
   unsigned int  steps_since      = 0;
   unsigned long conduction_steps = 0;
+  /// Friction heat gathered by the contact, laid out like u (x entries),
+  /// and the owned pairs (entry in it, entry of T).
+  VectorType                                         contact_heat;
+  bool                                               has_contact_heat = false;
+  std::vector<std::pair<unsigned int, unsigned int>> contact_to_heat;
   /// Per particle, this rank's share.
-  std::vector<double> plastic_heat_local, surface_heat_local;
+  std::vector<double> plastic_heat_local, friction_heat_local,
+      surface_heat_local;
 };
 } // namespace ricochet
 

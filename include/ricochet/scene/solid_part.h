@@ -188,8 +188,9 @@ private:
                       current_temperatures;
   std::vector<double> peak_temperature;
   double              max_heat_balance_error = 0;
-  /// (heat content - plastic heat - surface heat) / their scale, the
-  /// particles summed (last sample).
+  /// (heat content - plastic, friction and surface heat) / the heat put
+  /// in, the particles summed (last sample); see its definition for the
+  /// floor of the scale.
   double
   heat_balance_error () const;
 

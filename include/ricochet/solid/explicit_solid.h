@@ -373,6 +373,16 @@ public:
     return plastic_work;
   }
 
+  /// A nodal load laid out like u, added into on owned and ghost entries
+  /// (e.g. contact's friction heat): condensed onto the constrained
+  /// space and summed over the ranks (collective).
+  void
+  sum_nodal_load (VectorType &vector) const
+  {
+    condense (vector);
+    vector.compress (dealii::VectorOperation::add);
+  }
+
   /// Thermal softening (ParticleHeat): from now on the flow curve of the
   /// cell behind each lane is multiplied by factor[batch * simd_width +
   /// lane], and the cached flow stresses follow. Empty: no softening.
