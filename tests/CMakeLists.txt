@@ -846,10 +846,10 @@ add_test(NAME drag_laws_implementation
 # 1e-5, contact time within 2e-3, peak force on the line of centres; the
 # flow pushes the disks along it while changing the collision by < 1 %.
 # (tests/check_coupled_study.py; J2 at 150 m/s is the case that needs the
-# closed cells to keep only a positive volume.) The elastic study has the
-# label long (42 s; issue 32's drag checks took its room in the default
-# set): the default set keeps the J2 one, which runs the same coupling,
-# and the elastic collisions in the gas of coupled_collision_in_gas*.
+# closed cells to keep only a positive volume.) Both have the label long
+# (42 and 43 s; issue 32's drag checks and issue 34's heat checks took
+# their room in the default set): the default set keeps the collisions in
+# the gas of coupled_collision_in_gas*, which run the same coupling.
 foreach(material elastic j2)
   set(study_material ${material})
   if(material STREQUAL "j2")
@@ -861,7 +861,8 @@ foreach(material elastic j2)
   set_tests_properties(coupled_study_regression_${material}
                      PROPERTIES PROCESSORS 2)
 endforeach()
-set_tests_properties(coupled_study_regression_elastic PROPERTIES LABELS long)
+set_tests_properties(coupled_study_regression_elastic
+                     coupled_study_regression_j2 PROPERTIES LABELS long)
 # Gas/Box margins (the box built around the particles): a count that does
 # not fit the dimension, and margins together with corners, are refused
 # naming the entry (parameter_files/coupled-collision.prm sets margins).
