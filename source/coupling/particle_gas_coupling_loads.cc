@@ -193,7 +193,11 @@ ParticleGasCoupling<dim>::advance (
                         particle_cell_size[p] / impedance);
   }
   added_mass_limited = step_limit < max_dt && step_limit < gas.stable_step ();
-  const double dt    = gas.advance (step_limit);
+  if (heat)
+    set_wall_temperatures ();
+  const double dt = gas.advance (step_limit);
+  if (heat)
+    give_heat (dt);
 
   // Added mass: the gas a surface node pushes in one step, rho_f c_f dt
   // per unit area, against the node's rho_s h_s. The explicit exchange
@@ -313,6 +317,63 @@ ParticleGasCoupling<dim>::advance (
 }
 
 template <int dim>
+void
+ParticleGasCoupling<dim>::couple_heat (ParticleHeat<dim> &particle_heat)
+{
+  Assert (mapped, ExcMessage ("couple_heat () before setup ()"));
+  heat = &particle_heat;
+  point_heat.assign (point_force.size (), Tensor<1, dim> ());
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::set_wall_temperatures ()
+{
+  constexpr unsigned int nfv   = 1 << (dim - 1);
+  const auto             start = std::chrono::steady_clock::now ();
+  heat->update ();
+  evaluate (
+      load_map, load_table, heat->surface_temperature (), point_temperature);
+  for (std::size_t i = 0; i < hole_face.size (); ++i)
+  {
+    double mean = 0;
+    for (unsigned int k = 0; k < nfv; ++k)
+      mean += point_temperature[i * nfv + k][0] / nfv;
+    gas.set_wall_temperature (hole_face[i], mean);
+  }
+  transfer_time +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::give_heat (const double dt)
+{
+  constexpr unsigned int nfv   = 1 << (dim - 1);
+  const auto             start = std::chrono::steady_clock::now ();
+  const auto             faces = gas.boundary_faces ();
+  for (std::size_t i = 0; i < hole_face.size (); ++i)
+  {
+    const double q = dt * faces.step_heat (hole_face[i]);
+    heat_given += q;
+    for (unsigned int k = 0; k < nfv; ++k)
+      point_heat[i * nfv + k][0] = q / nfv;
+  }
+  integrate (point_heat, heat->nodal_heat (ParticleHeat<dim>::Source::gas));
+  transfer_time +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
+}
+
+template <int dim>
+double
+ParticleGasCoupling<dim>::heat_to_particles () const
+{
+  return Utilities::MPI::sum (heat_given, comm);
+}
+
+template <int dim>
 std::vector<std::vector<double>>
 ParticleGasCoupling<dim>::applied_loads () const
 {
@@ -354,9 +415,12 @@ ParticleGasCoupling<dim>::transfer_energy_error (
   double received = 0;
   for (const auto &s : states)
     received += s.external_work;
-  double given = 0;
+  // The work the gas gave: its energy through the holes less the heat it
+  // conducted there (the particles' heat, not their work).
+  const unsigned int hole  = slot_index (BoundarySlot::hole);
+  double             given = 0;
   for (unsigned int p = 0; p < particles.size (); ++p)
-    given += gas.boundary_work (slot_index (BoundarySlot::hole), p);
+    given += gas.boundary_work (hole, p) - gas.boundary_heat (hole, p);
   return received - given;
 }
 template class ParticleGasCoupling<2>;

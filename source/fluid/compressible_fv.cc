@@ -481,6 +481,13 @@ CompressibleFV<dim>::build_geometry ()
   fv::compute_metrics (mesh, true, settings.venkat_k);
   mesh.boundary_traction.assign (mesh.boundary_cell.size () * dim, 0.);
   mesh.boundary_energy_flux.assign (mesh.boundary_cell.size (), 0.);
+  mesh.boundary_heat_flux.assign (mesh.boundary_cell.size (), 0.);
+  // A conjugate wall starts at its condition's temperature until the
+  // coupling sets the particles' (set_wall_temperature).
+  mesh.boundary_wall_temperature.assign (mesh.boundary_cell.size (), 0.);
+  for (unsigned int f = 0; f < mesh.boundary_cell.size (); ++f)
+    mesh.boundary_wall_temperature[f] =
+        mesh.conditions[mesh.boundary_condition[f]].wall_temperature;
   mesh.boundary_mass_flux.assign (mesh.boundary_cell.size (), 0.);
   step_boundary_flux.assign (mesh.boundary_cell.size (), 0.);
   step_force.assign (mesh.boundary_cell.size () * dim, 0.);
@@ -488,6 +495,8 @@ CompressibleFV<dim>::build_geometry ()
   step_normal_stress.assign (mesh.boundary_cell.size (), 0.);
   step_tangential_force.assign (mesh.boundary_cell.size () * dim, 0.);
   boundary_work_done.assign (mesh.boundary_cell.size (), 0.);
+  step_heat.assign (mesh.boundary_cell.size (), 0.);
+  boundary_heat_done.assign (mesh.boundary_cell.size (), 0.);
   mesh.rate.assign (mesh.n_owned, 0.);
 }
 

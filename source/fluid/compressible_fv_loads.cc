@@ -89,6 +89,7 @@ CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
   {
     std::fill (step_force.begin (), step_force.end (), 0.);
     std::fill (step_power.begin (), step_power.end (), 0.);
+    std::fill (step_heat.begin (), step_heat.end (), 0.);
     std::fill (step_normal_stress.begin (), step_normal_stress.end (), 0.);
     std::fill (
         step_tangential_force.begin (), step_tangential_force.end (), 0.);
@@ -117,6 +118,7 @@ CompressibleFV<dim>::add_stage_loads (const unsigned int stage)
     for (unsigned int d = 0; d < dim; ++d)
       step_tangential_force[f * dim + d] += A * (t[d] - tn * n[d]);
     step_power[f] += A * mesh.boundary_energy_flux[f];
+    step_heat[f] += A * mesh.boundary_heat_flux[f];
   }
   // Voidage: the pressure on the particles' share of the boundary faces
   // (add_solid_pressure_flux) leaves through them as well.
@@ -220,6 +222,41 @@ CompressibleFV<dim>::boundary_work (const int slot, const int hole) const
   if (slot < 0 && hole < 0)
     work += closed_wall_work;
   return Utilities::MPI::sum (work, comm);
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::boundary_heat (const int slot, const int hole) const
+{
+  double heat = 0;
+  for (unsigned int f = 0; f < boundary_slot.size (); ++f)
+    if ((slot < 0 || boundary_slot[f] == slot) &&
+        (hole < 0 || int (boundary_hole[f]) == hole))
+      heat += boundary_heat_done[f];
+  return Utilities::MPI::sum (heat, comm);
+}
+
+template <int dim>
+double
+CompressibleFV<dim>::hole_heat_rate (const unsigned int h) const
+{
+  const unsigned int slot = slot_index (BoundarySlot::hole);
+  double             rate = 0;
+  for (unsigned int f = 0; f < boundary_slot.size (); ++f)
+    if (boundary_slot[f] == slot && boundary_hole[f] == h)
+      rate += step_heat[f];
+  return Utilities::MPI::sum (rate, comm);
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::set_wall_temperature (const unsigned int f,
+                                           const double       temperature)
+{
+  Assert (mesh.conditions[mesh.boundary_condition[f]].conjugate,
+          ExcMessage ("a wall temperature for a face whose wall is not "
+                      "conjugate"));
+  mesh.boundary_wall_temperature[f] = temperature;
 }
 
 template <int dim>

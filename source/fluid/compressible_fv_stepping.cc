@@ -425,7 +425,10 @@ CompressibleFV<dim>::finish_step (
     const std::chrono::steady_clock::time_point &start)
 {
   for (unsigned int f = 0; f < step_power.size (); ++f)
+  {
     boundary_work_done[f] += dt * step_power[f];
+    boundary_heat_done[f] += dt * step_heat[f];
+  }
   // The mass that left through the boundary faces (of owned cells) over
   // the step, with the stages' weights: what the cells lost.
   for (const double flux : step_boundary_flux)

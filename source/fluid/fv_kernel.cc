@@ -280,6 +280,7 @@ residual_impl (Mesh           &mesh,
     const double            *xf = &mesh.boundary_face_centroid[f * dim];
     const BoundaryCondition &bc = mesh.conditions[mesh.boundary_condition[f]];
     bool                     fell_back = false;
+    mesh.boundary_heat_flux[f]         = 0;
     // A moving boundary face: the boundary condition in its frame.
     const double  s = mesh.moving ? mesh.boundary_speed[f] : 0.;
     const double *u_surface =
@@ -391,8 +392,11 @@ residual_impl (Mesh           &mesh,
       double       Tf       = Ti;
       for (int d = 0; d < dim; ++d)
         u[d] = wi[1 + d];
-      const bool wall   = bc.type == Boundary::no_slip_wall;
-      const bool inflow = bc.type == Boundary::supersonic_inflow ||
+      const bool   wall             = bc.type == Boundary::no_slip_wall;
+      const double wall_temperature = bc.conjugate
+                                          ? mesh.boundary_wall_temperature[f]
+                                          : bc.wall_temperature;
+      const bool   inflow           = bc.type == Boundary::supersonic_inflow ||
                           bc.type == Boundary::velocity_inflow;
       const bool mirror =
           bc.type == Boundary::slip_wall || bc.type == Boundary::symmetry;
@@ -406,7 +410,7 @@ residual_impl (Mesh           &mesh,
         }
         if (inflow || bc.isothermal)
         {
-          Tf = inflow ? R.p / (R.rho * R_gas) : bc.wall_temperature;
+          Tf = inflow ? R.p / (R.rho * R_gas) : wall_temperature;
           correct_along<dim> (gT, e, Tf - Ti, distance);
         }
       }
@@ -487,8 +491,7 @@ residual_impl (Mesh           &mesh,
                                                model.kappa +
                                            model.jayatilleke (Pr)));
           const double cp = settings.gamma * R_gas / (settings.gamma - 1);
-          energy +=
-              wi[0] * cp * law.u_star * (bc.wall_temperature - Ti) / T_plus;
+          energy += wi[0] * cp * law.u_star * (wall_temperature - Ti) / T_plus;
         }
         Fv[nc - 1]          = energy;
         mesh.wall_y_star[f] = law.y_star;
@@ -505,6 +508,15 @@ residual_impl (Mesh           &mesh,
         for (int d = 0; d < dim; ++d)
           Fv[1 + d] = tnn * n[d];
         Fv[nc - 1] = 0;
+      }
+      // The conducted part of the energy flux: what the viscous energy
+      // flux carries beyond the traction's work on the face's velocity.
+      if (wall)
+      {
+        double work = 0;
+        for (int d = 0; d < dim; ++d)
+          work += u[d] * Fv[1 + d];
+        mesh.boundary_heat_flux[f] = -(Fv[nc - 1] - work);
       }
       for (int c = 0; c < nc; ++c)
         F[c] -= Fv[c];
@@ -609,6 +621,7 @@ residual_impl (Mesh           &mesh,
         for (int d = 0; d < dim; ++d)
           mesh.boundary_traction[f * dim + d] = 0;
         mesh.boundary_energy_flux[f] = 0;
+        mesh.boundary_heat_flux[f]   = 0;
         mesh.boundary_mass_flux[f]   = 0;
       }
     for (unsigned int i = 0; i < mesh.n_owned; ++i)

@@ -358,8 +358,12 @@ GasParameters<dim>::declare_parameters (ParameterHandler &prm)
     prm.declare_entry ("Wall temperature",
                        "adiabatic",
                        Patterns::Anything (),
-                       "No-slip wall: 'adiabatic' (no heat flux) or the "
-                       "temperature [K] of an isothermal wall.");
+                       "No-slip wall: 'adiabatic' (no heat flux), the "
+                       "temperature [K] of an isothermal wall, or (Boundary "
+                       "hole of a coupled scene with Heat/Enabled) "
+                       "'particle': the particles' surface temperature, "
+                       "and the heat the gas conducts into them heats them "
+                       "(the conjugate exchange).");
     prm.declare_entry ("Total pressure", "101325", Patterns::Double (), "[Pa]");
     prm.declare_entry ("Total temperature", "300", Patterns::Double (), "[K]");
     prm.declare_entry ("Flow direction",
@@ -752,7 +756,17 @@ GasParameters<dim>::parse_parameters (ParameterHandler &prm)
     {
       const std::string t = prm.get ("Wall temperature");
       bc.isothermal       = t != "adiabatic";
-      if (bc.isothermal)
+      bc.conjugate        = t == "particle";
+      parameters::require (!bc.conjugate || name == "hole",
+                           here,
+                           "Wall temperature",
+                           t,
+                           "'particle' only on Boundary hole (the "
+                           "particles' surfaces)");
+      if (bc.conjugate)
+        // Until the coupling sets the particles' surface temperatures.
+        bc.wall_temperature = 293.15;
+      else if (bc.isothermal)
       {
         double value = -1;
         try

@@ -302,13 +302,18 @@ ParticleHeat<dim>::setup ()
                     (m.plastic &&
                      m.thermal.softening != ThermalProperties::Softening::none);
 
-  T = parameters.initial_temperature;
+  // T holds the rise over T_0 (so that the heat content sum C_i T_i has
+  // the round-off of the rise, not of T_0).
+  const double held =
+      parameters.surface_temperature - parameters.initial_temperature;
+  T = 0;
   for (const auto i : surface_entries)
-    T.local_element (i) = parameters.surface_temperature;
+    T.local_element (i) = held;
   T.update_ghost_values ();
   local_constraints.distribute (T);
   plastic_heat_local.assign (np, 0.);
-  friction_heat_local.assign (np, 0.);
+  for (auto &local : source_heat_local)
+    local.assign (np, 0.);
   surface_heat_local.assign (np, 0.);
   // Heat put in by holding the surface at its temperature from the start.
   for (const auto i : surface_entries)
@@ -318,6 +323,8 @@ ParticleHeat<dim>::setup ()
   heat_time        = solid.time ();
   steps_since      = 0;
   conduction_steps = 0;
+  setup_solid_layout ();
+  update_solid_layout_temperature ();
   update_softening ();
 }
 
@@ -325,25 +332,33 @@ template <int dim>
 void
 ParticleHeat<dim>::take_friction_heat (PenaltyContact<dim> &contact)
 {
-  contact_heat.reinit (solid.displacement ());
-  contact_heat = 0;
   std::vector<double> weights;
   for (const auto &m : materials)
     weights.push_back (std::sqrt (m.thermal.conductivity * m.density *
                                   m.thermal.specific_heat));
-  contact.set_friction_heat (contact_heat, weights);
-  has_contact_heat = true;
+  contact.set_friction_heat (nodal_heat (Source::friction), weights);
+}
 
+template <int dim>
+void
+ParticleHeat<dim>::setup_solid_layout ()
+{
+  for (auto &input : inputs)
+  {
+    input.reinit (solid.displacement ());
+    input = 0;
+  }
+  solid_layout_temperature.reinit (solid.displacement ());
   // The x component of each solid node is the temperature's node: the
   // same base element on the same cells.
-  const auto                          &solid_dofs = solid.get_dof_handler ();
-  const auto                          &fe_system  = solid_dofs.get_fe ();
-  const auto                          &from = *contact_heat.get_partitioner ();
-  const auto                          &to   = *T.get_partitioner ();
+  const auto &solid_dofs = solid.get_dof_handler ();
+  const auto &fe_system  = solid_dofs.get_fe ();
+  const auto &from       = *solid_layout_temperature.get_partitioner ();
+  const auto &to         = *T.get_partitioner ();
   std::vector<types::global_dof_index> system_dofs (
       fe_system.n_dofs_per_cell ()),
       dofs (fe.n_dofs_per_cell ());
-  contact_to_heat.clear ();
+  solid_to_heat.clear ();
   for (const auto &cell : dof_handler.active_cell_iterators ())
     if (cell->is_locally_owned ())
     {
@@ -362,33 +377,34 @@ ParticleHeat<dim>::take_friction_heat (PenaltyContact<dim> &contact)
         AssertThrow (to.in_local_range (dofs[node]),
                      ExcMessage ("a solid node and its temperature node "
                                  "are owned by different ranks"));
-        contact_to_heat.emplace_back (from.global_to_local (system_dofs[i]),
-                                      to.global_to_local (dofs[node]));
+        solid_to_heat.emplace_back (from.global_to_local (system_dofs[i]),
+                                    to.global_to_local (dofs[node]));
       }
     }
-  std::sort (contact_to_heat.begin (), contact_to_heat.end ());
-  contact_to_heat.erase (
-      std::unique (contact_to_heat.begin (), contact_to_heat.end ()),
-      contact_to_heat.end ());
+  std::sort (solid_to_heat.begin (), solid_to_heat.end ());
+  solid_to_heat.erase (
+      std::unique (solid_to_heat.begin (), solid_to_heat.end ()),
+      solid_to_heat.end ());
 }
 
 template <int dim>
 void
-ParticleHeat<dim>::add_friction_heat ()
+ParticleHeat<dim>::add_nodal_heat ()
 {
-  if (!has_contact_heat)
-    return;
-  solid.sum_nodal_load (contact_heat);
-  for (const auto &[from, to] : contact_to_heat)
+  for (unsigned int s = 0; s < inputs.size (); ++s)
   {
-    const double h = contact_heat.local_element (from);
-    if (h == 0)
-      continue;
-    T.local_element (to) += h * inverse_capacity[to];
-    if (owned_particle[to] >= 0)
-      friction_heat_local[owned_particle[to]] += h;
+    solid.sum_nodal_load (inputs[s]);
+    for (const auto &[from, to] : solid_to_heat)
+    {
+      const double h = inputs[s].local_element (from);
+      if (h == 0)
+        continue;
+      T.local_element (to) += h * inverse_capacity[to];
+      if (owned_particle[to] >= 0)
+        source_heat_local[s][owned_particle[to]] += h;
+    }
+    inputs[s] = 0;
   }
-  contact_heat = 0;
 }
 
 template <int dim>
@@ -407,7 +423,7 @@ ParticleHeat<dim>::update ()
 {
   steps_since = 0;
   add_plastic_heat ();
-  add_friction_heat ();
+  add_nodal_heat ();
   const double span = solid.time () - heat_time;
   if (any_conduction && span > 0)
   {
@@ -419,7 +435,18 @@ ParticleHeat<dim>::update ()
   heat_time = solid.time ();
   T.update_ghost_values ();
   local_constraints.distribute (T);
+  update_solid_layout_temperature ();
   update_softening ();
+}
+
+template <int dim>
+void
+ParticleHeat<dim>::update_solid_layout_temperature ()
+{
+  for (const auto &[from, to] : solid_to_heat)
+    solid_layout_temperature.local_element (from) =
+        parameters.initial_temperature + T.local_element (to);
+  solid_layout_temperature.update_ghost_values ();
 }
 
 template <int dim>
@@ -483,12 +510,13 @@ ParticleHeat<dim>::conduct (const double h)
   work.compress (VectorOperation::add);
   for (unsigned int i = 0; i < T.locally_owned_size (); ++i)
     T.local_element (i) += work.local_element (i) * inverse_capacity[i];
+  const double held =
+      parameters.surface_temperature - parameters.initial_temperature;
   for (const auto i : surface_entries)
   {
     surface_heat_local[owned_particle[i]] +=
-        capacity.local_element (i) *
-        (parameters.surface_temperature - T.local_element (i));
-    T.local_element (i) = parameters.surface_temperature;
+        capacity.local_element (i) * (held - T.local_element (i));
+    T.local_element (i) = held;
   }
   ++conduction_steps;
 }
@@ -509,8 +537,8 @@ ParticleHeat<dim>::update_softening ()
     for (unsigned int i = 0; i < n; ++i)
       mean += cell_share[std::size_t (c) * n + i] *
               T.local_element (cell_dofs[std::size_t (c) * n + i]);
-    lane_softening[l] =
-        materials[cell_particle[c]].thermal.softening_factor (mean);
+    lane_softening[l] = materials[cell_particle[c]].thermal.softening_factor (
+        parameters.initial_temperature + mean);
   }
   solid.set_thermal_softening (lane_softening);
 }
@@ -521,16 +549,16 @@ ParticleHeat<dim>::particle_temperatures () const
 {
   const unsigned int     np = materials.size ();
   const double           T0 = parameters.initial_temperature;
-  constexpr unsigned int S  = 5;
+  constexpr unsigned int S  = 6;
   std::vector<double> sums (S * np, 0.), lows (np, 1e300), highs (np, -1e300);
   for (unsigned int i = 0; i < T.locally_owned_size (); ++i)
   {
     const int p = owned_particle[i];
     if (p < 0 || inverse_capacity[i] == 0)
       continue;
-    const double Ti = T.local_element (i);
+    const double Ti = T0 + T.local_element (i);
     const double Ci = capacity.local_element (i);
-    sums[S * p] += Ci * (Ti - T0);
+    sums[S * p] += Ci * T.local_element (i);
     sums[S * p + 1] += Ci;
     lows[p]  = std::min (lows[p], Ti);
     highs[p] = std::max (highs[p], Ti);
@@ -539,7 +567,8 @@ ParticleHeat<dim>::particle_temperatures () const
   {
     sums[S * p + 2] = plastic_heat_local[p];
     sums[S * p + 3] = surface_heat_local[p];
-    sums[S * p + 4] = friction_heat_local[p];
+    sums[S * p + 4] = source_heat_local[0][p];
+    sums[S * p + 5] = source_heat_local[1][p];
   }
   Utilities::MPI::sum (sums, comm, sums);
   Utilities::MPI::min (lows, comm, lows);
@@ -551,6 +580,7 @@ ParticleHeat<dim>::particle_temperatures () const
     r.heat          = sums[S * p];
     r.capacity      = sums[S * p + 1];
     r.friction_heat = sums[S * p + 4];
+    r.gas_heat      = sums[S * p + 5];
     r.mean          = T0 + (r.capacity > 0 ? r.heat / r.capacity : 0.);
     r.min           = lows[p];
     r.max           = highs[p];
@@ -558,6 +588,20 @@ ParticleHeat<dim>::particle_temperatures () const
     r.surface_heat  = sums[S * p + 3];
   }
   return result;
+}
+
+template <int dim>
+const typename ParticleHeat<dim>::VectorType &
+ParticleHeat<dim>::temperature () const
+{
+  absolute.reinit (T, true);
+  absolute.zero_out_ghost_values ();
+  for (unsigned int i = 0; i < T.locally_owned_size (); ++i)
+    absolute.local_element (i) =
+        parameters.initial_temperature + T.local_element (i);
+  absolute.update_ghost_values ();
+  local_constraints.distribute (absolute);
+  return absolute;
 }
 
 template class ParticleHeat<2>;

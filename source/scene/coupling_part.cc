@@ -28,6 +28,14 @@ CouplingPart<dim>::CouplingPart (MPI_Comm                    comm,
   coupling_parameters.parse_parameters (prm);
   coupling_parameters.fit_to_scene (solid.particles (), simulation.end_time);
   ParticleGasCoupling<dim>::check_scene (solid.particles (), gas.parameters ());
+  conjugate =
+      gas.parameters ().boundaries[slot_index (BoundarySlot::hole)].conjugate;
+  AssertThrow (!conjugate || solid.heat_enabled (),
+               ExcBadParameter ("Gas/Boundary hole",
+                                "Wall temperature",
+                                "particle",
+                                "Heat/Enabled = true (the particles need a "
+                                "temperature for the gas to see)"));
 }
 
 template <int dim>
@@ -47,6 +55,8 @@ void
 CouplingPart<dim>::setup ()
 {
   coupling->setup ();
+  if (conjugate)
+    coupling->couple_heat (*solid.particle_heat ());
 }
 
 template <int dim>
@@ -104,6 +114,10 @@ CouplingPart<dim>::total_energy_balance_error () const
   for (const auto &s : solid.states ())
     energy += s.kinetic_energy + s.internal_energy + s.contact_energy +
               s.damping_work;
+  // The heat the gas conducted into the particles (their other heat is
+  // part of their internal energy already: plastic and friction work).
+  for (const auto &t : solid.temperatures ())
+    energy += t.gas_heat;
   return (energy - initial_energy) / initial_energy;
 }
 
@@ -124,6 +138,22 @@ CouplingPart<dim>::add_row (TimeSeriesRow &row)
   const double balance = total_energy_balance_error ();
   max_total_balance    = std::max (max_total_balance, std::abs (balance));
   row.add ("total_energy_balance_error", balance);
+  if (conjugate)
+  {
+    // The conjugate interface: the heat the gas conducted out through the
+    // holes against what the particles booked from it.
+    double booked = 0;
+    for (const auto &t : solid.temperatures ())
+      booked += t.gas_heat;
+    const double given =
+        gas.gas ().boundary_heat (slot_index (BoundarySlot::hole));
+    const double scale = std::max (std::abs (given), 1e-300);
+    const double error = (booked - given) / scale;
+    max_interface_heat_error =
+        std::max (max_interface_heat_error, std::abs (error));
+    row.add ("gas_heat_to_particles", given);
+    row.add ("interface_heat_error", error);
+  }
   // Per particle: the load as the transfer applied it to the solid's
   // nodes (gas_), and as the gas integrated it on the hole (gas_side_),
   // both about the particle's centroid: force, then moment.
@@ -155,6 +185,12 @@ CouplingPart<dim>::add_summary (Summary &summary) const
                coupling->transfer_energy_error (solid.states ()) /
                    initial_energy);
   summary.add ("max_added_mass_ratio", max_added_mass);
+  if (conjugate)
+  {
+    summary.add ("gas_heat_to_particles",
+                 gas.gas ().boundary_heat (slot_index (BoundarySlot::hole)));
+    summary.add ("interface_heat_error_max", max_interface_heat_error);
+  }
   summary.add ("gas_steps_limited_by_added_mass", double (added_mass_steps));
   summary.add ("transfer_time",
                Utilities::MPI::max (coupling->transfer_seconds (), comm));

@@ -1,4 +1,5 @@
 #include <ricochet/base/exceptions.h>
+#include <ricochet/fluid/gas_mesh.h>
 #include <ricochet/scene/gas_part.h>
 
 #include <deal.II/base/data_out_base.h>
@@ -164,6 +165,17 @@ GasPart<dim>::add_row (TimeSeriesRow &row)
     add_load (names[slot], model->boundary_load (slot));
   for (unsigned int h = 0; h < model->n_holes (); ++h)
     add_load ("hole" + std::to_string (h + 1), model->hole_load (h));
+  // Heat conducted out of the gas through each hole: over the last step
+  // per dt [W], and since the start [J] (no-slip walls that are not
+  // adiabatic; plane 2D: per metre of depth).
+  if (gas_parameters.viscosity > 0)
+    for (unsigned int h = 0; h < model->n_holes (); ++h)
+    {
+      row.add (prefix + "heat_rate_hole" + std::to_string (h + 1),
+               model->hole_heat_rate (h));
+      row.add (prefix + "heat_hole" + std::to_string (h + 1),
+               model->boundary_heat (slot_index (BoundarySlot::hole), h));
+    }
   max_volume_error = std::max (max_volume_error, model->volume_error ());
   max_mass_change  = std::max (max_mass_change,
                               std::abs (totals[0] - initial[0]) / initial[0]);

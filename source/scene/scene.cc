@@ -84,6 +84,16 @@ Scene<dim>::Scene (MPI_Comm           comm,
   if (solid && gas)
     coupling = std::make_unique<CouplingPart<dim>> (
         comm, prm, simulation, *solid, *gas);
+  else if (gas)
+    for (const auto &bc : gas->parameters ().boundaries)
+      AssertThrow (!bc.conjugate,
+                   ExcBadParameter ("Gas/Boundary hole",
+                                    "Wall temperature",
+                                    "particle",
+                                    "'adiabatic' or a temperature [K] in a "
+                                    "scene without particles (particle: "
+                                    "the surface temperature of "
+                                    "finite-element particles in the gas)"));
   for (ScenePart *part : {static_cast<ScenePart *> (solid.get ()),
                           static_cast<ScenePart *> (gas.get ()),
                           static_cast<ScenePart *> (coupling.get ())})

@@ -440,9 +440,9 @@ SolidPart<dim>::heat_balance_error () const
     scale = std::max (scale,
                       1e-6 * t.capacity * heat_parameters.initial_temperature);
     content += t.heat;
-    put_in += t.plastic_heat + t.friction_heat + t.surface_heat;
+    put_in += t.plastic_heat + t.friction_heat + t.surface_heat + t.gas_heat;
     scale += std::abs (t.plastic_heat) + std::abs (t.friction_heat) +
-             std::abs (t.surface_heat);
+             std::abs (t.surface_heat) + std::abs (t.gas_heat);
   }
   return scale > 0 ? (content - put_in) / scale : content - put_in;
 }
@@ -591,6 +591,7 @@ SolidPart<dim>::add_row (TimeSeriesRow &row)
       row.add (pre + "heat", t.heat);
       row.add (pre + "plastic_heat", t.plastic_heat);
       row.add (pre + "friction_heat", t.friction_heat);
+      row.add (pre + "gas_heat", t.gas_heat);
       row.add (pre + "surface_heat", t.surface_heat);
       content += t.heat;
       peak_temperature[p] = std::max (peak_temperature[p], t.max);
@@ -720,6 +721,7 @@ SolidPart<dim>::add_summary (Summary &summary) const
       summary.add (pre + "final_heat", t.heat);
       summary.add (pre + "plastic_heat", t.plastic_heat);
       summary.add (pre + "friction_heat", t.friction_heat);
+      summary.add (pre + "gas_heat", t.gas_heat);
       summary.add (pre + "surface_heat", t.surface_heat);
     }
   }
@@ -853,6 +855,7 @@ SolidPart<dim>::report (std::ostream &out) const
         << current_temperatures[p].mean << " K, peak " << peak_temperature[p]
         << " K, plastic heat " << current_temperatures[p].plastic_heat << " "
         << joule << ", friction heat " << current_temperatures[p].friction_heat
+        << " " << joule << ", from the gas " << current_temperatures[p].gas_heat
         << " " << joule << ", through the surface "
         << current_temperatures[p].surface_heat << " " << joule << "\n";
   if (heat)

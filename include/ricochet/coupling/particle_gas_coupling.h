@@ -8,6 +8,7 @@
 
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/geometry/particle_description.h>
+#include <ricochet/heat/particle_heat.h>
 #include <ricochet/solid/explicit_solid.h>
 
 #include <array>
@@ -144,6 +145,24 @@ public:
            double                                solid_step,
            const std::function<void (double h)> &after_solid_step = {});
 
+  /**
+   * The conjugate heat exchange (Gas/Boundary hole/Wall temperature =
+   * particle, after setup()): before each gas step every hole face takes
+   * the mean of the particle's surface temperature at its vertices as its
+   * wall temperature; after it the heat the gas conducted out through the
+   * face over the step, dt sum_k b_k A_k q_k (exactly what the gas cells
+   * lost), is split equally to the face's vertices and integrated into
+   * the particle's nodes with the load map (its shape functions sum to 1,
+   * so the particles receive that heat to round-off).
+   */
+  void
+  couple_heat (ParticleHeat<dim> &heat);
+
+  /// Heat given to the particles by the conjugate exchange since the start
+  /// (collective).
+  double
+  heat_to_particles () const;
+
   /// Solid steps of the last coupled step.
   unsigned int
   last_subcycles () const
@@ -166,7 +185,8 @@ public:
   /// Work the gas did on the particles as the solid books it (sum of
   /// ParticleState::external_work of the current `states`) minus the work
   /// the gas gave away through the holes (CompressibleFV::boundary_work of
-  /// the holes): the energy the transfer created (collective).
+  /// the holes less the heat it conducted there, boundary_heat): the
+  /// energy the transfer created (collective).
   double
   transfer_energy_error (const std::vector<ParticleState<dim>> &states) const;
 
@@ -246,6 +266,18 @@ private:
   make_local (const dealii::Utilities::MPI::RemotePointEvaluation<dim> &rpe,
               PointTable                                               &table);
   PointTable motion_table, load_table;
+  /// The conjugate exchange (couple_heat; null: none): surface
+  /// temperatures at the load map's points, heat per point, and the heat
+  /// given (this rank).
+  ParticleHeat<dim>                  *heat = nullptr;
+  std::vector<dealii::Tensor<1, dim>> point_temperature, point_heat;
+  double                              heat_given = 0;
+  /// Wall temperatures of the hole faces from the particles.
+  void
+  set_wall_temperatures ();
+  /// The heat of the gas step dt into the particles.
+  void
+  give_heat (double dt);
   /// RemotePointEvaluation's work vectors, kept between calls.
   std::vector<dealii::Tensor<1, dim>> evaluation_output, evaluation_buffer;
   /// Values of `field` at the points of `rpe` (its evaluate_and_process).

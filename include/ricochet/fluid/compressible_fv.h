@@ -328,6 +328,13 @@ public:
     {
       return gas.step_normal_stress[f];
     }
+    /// sum_k b_k A_k q_k: the heat the gas conducted out through the face
+    /// over the last step, per dt [W] (part of the energy it gave away).
+    double
+    step_heat (const unsigned int f) const
+    {
+      return gas.step_heat[f];
+    }
     dealii::Tensor<1, dim>
     step_tangential_force (const unsigned int f) const
     {
@@ -359,6 +366,21 @@ public:
   /// The gas's total energy changes by minus this to round-off. Collective.
   double
   boundary_work (int slot = -1, int hole = -1) const;
+
+  /// Of boundary_work, the heat conducted out of the gas through no-slip
+  /// walls since the start (same selection; collective).
+  double
+  boundary_heat (int slot = -1, int hole = -1) const;
+
+  /// The heat conducted out of the gas through hole h over the last step
+  /// per dt [W] (sum of BoundaryFaces::step_heat; collective).
+  double
+  hole_heat_rate (unsigned int h) const;
+
+  /// The wall temperature of boundary face f (local index, as
+  /// BoundaryFaces) of a conjugate wall (Wall temperature = particle).
+  void
+  set_wall_temperature (unsigned int f, double temperature);
 
   const Parameters &
   get_parameters () const
@@ -650,6 +672,9 @@ private:
   /// [boundary face][dim]: the step's weighted force; [boundary face]: its
   /// weighted power and the energy given away since the start.
   std::vector<double> step_force, step_power, boundary_work_done;
+  /// [boundary face]: sum_k b_k A_k q_k, the heat conducted out of the gas
+  /// over the step per dt, and its time integral since the start.
+  std::vector<double> step_heat, boundary_heat_done;
   /// [boundary face]: the step's weighted normal stress; [face][dim]: its
   /// weighted tangential force (step_boundary_normal_stress).
   std::vector<double> step_normal_stress, step_tangential_force;

@@ -61,6 +61,10 @@ struct BoundaryCondition
   /// No-slip wall: isothermal at wall_temperature, else adiabatic.
   bool   isothermal       = false;
   double wall_temperature = 300;
+  /// No-slip wall whose temperature is given per face
+  /// (Mesh::boundary_wall_temperature: a particle's surface, the conjugate
+  /// exchange of issue 34); isothermal is then true.
+  bool conjugate = false;
   /// Subsonic inflow: total (stagnation) pressure and temperature, unit
   /// flow direction.
   double total_pressure = 1, total_temperature = 300, direction[3] = {1, 0, 0};
@@ -208,6 +212,12 @@ struct Mesh
   /// [face]: the energy flux leaving the gas per area (the power per area
   /// the gas does on a moving wall, or the enthalpy flux out of an outlet).
   std::vector<double> boundary_energy_flux;
+  /// [face]: of it, the heat conducted out of the gas per area (no-slip
+  /// walls; 0 elsewhere).
+  std::vector<double> boundary_heat_flux;
+  /// [face]: the wall temperature of a conjugate no-slip wall
+  /// (BoundaryCondition::conjugate), set by the coupling.
+  std::vector<double> boundary_wall_temperature;
   /// Least squares: per owned cell the inverse of sum_j dx_j dx_j^T
   /// ([cell][dim*dim]) over its neighbours (CSR: start, neighbour) and its
   /// boundary faces (start_boundary, boundary face), whose value is the

@@ -12,6 +12,7 @@
 #include <ricochet/material/solid_material.h>
 #include <ricochet/solid/explicit_solid.h>
 
+#include <array>
 #include <vector>
 
 namespace ricochet
@@ -74,9 +75,9 @@ public:
     double heat = 0, capacity = 0;
     /// Capacity-weighted mean, smallest and largest nodal temperature [K].
     double mean = 0, min = 0, max = 0;
-    /// Heat from plastic work, from friction at contacts, and through
-    /// the surface (into the body).
-    double plastic_heat = 0, friction_heat = 0, surface_heat = 0;
+    /// Heat from plastic work, from friction at contacts, through a
+    /// surface held at a temperature, and from the gas (into the body).
+    double plastic_heat = 0, friction_heat = 0, surface_heat = 0, gas_heat = 0;
   };
 
   /// The materials are the solid's (one per particle), `degree` its
@@ -93,11 +94,36 @@ public:
   void
   setup ();
 
+  /// Heat that other modules put into the particles' nodes.
+  enum class Source
+  {
+    friction, ///< the contact's friction heat
+    gas       ///< the gas's wall heat flux (the conjugate exchange)
+  };
+
   /// After setup(): the contact's friction heat becomes a source (split
   /// between two particles by their effusivities sqrt(k rho c), at walls
   /// all into the particle).
   void
   take_friction_heat (PenaltyContact<dim> &contact);
+
+  /// After setup(): the vector a source adds its nodal heat [J] into, laid
+  /// out like the solid's displacement (the x entries of the nodes; owned
+  /// and ghost entries, not condensed). The next update() takes it in.
+  VectorType &
+  nodal_heat (const Source source)
+  {
+    return inputs[static_cast<unsigned int> (source)];
+  }
+
+  /// The temperature laid out like the solid's displacement (x entries,
+  /// ghosts current; as of the last update()): for maps built on the
+  /// solid's field (the coupling's).
+  const VectorType &
+  surface_temperature () const
+  {
+    return solid_layout_temperature;
+  }
 
   /// After every solid step: updates the heat when due.
   void
@@ -126,12 +152,9 @@ public:
   std::vector<ParticleTemperature>
   particle_temperatures () const;
 
-  /// Nodal temperature (ghosts current after update()).
+  /// Nodal temperature [K] (ghosts current; collective).
   const VectorType &
-  temperature () const
-  {
-    return T;
-  }
+  temperature () const;
 
   const dealii::DoFHandler<dim> &
   get_dof_handler () const
@@ -143,12 +166,17 @@ private:
   /// Adds the plastic heat since the last update to the temperature.
   void
   add_plastic_heat ();
-  /// Adds the friction heat the contact gathered since the last update.
+  /// Adds the heat the sources put into `inputs` since the last update.
   void
-  add_friction_heat ();
+  add_nodal_heat ();
   /// n forward-Euler conduction steps of size h.
   void
   conduct (double h);
+  /// The u-layout inputs and temperature, and their map to T (setup()).
+  void
+  setup_solid_layout ();
+  void
+  update_solid_layout_temperature ();
   /// Thermal softening of the plastic cells at their mean temperature.
   void
   update_softening ();
@@ -163,7 +191,11 @@ private:
   dealii::AffineConstraints<double> constraints;
   LocalConstraints                  local_constraints;
 
-  VectorType T, work, capacity;
+  /// T: the rise over Initial temperature (its heat content sum C_i T_i
+  /// then carries the round-off of the rise); `absolute` the temperature
+  /// for output.
+  VectorType         T, work, capacity;
+  mutable VectorType absolute;
   /// 1 / C_i at owned unconstrained entries, else 0.
   std::vector<double> inverse_capacity;
 
@@ -191,14 +223,15 @@ private:
   double        heat_time        = 0;
   unsigned int  steps_since      = 0;
   unsigned long conduction_steps = 0;
-  /// Friction heat gathered by the contact, laid out like u (x entries),
-  /// and the owned pairs (entry in it, entry of T).
-  VectorType                                         contact_heat;
-  bool                                               has_contact_heat = false;
-  std::vector<std::pair<unsigned int, unsigned int>> contact_to_heat;
-  /// Per particle, this rank's share.
-  std::vector<double> plastic_heat_local, friction_heat_local,
-      surface_heat_local;
+  /// Per Source: the heat it gathered, laid out like u (x entries); the
+  /// temperature in that layout; and the owned pairs (entry of u's
+  /// layout, entry of T) of the same nodes.
+  std::array<VectorType, 2>                          inputs;
+  VectorType                                         solid_layout_temperature;
+  std::vector<std::pair<unsigned int, unsigned int>> solid_to_heat;
+  /// Per particle, this rank's share; per Source in source_heat_local.
+  std::vector<double>                plastic_heat_local, surface_heat_local;
+  std::array<std::vector<double>, 2> source_heat_local;
 };
 } // namespace ricochet
 

@@ -77,6 +77,10 @@ private:
   double                                        initial_energy    = 0;
   double                                        max_total_balance = 0;
   double                                        max_added_mass    = 0;
+  /// Gas/Boundary hole/Wall temperature = particle: the conjugate heat
+  /// exchange, and the largest relative mismatch of its interface.
+  bool   conjugate                = false;
+  double max_interface_heat_error = 0;
   /// Gas steps shortened by the added-mass limit.
   unsigned long added_mass_steps = 0;
 };

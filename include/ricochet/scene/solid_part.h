@@ -102,6 +102,25 @@ public:
       fidelity->update (*model, step, log);
   }
 
+  /// Heat/Enabled (read in the constructor).
+  bool
+  heat_enabled () const
+  {
+    return heat_parameters.enabled;
+  }
+  /// The particles' temperature (null without Heat/Enabled; after build).
+  ParticleHeat<dim> *
+  particle_heat ()
+  {
+    return heat.get ();
+  }
+  /// The particles' temperatures of the last row (empty without heat).
+  const std::vector<typename ParticleHeat<dim>::ParticleTemperature> &
+  temperatures () const
+  {
+    return current_temperatures;
+  }
+
   /// The particle states of the last row.
   const std::vector<ParticleState<dim>> &
   states () const
