@@ -1,6 +1,7 @@
 #include <ricochet/base/choice.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
+#include <ricochet/geometry/particle_mesh.h>
 #include <ricochet/heat/particle_heat.h>
 
 #include <deal.II/base/mpi.h>
@@ -226,18 +227,7 @@ ParticleHeat<dim>::setup ()
   local_constraints.absolute_weight_sums (work);
   VectorType row_sum (T);
   row_sum = 0;
-  for (unsigned int c = 0; c < cell_particle.size (); ++c)
-  {
-    const unsigned int *d  = &cell_dofs[std::size_t (c) * n];
-    const double       *Kc = &cell_conduction[std::size_t (c) * n * n];
-    for (unsigned int i = 0; i < n; ++i)
-    {
-      double sum = 0;
-      for (unsigned int j = 0; j < n; ++j)
-        sum += std::abs (Kc[i * n + j]) * work.local_element (d[j]);
-      row_sum.local_element (d[i]) += sum;
-    }
-  }
+  add_cell_products (work.begin (), row_sum.begin (), 1., true);
   local_constraints.condense_absolute (row_sum);
   row_sum.compress (VectorOperation::add);
   double lambda = 0;
@@ -265,15 +255,8 @@ ParticleHeat<dim>::setup ()
       for (const auto f : cell->face_indices ())
         if (cell->face (f)->at_boundary ())
         {
-          if (axisymmetric)
-          {
-            bool on_axis = true;
-            for (const auto v : cell->face (f)->vertex_indices ())
-              on_axis = on_axis && std::abs (cell->face (f)->vertex (v)[1]) <
-                                       1e-9 * cell->face (f)->diameter ();
-            if (on_axis)
-              continue;
-          }
+          if (axisymmetric && on_symmetry_axis (cell->face (f)))
+            continue;
           cell->face (f)->get_dof_indices (face_dofs);
           for (const auto i : face_dofs)
             if (partitioner.in_local_range (i) &&
@@ -490,22 +473,8 @@ ParticleHeat<dim>::conduct (const double h)
   T.update_ghost_values ();
   local_constraints.distribute (T);
   work.zero_out_ghost_values ();
-  work                 = 0;
-  const unsigned int n = nodes_per_cell;
-  double            *r = work.begin ();
-  const double      *t = T.begin ();
-  for (unsigned int c = 0; c < cell_particle.size (); ++c)
-  {
-    const unsigned int *d  = &cell_dofs[std::size_t (c) * n];
-    const double       *Kc = &cell_conduction[std::size_t (c) * n * n];
-    for (unsigned int i = 0; i < n; ++i)
-    {
-      double sum = 0;
-      for (unsigned int j = 0; j < n; ++j)
-        sum += Kc[i * n + j] * t[d[j]];
-      r[d[i]] -= h * sum;
-    }
-  }
+  work = 0;
+  add_cell_products (T.begin (), work.begin (), -h, false);
   local_constraints.condense (work);
   work.compress (VectorOperation::add);
   for (unsigned int i = 0; i < T.locally_owned_size (); ++i)
@@ -519,6 +488,28 @@ ParticleHeat<dim>::conduct (const double h)
     T.local_element (i) = held;
   }
   ++conduction_steps;
+}
+
+template <int dim>
+void
+ParticleHeat<dim>::add_cell_products (const double *x,
+                                      double       *y,
+                                      const double  scale,
+                                      const bool    absolute) const
+{
+  const unsigned int n = nodes_per_cell;
+  for (unsigned int c = 0; c < cell_particle.size (); ++c)
+  {
+    const unsigned int *d  = &cell_dofs[std::size_t (c) * n];
+    const double       *Kc = &cell_conduction[std::size_t (c) * n * n];
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      double sum = 0;
+      for (unsigned int j = 0; j < n; ++j)
+        sum += (absolute ? std::abs (Kc[i * n + j]) : Kc[i * n + j]) * x[d[j]];
+      y[d[i]] += scale * sum;
+    }
+  }
 }
 
 template <int dim>

@@ -115,15 +115,8 @@ ExplicitSolid<dim>::setup_surface_points ()
           face_values.reinit (cell, f);
           // Axisymmetric: the meridian's cut along the axis is not a
           // surface of the body.
-          if (parameters.axisymmetric)
-          {
-            bool on_axis = true;
-            for (const auto v : cell->face (f)->vertex_indices ())
-              on_axis = on_axis && std::abs (cell->face (f)->vertex (v)[1]) <
-                                       1e-9 * cell->face (f)->diameter ();
-            if (on_axis)
-              continue;
-          }
+          if (parameters.axisymmetric && on_symmetry_axis (cell->face (f)))
+            continue;
           // Weight of a face quadrature point: its area, in axisymmetric
           // mode that of its ring (2 pi r times the meridian length).
           auto weight = [&] (const unsigned int q)

@@ -5,10 +5,23 @@
 
 #include <ricochet/geometry/particle_description.h>
 
+#include <cmath>
 #include <vector>
 
 namespace ricochet
 {
+/// An axisymmetric meridian's boundary face on the axis (y = 0): the cut
+/// along the axis, not a surface of the body of revolution.
+template <typename FaceIterator>
+inline bool
+on_symmetry_axis (const FaceIterator &face)
+{
+  for (const auto v : face->vertex_indices ())
+    if (!(std::abs (face->vertex (v)[1]) < 1e-9 * face->diameter ()))
+      return false;
+  return true;
+}
+
 /// What a particle's local refinement gave: the levels (its Local
 /// refinement levels, or with contact_element_size > 0 as many as that
 /// size needed) and the length of the surface element nearest the expected

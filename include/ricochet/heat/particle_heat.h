@@ -172,6 +172,13 @@ private:
   /// n forward-Euler conduction steps of size h.
   void
   conduct (double h);
+  /// y[d_i] += scale sum_j K_c,ij x[d_j] over the owned cells (local
+  /// storage; |K_c,ij| where `absolute`).
+  void
+  add_cell_products (const double *x,
+                     double       *y,
+                     double        scale,
+                     bool          absolute) const;
   /// The u-layout inputs and temperature, and their map to T (setup()).
   void
   setup_solid_layout ();
