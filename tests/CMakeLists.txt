@@ -170,6 +170,9 @@ add_test(NAME axisymmetric_vs_3d_plastic
                  "s/grading = 0.7/grading = 1/")
 set_tests_properties(axisymmetric_vs_3d_elastic axisymmetric_vs_3d_plastic
                      PROPERTIES PROCESSORS 2)
+# The elastic comparison has the label long (28 s; issue 34's heat checks
+# took its room in the default set); the plastic one stays.
+set_tests_properties(axisymmetric_vs_3d_elastic PROPERTIES LABELS long)
 add_test(NAME mpi_two_ranks_wall_contact
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/oblique-impact.prm 2)
@@ -826,8 +829,10 @@ set_tests_properties(coupled_transfer_force_moment_3d
 add_test(NAME gas_shock_sphere_peak_drag
          COMMAND /usr/bin/python3 ${TEST_DIR}/check_shock_sphere.py
                  --limiter barth-jespersen ${RICOCHET_EXE} 2 4 1.22 1.5 2 3 6)
+# Label long (40 s; issue 34): the default set keeps the axisymmetric
+# twin, gas_axisymmetric_shock_sphere_peak_drag, with the default limiter.
 set_tests_properties(gas_shock_sphere_peak_drag
-                     PROPERTIES PROCESSORS 2)
+                     PROPERTIES PROCESSORS 2 LABELS long)
 # Steady drag of a fixed sphere at M = 2, Re = 300 (Navier-Stokes, graded
 # O-grid) within 5 % of the DNS of Nagata et al. 2020 (1.458; measured
 # 1.463) and settled within 1 % (tests/check_sphere_drag.py, 90 s on 2

@@ -45,6 +45,13 @@ cylinder_series      the same scene in plane strain: an infinite cylinder,
 ball_3d              the 3D ball at 2 and 3 global refinements against the
                      sphere series, as sphere_series (its cube-sphere cells
                      are coarser and distorted: larger bounds).
+two_ranks            on 2 ranks: the plastic heating's mean rise formula and
+                     heat balance as in adiabatic; the conducting sphere's
+                     final mean and centre temperature rises equal 1 rank's
+                     within 1e-10 (conduction sums in another order); the
+                     conjugate collision's interface heat within 1e-11 and
+                     heat balance within 1e-10 (the 2-rank collision itself
+                     differs from 1 rank by the 2D contact's round-off).
 """
 import math
 import os
@@ -93,10 +100,10 @@ def heating_reference(summary, entries):
     return (beta * work + friction) / (rho * c * volume)
 
 
-def heating_run(exe, conductivity):
+def heating_run(exe, conductivity, ranks=1):
     entries = read_entries(HEATING)
     summary, _ = run_study(
-        exe, HEATING, 1,
+        exe, HEATING, ranks,
         {"Materials/steel/Thermal conductivity": conductivity},
         "plastic heating")
     T0 = number(entries, "Heat/Initial temperature")
@@ -104,7 +111,8 @@ def heating_run(exe, conductivity):
     reference = heating_reference(summary, entries)
     print(f"k = {conductivity}: mean rise {rise:.12g} K, beta W_p/(rho c V) "
           f"{reference:.12g} K, peak {summary_value(summary, 'p0_peak_temperature'):.6g} K")
-    check(f"k = {conductivity}: mean temperature rise / (beta W_p / (rho c V))",
+    check(f"k = {conductivity}, {ranks} rank(s): mean temperature rise / "
+          "(beta W_p / (rho c V))",
           rise / reference, 1.0, 1e-11)
     check(f"k = {conductivity}: heat balance error (largest)",
           summary_value(summary, "heat_balance_error_max"), 0.0, BALANCE)
@@ -191,6 +199,26 @@ def friction_pair(exe):
     finish(results)
 
 
+CONJUGATE = os.path.join(HERE, "conjugate_collision.prm")
+
+
+def two_ranks(exe):
+    heating_run(exe, "45", ranks=2)
+    T0 = number(read_entries(SPHERE), "Heat/Initial temperature")
+    one, _ = run_study(exe, SPHERE, 1, {}, "conduction, 1 rank")
+    two, _ = run_study(exe, SPHERE, 2, {}, "conduction, 2 ranks")
+    for key in ("p0_final_mean_temperature", "p0_final_max_temperature"):
+        rise = summary_value(one, key) - T0
+        check(f"conducting sphere: {key} rise, 2 ranks / 1 rank",
+              (summary_value(two, key) - T0) / rise, 1.0, 1e-10)
+    conjugate, _ = run_study(exe, CONJUGATE, 2, {}, "conjugate, 2 ranks")
+    check("conjugate collision, 2 ranks: interface heat error (largest)",
+          summary_value(conjugate, "interface_heat_error_max"), 0.0, 1e-11)
+    check("conjugate collision, 2 ranks: heat balance error (largest)",
+          summary_value(conjugate, "heat_balance_error_max"), 0.0, BALANCE)
+    finish(results)
+
+
 def sphere_theta(fo, centre):
     n = np.arange(1, 400)
     if centre:
@@ -269,7 +297,7 @@ def ball_3d(exe):
 
 if __name__ == "__main__":
     exe, run = named_check(__doc__, [adiabatic, insulated, johnson_cook,
-                                     friction_wall, friction_pair,
+                                     friction_wall, friction_pair, two_ranks,
                                      sphere_series,
                                      cylinder_series, ball_3d])
     run(exe)
