@@ -85,24 +85,17 @@ residual_impl (Mesh           &mesh,
   const bool characteristic = second &&
                               settings.limiter == Limiter::characteristic &&
                               !settings.low_mach_correction;
-  auto interior_state = [&] (const unsigned int c,
-                             const unsigned int o,
-                             const double      *xf,
-                             const double      *n,
-                             bool              &fell_back)
+  // (Flagged cells, at an open boundary or at first order, take the
+  // Barth–Jespersen state at all of their faces.)
+  if (characteristic)
   {
-    // (Flagged: a cell at an open boundary or at first order.)
-    if (!characteristic || limiter[c * stride + nc] > 0)
-      return state_at (c, xf, fell_back);
-    return reconstruct_characteristic<dim> (W + c * nc,
-                                            W + o * nc,
-                                            gradient + c * nc * dim,
-                                            &mesh.centroid[c * dim],
-                                            &mesh.centroid[o * dim],
-                                            xf,
-                                            n,
-                                            settings.gamma);
-  };
+    mesh.per_wave_cell.resize (mesh.n_local);
+    for (unsigned int c = 0; c < mesh.n_local; ++c)
+      mesh.per_wave_cell[c] = !(limiter[c * stride + nc] > 0);
+  }
+  const unsigned char *per_wave_cell = mesh.per_wave_cell.data ();
+  auto                 per_wave      = [&] (const unsigned int c)
+  { return characteristic && per_wave_cell[c]; };
   // The state of cell c at its wall face f (centroid xf, normal n, wall
   // velocity u_wall or nullptr for a slip wall moving at normal speed s):
   // the characteristic limiter takes the cell's mirror image across the
@@ -118,7 +111,7 @@ residual_impl (Mesh           &mesh,
                          const double       s,
                          bool              &fell_back)
   {
-    if (!characteristic || limiter[c * stride + nc] > 0)
+    if (!per_wave (c))
       return state_at (c, xf, fell_back);
     const double *w  = W + c * nc;
     const double *xc = &mesh.centroid[c * dim];
@@ -136,33 +129,79 @@ residual_impl (Mesh           &mesh,
           u_wall ? 2 * u_wall[d] - w[1 + d] : w[1 + d] - 2 * (un - s) * n[d];
       x_mirror[d] = xc[d] + 2 * along * n[d];
     }
-    return reconstruct_characteristic<dim> (w,
-                                            mirror,
-                                            gradient + c * nc * dim,
-                                            xc,
-                                            x_mirror,
-                                            xf,
-                                            n,
-                                            settings.gamma);
+    CharacteristicLanes<dim, 1> lane;
+    lane.set (0, w, mirror, gradient + c * nc * dim, xc, x_mirror, xf, n);
+    characteristic_states (lane, settings.gamma);
+    return lane.state (0);
   };
   // The faces in batches (gather the reconstructed states, one vectorised
   // Riemann loop, add the viscous fluxes face by face, scatter); a batch
   // past the last face repeats that face and drops the copies.
-  FaceBatch<dim> batch, hlle_batch;
-  double         weight[face_batch];
+  // (The face loops' arrays as plain pointers: the stores to the residual
+  // would otherwise make the compiler reload them from the mesh.)
+  const unsigned int *face_left    = mesh.left.data (),
+                     *face_right   = mesh.right.data ();
+  const double        *face_area   = mesh.area.data ();
+  const unsigned char *left_owned  = mesh.left_owned.data ();
+  const unsigned char *right_owned = mesh.right_owned.data ();
+  double              *cell_rate   = rate.data ();
+  const bool           moving      = mesh.moving;
+  // The characteristic limiter's states of a batch: lane b the left
+  // cell's at face f0 + b, lane face_batch + b the right cell's.
+  FaceBatch<dim>                           batch, hlle_batch;
+  CharacteristicLanes<dim, 2 * face_batch> lanes;
+  double                                   weight[face_batch];
   for (unsigned int f0 = 0; f0 < nf; f0 += face_batch)
   {
     const unsigned int nb        = std::min (face_batch, nf - f0);
     bool               any_shock = false;
+    // The right cells of the faces two batches ahead, fetched early: they
+    // are far apart in memory (the face list runs along the left cells).
+    if (f0 + 3 * face_batch <= nf)
+      for (unsigned int b = 0; b < face_batch; ++b)
+      {
+        const unsigned int r = face_right[f0 + 2 * face_batch + b];
+        __builtin_prefetch (cell_rate + r, 1);
+        __builtin_prefetch (W + r * nc);
+        __builtin_prefetch (gradient + r * nc * dim);
+        __builtin_prefetch (gradient + r * nc * dim + 8);
+        __builtin_prefetch (gradient + r * nc * dim + nc * dim - 1);
+        __builtin_prefetch (&mesh.centroid[r * dim]);
+        __builtin_prefetch (residual + r * nc, 1);
+      }
+    if (characteristic)
+    {
+      for (unsigned int b = 0; b < face_batch; ++b)
+      {
+        const unsigned int f = f0 + std::min (b, nb - 1);
+        const unsigned int l = mesh.left[f], r = mesh.right[f];
+        const double      *xf = &mesh.face_centroid[f * dim];
+        const double      *n  = &mesh.normal[f * dim];
+        const double      *xl = &mesh.centroid[l * dim];
+        const double      *xr = &mesh.centroid[r * dim];
+        lanes.set (
+            b, W + l * nc, W + r * nc, gradient + l * nc * dim, xl, xr, xf, n);
+        lanes.set (face_batch + b,
+                   W + r * nc,
+                   W + l * nc,
+                   gradient + r * nc * dim,
+                   xr,
+                   xl,
+                   xf,
+                   n);
+      }
+      characteristic_states (lanes, settings.gamma);
+    }
     for (unsigned int b = 0; b < face_batch; ++b)
     {
       const unsigned int f = f0 + std::min (b, nb - 1);
       const unsigned int l = mesh.left[f], r = mesh.right[f];
       const double      *xf        = &mesh.face_centroid[f * dim];
       bool               fell_back = false;
-      const double      *n         = &mesh.normal[f * dim];
-      const auto         L         = interior_state (l, r, xf, n, fell_back);
-      const auto         R         = interior_state (r, l, xf, n, fell_back);
+      const auto         L =
+          per_wave (l) ? lanes.state (b) : state_at (l, xf, fell_back);
+      const auto R = per_wave (r) ? lanes.state (face_batch + b)
+                                  : state_at (r, xf, fell_back);
       fallbacks += fell_back && b < nb;
       const double s = mesh.moving ? mesh.face_speed[f] : 0.;
       batch.rho_l[b] = L.rho;
@@ -201,9 +240,9 @@ residual_impl (Mesh           &mesh,
     for (unsigned int b = 0; b < nb; ++b)
     {
       const unsigned int f = f0 + b;
-      const unsigned int l = mesh.left[f], r = mesh.right[f];
-      const double       A = mesh.area[f];
-      if (mesh.moving)
+      const unsigned int l = face_left[f], r = face_right[f];
+      const double       A = face_area[f];
+      if (moving)
       {
         double F[nc];
         for (int c = 0; c < nc; ++c)
@@ -257,17 +296,17 @@ residual_impl (Mesh           &mesh,
         batch.speed[b] +=
             2 * nu_factor * mu / (0.5 * (wl[0] + wr[0])) / distance;
       }
-      if (mesh.left_owned[f])
+      if (left_owned[f])
       {
         for (int c = 0; c < nc; ++c)
           residual[l * nc + c] -= batch.flux[c][b] * A;
-        rate[l] += batch.speed[b] * A;
+        cell_rate[l] += batch.speed[b] * A;
       }
-      if (mesh.right_owned[f])
+      if (right_owned[f])
       {
         for (int c = 0; c < nc; ++c)
           residual[r * nc + c] += batch.flux[c][b] * A;
-        rate[r] += batch.speed[b] * A;
+        cell_rate[r] += batch.speed[b] * A;
       }
     }
   }

@@ -69,6 +69,16 @@ gradients_impl (const Mesh     &mesh,
   constexpr int nc = dim + 2;
   for (unsigned int i = 0; i < mesh.n_owned; ++i)
   {
+    // The neighbours of the cell two ahead, fetched early (those across
+    // the slower mesh directions are far apart in memory).
+    if (i + 2 < mesh.n_owned)
+      for (unsigned int k = mesh.neighbour_start[i + 2];
+           k < mesh.neighbour_start[i + 3];
+           ++k)
+      {
+        __builtin_prefetch (W + mesh.neighbour[k] * nc);
+        __builtin_prefetch (&mesh.centroid[mesh.neighbour[k] * dim]);
+      }
     double        rhs[nc][dim] = {};
     double        q_min[nc], q_max[nc];
     const double *wi = W + i * nc;
@@ -119,6 +129,12 @@ gradients_impl (const Mesh     &mesh,
                              .type))
           phi_out[nc] = 1;
     }
+    // (Per wave at every face, with the low-Mach correction off: the cell's
+    // Barth–Jespersen factors are not read, so neither computed nor
+    // stored.)
+    if (settings.limiter == Limiter::characteristic &&
+        !settings.low_mach_correction && phi_out[nc] == 0)
+      continue;
     if (settings.limiter == Limiter::none)
     {
       if (phi_out)
@@ -269,147 +285,209 @@ reconstruct (const double *w,
 // takes factor x (gradient . (x_f - x_c)): exact for linear data on any
 // mesh, the 1D TVD limiter psi on a uniform one.
 // MC (van Leer 1977): psi = minmod(2 D, 2 C, (D + C) / 2).
+// (Without branches, so that the loop over faces vectorises: where D C <= 0
+// the quotient may be inf or NaN, and the selection drops it. The caller
+// passes 1 / |Q|: one division for the two limiters of a wave.)
 inline double
-mc_factor (const double D, const double Q)
+mc_factor (const double D, const double Q, const double inverse_abs_Q)
 {
   const double C = 2 * Q - D;
-  if (!(D * C > 0))
-    return 0;
-  return std::min (1.,
-                   2 * std::min (std::abs (D), std::abs (C)) / std::abs (Q));
+  const double f =
+      std::min (1., 2 * std::min (std::abs (D), std::abs (C)) * inverse_abs_Q);
+  return D * C > 0 ? f : 0.;
 }
 
 // Superbee (Roe 1985): psi = max(minmod(2 D, C), minmod(D, 2 C)), the most
 // compressive TVD limiter; for the linearly degenerate waves (contacts and
 // shear layers), which no characteristic steepens.
 inline double
-superbee_factor (const double D, const double Q)
+superbee_factor (const double D, const double Q, const double inverse_abs_Q)
 {
   const double C = 2 * Q - D;
-  if (!(D * C > 0))
-    return 0;
   const double a = std::abs (D), b = std::abs (C);
-  return std::max (std::min (2 * a, b), std::min (a, 2 * b)) / std::abs (Q);
+  const double f =
+      std::max (std::min (2 * a, b), std::min (a, 2 * b)) * inverse_abs_Q;
+  return D * C > 0 ? f : 0.;
 }
 
+/// The characteristic reconstruction of N face states at once, one array
+/// per quantity (lane b: cell i's state at the centroid x_f of its face
+/// with cell j), so that the loop over the lanes vectorises: the inviscid
+/// face loop fills two lanes per face (left and right), a wall face one.
+template <int dim, unsigned int N> struct CharacteristicLanes
+{
+  static constexpr int nc = dim + 2;
+  /// The two cells' primitive states.
+  double wi[nc][N], wj[nc][N];
+  /// Cell i's gradient of each component along x_j - x_i and x_f - x_i.
+  double Q[nc][N], P[nc][N];
+  /// x_j - x_i and the face's unit normal.
+  double dx[dim][N], n[dim][N];
+  /// The reconstructed face state.
+  double rho[N], u[dim][N], p[N];
+
+  /// Lane b: cell i (state wi, gradient g, centroid xi) at the centroid xf
+  /// of its face with the cell of state wj and centroid xj, normal n.
+  void
+  set (const unsigned int b,
+       const double      *w_i,
+       const double      *w_j,
+       const double      *g,
+       const double      *xi,
+       const double      *xj,
+       const double      *xf,
+       const double      *normal)
+  {
+    for (int c = 0; c < nc; ++c)
+    {
+      double q = 0, p_ = 0;
+      for (int d = 0; d < dim; ++d)
+      {
+        q += g[c * dim + d] * (xj[d] - xi[d]);
+        p_ += g[c * dim + d] * (xf[d] - xi[d]);
+      }
+      wi[c][b] = w_i[c];
+      wj[c][b] = w_j[c];
+      Q[c][b]  = q;
+      P[c][b]  = p_;
+    }
+    for (int d = 0; d < dim; ++d)
+    {
+      dx[d][b] = xj[d] - xi[d];
+      n[d][b]  = normal[d];
+    }
+  }
+
+  euler::Primitive<dim>
+  state (const unsigned int b) const
+  {
+    euler::Primitive<dim> s;
+    s.rho = rho[b];
+    for (int d = 0; d < dim; ++d)
+      s.u[d] = u[d][b];
+    s.p = p[b];
+    return s;
+  }
+};
+
 /**
- * The state of cell i at the face centroid xf of its face with cell j,
- * limited per wave of the Euler equations along the face normal n
- * (Toro, Riemann Solvers, sec. 14.4.3): the primitive changes dW map to the
- * wave strengths a_- = (dp - rho c du_n) / 2c^2, a_0 = drho - dp / c^2,
- * a_+ = (dp + rho c du_n) / 2c^2 and the shear du - du_n n at the cell's
- * state; MC limits the acoustic waves, superbee the entropy and shear
- * waves at captured contacts and slip lines (which then stay two to three
- * cells wide instead of spreading like sqrt(t)), MC elsewhere. The face
- * state stays within the two cells' values: positive.
+ * The states of the lanes, limited per wave of the Euler equations along
+ * the face normal n (Toro, Riemann Solvers, sec. 14.4.3): the primitive
+ * changes dW map to the wave strengths a_- = (dp - rho c du_n) / 2c^2,
+ * a_0 = drho - dp / c^2, a_+ = (dp + rho c du_n) / 2c^2 and the shear
+ * du - du_n n at the cell's state; MC limits the acoustic waves, superbee
+ * the entropy and shear waves at captured contacts and slip lines (which
+ * then stay two to three cells wide instead of spreading like sqrt(t)), MC
+ * elsewhere. The face state stays within the two cells' values: positive.
  */
-template <int dim>
-inline euler::Primitive<dim>
-reconstruct_characteristic (const double *wi,
-                            const double *wj,
-                            const double *g,
-                            const double *xi,
-                            const double *xj,
-                            const double *xf,
-                            const double *n,
-                            const double  gamma)
+template <int dim, unsigned int N>
+inline void
+characteristic_states (CharacteristicLanes<dim, N> &lanes, const double gamma)
 {
   constexpr int nc = dim + 2;
   // A jump between two cells of more than this fraction of the density
   // (entropy) or of the sound speed (shear) is a captured discontinuity.
   constexpr double jump_threshold = 0.05;
-  double           D[nc], Q[nc], P[nc];
-  for (int c = 0; c < nc; ++c)
+#pragma GCC ivdep
+  for (unsigned int b = 0; b < N; ++b)
   {
-    double q = 0, p = 0;
-    for (int d = 0; d < dim; ++d)
+    double D[nc], Q[nc], P[nc], wi[nc], wj[nc], n[dim];
+#pragma GCC unroll 8
+    for (int c = 0; c < nc; ++c)
     {
-      q += g[c * dim + d] * (xj[d] - xi[d]);
-      p += g[c * dim + d] * (xf[d] - xi[d]);
+      wi[c] = lanes.wi[c][b];
+      wj[c] = lanes.wj[c][b];
+      D[c]  = wj[c] - wi[c];
+      Q[c]  = lanes.Q[c][b];
+      P[c]  = lanes.P[c][b];
     }
-    D[c] = wj[c] - wi[c];
-    Q[c] = q;
-    P[c] = p;
-  }
-  const double rho = wi[0], c2 = gamma * wi[nc - 1] / rho;
-  const double rc = rho * std::sqrt (c2);
-  // Wave strengths of a change V: acoustic minus, entropy, acoustic plus.
-  auto waves = [&] (const double *V,
-                    double       &minus,
-                    double       &entropy,
-                    double       &plus,
-                    double       &un)
-  {
-    un = 0;
+#pragma GCC unroll 8
     for (int d = 0; d < dim; ++d)
-      un += V[1 + d] * n[d];
-    minus   = 0.5 * (V[nc - 1] - rc * un) / c2;
-    plus    = 0.5 * (V[nc - 1] + rc * un) / c2;
-    entropy = V[0] - V[nc - 1] / c2;
-  };
-  double Dm, D0, Dp, Dn, Qm, Q0, Qp, Qn, Pm, P0, Pp, Pn;
-  waves (D, Dm, D0, Dp, Dn);
-  waves (Q, Qm, Q0, Qp, Qn);
-  waves (P, Pm, P0, Pp, Pn);
-  const double am = mc_factor (Dm, Qm) * Pm;
-  const double ap = mc_factor (Dp, Qp) * Pp;
-  // Superbee only at a captured discontinuity: where the entropy jump to
-  // the neighbour is a sizeable part of the density (a smooth profile
-  // resolved by the mesh has small jumps per cell and keeps MC's second
-  // order: thermal layers, vortices), is most of the jump (acoustic waves
-  // carry shocks and rarefactions) and the gas is not expanding: in a
-  // rarefaction into near vacuum superbee steepened the entropy errors
-  // of the expansion into hot spots (the receding 15 km/s piston: the step
-  // collapsed; with MC it runs without a retry).
-  double expansion = 0; // (u_j - u_i) . e_ij / c: > 0 where the gas expands
-  {
-    double distance = 0;
+      n[d] = lanes.n[d][b];
+    const double rho = wi[0], c2 = gamma * wi[nc - 1] / rho;
+    const double inverse_c2 = 1 / c2;
+    const double rc         = rho * std::sqrt (c2);
+    // Wave strengths of a change V: acoustic minus, entropy, acoustic plus.
+    auto waves = [&] (const double *V,
+                      double       &minus,
+                      double       &entropy,
+                      double       &plus,
+                      double       &un)
+    {
+      un = 0;
+#pragma GCC unroll 8
+      for (int d = 0; d < dim; ++d)
+        un += V[1 + d] * n[d];
+      minus   = 0.5 * (V[nc - 1] - rc * un) * inverse_c2;
+      plus    = 0.5 * (V[nc - 1] + rc * un) * inverse_c2;
+      entropy = V[0] - V[nc - 1] * inverse_c2;
+    };
+    double Dm, D0, Dp, Dn, Qm, Q0, Qp, Qn, Pm, P0, Pp, Pn;
+    waves (D, Dm, D0, Dp, Dn);
+    waves (Q, Qm, Q0, Qp, Qn);
+    waves (P, Pm, P0, Pp, Pn);
+    const double am = mc_factor (Dm, Qm, 1 / std::abs (Qm)) * Pm;
+    const double ap = mc_factor (Dp, Qp, 1 / std::abs (Qp)) * Pp;
+    // Superbee only at a captured discontinuity: where the entropy jump to
+    // the neighbour is a sizeable part of the density (a smooth profile
+    // resolved by the mesh has small jumps per cell and keeps MC's second
+    // order: thermal layers, vortices), is most of the jump (acoustic waves
+    // carry shocks and rarefactions) and the gas is not expanding: in a
+    // rarefaction into near vacuum superbee steepened the entropy errors
+    // of the expansion into hot spots (the receding 15 km/s piston: the
+    // step collapsed; with MC it runs without a retry).
+    double expansion = 0; // (u_j - u_i) . e_ij / c: > 0 where the gas expands
+    double distance  = 0;
+#pragma GCC unroll 8
     for (int d = 0; d < dim; ++d)
     {
-      expansion += D[1 + d] * (xj[d] - xi[d]);
-      distance += (xj[d] - xi[d]) * (xj[d] - xi[d]);
+      expansion += D[1 + d] * lanes.dx[d][b];
+      distance += lanes.dx[d][b] * lanes.dx[d][b];
     }
     expansion /= std::sqrt (distance * c2);
+    // (& rather than &&: no branches in the vectorised loop.)
+    const bool contact = (std::abs (D0) > jump_threshold * rho) &
+                         (std::abs (D0) > std::abs (Dm) + std::abs (Dp)) &
+                         (expansion < 0.05);
+    const double inverse_Q0       = 1 / std::abs (Q0);
+    const double entropy_superbee = superbee_factor (D0, Q0, inverse_Q0);
+    const double entropy_mc       = mc_factor (D0, Q0, inverse_Q0);
+    const double a0  = (contact ? entropy_superbee : entropy_mc) * P0;
+    const double dun = rc / (rho * rho) * (ap - am); // (c / rho)(a+ - a-)
+    // Shear: superbee at a captured slip line (a jump of the tangential
+    // velocity above jump_threshold c), MC in smooth shear.
+    double shear_jump = 0;
+#pragma GCC unroll 8
+    for (int d = 0; d < dim; ++d)
+      shear_jump += (D[1 + d] - Dn * n[d]) * (D[1 + d] - Dn * n[d]);
+    const bool slip_line = shear_jump > jump_threshold * jump_threshold * c2;
+    // The waves are limited one by one, so their sum can overshoot the two
+    // cells' values (in near vacuum the velocity by far: du_n carries c /
+    // rho): clipped to the range of the two cells, as a monotone
+    // reconstruction is, the face states stay positive and bounded. The
+    // temperature p / rho too: a face of near vacuum could otherwise take
+    // the low density of one cell and the high pressure of the other, a
+    // sound speed far above both (the receding 15 km/s piston's step
+    // collapsed).
+    auto clip = [] (const double q, const double a, const double b_)
+    { return std::min (std::max (q, std::min (a, b_)), std::max (a, b_)); };
+#pragma GCC unroll 8
+    for (int d = 0; d < dim; ++d)
+    {
+      const double Dt = D[1 + d] - Dn * n[d], Qt = Q[1 + d] - Qn * n[d];
+      const double inverse_Qt     = 1 / std::abs (Qt);
+      const double shear_superbee = superbee_factor (Dt, Qt, inverse_Qt);
+      const double shear_mc       = mc_factor (Dt, Qt, inverse_Qt);
+      const double shear =
+          (slip_line ? shear_superbee : shear_mc) * (P[1 + d] - Pn * n[d]);
+      lanes.u[d][b] =
+          clip (wi[1 + d] + dun * n[d] + shear, wi[1 + d], wj[1 + d]);
+    }
+    const double r = clip (wi[0] + am + a0 + ap, wi[0], wj[0]);
+    const double p = clip (wi[nc - 1] + c2 * (am + ap), wi[nc - 1], wj[nc - 1]);
+    lanes.rho[b]   = r;
+    lanes.p[b]     = r * clip (p / r, wi[nc - 1] / wi[0], wj[nc - 1] / wj[0]);
   }
-  const bool contact = std::abs (D0) > jump_threshold * rho &&
-                       std::abs (D0) > std::abs (Dm) + std::abs (Dp) &&
-                       expansion < 0.05;
-  const double a0 =
-      (contact ? superbee_factor (D0, Q0) : mc_factor (D0, Q0)) * P0;
-  const double dun = rc / (rho * rho) * (ap - am); // (c / rho)(a+ - a-)
-  euler::Primitive<dim> s;
-  s.rho = wi[0] + am + a0 + ap;
-  // Shear: superbee at a captured slip line (a jump of the tangential
-  // velocity above jump_threshold c), MC in smooth shear.
-  double shear_jump = 0;
-  for (int d = 0; d < dim; ++d)
-    shear_jump += (D[1 + d] - Dn * n[d]) * (D[1 + d] - Dn * n[d]);
-  const bool slip_line = shear_jump > jump_threshold * jump_threshold * c2;
-  for (int d = 0; d < dim; ++d)
-  {
-    const double Dt = D[1 + d] - Dn * n[d], Qt = Q[1 + d] - Qn * n[d];
-    const double shear =
-        (slip_line ? superbee_factor (Dt, Qt) : mc_factor (Dt, Qt)) *
-        (P[1 + d] - Pn * n[d]);
-    s.u[d] = wi[1 + d] + dun * n[d] + shear;
-  }
-  s.p = wi[nc - 1] + c2 * (am + ap);
-  // The waves are limited one by one, so their sum can overshoot the two
-  // cells' values (in near vacuum the velocity by far: du_n carries c /
-  // rho): clipped to the range of the two cells, as a monotone
-  // reconstruction is, the face states stay positive and bounded. The
-  // temperature p / rho too: a face of near vacuum could otherwise take
-  // the low density of one cell and the high pressure of the other, a
-  // sound speed far above both (the receding 15 km/s piston's step
-  // collapsed).
-  auto clip = [] (const double q, const double a, const double b)
-  { return std::clamp (q, std::min (a, b), std::max (a, b)); };
-  s.rho = clip (s.rho, wi[0], wj[0]);
-  for (int d = 0; d < dim; ++d)
-    s.u[d] = clip (s.u[d], wi[1 + d], wj[1 + d]);
-  s.p = clip (s.p, wi[nc - 1], wj[nc - 1]);
-  s.p = s.rho * clip (s.p / s.rho, wi[nc - 1] / wi[0], wj[nc - 1] / wj[0]);
-  return s;
 }
 
 } // namespace

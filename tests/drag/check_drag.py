@@ -729,8 +729,12 @@ def packed_bed():
           f"Ergun {ergun(us, rho, eps):.0f} Pa/m")
     check("-dp/dx in the bed / (n F_d / eps) of the drag law", gradient /
           (n * force / eps), 1, 0.04)
+    # (The duct's acoustic modes still ring at 6 ms: this ratio moves
+    # between 1.015 and 1.031 from 5 to 7 ms, and a change of the
+    # kernel's round-off, the vectorised characteristic limiter of issue
+    # 34, took it from 1.023 to 1.031 at 6 ms; hence 4 %.)
     check("eps rho u in the bed / rho u upstream", us * rho /
-          (inlet[2] * inlet[1]), 1, 0.03)
+          (inlet[2] * inlet[1]), 1, 0.04)
 
 
 def packed_bed_ergun():

@@ -228,6 +228,11 @@ struct Mesh
   std::vector<double> venkatakrishnan_threshold;
   /// Work array of the residual loop ([owned cell]), allocated once.
   std::vector<double> rate;
+  /// Work array of the residual loop with the characteristic limiter
+  /// ([local cell]: 1 where the cell's faces are limited per wave), its
+  /// flags gathered from the strided limiter values once per residual so
+  /// that the face loop reads one byte per cell; allocated once.
+  std::vector<unsigned char> per_wave_cell;
 
   /// k–epsilon (Settings::turbulence.active): [local cell][2] the specific
   /// k and epsilon of the owned and ghost cells (set by the owner of the
