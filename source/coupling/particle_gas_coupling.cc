@@ -543,6 +543,16 @@ ParticleGasCoupling<dim>::gas_positions (const double         t,
     position = gas.reference_positions ();
     return;
   }
+  // Held: where the particles start (and the gap closure's centre spheres
+  // there).
+  if (held)
+  {
+    gas_center.resize (particles.size ());
+    for (unsigned int p = 0; p < particles.size (); ++p)
+      gas_center[p] = particles[p].center;
+    position = gas.reference_positions ();
+    return;
+  }
   const auto start = std::chrono::steady_clock::now ();
   // The surface predicted at t from the solid's state now: u + (t - t_s) v.
   const double       tau = t - solid.time ();

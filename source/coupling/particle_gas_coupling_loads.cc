@@ -172,6 +172,25 @@ ParticleGasCoupling<dim>::check_body_added_mass (const double gas_density) const
 
 template <int dim>
 double
+ParticleGasCoupling<dim>::hold_step (const double max_dt)
+{
+  Assert (mapped, ExcInternalError ());
+  held = true;
+  if (heat)
+    set_wall_temperatures ();
+  return gas.advance_at_rest (max_dt);
+}
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::release ()
+{
+  held = false;
+  gas.restart_clock ();
+}
+
+template <int dim>
+double
 ParticleGasCoupling<dim>::advance (
     const double                          max_dt,
     const double                          solid_step,

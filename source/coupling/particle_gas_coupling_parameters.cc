@@ -117,6 +117,20 @@ ParticleGasCoupling<dim>::Parameters::declare_parameters (ParameterHandler &prm)
                      "initial closing speed is refused). auto: 0.1 times "
                      "the smallest particle radius when the scene has two "
                      "or more particles, else 0.");
+  prm.declare_entry (
+      "Hold time",
+      "0",
+      Patterns::Double (0),
+      "A developed flow before the collision [s]: the gas runs alone for "
+      "this time with the particles held where they start, at rest (their "
+      "surfaces fixed walls; a conjugate wall at their initial "
+      "temperature), the gas loads on them written to hold.csv (force_hole"
+      "<h>_x ... per hole h = particle h - 1: the drag and lift history) "
+      "and summarised (hold_* in summary.json); then the clock restarts at "
+      "0 from the developed flow and the particles are released with their "
+      "initial velocities. Choose it from hold.csv: steady loads, or whole "
+      "periods of a shedding wake. 0: no hold (the gas starts from its "
+      "initial fields as the particles do).");
   prm.declare_entry ("Closed gap",
                      "auto",
                      Patterns::Anything (),
@@ -143,6 +157,7 @@ ParticleGasCoupling<dim>::Parameters::parse_parameters (ParameterHandler &prm)
   rigid_zone_ratio         = prm.get_double ("Rigid zone ratio");
   blend_zone_ratio         = prm.get_double ("Blend zone ratio");
   maximum_added_mass_ratio = prm.get_double ("Maximum added-mass ratio");
+  hold_time                = prm.get_double ("Hold time");
   // A gap in metres >= 0, or auto (set by fit_to_scene).
   auto gap_entry = [&] (const std::string &entry, bool &automatic)
   {

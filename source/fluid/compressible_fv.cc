@@ -287,6 +287,26 @@ CompressibleFV<dim>::setup ()
 
 template <int dim>
 void
+CompressibleFV<dim>::restart_clock ()
+{
+  Assert (!parameters.motion.moving (), ExcInternalError ());
+  current_time   = 0;
+  step_count     = 0;
+  fallback_count = 0;
+  retried_steps = retried_cells = 0;
+  stage_count                   = 0;
+  step_seconds = motion_seconds = 0;
+  std::fill (boundary_work_done.begin (), boundary_work_done.end (), 0.);
+  std::fill (boundary_heat_done.begin (), boundary_heat_done.end (), 0.);
+  mass_outflow = 0;
+  momentum_outflow.fill (0.);
+  closed_wall_work = 0;
+  impulse_received.fill (0.);
+  voidage_work_done = 0;
+}
+
+template <int dim>
+void
 CompressibleFV<dim>::build_geometry ()
 {
   constexpr unsigned int nc = dim + 2;

@@ -450,6 +450,23 @@ CompressibleFV<dim>::finish_step (
 
 template <int dim>
 double
+CompressibleFV<dim>::advance_at_rest (const double max_dt)
+{
+  // The fixed mesh's step: the current metrics, no face speeds, the
+  // walls' own velocities (bc.u). (The flag back also when the step
+  // fails: the failure report writes the state.)
+  struct Restore
+  {
+    bool &flag;
+    bool  value;
+    ~Restore () { flag = value; }
+  } restore{mesh.moving, mesh.moving};
+  mesh.moving = false;
+  return advance (max_dt);
+}
+
+template <int dim>
+double
 CompressibleFV<dim>::advance_moving (const double max_dt)
 {
   const auto            &rk  = SSPRungeKutta::of_order (parameters.runge_kutta);

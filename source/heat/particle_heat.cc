@@ -10,6 +10,7 @@
 #include <deal.II/fe/fe_values.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -404,7 +405,8 @@ template <int dim>
 void
 ParticleHeat<dim>::update ()
 {
-  steps_since = 0;
+  const auto start = std::chrono::steady_clock::now ();
+  steps_since      = 0;
   add_plastic_heat ();
   add_nodal_heat ();
   const double span = solid.time () - heat_time;
@@ -420,6 +422,9 @@ ParticleHeat<dim>::update ()
   local_constraints.distribute (T);
   update_solid_layout_temperature ();
   update_softening ();
+  wall_time +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count ();
 }
 
 template <int dim>

@@ -1,5 +1,6 @@
 #include <ricochet/base/exceptions.h>
 #include <ricochet/fluid/gas_mesh.h>
+#include <ricochet/postprocess/output_writers.h>
 #include <ricochet/scene/coupling_part.h>
 
 #include <deal.II/base/mpi.h>
@@ -57,6 +58,62 @@ CouplingPart<dim>::setup ()
   coupling->setup ();
   if (conjugate)
     coupling->couple_heat (*solid.particle_heat ());
+}
+
+template <int dim>
+void
+CouplingPart<dim>::hold (std::ostream      &log,
+                         const std::string &directory,
+                         const unsigned int interval)
+{
+  const double T = coupling_parameters.hold_time;
+  if (T <= 0)
+    return;
+  auto            &g = gas.gas ();
+  TimeSeriesWriter series (directory + "/hold.csv",
+                           Utilities::MPI::this_mpi_process (comm) == 0);
+  TimeSeriesRow    row;
+  hold_loads.assign (g.n_holes (), {});
+  gas.begin_hold ();
+  auto record = [&] ()
+  {
+    hold_times.push_back (g.time ());
+    for (unsigned int h = 0; h < g.n_holes (); ++h)
+      hold_loads[h].push_back (g.hole_load (h));
+  };
+  auto write_row = [&] (const double dt)
+  {
+    gas.sample ();
+    row.clear ();
+    row.add ("step", double (g.n_steps ()));
+    row.add ("time", g.time ());
+    row.add ("dt", dt);
+    gas.add_row (row);
+    series.write_row (row);
+  };
+  record ();
+  write_row (0.);
+  const double end = T * (1 - 1e-12);
+  while (g.time () < end)
+  {
+    const double dt = coupling->hold_step (T - g.time ());
+    ++hold_steps;
+    record ();
+    const bool last = g.time () >= end;
+    if (hold_steps % interval == 0 || last)
+      write_row (dt);
+    AssertThrow (last || dt > 1e-12 * T,
+                 ExcSolverFailure ("the gas step collapsed to " +
+                                   std::to_string (dt) +
+                                   " s during the hold (Coupling/Hold time)"
+                                   " at t = " +
+                                   std::to_string (g.time ()) + " s"));
+  }
+  log << "  hold: the gas ran " << T << " s (" << hold_steps
+      << " steps) with the particles held in place, at rest; its loads on "
+         "them in hold.csv; the clock restarts at 0 and the particles are "
+         "released\n";
+  coupling->release ();
 }
 
 template <int dim>
@@ -192,18 +249,23 @@ CouplingPart<dim>::add_summary (Summary &summary) const
     summary.add ("interface_heat_error_max", max_interface_heat_error);
   }
   summary.add ("gas_steps_limited_by_added_mass", double (added_mass_steps));
+  if (hold_steps > 0)
+    add_hold_summary (summary);
   summary.add ("transfer_time",
                Utilities::MPI::max (coupling->transfer_seconds (), comm));
   // The cost split of the coupled step [s, largest over the ranks]:
-  // solid (contact excluded), contact, gas (its mesh motion excluded),
-  // mesh motion (the vertex positions excluded: the transfer has them),
-  // transfer.
+  // solid (contact and heat excluded), contact, heat (the particles'
+  // temperature; its exchange with the gas is in the transfer), gas (its
+  // mesh motion excluded), mesh motion (the vertex positions excluded:
+  // the transfer has them), transfer.
   const auto  &g       = gas.gas ();
   const double contact = solid.solid ().contact_seconds ();
+  const double heat    = solid.heat_seconds ();
   summary.add (
       "coupled_solid_time",
-      Utilities::MPI::max (coupling->solid_seconds () - contact, comm));
+      Utilities::MPI::max (coupling->solid_seconds () - contact - heat, comm));
   summary.add ("coupled_contact_time", Utilities::MPI::max (contact, comm));
+  summary.add ("coupled_heat_time", Utilities::MPI::max (heat, comm));
   summary.add ("coupled_gas_time",
                Utilities::MPI::max (
                    g.step_wall_seconds () - g.mesh_motion_seconds (), comm));
@@ -211,6 +273,68 @@ CouplingPart<dim>::add_summary (Summary &summary) const
                Utilities::MPI::max (g.mesh_motion_seconds () -
                                         coupling->position_seconds (),
                                     comm));
+}
+
+template <int dim>
+void
+CouplingPart<dim>::add_hold_summary (Summary &summary) const
+{
+  // Per hole and force component, over the hold's second half: the mean,
+  // half the range (the amplitude of a periodic load), the frequency of
+  // its crossings of the mean (crossings / 2 / the time between the first
+  // and the last; 0 with fewer than 3: no oscillation), and the drift:
+  // the change over the last fifth of the hold, relative to the largest
+  // force on that hole at the end (a steady load has none).
+  summary.add ("hold_time", coupling_parameters.hold_time);
+  summary.add ("hold_gas_steps", double (hold_steps));
+  const std::size_t n = hold_times.size ();
+  const double      T = hold_times.back ();
+  const std::size_t half =
+      std::lower_bound (hold_times.begin (), hold_times.end (), 0.5 * T) -
+      hold_times.begin ();
+  const std::size_t fifth =
+      std::lower_bound (hold_times.begin (), hold_times.end (), 0.8 * T) -
+      hold_times.begin ();
+  for (unsigned int h = 0; h < hold_loads.size (); ++h)
+  {
+    const auto &loads = hold_loads[h];
+    double      scale = 0;
+    for (unsigned int d = 0; d < dim; ++d)
+      scale = std::max (scale, std::abs (loads.back ()[d]));
+    for (unsigned int d = 0; d < dim; ++d)
+    {
+      const std::string pre =
+          "hold_force_hole" + std::to_string (h + 1) + "_" + axis_names[d];
+      double mean = 0, low = loads[half][d], high = low;
+      for (std::size_t k = half; k < n; ++k)
+      {
+        mean += loads[k][d] / (n - half);
+        low  = std::min (low, loads[k][d]);
+        high = std::max (high, loads[k][d]);
+      }
+      std::vector<double> crossings;
+      for (std::size_t k = half + 1; k < n; ++k)
+        if ((loads[k - 1][d] - mean) * (loads[k][d] - mean) < 0)
+        {
+          // Where the line between the two samples crosses the mean.
+          const double a = loads[k - 1][d] - mean, b = loads[k][d] - mean;
+          crossings.push_back (hold_times[k - 1] +
+                               a / (a - b) *
+                                   (hold_times[k] - hold_times[k - 1]));
+        }
+      const double frequency =
+          crossings.size () >= 3 ? 0.5 * (crossings.size () - 1) /
+                                       (crossings.back () - crossings.front ())
+                                 : 0.;
+      summary.add (pre, loads.back ()[d]);
+      summary.add (pre + "_mean", mean);
+      summary.add (pre + "_amplitude", 0.5 * (high - low));
+      summary.add (pre + "_frequency", frequency);
+      summary.add (pre + "_drift",
+                   scale > 0 ? (loads.back ()[d] - loads[fifth][d]) / scale
+                             : 0.);
+    }
+  }
 }
 
 template <int dim>

@@ -66,7 +66,10 @@ template <int dim>
 void
 GasPart<dim>::start (std::ostream &log)
 {
-  initial = model->conserved_totals ();
+  initial         = model->conserved_totals ();
+  max_mass_change = max_energy_change = max_balance_error = 0;
+  last_mass_change = last_mass_inflow = max_mass_balance_error = 0;
+  max_closed_area = max_volume_error = 0;
   if (!prefix.empty ())
     return;
   log << "Ricochet gas: " << dim << "D"

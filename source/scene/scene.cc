@@ -23,6 +23,23 @@ Scene<dim>::Scene (MPI_Comm           comm,
     : comm (comm)
 {
   simulation.parse_parameters (prm);
+  // The hold is the finite-element particles' in the gas (the coupling's).
+  {
+    prm.enter_subsection ("Coupling");
+    const std::string hold = prm.get ("Hold time");
+    prm.leave_subsection ();
+    parameters::require (
+        std::stod (hold) == 0 ||
+            (!layout.rigid && layout.gas && layout.n_particles > 0),
+        "Coupling",
+        "Hold time",
+        hold,
+        "0 unless finite-element particles are in a gas "
+        "(it holds them while the gas develops: "
+        "Particles/Model = finite element with "
+        "Particles/Number of particles > 0 and a "
+        "Gas/Model)");
+  }
   AssertThrow (simulation.dimension == dim, ExcInternalError ());
   if (layout.rigid)
   {
@@ -118,6 +135,10 @@ Scene<dim>::prepare (std::ostream &log)
   if (Utilities::MPI::this_mpi_process (comm) == 0)
     std::filesystem::create_directories (simulation.output_directory);
   MPI_Barrier (comm);
+  // A developed flow first (Coupling/Hold time): the start is its end.
+  if (coupling)
+    coupling->hold (
+        log, simulation.output_directory, simulation.time_series_interval);
   for (ScenePart *part : parts)
     part->start (log);
   series = std::make_unique<TimeSeriesWriter> (

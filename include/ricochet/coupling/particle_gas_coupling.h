@@ -98,6 +98,10 @@ public:
     bool   automatic_minimum_gap = true, automatic_closed_gap = true;
     /// The largest added-mass ratio a run may reach (added_mass_ratio()).
     double maximum_added_mass_ratio = 0.1;
+    /// A developed flow before the collision [s]: the gas runs this long
+    /// with the particles held in place at rest (hold_step()), then the
+    /// clock restarts and they are released (release()); 0: no hold.
+    double hold_time = 0;
 
     static void
     declare_parameters (dealii::ParameterHandler &prm);
@@ -144,6 +148,20 @@ public:
   advance (double                                max_dt,
            double                                solid_step,
            const std::function<void (double h)> &after_solid_step = {});
+
+  /// The hold before the collision (Coupling/Hold time): one gas step of
+  /// at most max_dt with the particles held where they start, at rest (the
+  /// holes are fixed walls; the solid does not step, a conjugate wall
+  /// keeps the particles' initial temperature). Returns the step taken.
+  double
+  hold_step (double max_dt);
+
+  /// Ends the hold: the gas keeps its developed state, its clock and what
+  /// it integrated since the start restart at 0 (CompressibleFV::
+  /// restart_clock), and the particles move from the next advance() on,
+  /// from their initial state.
+  void
+  release ();
 
   /**
    * The conjugate heat exchange (Gas/Boundary hole/Wall temperature =
@@ -345,7 +363,10 @@ private:
   VectorType held_force, predicted;
   bool       held_valid = false;
   /// setup() has built the maps.
-  bool         mapped        = false;
+  bool mapped = false;
+  /// During the hold (hold_step() until release()): the gas sees the
+  /// particles where they start, at rest.
+  bool         held          = false;
   unsigned int n_subcycles   = 0;
   double       transfer_time = 0;
   /// Of it, the gas vertex positions (inside the gas's mesh motion).

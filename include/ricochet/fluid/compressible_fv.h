@@ -156,6 +156,20 @@ public:
   {
     return current_time;
   }
+
+  /// advance() with a moving mesh held where it is (its vertices and walls
+  /// at rest): the step of a fixed mesh (Coupling/Hold time).
+  double
+  advance_at_rest (double max_dt);
+
+  /// The clock, the step counts and all that is integrated since the
+  /// start (boundary work, heat and outflows, the closed walls' work,
+  /// point-particle impulses, voidage work, costs) back to zero; the
+  /// state and the mesh stay. A developed flow becomes the start of the
+  /// run (Coupling/Hold time). Not with a prescribed mesh motion (its
+  /// functions of t would jump).
+  void
+  restart_clock ();
   unsigned long
   n_steps () const
   {

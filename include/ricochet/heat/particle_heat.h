@@ -148,6 +148,14 @@ public:
     return conduction_steps;
   }
 
+  /// Wall time spent in update() on this rank [s] (sources, conduction,
+  /// softening): the heat's share of the step.
+  double
+  wall_seconds () const
+  {
+    return wall_time;
+  }
+
   /// Per particle, at the last update (collective).
   std::vector<ParticleTemperature>
   particle_temperatures () const;
@@ -228,6 +236,7 @@ private:
 
   double        conduction_step  = 0;
   double        heat_time        = 0;
+  double        wall_time        = 0;
   unsigned int  steps_since      = 0;
   unsigned long conduction_steps = 0;
   /// Per Source: the heat it gathered, laid out like u (x entries); the

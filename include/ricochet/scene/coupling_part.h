@@ -45,6 +45,14 @@ public:
   void
   start (std::ostream &log) override;
 
+  /// Coupling/Hold time > 0 (after setup(), before the parts' start()):
+  /// runs the gas with the particles held in place for the hold time,
+  /// writes its rows to hold.csv (every Simulation/Time series interval
+  /// gas steps), keeps the loads on the holes for the summary and
+  /// releases the particles (ParticleGasCoupling::hold_step, release).
+  void
+  hold (std::ostream &log, const std::string &directory, unsigned int interval);
+
   /// One gas step of at most max_dt with the solid subcycling at
   /// solid_step (ParticleGasCoupling::advance); returns the step taken.
   double
@@ -68,6 +76,9 @@ private:
   /// - the start) / the start.
   double
   total_energy_balance_error () const;
+  /// The hold's loads in the summary (hold_*).
+  void
+  add_hold_summary (Summary &summary) const;
 
   MPI_Comm                                      comm;
   typename ParticleGasCoupling<dim>::Parameters coupling_parameters;
@@ -83,6 +94,11 @@ private:
   double max_interface_heat_error = 0;
   /// Gas steps shortened by the added-mass limit.
   unsigned long added_mass_steps = 0;
+  /// The hold: its gas steps, and per gas step its time and the loads on
+  /// each hole (hole_load: force, then moment).
+  unsigned long                                 hold_steps = 0;
+  std::vector<double>                           hold_times;
+  std::vector<std::vector<std::vector<double>>> hold_loads;
 };
 } // namespace ricochet
 

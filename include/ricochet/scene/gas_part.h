@@ -48,10 +48,20 @@ public:
   build () override;
   void
   setup () override;
-  /// After setup(): the initial totals; the opening line on `log` when the
-  /// gas is alone (a coupled scene's is the coupling's).
+  /// After setup(): the initial totals (the balances of the rows start
+  /// from them; again after a hold, whose rows' statistics are then
+  /// dropped); the opening line on `log` when the gas is alone (a coupled
+  /// scene's is the coupling's).
   void
   start (std::ostream &log) override;
+
+  /// Before a hold's rows (CouplingPart::hold): the totals its balances
+  /// start from.
+  void
+  begin_hold ()
+  {
+    initial = model->conserved_totals ();
+  }
 
   CompressibleFV<dim> &
   gas ()

@@ -114,6 +114,12 @@ public:
   {
     return heat.get ();
   }
+  /// Wall time of the heat's updates on this rank [s] (0 without heat).
+  double
+  heat_seconds () const
+  {
+    return heat ? heat->wall_seconds () : 0.;
+  }
   /// The particles' temperatures of the last row (empty without heat).
   const std::vector<typename ParticleHeat<dim>::ParticleTemperature> &
   temperatures () const
