@@ -138,6 +138,15 @@ add_test(NAME gas_position_source
          COMMAND test_gas_position_source
                  ${CMAKE_SOURCE_DIR}/parameter_files/gas-oscillating-cylinder.prm)
 
+# The rezone's conservative remap on its own: conservation to round-off,
+# second order (issue 34 item 6).
+add_executable(test_gas_remap_cycle gas_remap_cycle.cc)
+target_link_libraries(test_gas_remap_cycle ricochet_lib)
+deal_ii_setup_target(test_gas_remap_cycle)
+add_test(NAME gas_remap_cycle
+         COMMAND test_gas_remap_cycle
+                 ${CMAKE_SOURCE_DIR}/parameter_files/gas-closed-box.prm)
+
 # Bad input: a clear message naming subsection, entry, value and what is
 # allowed, a non-zero exit code, and no work done. The particle, material,
 # contact and simulation cases register from the header of

@@ -77,6 +77,11 @@ CompressibleFV<dim>::mesh_positions (const double t, std::vector<double> &x)
     if (laplacian)
       laplacian->solve (x);
   }
+  // Where the rezones have relaxed the mesh (Gas/Rezone).
+  if (!rezone_offset.empty ())
+    for (const unsigned int v : mesh.moving_vertex)
+      for (unsigned int d = 0; d < dim; ++d)
+        x[v * dim + d] += rezone_offset[v * dim + d];
   // Axisymmetric: the axis stays the axis (a vertex on it slides along x).
   for (const unsigned int v : axis_vertex)
     x[v * dim + 1] = 0;
@@ -142,6 +147,13 @@ CompressibleFV<dim>::setup_motion ()
 {
   mesh.moving        = parameters.motion.moving () || position_source;
   reference_position = mesh.vertex_position;
+  AssertThrow (mesh.moving || !parameters.rezone.active (),
+               ExcBadParameter ("Gas/Rezone",
+                                "Rezone below scaled Jacobian",
+                                std::to_string (parameters.rezone.threshold),
+                                "0 on a gas mesh that does not move (no "
+                                "Gas/Mesh motion and no particles moving "
+                                "it)"));
   if (!mesh.moving)
     return;
   // Vertices on the domain boundary (from owned and ghost cells, so that
@@ -182,6 +194,17 @@ CompressibleFV<dim>::setup_motion ()
   }
   else
     fv::set_moving_vertices (mesh, parameters.motion.moving_vertices ());
+  boundary_vertex = on_boundary;
+  moving_vertex_flag.assign (on_boundary.size (), 0);
+  for (const unsigned int v : mesh.moving_vertex)
+    moving_vertex_flag[v] = 1;
+  AssertThrow (!parameters.rezone.active () || !parameters.motion.laplacian (),
+               ExcBadParameter ("Gas/Rezone",
+                                "Rezone below scaled Jacobian",
+                                std::to_string (parameters.rezone.threshold),
+                                "0 with Gas/Mesh motion/Interior motion = "
+                                "laplacian (its solve relaxes the interior "
+                                "at every step)"));
   if (parameters.motion.laplacian ())
   {
     laplacian = std::make_unique<LaplacianMeshMotion<dim>> ();

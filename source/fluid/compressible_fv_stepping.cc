@@ -476,6 +476,11 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   constexpr unsigned int nc     = dim + 2;
   constexpr unsigned int nfv    = GeometryInfo<dim>::vertices_per_face;
   const auto             start  = std::chrono::steady_clock::now ();
+  // Gas/Rezone: a step whose mesh would have a poor cell relaxes the mesh
+  // and remaps the state first; otherwise its predicted positions serve.
+  double     predicted_dt = 0;
+  const bool predicted =
+      parameters.rezone.active () && rezone_if_needed (max_dt, predicted_dt);
   std::copy (U.begin (), U.end (), U0.begin ());
   std::copy (mesh.volume.begin (), mesh.volume.end (), volume0.begin ());
   for (const unsigned int v : mesh.moving_vertex)
@@ -495,9 +500,13 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
         std::chrono::duration<double> (now - motion_start).count ();
     motion_start = now;
   };
-  mesh_positions (current_time + dt, new_position);
-  // Closed cells first: the quality limits are for the cells that stay open.
-  close_cells (new_position);
+  if (!(predicted && dt == predicted_dt))
+  {
+    mesh_positions (current_time + dt, new_position);
+    // Closed cells first: the quality limits are for the cells that stay
+    // open.
+    close_cells (new_position);
+  }
   check_mesh_quality (new_position, current_time + dt);
   place (1);
   fv::compute_swept_volumes (mesh, old_position.data ());

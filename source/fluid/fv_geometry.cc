@@ -398,14 +398,10 @@ swept_impl (Mesh &mesh, const double *x0)
 }
 template <int dim>
 double
-quality_impl (const Mesh        &mesh,
-              const unsigned int c,
-              const double      *x,
-              double            &aspect_ratio)
+quality_impl (const double *x, double &aspect_ratio)
 {
-  constexpr int       nv    = 1 << dim;
-  const unsigned int *v     = &mesh.cell_vertex[c * nv];
-  double              worst = 1, longest = 0, shortest = 1e300;
+  constexpr int nv    = 1 << dim;
+  double        worst = 1, longest = 0, shortest = 1e300;
   for (int a = 0; a < nv; ++a)
   {
     // The corner's edges along +-xi_d to its neighbours (vertex a ^ 2^d),
@@ -420,7 +416,7 @@ quality_impl (const Mesh        &mesh,
       double l2 = 0;
       for (int k = 0; k < dim; ++k)
       {
-        e[d][k] = x[v[b] * dim + k] - x[v[a] * dim + k];
+        e[d][k] = x[b * dim + k] - x[a * dim + k];
         l2 += e[d][k] * e[d][k];
       }
       length[d] = std::sqrt (l2);
@@ -443,7 +439,30 @@ quality_impl (const Mesh        &mesh,
   aspect_ratio = longest / shortest;
   return worst;
 }
+
+template <int dim>
+double
+quality_impl (const Mesh        &mesh,
+              const unsigned int c,
+              const double      *x,
+              double            &aspect_ratio)
+{
+  constexpr int       nv = 1 << dim;
+  const unsigned int *v  = &mesh.cell_vertex[c * nv];
+  double              corners[nv * dim];
+  for (int a = 0; a < nv; ++a)
+    for (int k = 0; k < dim; ++k)
+      corners[a * dim + k] = x[v[a] * dim + k];
+  return quality_impl<dim> (corners, aspect_ratio);
+}
 } // namespace
+
+double
+corner_quality (const unsigned int dim, const double *x, double &aspect_ratio)
+{
+  return dim == 2 ? quality_impl<2> (x, aspect_ratio)
+                  : quality_impl<3> (x, aspect_ratio);
+}
 
 double
 cell_quality (const Mesh        &mesh,

@@ -72,6 +72,7 @@ GasParameters<dim>::declare_parameters (ParameterHandler &prm)
       "a drag too high. Unchanged at and above Mach 1 (shocks). Turn it on "
       "for subsonic viscous flow (drag, wakes, boundary layers).");
   GasMeshMotion<dim>::declare_parameters (prm);
+  GasRezone<dim>::Parameters::declare_parameters (prm);
   prm.declare_entry ("Order",
                      "2",
                      Patterns::Integer (1, 2),
@@ -447,6 +448,7 @@ GasParameters<dim>::parse_parameters (ParameterHandler &prm)
   limiter             = gas_choices::limiter ().get (prm, where, "Limiter");
   runge_kutta         = prm.get_integer ("Runge-Kutta stages");
   motion.parse_parameters (prm);
+  rezone.parse_parameters (prm, motion.minimum_scaled_jacobian ());
   positivity_retries   = prm.get_integer ("Positivity retries");
   const auto cfl_entry = gas.entry ("CFL number");
   cfl                  = cfl_entry.number ();

@@ -267,6 +267,19 @@ GasPart<dim>::add_summary (Summary &summary) const
   add ("mesh_motion_cg_iterations", cost[1]);
   add ("mesh_motion_solve_seconds", cost[2]);
   add ("max_closed_area", max_closed_area);
+  const auto &rezones = model->rezone_statistics ();
+  add ("rezones", double (rezones.rezones));
+  add ("rezone_moved_vertices", double (rezones.moved_vertices));
+  add ("remap_substeps", double (rezones.substeps));
+  add ("rezone_relax_seconds", rezones.relax_seconds);
+  add ("rezone_remap_seconds", rezones.remap_seconds);
+  add ("rezone_cost_share",
+       model->step_wall_seconds () > 0
+           ? (rezones.relax_seconds + rezones.remap_seconds) /
+                 model->step_wall_seconds ()
+           : 0.);
+  add ("rezone_worst_before", rezones.worst_before);
+  add ("rezone_worst_after", rezones.worst_after);
   add ("min_scaled_jacobian", model->mesh_quality ().first);
   add ("max_aspect_ratio", model->mesh_quality ().second);
   add ("fallback_faces", double (model->n_fallbacks ()));

@@ -162,6 +162,39 @@ public:
   double
   advance_at_rest (double max_dt);
 
+  /**
+   * Remaps the state conservatively from the current vertex positions to
+   * `target` [local vertex][dim] (the same mesh; only the vertices the
+   * motion moves may differ, those on the gas boundary must not): the
+   * vertices move on straight lines in sub-steps (Gas/Rezone/Remap Courant
+   * number), each cell exchanging with its neighbour the reconstructed
+   * state (limited least-squares gradients of the conserved variables and
+   * of k and epsilon, at the middle of the swept region) in the volume
+   * their face sweeps (exact, fv::compute_swept_volumes), so that the mass,
+   * momentum, energy and turbulent energy totals change by round-off and
+   * each cell's volume is that of its new shape. Closed cells exchange
+   * nothing. The rezone's second half, public for its verification.
+   * Collective.
+   */
+  void
+  remap_to (const std::vector<double> &target);
+
+  /// The rezones of the moving mesh so far (Gas/Rezone).
+  struct RezoneStatistics
+  {
+    unsigned long rezones = 0, substeps = 0, moved_vertices = 0;
+    /// Wall time of the relaxations and of the remaps [s] (this rank).
+    double relax_seconds = 0, remap_seconds = 0;
+    /// The smallest scaled Jacobian of the open moving cells before and
+    /// after a rezone, over all rezones.
+    double worst_before = 1, worst_after = 1;
+  };
+  const RezoneStatistics &
+  rezone_statistics () const
+  {
+    return rezone_stats;
+  }
+
   /// The clock, the step counts and all that is integrated since the
   /// start (boundary work, heat and outflows, the closed walls' work,
   /// point-particle impulses, voidage work, costs) back to zero; the
@@ -537,6 +570,25 @@ public:
   double
   voidage_work () const;
 
+  /// The conserved state of the owned cells [cell][dim + 2] (rho, rho u,
+  /// rho E per volume) and their volumes, in the order of the local cells.
+  const std::vector<double> &
+  conserved_state () const
+  {
+    return U;
+  }
+  const std::vector<double> &
+  cell_volumes () const
+  {
+    return mesh.volume;
+  }
+  /// [local cell][dim]: the cells' centroids (vertex averages) now.
+  const std::vector<double> &
+  cell_centroids () const
+  {
+    return mesh.centroid;
+  }
+
   /// Totals over the domain: mass, momentum (dim), total energy.
   std::array<double, dim + 2>
   conserved_totals () const;
@@ -630,6 +682,30 @@ private:
   /// (the other faces stay at rest).
   void
   set_face_speeds (double dt);
+  /// Gas/Rezone: before a step whose predicted mesh has an open cell
+  /// below the rezone threshold, relaxes the mesh and remaps the state
+  /// (rezone); otherwise keeps the prediction in new_position for the step
+  /// size it returns in `dt` (true).
+  bool
+  rezone_if_needed (double max_dt, double &dt);
+  void
+  rezone ();
+  /// The smallest scaled Jacobian of the open moving owned cells at the
+  /// positions `position` (all ranks).
+  double
+  worst_open_quality (const std::vector<double> &position) const;
+  /// Rezone: what the relaxations added to the motion's positions
+  /// [vertex][dim], the flags of the vertices on the gas boundary and of
+  /// those the motion moves, the quality under which the next rezone
+  /// starts, scratch of the remap (allocated at the first rezone).
+  std::vector<double>        rezone_offset;
+  std::vector<unsigned char> boundary_vertex, moving_vertex_flag;
+  double                     rezone_floor = 1;
+  RezoneStatistics           rezone_stats;
+  std::vector<double>        remap_start, remap_previous, remap_centroid,
+      remap_face_centroid, remap_extensive, remap_turbulent;
+  Vector remap_state, remap_gradient, remap_turbulence,
+      remap_turbulence_gradient;
   /// Vertex bookkeeping for the mesh motion (after build_geometry).
   void
   setup_motion ();

@@ -67,6 +67,11 @@ cell_quality (const Mesh   &mesh,
               const double *position,
               double       &aspect_ratio);
 
+/// cell_quality of a cell given by its 2^dim vertex positions x
+/// [vertex][dim] in deal.II order.
+double
+corner_quality (unsigned int dim, const double *x, double &aspect_ratio);
+
 /// Exact volume of local cell `c` at the positions `position`.
 double
 cell_volume (const Mesh &mesh, unsigned int c, const double *position);

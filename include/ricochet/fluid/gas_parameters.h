@@ -6,6 +6,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <ricochet/fluid/fv_kernel.h>
+#include <ricochet/fluid/gas_rezone.h>
 #include <ricochet/fluid/mesh_motion.h>
 
 #include <map>
@@ -99,6 +100,8 @@ template <int dim> struct GasParameters
   dealii::Point<dim>        moment_point;
   /// Prescribed motion of the mesh (subsection Gas/Mesh motion).
   GasMeshMotion<dim> motion;
+  /// The rezone of the moving mesh (subsection Gas/Rezone).
+  typename GasRezone<dim>::Parameters rezone;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
