@@ -258,3 +258,35 @@ def cube_sphere_volume(levels):
             face += 0.25 * sum(x[k] * n[k] for k in range(3)) / 3
         volume += abs(face)  # each face outward, whatever its vertex order
     return volume
+
+
+def reference_study(arguments, drivers):
+    """Runs scripts/reference-study with `arguments` (and --no-plots, a new
+    output folder) and returns value(driver, column): a float from its
+    results.csv for the row of that driver. A failed study, a missing row
+    of `drivers`, a missing column or a value that is not finite fails
+    (SystemExit)."""
+    import csv
+    import math
+    import subprocess
+    import tempfile
+    top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out = tempfile.mkdtemp()
+    r = subprocess.run(["/usr/bin/python3", os.path.join(top, "scripts", "reference-study")] +
+                       list(arguments) + ["--no-plots", "--out", out],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"FAIL: the study failed:\n{r.stdout}\n{r.stderr}")
+    rows = {row["driver"]: row for row in csv.DictReader(open(os.path.join(out, "results.csv")))}
+    for driver in drivers:
+        if driver not in rows:
+            raise SystemExit(f"FAIL: results.csv has no {driver} row")
+
+    def value(driver, key):
+        if key not in rows[driver]:
+            raise SystemExit(f"FAIL: results.csv has no column {key}")
+        x = float(rows[driver][key])
+        if not math.isfinite(x):
+            raise SystemExit(f"FAIL: {driver} {key} = {x}")
+        return x
+    return value

@@ -26,19 +26,19 @@ Scene<dim>::Scene (MPI_Comm           comm,
   // The hold is the finite-element particles' in the gas (the coupling's).
   {
     prm.enter_subsection ("Coupling");
-    const std::string hold = prm.get ("Hold time");
+    const std::string hold      = prm.get ("Hold time");
+    const double      hold_time = prm.get_double ("Hold time");
     prm.leave_subsection ();
-    parameters::require (
-        std::stod (hold) == 0 ||
-            (!layout.rigid && layout.gas && layout.n_particles > 0),
-        "Coupling",
-        "Hold time",
-        hold,
-        "0 unless finite-element particles are in a gas "
-        "(it holds them while the gas develops: "
-        "Particles/Model = finite element with "
-        "Particles/Number of particles > 0 and a "
-        "Gas/Model)");
+    parameters::require (hold_time == 0 || (!layout.rigid && layout.gas &&
+                                            layout.n_particles > 0),
+                         "Coupling",
+                         "Hold time",
+                         hold,
+                         "0 unless finite-element particles are in a gas "
+                         "(it holds them while the gas develops: "
+                         "Particles/Model = finite element with "
+                         "Particles/Number of particles > 0 and a "
+                         "Gas/Model)");
   }
   AssertThrow (simulation.dimension == dim, ExcInternalError ());
   if (layout.rigid)

@@ -67,7 +67,6 @@ def strip_particles(path):
 def gas_alone(exe):
     """The gas of the scene with the holes fixed where the disks start and
     no particles, run for the hold time: its last row."""
-    import json
     import subprocess
     import tempfile
     from check_tools import command, write_study
@@ -84,7 +83,6 @@ def gas_alone(exe):
                        text=True)
     if r.returncode != 0:
         raise SystemExit(f"FAIL: the gas-only run failed:\n{r.stdout}\n{r.stderr}")
-    json.load(open(os.path.join(d, "out", "summary.json")))
     return read_numbers(os.path.join(d, "out", "timeseries.csv"))[-1]
 
 

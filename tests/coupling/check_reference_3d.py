@@ -19,43 +19,20 @@ scene is for:
 - energy: the gas + particles balance below 1e-4 (3.3e-5).
 A missing column, a NaN or a failed run fails. About 75 s on 2 cores.
 """
-import csv
-import math
 import os
-import subprocess
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-TOP = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.dirname(HERE))
-from check_tools import finish, recorder  # noqa: E402
+from check_tools import finish, recorder, reference_study  # noqa: E402
 
 results = []
 check = recorder(results)
 
 
 def main():
-    out = tempfile.mkdtemp()
-    r = subprocess.run(["/usr/bin/python3", os.path.join(TOP, "scripts", "reference-study"),
-                        "--gas", "--3d", "--materials", "elastic-plastic", "--speeds", "100",
-                        "--drivers", "moderate", "--no-plots", "--out", out],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        raise SystemExit(f"FAIL: the study failed:\n{r.stdout}\n{r.stderr}")
-    rows = {row["driver"]: row for row in csv.DictReader(open(os.path.join(out, "results.csv")))}
-    for driver in ("vacuum", "moderate"):
-        if driver not in rows:
-            raise SystemExit(f"FAIL: results.csv has no {driver} row")
-
-    def value(driver, key):
-        if key not in rows[driver]:
-            raise SystemExit(f"FAIL: results.csv has no column {key}")
-        x = float(rows[driver][key])
-        if not math.isfinite(x):
-            raise SystemExit(f"FAIL: {driver} {key} = {x}")
-        return x
-
+    value = reference_study(["--gas", "--3d", "--materials", "elastic-plastic", "--speeds",
+                             "100", "--drivers", "moderate"], ("vacuum", "moderate"))
     check("rebound ratio in the gas / vacuum - 1",
           value("moderate", "rebound_change_vs_vacuum"), 0.0, 2e-3)
     check("peak force in the gas / vacuum - 1",

@@ -36,17 +36,12 @@ Both: rebound and peak force within 3e-3 of vacuum (measured at most
 2.3e-3 and 2.2e-4) and the gas + particles energy balance below 1e-3
 (2e-4). About 25 s on 2 cores each (four runs).
 """
-import csv
-import math
 import os
-import subprocess
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-TOP = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.dirname(HERE))
-from check_tools import finish, recorder  # noqa: E402
+from check_tools import finish, recorder, reference_study  # noqa: E402
 
 results = []
 check = recorder(results)
@@ -61,25 +56,8 @@ def main():
     else:
         extra = ["--impact-parameter", sys.argv[2] if len(sys.argv) > 2 else "0.25",
                  "--set", "Gas/Rezone/Rezone below scaled Jacobian=0.3"]
-    out = tempfile.mkdtemp()
-    r = subprocess.run(["/usr/bin/python3", os.path.join(TOP, "scripts", "reference-study"),
-                        "--gas", "--materials", "elastic-plastic", "--speeds", "100",
-                        "--no-plots", "--out", out] + extra,
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        raise SystemExit(f"FAIL: the study failed:\n{r.stdout}\n{r.stderr}")
-    rows = {row["driver"]: row for row in csv.DictReader(open(os.path.join(out, "results.csv")))}
-    for driver in ("vacuum", "none", "moderate", "strong"):
-        if driver not in rows:
-            raise SystemExit(f"FAIL: results.csv has no {driver} row")
-
-    def value(driver, key):
-        if key not in rows[driver]:
-            raise SystemExit(f"FAIL: results.csv has no column {key}")
-        x = float(rows[driver][key])
-        if not math.isfinite(x):
-            raise SystemExit(f"FAIL: {driver} {key} = {x}")
-        return x
+    value = reference_study(["--gas", "--materials", "elastic-plastic", "--speeds", "100"] +
+                            extra, ("vacuum", "none", "moderate", "strong"))
 
     key = "peak_force_angle_deg" if mode == "shock" else "peak_force_angle_change_vs_vacuum_deg"
     angle = {d: abs(value(d, key)) for d in ("none", "moderate", "strong")}
