@@ -290,3 +290,19 @@ def reference_study(arguments, drivers):
             raise SystemExit(f"FAIL: {driver} {key} = {x}")
         return x
     return value
+
+
+def write_gas_only_study(template, study, entries, dimension=2):
+    """The gas of a coupled two-particle scene (parameter_files/
+    coupled-collision*.prm) alone: the holes fixed where the particles
+    start (centres -+2 mm on x, radius 1 mm, 4 mm blocks), no particles
+    and no particle subsections; `entries` as for write_study."""
+    import re
+    zero = ", 0" * (dimension - 2)
+    write_study(template, study, dict({
+        "Particles/Number of particles": 0,
+        "Gas/Hole centers": f"-2e-3, 0{zero}; 2e-3, 0{zero}",
+        "Gas/Hole radius": "1e-3", "Gas/Block size": "4e-3"}, **entries))
+    text = open(study).read()
+    open(study, "w").write(
+        re.sub(r"  subsection Particle \d.*?\n  end\n", "", text, flags=re.S))

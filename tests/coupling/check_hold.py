@@ -56,29 +56,17 @@ results = []
 check = recorder(results)
 
 
-def strip_particles(path):
-    """A gas-only study: no particle subsections."""
-    import re
-    text = open(path).read()
-    open(path, "w").write(
-        re.sub(r"  subsection Particle \d.*?\n  end\n", "", text, flags=re.S))
-
-
 def gas_alone(exe):
     """The gas of the scene with the holes fixed where the disks start and
     no particles, run for the hold time: its last row."""
     import subprocess
     import tempfile
-    from check_tools import command, write_study
+    from check_tools import command, write_gas_only_study
     d = tempfile.mkdtemp()
     study = os.path.join(d, "gas.prm")
-    write_study(STUDY, study, {
+    write_gas_only_study(STUDY, study, {
         "Simulation/Output directory": os.path.join(d, "out"),
-        "Simulation/End time": HOLD, "Simulation/Field output interval": 0,
-        "Particles/Number of particles": 0,
-        "Gas/Hole centers": "-2e-3, 0; 2e-3, 0", "Gas/Hole radius": "1e-3",
-        "Gas/Block size": "4e-3"})
-    strip_particles(study)
+        "Simulation/End time": HOLD, "Simulation/Field output interval": 0})
     r = subprocess.run(command(exe, study, 1), cwd=d, capture_output=True,
                        text=True)
     if r.returncode != 0:

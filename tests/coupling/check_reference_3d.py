@@ -18,6 +18,16 @@ scene is for:
   vacuum's: 443.90 against 443.97 K);
 - energy: the gas + particles balance below 1e-4 (3.3e-5).
 A missing column, a NaN or a failed run fails. About 75 s on 2 cores.
+
+check_reference_3d.py convergence: the same case (gas only) on the study's
+mesh and one global level finer (gas and particles), both rezoned at 0.3.
+Asserts that the collision's outcome is converged on the study's mesh:
+rebound and peak force within 0.5 % of the finer mesh's (measured -0.13 %
+and 0.0 %), contact duration within 2 % (-1.0 %), flattening within 3 %
+(+2.0 %). Printed, not asserted: what is not converged (plastic strain
+0.434 / 0.471, peak temperature 444 / 456 K, the push across the path
+0.081 / 0.061 m/s, the air's heat 6.4 / 8.0 uJ: the coarse gas mesh
+overstates a held sphere's drag about 3x). About 10 min on 2 cores.
 """
 import os
 import sys
@@ -30,7 +40,34 @@ results = []
 check = recorder(results)
 
 
+def convergence():
+    """The case on the study's mesh (global level 2) and one level finer
+    (3: 38 696 solid and 23 552 gas cells, 9 min on one core), both with
+    the gas mesh rezoned below a scaled Jacobian of 0.3 (level 3 needs it:
+    without, a gas cell beside the contact stops the run at 10.9 us)."""
+    import concurrent.futures
+    arguments = ["--gas", "--3d", "--materials", "elastic-plastic", "--speeds", "100",
+                 "--drivers", "moderate", "--no-vacuum", "--np", "1",
+                 "--set", "Gas/Rezone/Rezone below scaled Jacobian=0.3"]
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        coarse, fine = pool.map(
+            lambda levels: reference_study(arguments + ["--global-levels", levels],
+                                           ("moderate",)), ("2", "3"))
+    for key, bound in (("rebound_ratio", 0.005), ("peak_force_N", 0.005),
+                       ("contact_duration_us", 0.02), ("flattening_um", 0.03)):
+        a, b = coarse("moderate", key), fine("moderate", key)
+        print(f"  {key}: {a:.6g} (level 2), {b:.6g} (level 3)")
+        check(f"{key}: level 2 / level 3 - 1", a / b - 1, 0.0, bound)
+    for key in ("max_plastic_strain", "peak_temperature_K", "vy_at_separation_m_per_s",
+                "gas_heat_J"):
+        print(f"  (not asserted) {key}: {coarse('moderate', key):.6g} (level 2), "
+              f"{fine('moderate', key):.6g} (level 3)")
+    finish(results)
+
+
 def main():
+    if len(sys.argv) == 2 and sys.argv[1] == "convergence":
+        return convergence()
     value = reference_study(["--gas", "--3d", "--materials", "elastic-plastic", "--speeds",
                              "100", "--drivers", "moderate"], ("vacuum", "moderate"))
     check("rebound ratio in the gas / vacuum - 1",
