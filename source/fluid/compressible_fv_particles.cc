@@ -78,6 +78,14 @@ CompressibleFV<dim>::set_voidage (const std::vector<double> &voidage)
   constexpr unsigned int nc = dim + 2;
   AssertDimension (voidage.size (), mesh.n_owned);
   Assert (point_particles, ExcInternalError ());
+  // The voidage scales the cells' own volumes and areas, which a rezone
+  // would change under it.
+  AssertThrow (!parameters.rezone.active (),
+               ExcBadParameter ("Gas/Rezone",
+                                "Rezone below scaled Jacobian",
+                                std::to_string (parameters.rezone.threshold),
+                                "0 with point particles (their voidage keeps "
+                                "the gas mesh's cells as they are)"));
   // The first call sets the voidage of the initial state (whose gas is
   // as given): nothing to rescale.
   const bool first = base_volume.empty ();

@@ -22,9 +22,9 @@ A missing column, a NaN or a failed run fails. About 75 s on 2 cores.
 check_reference_3d.py convergence: the same case (gas only) on the study's
 mesh and one global level finer (gas and particles), both rezoned at 0.3.
 Asserts that the collision's outcome is converged on the study's mesh:
-rebound and peak force within 0.5 % of the finer mesh's (measured -0.13 %
+rebound and peak force within 0.5 % of the finer mesh's (measured +0.17 %
 and 0.0 %), contact duration within 2 % (-1.0 %), flattening within 3 %
-(+2.0 %). Printed, not asserted: what is not converged (plastic strain
+(+1.9 %). Printed, not asserted: what is not converged (plastic strain
 0.434 / 0.471, peak temperature 444 / 456 K, the push across the path
 0.081 / 0.061 m/s, the air's heat 6.4 / 8.0 uJ: the coarse gas mesh
 overstates a held sphere's drag about 3x). About 10 min on 2 cores.
