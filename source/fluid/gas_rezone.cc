@@ -42,7 +42,8 @@ GasRezone<dim>::Parameters::declare_parameters (ParameterHandler &prm)
   prm.declare_entry ("Smoothing sweeps",
                      "20",
                      Patterns::Integer (1, 1000),
-                     "Gauss-Seidel sweeps of the smoothing per rezone.");
+                     "Jacobi sweeps of the smoothing per rezone (it stops when "
+                     "no vertex moves).");
   prm.declare_entry ("Remap Courant number",
                      "0.5",
                      Patterns::Double (0, 1),
@@ -228,21 +229,42 @@ GasRezone<dim>::relax (MPI_Comm                          comm,
     if (active[v] && !stays[v])
       relaxed.push_back (v);
 
-  // Gauss–Seidel sweeps in the vertices' order: towards the mean of the
-  // edge neighbours by the largest fraction that raises the vertex's
-  // worst cell.
+  // Jacobi sweeps: every vertex proposes its move from the sweep's start
+  // (home first, then towards the mean of its edge neighbours by 1, 1/2,
+  // 1/4: the first that raises its worst cell, closed ones included: the
+  // gap's slivers are what the motion squeezes next), all moves are made
+  // together, and a vertex whose worst cell its neighbours' moves took
+  // below where it was, or one of whose open cells lost convexity, goes
+  // back (until none does). The visiting order plays no part, so a mirror
+  // symmetric mesh stays mirror symmetric, and the worst cell never gets
+  // worse: a changed cell holds a moved vertex, whose worst did not fall.
   const std::vector<double> start = x;
+  std::vector<double>       proposal (relaxed.size () * dim),
+      before (relaxed.size ()), sweep_start;
+  std::vector<unsigned char> moves (relaxed.size ());
+  auto star_worst = [&] (const unsigned int v, bool &valid)
+  {
+    double worst = std::numeric_limits<double>::max ();
+    valid        = true;
+    for (const unsigned int c : star[v])
+    {
+      const double quality_c = quality<dim> (cells, c, x);
+      valid                  = valid && (cell_closed[c] || quality_c > 0);
+      worst                  = std::min (worst, quality_c);
+    }
+    return worst;
+  };
   for (unsigned int sweep = 0; sweep < parameters.sweeps; ++sweep)
   {
-    bool moved = false;
-    for (const unsigned int v : relaxed)
+    sweep_start = x;
+    bool any    = false;
+    for (std::size_t k = 0; k < relaxed.size (); ++k)
     {
-      // The worst cell of the vertex is what a move must raise (closed
-      // ones too: the gap's slivers are what the motion squeezes next); an
-      // open cell must stay convex.
-      double worst = std::numeric_limits<double>::max ();
+      const unsigned int v = relaxed[k];
+      moves[k]             = 0;
+      before[k]            = std::numeric_limits<double>::max ();
       for (const unsigned int c : star[v])
-        worst = std::min (worst, q[c]);
+        before[k] = std::min (before[k], q[c]);
       double mean[dim] = {}, old[dim];
       for (const unsigned int w : neighbours[v])
         for (unsigned int d = 0; d < dim; ++d)
@@ -252,37 +274,52 @@ GasRezone<dim>::relax (MPI_Comm                          comm,
         mean[d] /= neighbours[v].size ();
         old[d] = x[v * dim + d];
       }
-      // Home first (fraction 0), then towards the mean.
       for (const double fraction : {0., 1., 0.5, 0.25})
       {
         for (unsigned int d = 0; d < dim; ++d)
           x[v * dim + d] = fraction == 0
                                ? x_home[v * dim + d]
                                : old[d] + fraction * (mean[d] - old[d]);
-        double better = std::numeric_limits<double>::max ();
-        bool   valid  = true;
-        for (const unsigned int c : star[v])
-        {
-          const double quality_c = quality<dim> (cells, c, x);
-          valid                  = valid && (cell_closed[c] || quality_c > 0);
-          better                 = std::min (better, quality_c);
-        }
-        if (!valid)
-          better = -1;
+        bool         valid;
+        const double better = star_worst (v, valid);
         // A gain above round-off (else the sweeps never settle).
-        if (better > worst + 1e-9)
+        if (valid && better > before[k] + 1e-9)
         {
-          for (const unsigned int c : star[v])
-            q[c] = quality<dim> (cells, c, x);
-          moved = true;
+          for (unsigned int d = 0; d < dim; ++d)
+            proposal[k * dim + d] = x[v * dim + d];
+          moves[k] = 1;
+          any      = true;
           break;
         }
-        for (unsigned int d = 0; d < dim; ++d)
-          x[v * dim + d] = old[d];
       }
+      for (unsigned int d = 0; d < dim; ++d)
+        x[v * dim + d] = old[d];
     }
-    if (!moved)
+    if (!any)
       break;
+    for (std::size_t k = 0; k < relaxed.size (); ++k)
+      if (moves[k])
+        for (unsigned int d = 0; d < dim; ++d)
+          x[relaxed[k] * dim + d] = proposal[k * dim + d];
+    for (bool reverted = true; reverted;)
+    {
+      reverted = false;
+      for (std::size_t k = 0; k < relaxed.size (); ++k)
+        if (moves[k])
+        {
+          bool         valid;
+          const double worst = star_worst (relaxed[k], valid);
+          if (!valid || worst < before[k])
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              x[relaxed[k] * dim + d] = sweep_start[relaxed[k] * dim + d];
+            moves[k] = 0;
+            reverted = true;
+          }
+        }
+    }
+    for (unsigned int c = 0; c < n_cells; ++c)
+      q[c] = quality<dim> (cells, c, x);
   }
   result.worst_after = 1;
   for (unsigned int c = 0; c < n_cells; ++c)

@@ -25,15 +25,15 @@ impact: the centres meet offset by B R (default 0.25) along the flow, an
 oblique collision (its force lies 8.76 degrees off the x axis in vacuum);
 the gas mesh is rezoned (Gas/Rezone at 0.3: without it the shearing gap
 stops the run at 16.7 us). Asserts that the gas turns the force by more
-with the stronger driver (measured -7.3e-4, -1.4e-3, -1.7e-3 degrees for
-still air, moderate, strong: |moderate| > |still| and |strong| >
-|moderate|; B = 0 fails: the turn then stays at 2e-7 to 5e-7 degrees,
-the rezone's own asymmetry (its smoothing visits the vertices in one
-order), and does not grow with the driver) and by little (below 0.01
-degrees).
+with the stronger driver (measured 1.9e-4, 7.4e-4, 2.0e-3 degrees for
+still air, moderate, strong: |moderate| > |still|, |moderate| > 1e-4 and
+|strong| > |moderate|; B = 0 fails: still air then keeps the force on the
+line to 5e-13 degrees, the driven flows to 1.7e-7 and 2.7e-7, the
+round-off of the symmetric scene, which a relaxation's accept-or-not
+decision can amplify) and by little (below 0.01 degrees).
 
 Both: rebound and peak force within 3e-3 of vacuum (measured at most
-2.3e-3 and 2.2e-4) and the gas + particles energy balance below 1e-3
+2.2e-3 and 2.1e-4) and the gas + particles energy balance below 1e-3
 (2e-4). About 25 s on 2 cores each (four runs).
 """
 import os
@@ -70,6 +70,8 @@ def main():
     else:
         check("the moderate driver turns the force more than still air (1: yes)",
               float(angle["moderate"] > angle["none"] > 0), 1.0, 0.0)
+        check("moderate driver: turn > 1e-4 deg (1: yes)", float(angle["moderate"] > 1e-4),
+              1.0, 0.0)
     check("the strong driver turns it more than the moderate (1: yes)",
           float(angle["strong"] > angle["moderate"] > 1e-9), 1.0, 0.0)
     check("strong driver: angle [deg], below 0.01", angle["strong"], 0.0, 0.01)

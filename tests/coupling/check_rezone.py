@@ -8,16 +8,16 @@ item 6): the J2 disks at 300 m/s each in the driven cross-flow. Asserts:
   contact (before 5 us of the 25; measured 3.9 us): the case needs the
   rezone;
 - with it the run reaches its end time (2.5e-5 s, 1e-12), rezoning at
-  least once (measured 4);
+  least once (measured 3);
 - the remap conserves: the gas mass and energy balances stay at round-off
-  (1e-11; measured 1.3e-13 and 1.0e-13), and the total energy balance of
-  gas and particles below 1e-4 (measured 1.7e-5);
+  (1e-11; measured 1.2e-13 and 9e-14), and the total energy balance of
+  gas and particles below 1e-4 (measured 1.6e-5);
 - the rezoned gas does not disturb the collision: the rebound ratio and
   the filtered peak contact force differ from those of the same collision
   in vacuum (Gas/Model = none) by less than 2 % (measured: rebound
-  0.09379 against 0.09381, peak force 2e-4 lower), and the force stays on
+  0.09381 in both, peak force 1e-4 lower), and the force stays on
   the line of centres (its component across, relative, below 1e-6: the
-  scene is mirror symmetric; measured 9e-10).
+  scene is mirror symmetric; measured 4e-10).
 """
 import os
 import subprocess

@@ -172,8 +172,9 @@ public:
    * of k and epsilon, at the middle of the swept region) in the volume
    * their face sweeps (exact, fv::compute_swept_volumes), so that the mass,
    * momentum, energy and turbulent energy totals change by round-off and
-   * each cell's volume is that of its new shape. Closed cells exchange
-   * nothing. The rezone's second half, public for its verification.
+   * each cell's volume is that of its new shape. Closed cells (gap closure)
+   * exchange like open ones: the remap is geometry, not flux. The rezone's
+   * second half, public for its verification.
    * Collective.
    */
   void

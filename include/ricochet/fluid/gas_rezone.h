@@ -23,14 +23,18 @@ namespace ricochet
  * quality, and of the cells up to `rings` vertex rings around it, moves
  * to where the mesh motion alone would have it, or else towards the mean
  * of its edge neighbours by the largest of the fractions 1, 1/2, 1/4,
- * whichever first raises the smallest scaled Jacobian of its cells; a
- * move that would lower it is not taken, so the worst cell never gets
- * worse. The vertices on the gas boundary (walls, holes: the particles'
- * surfaces), those the mesh motion does not move and those of closed
- * cells stay. Every rank gathers the moving cells of all ranks and relaxes
- * the same vertices in the same order (sorted by their reference position),
- * so a vertex shared between ranks moves identically and the result does
- * not depend on the partition.
+ * whichever first raises the smallest scaled Jacobian of its cells. The
+ * sweeps are Jacobi's: all vertices propose from the same mesh, move
+ * together, and one whose cells the others' moves made worse goes back, so
+ * the worst cell never gets worse and the result does not depend on an
+ * order of the vertices (a mirror-symmetric mesh stays so to round-off). The
+ * vertices on the gas boundary (walls, holes: the particles' surfaces) and
+ * those the mesh motion does not move stay; closed cells (gap closure)
+ * count in a vertex's worst cell like open ones, but only the open ones
+ * must stay convex. Every rank
+ * gathers the moving cells of all ranks and relaxes the same vertices in the
+ * same order (sorted by their reference position), so a vertex shared between
+ * ranks moves identically and the result does not depend on the partition.
  */
 template <int dim> class GasRezone
 {
