@@ -20,7 +20,15 @@ print_usage (std::ostream &out)
          "  --help               print this text\n"
          "  --print-parameters   print every entry with its documentation,\n"
          "                       default and allowed values, in .prm form\n"
-         "  --check file.prm     parse and validate the file, do no work\n";
+         "  --check file.prm     parse and validate the file, do no work\n"
+         "  --restart DIR [file.prm]\n"
+         "                       continue the run whose checkpoint is DIR\n"
+         "                       (Simulation/Checkpoint) on the same number\n"
+         "                       of ranks, with the parameter file stored\n"
+         "                       in it or the one given (the same scene;\n"
+         "                       End time and output entries may differ)\n\n"
+         "Exit codes: 0 done, 1 input or solver error, 2 usage, 75 stopped\n"
+         "by SIGTERM/SIGUSR1 after writing a checkpoint.\n";
 }
 } // namespace
 
@@ -33,7 +41,7 @@ main (int argc, char *argv[])
   const bool root = Utilities::MPI::this_mpi_process (comm) == 0;
 
   bool        check_only = false;
-  std::string filename;
+  std::string filename, restart;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -72,6 +80,16 @@ main (int argc, char *argv[])
     }
     else if (arg == "--check")
       check_only = true;
+    else if (arg == "--restart")
+    {
+      if (i + 1 >= argc)
+      {
+        if (root)
+          std::cerr << "ricochet: --restart needs the checkpoint directory\n";
+        return 2;
+      }
+      restart = argv[++i];
+    }
     else if (!arg.empty () && arg[0] == '-')
     {
       if (root)
@@ -91,12 +109,32 @@ main (int argc, char *argv[])
       return 2;
     }
   }
+  if (filename.empty () && !restart.empty ())
+  {
+    // The input file the checkpointed run was started with.
+    try
+    {
+      filename =
+          ricochet::Checkpointer::find (restart).directory + "/study.prm";
+    }
+    catch (const ExceptionBase &e)
+    {
+      if (root)
+      {
+        std::cerr << "ricochet: --restart " << restart << ":\n";
+        e.print_info (std::cerr);
+        std::cerr << std::endl;
+      }
+      return 1;
+    }
+  }
   if (filename.empty ())
   {
     if (root)
       print_usage (std::cerr);
     return 2;
   }
+  bool stopped = false;
 
   try
   {
@@ -107,17 +145,17 @@ main (int argc, char *argv[])
     // One scene for every study: particles, gas or both.
     if (layout.dimension == 2)
     {
-      ricochet::Scene<2> scene (comm, prm, layout);
+      ricochet::Scene<2> scene (comm, prm, layout, filename, restart);
       if (!check_only)
-        scene.run ();
+        stopped = scene.run () == ricochet::Scene<2>::Outcome::stopped;
       else if (root)
         scene.check_report (std::cout);
     }
     else
     {
-      ricochet::Scene<3> scene (comm, prm, layout);
+      ricochet::Scene<3> scene (comm, prm, layout, filename, restart);
       if (!check_only)
-        scene.run ();
+        stopped = scene.run () == ricochet::Scene<3>::Outcome::stopped;
       else if (root)
         scene.check_report (std::cout);
     }
@@ -144,5 +182,6 @@ main (int argc, char *argv[])
                 << e.what () << std::endl;
     return 1;
   }
-  return 0;
+  // EX_TEMPFAIL: the run is not over; a batch script resubmits it.
+  return stopped ? 75 : 0;
 }

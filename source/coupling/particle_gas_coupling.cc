@@ -1,3 +1,4 @@
+#include <ricochet/base/checkpoint_archive.h>
 #include <ricochet/base/choice.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
@@ -617,6 +618,34 @@ ParticleGasCoupling<dim>::gap (const double *x) const
         return std::max (0., std::sqrt (r2) - particles[p].radius);
       });
 }
+
+template <int dim>
+void
+ParticleGasCoupling<dim>::checkpoint (CheckpointArchive &archive)
+{
+  archive.expect ("coupling/moving_vertices", moving.size ());
+  archive.io ("coupling/motion_values", motion_values);
+  archive.io ("coupling/gas_offset", gas_offset);
+  archive.io ("coupling/particle_u", particle_u);
+  archive.io ("coupling/particle_v", particle_v);
+  archive.io ("coupling/gas_center", gas_center);
+  archive.io ("coupling/last_added_mass_ratio", last_added_mass_ratio);
+  archive.io ("coupling/added_mass_limited", added_mass_limited);
+  archive.io ("coupling/load_values", load_values);
+  archive.io ("coupling/point_force", point_force);
+  archive.io ("coupling/face_area", face_area);
+  archive.io ("coupling/face_shear", face_shear);
+  archive.io ("coupling/face_pressure", face_pressure);
+  archive.io ("coupling/held_force", held_force);
+  archive.io ("coupling/predicted", predicted);
+  archive.io ("coupling/held_valid", held_valid);
+  archive.io ("coupling/held", held);
+  archive.io ("coupling/n_subcycles", n_subcycles);
+  archive.io ("coupling/point_temperature", point_temperature);
+  archive.io ("coupling/point_heat", point_heat);
+  archive.io ("coupling/heat_given", heat_given);
+}
+
 template class ParticleGasCoupling<2>;
 template class ParticleGasCoupling<3>;
 } // namespace ricochet

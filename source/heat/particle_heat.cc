@@ -1,3 +1,4 @@
+#include <ricochet/base/checkpoint_archive.h>
 #include <ricochet/base/choice.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
@@ -598,6 +599,32 @@ ParticleHeat<dim>::temperature () const
   absolute.update_ghost_values ();
   local_constraints.distribute (absolute);
   return absolute;
+}
+
+// The temperatures, the heat gathered since the last update and the
+// bookkeeping of every source; the rest follows from the mesh.
+template <int dim>
+void
+ParticleHeat<dim>::checkpoint (CheckpointArchive &archive)
+{
+  archive.io ("heat/T", T);
+  archive.io ("heat/work", work);
+  archive.io ("heat/capacity", capacity);
+  archive.io ("heat/inverse_capacity", inverse_capacity);
+  archive.io ("heat/lane_work", lane_work);
+  archive.io ("heat/lane_softening", lane_softening);
+  archive.io ("heat/any_softening", any_softening);
+  archive.io ("heat/conduction_step", conduction_step);
+  archive.io ("heat/time", heat_time);
+  archive.io ("heat/steps_since", steps_since);
+  archive.io ("heat/conduction_steps", conduction_steps);
+  archive.io ("heat/friction_input", inputs[0]);
+  archive.io ("heat/gas_input", inputs[1]);
+  archive.io ("heat/surface_temperature", solid_layout_temperature);
+  archive.io ("heat/plastic_heat", plastic_heat_local);
+  archive.io ("heat/surface_heat", surface_heat_local);
+  archive.io ("heat/friction_heat", source_heat_local[0]);
+  archive.io ("heat/gas_heat", source_heat_local[1]);
 }
 
 template class ParticleHeat<2>;

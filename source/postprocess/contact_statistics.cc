@@ -1,3 +1,4 @@
+#include <ricochet/base/checkpoint_archive.h>
 #include <ricochet/postprocess/contact_statistics.h>
 
 #include <cmath>
@@ -84,6 +85,14 @@ ContactStatistics<dim>::add_summary (Summary           &summary,
   summary.add (pre + "normal_rebound_ratio",
                vn_before != 0 ? -vn_after / vn_before : 0.);
   summary.add (pre + "in_contact_at_end", pair.in_contact ? 1. : 0.);
+}
+
+template <int dim>
+void
+ContactStatistics<dim>::checkpoint (CheckpointArchive &archive)
+{
+  archive.expect ("contact_statistics/pairs", all.size ());
+  archive.io ("contact_statistics/state", all);
 }
 
 template class ContactStatistics<2>;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -51,12 +52,46 @@ Summary::write (const std::string &filename) const
 
 TimeSeriesWriter::TimeSeriesWriter (const std::string &filename,
                                     const bool         active)
-    : active (active)
+    : name (filename), active (active)
 {
   if (!active)
     return;
   file.open (filename);
   AssertThrow (file.good (), ExcInputError ("cannot write <" + filename + ">"));
+}
+
+TimeSeriesWriter::TimeSeriesWriter (const std::string  &filename,
+                                    const bool          active,
+                                    const std::uint64_t bytes)
+    : name (filename), active (active)
+{
+  if (!active)
+    return;
+  {
+    std::ifstream old (filename);
+    std::string   header;
+    AssertThrow (std::getline (old, header) &&
+                     std::filesystem::file_size (filename) >= bytes,
+                 ExcInputError ("cannot continue <" + filename +
+                                ">: it is missing or shorter than when the "
+                                "checkpoint was written"));
+    std::stringstream names (header);
+    for (std::string name; std::getline (names, name, ',');)
+      columns.push_back (name);
+  }
+  std::filesystem::resize_file (filename, bytes);
+  file.open (filename, std::ios::app);
+  file << std::setprecision (15);
+  AssertThrow (file.good (), ExcInputError ("cannot write <" + filename + ">"));
+}
+
+std::uint64_t
+TimeSeriesWriter::bytes ()
+{
+  if (!active)
+    return 0;
+  file.flush ();
+  return std::filesystem::file_size (name);
 }
 
 void

@@ -1,3 +1,4 @@
+#include <ricochet/base/checkpoint_archive.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/fluid/gas_mesh.h>
 #include <ricochet/postprocess/output_writers.h>
@@ -348,6 +349,22 @@ CouplingPart<dim>::report (std::ostream &out) const
         << " gas steps (a light particle in dense gas)\n";
   out << "  largest total energy balance error (gas + particles) "
       << max_total_balance << " (relative)\n";
+}
+
+template <int dim>
+void
+CouplingPart<dim>::checkpoint (CheckpointArchive &archive)
+{
+  coupling->checkpoint (archive);
+  archive.io ("coupling_part/initial_energy", initial_energy);
+  archive.io ("coupling_part/max_total_balance", max_total_balance);
+  archive.io ("coupling_part/max_added_mass", max_added_mass);
+  archive.io ("coupling_part/max_interface_heat_error",
+              max_interface_heat_error);
+  archive.io ("coupling_part/added_mass_steps", added_mass_steps);
+  archive.io ("coupling_part/hold_steps", hold_steps);
+  archive.io ("coupling_part/hold_times", hold_times);
+  archive.io ("coupling_part/hold_loads", hold_loads);
 }
 
 template class CouplingPart<2>;

@@ -1,3 +1,4 @@
+#include <ricochet/base/checkpoint_archive.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/fluid/gas_mesh.h>
 #include <ricochet/scene/gas_part.h>
@@ -20,7 +21,8 @@ GasPart<dim>::GasPart (MPI_Comm                                     comm,
                        const std::vector<ParticleDescription<dim>> *particles,
                        const bool with_particles)
     : comm (comm), simulation (simulation),
-      prefix (particles || with_particles ? "gas_" : "")
+      prefix (particles || with_particles ? "gas_" : ""),
+      point_particles (with_particles)
 {
   // One two-dimensional model for the scene: the gas's meridian plane
   // when the bodies are axisymmetric.
@@ -351,6 +353,26 @@ GasPart<dim>::report (std::ostream &out) const
       << "relative change " << max_energy_change
       << ", balance error (change + work done through the boundaries) "
       << max_balance_error << " (largest)\n";
+}
+
+template <int dim>
+void
+GasPart<dim>::checkpoint (CheckpointArchive &archive)
+{
+  model->checkpoint (archive);
+  archive.io ("gas_part/initial", initial);
+  archive.io ("gas_part/max_mass_change", max_mass_change);
+  archive.io ("gas_part/last_mass_change", last_mass_change);
+  archive.io ("gas_part/last_mass_inflow", last_mass_inflow);
+  archive.io ("gas_part/max_mass_balance_error", max_mass_balance_error);
+  archive.io ("gas_part/max_energy_change", max_energy_change);
+  archive.io ("gas_part/max_balance_error", max_balance_error);
+  archive.io ("gas_part/max_closed_area", max_closed_area);
+  archive.io ("gas_part/max_volume_error", max_volume_error);
+  archive.io ("gas_part/min_dt", min_dt);
+  archive.io ("gas_part/first_dt", first_dt);
+  archive.io ("gas_part/warned_small_step", warned_small_step);
+  archive.io ("gas_part/pvd", pvd);
 }
 
 template class GasPart<2>;

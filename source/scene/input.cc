@@ -10,6 +10,7 @@
 #include <ricochet/geometry/particle_description.h>
 #include <ricochet/heat/particle_heat.h>
 #include <ricochet/material/solid_material.h>
+#include <ricochet/scene/checkpointer.h>
 #include <ricochet/scene/input.h>
 #include <ricochet/solid/explicit_solid.h>
 #include <ricochet/solid/mixed_fidelity.h>
@@ -185,6 +186,7 @@ declare_parameters (ParameterHandler &prm, const InputLayout &layout)
 {
   declare_layout_entries (prm);
   SimulationParameters::declare_parameters (prm);
+  Checkpointer::Parameters::declare_parameters (prm);
   // The solid module's entries do not depend on the dimension.
   ExplicitSolid<3>::Parameters::declare_parameters (prm);
   MixedFidelity<3>::Parameters::declare_parameters (prm);

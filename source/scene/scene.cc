@@ -19,10 +19,41 @@ using namespace dealii;
 template <int dim>
 Scene<dim>::Scene (MPI_Comm           comm,
                    ParameterHandler  &prm,
-                   const InputLayout &layout)
+                   const InputLayout &layout,
+                   const std::string &input_file,
+                   const std::string &restart)
     : comm (comm)
 {
   simulation.parse_parameters (prm);
+  Checkpointer::Parameters checkpoint_parameters;
+  checkpoint_parameters.parse_parameters (prm);
+  if (!restart.empty ())
+    restart_from = Checkpointer::find (restart);
+  // Checkpoints once the parts are known (the end of the constructor).
+  const auto make_checkpointer = [&] ()
+  {
+    std::string limitation;
+    for (const ScenePart *part : parts)
+      if (limitation.empty ())
+        limitation = part->checkpoint_limitation ();
+    const bool asked = checkpoint_parameters.step_interval > 0 ||
+                       checkpoint_parameters.time_interval > 0 ||
+                       checkpoint_parameters.wall_time_interval > 0;
+    AssertThrow (limitation.empty () || !asked,
+                 ExcBadParameter ("Simulation/Checkpoint",
+                                  checkpoint_parameters.step_interval > 0
+                                      ? "Step interval"
+                                  : checkpoint_parameters.time_interval > 0
+                                      ? "Time interval"
+                                      : "Wall time interval",
+                                  "> 0",
+                                  "0 in this scene: " + limitation));
+    AssertThrow (limitation.empty () || restart.empty (),
+                 ExcInputError ("--restart: " + limitation));
+    if (limitation.empty () && !input_file.empty ())
+      checkpointer = std::make_unique<Checkpointer> (
+          comm, checkpoint_parameters, simulation.output_directory, input_file);
+  };
   // The hold is the finite-element particles' in the gas (the coupling's).
   {
     prm.enter_subsection ("Coupling");
@@ -86,11 +117,13 @@ Scene<dim>::Scene (MPI_Comm           comm,
         parts.push_back (point_particles.get ());
         stepper =
             std::make_unique<RigidGasStepper> (*rigid, *gas, *point_particles);
+        make_checkpointer ();
         return;
       }
     rigid = std::make_unique<RigidPart> (comm, prm, layout, simulation);
     parts.push_back (rigid.get ());
     stepper = std::make_unique<RigidStepper> (*rigid);
+    make_checkpointer ();
     return;
   }
   if (layout.n_particles > 0 || !layout.gas)
@@ -117,6 +150,7 @@ Scene<dim>::Scene (MPI_Comm           comm,
     if (part)
       parts.push_back (part);
   stepper = make_stepper<dim> (solid.get (), gas.get (), coupling.get ());
+  make_checkpointer ();
 }
 
 template <int dim> Scene<dim>::~Scene () = default;
@@ -135,15 +169,44 @@ Scene<dim>::prepare (std::ostream &log)
   if (Utilities::MPI::this_mpi_process (comm) == 0)
     std::filesystem::create_directories (simulation.output_directory);
   MPI_Barrier (comm);
-  // A developed flow first (Coupling/Hold time): the start is its end.
-  if (coupling)
+  const bool restarting = !restart_from.directory.empty ();
+  // A developed flow first (Coupling/Hold time): the start is its end (a
+  // restart's state is after it).
+  if (coupling && !restarting)
     coupling->hold (
         log, simulation.output_directory, simulation.time_series_interval);
   for (ScenePart *part : parts)
     part->start (log);
+  const bool        root = Utilities::MPI::this_mpi_process (comm) == 0;
+  const std::string name = simulation.output_directory + "/timeseries.csv";
+  if (!restarting)
+  {
+    series = std::make_unique<TimeSeriesWriter> (name, root);
+    return;
+  }
+  Checkpointer::read (comm,
+                      restart_from,
+                      [this] (CheckpointArchive &archive)
+                      { checkpoint (archive); });
   series = std::make_unique<TimeSeriesWriter> (
-      simulation.output_directory + "/timeseries.csv",
-      Utilities::MPI::this_mpi_process (comm) == 0);
+      name, root, restart_from.time_series_bytes);
+  log << "Restarted from the checkpoint " << restart_from.directory
+      << " at t = " << stepper->time () << " s, loop step " << loop_steps
+      << std::endl;
+}
+
+template <int dim>
+void
+Scene<dim>::checkpoint (CheckpointArchive &archive)
+{
+  archive.expect ("scene/ranks", Utilities::MPI::n_mpi_processes (comm));
+  archive.expect ("scene/rank", Utilities::MPI::this_mpi_process (comm));
+  archive.expect ("scene/parts", parts.size ());
+  archive.io ("scene/loop_steps", loop_steps);
+  archive.io ("scene/field_index", field_index);
+  archive.io ("scene/next_checkpoint_time", checkpointer->next_time ());
+  for (ScenePart *part : parts)
+    part->checkpoint (archive);
 }
 
 template <int dim>
@@ -222,7 +285,7 @@ Scene<dim>::check_report (std::ostream &out) const
 }
 
 template <int dim>
-void
+typename Scene<dim>::Outcome
 Scene<dim>::run ()
 {
   const auto wall_start = std::chrono::steady_clock::now ();
@@ -233,15 +296,18 @@ Scene<dim>::run ()
   prepare (log);
 
   const unsigned int fields = simulation.field_output_interval;
-  write_row (0.);
-  if (fields > 0)
-    write_fields ();
+  if (restart_from.directory.empty ())
+  {
+    write_row (0.);
+    if (fields > 0)
+      write_fields ();
+  }
   const double end = simulation.end_time * (1. - 1e-12);
   // A time-series row follows loop step n ending at time t.
   auto row_due = [&] (const unsigned long n, const double t)
   { return n % simulation.time_series_interval == 0 || t >= end; };
   ProgressReporter progress (log, simulation.progress_interval);
-  unsigned long    n_loop = 0;
+  unsigned long   &n_loop = loop_steps;
   while (stepper->time () < end)
   {
     double dt = 0;
@@ -276,9 +342,34 @@ Scene<dim>::run ()
     if (fields > 0 && (n_loop % fields == 0 || last))
       write_fields ();
     progress.update (n_loop, stepper->time (), dt, simulation.end_time);
+    if (checkpointer && !last)
+    {
+      const auto decision = checkpointer->due (n_loop, stepper->time ());
+      if (decision.write)
+      {
+        CheckpointInfo info;
+        info.time              = stepper->time ();
+        info.loop_steps        = n_loop;
+        info.time_series_bytes = series->bytes ();
+        checkpointer->write ([this] (CheckpointArchive &archive)
+                             { checkpoint (archive); },
+                             info);
+        log << "  checkpoint " << checkpointer->directory ()
+            << " written at t = " << stepper->time () << " s" << std::endl;
+      }
+      if (decision.stop)
+      {
+        log << "Stopped by a signal at t = " << stepper->time ()
+            << " s after writing the checkpoint; continue with: ricochet "
+               "--restart "
+            << checkpointer->directory () << std::endl;
+        return Outcome::stopped;
+      }
+    }
   }
   stepper->finish (simulation.output_directory);
   finish (log, n_loop, wall_start);
+  return Outcome::finished;
 }
 
 template <int dim>
@@ -297,6 +388,11 @@ Scene<dim>::finish (std::ostream                                &log,
   summary.add ("wall_time", wall);
   for (const ScenePart *part : parts)
     part->add_summary (summary);
+  if (checkpointer)
+  {
+    summary.add ("checkpoints_written", double (checkpointer->n_written ()));
+    summary.add ("checkpoint_seconds", checkpointer->write_seconds ());
+  }
   const std::string &directory = simulation.output_directory;
   if (Utilities::MPI::this_mpi_process (comm) == 0)
     summary.write (directory + "/summary.json");

@@ -1,3 +1,4 @@
+#include <ricochet/base/checkpoint_archive.h>
 #include <ricochet/base/exceptions.h>
 #include <ricochet/base/parameters.h>
 #include <ricochet/base/units.h>
@@ -445,6 +446,38 @@ SolidPart<dim>::heat_balance_error () const
              std::abs (t.surface_heat) + std::abs (t.gas_heat);
   }
   return scale > 0 ? (content - put_in) / scale : content - put_in;
+}
+
+template <int dim>
+void
+SolidPart<dim>::checkpoint (CheckpointArchive &archive)
+{
+  model->checkpoint (archive);
+  if (contact)
+    contact->checkpoint (archive);
+  bool with_heat = heat != nullptr;
+  archive.io ("solid_part/heat", with_heat);
+  AssertThrow (with_heat == (heat != nullptr),
+               ExcCheckpointMismatch ("Heat/Enabled differs"));
+  if (heat)
+    heat->checkpoint (archive);
+  if (fidelity)
+    fidelity->checkpoint (archive);
+  step_control->checkpoint (archive);
+  monitor->checkpoint (archive);
+  if (wall_statistics)
+    wall_statistics->checkpoint (archive);
+  if (pair_statistics)
+    pair_statistics->checkpoint (archive);
+  archive.io ("solid_part/step_report", step_report);
+  archive.io ("solid_part/initial_states", initial_states);
+  archive.io ("solid_part/current_states", current_states);
+  archive.io ("solid_part/energy_at_start", energy_at_start);
+  archive.io ("solid_part/max_energy_error", max_energy_error);
+  archive.io ("solid_part/current_temperatures", current_temperatures);
+  archive.io ("solid_part/peak_temperature", peak_temperature);
+  archive.io ("solid_part/max_heat_balance_error", max_heat_balance_error);
+  archive.io ("solid_part/pvd", pvd);
 }
 
 template <int dim>

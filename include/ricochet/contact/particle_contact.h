@@ -14,6 +14,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * Element-to-element penalty contact between the surfaces of different
  * particles. Every surface quadrature point of particle p near particle q
@@ -95,6 +97,10 @@ public:
   {
     return active;
   }
+
+  /// Writes or reads the contact history a restart needs (issue 35).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   struct Projection

@@ -119,6 +119,10 @@ public:
   void
   write_contact_points (const std::string &file_name) const;
 
+  /// Writes or reads the contact history a restart needs (issue 35).
+  void
+  checkpoint (CheckpointArchive &archive);
+
 private:
   /// Friction heat output (set_friction_heat; null: none).
   VectorType                 *friction_heat = nullptr;

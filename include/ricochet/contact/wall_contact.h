@@ -11,6 +11,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * Penalty contact of particle surfaces with rigid planar walls, with Coulomb
  * friction (static and dynamic coefficients, regularised stick by a
@@ -99,6 +101,10 @@ public:
   {
     return active;
   }
+
+  /// Writes or reads the contact history a restart needs (issue 35).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   std::vector<RigidWall<dim>> walls;

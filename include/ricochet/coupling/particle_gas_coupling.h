@@ -18,6 +18,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * Two-way coupling of finite-element particles with the ALE gas (issue 15):
  * the interface maps between the particles' surfaces and the gas holes
@@ -246,6 +248,12 @@ public:
   {
     return solid_time;
   }
+
+  /// Writes or reads the state a restart needs (issue 35 item 1): the
+  /// held loads, the predicted surface, the particles' last mean motion;
+  /// the maps follow from the reference meshes.
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;

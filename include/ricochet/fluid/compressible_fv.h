@@ -26,6 +26,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 template <int dim> class LaplacianMeshMotion;
 
 /**
@@ -195,6 +197,10 @@ public:
   {
     return rezone_stats;
   }
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
   /// The clock, the step counts and all that is integrated since the
   /// start (boundary work, heat and outflows, the closed walls' work,

@@ -15,6 +15,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * Interior gas-mesh motion by a Laplace solve (issue 14, the law for large
  * motions): each displacement component u solves div(k grad u) = 0 on the
@@ -63,6 +65,10 @@ public:
   /// and their wall time [s].
   unsigned long n_solves = 0, n_iterations = 0;
   double        seconds = 0;
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   MPI_Comm                comm;

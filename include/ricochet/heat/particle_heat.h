@@ -17,6 +17,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * The temperature of the finite-element particles (issue 34 item 4): a
  * scalar FE_Q field of the solid's degree on the solid's mesh, advanced by
@@ -169,6 +171,10 @@ public:
   {
     return dof_handler;
   }
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   /// Adds the plastic heat since the last update to the temperature.

@@ -11,6 +11,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * Collision statistics of contact pairs from their force history, updated
  * every step: start and end of contact, duration, peak normal force and its
@@ -68,6 +70,10 @@ public:
   {
     return all;
   }
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
   /**
    * The summary entries of one pair under the prefix `pre` (contact

@@ -1,6 +1,7 @@
 #ifndef ricochet_postprocess_output_writers_h
 #define ricochet_postprocess_output_writers_h
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <utility>
@@ -88,10 +89,20 @@ class TimeSeriesWriter
 {
 public:
   TimeSeriesWriter (const std::string &filename, bool active);
+  /// A restart (issue 35): the file a checkpointed run wrote, cut back to
+  /// its first `bytes` (the rows up to the checkpoint), continued with the
+  /// columns of its header.
+  TimeSeriesWriter (const std::string &filename,
+                    bool               active,
+                    std::uint64_t      bytes);
   void
   write_row (const TimeSeriesRow &row);
+  /// Bytes written so far (rank 0; 0 on the others).
+  std::uint64_t
+  bytes ();
 
 private:
+  std::string              name;
   std::ofstream            file;
   std::vector<std::string> columns;
   bool                     active;

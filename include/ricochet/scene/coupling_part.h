@@ -70,6 +70,13 @@ public:
   add_summary (Summary &summary) const override;
   void
   report (std::ostream &out) const override;
+  std::string
+  checkpoint_limitation () const override
+  {
+    return "";
+  }
+  void
+  checkpoint (CheckpointArchive &archive) override;
 
 private:
   /// (gas + particles + what the gas gave away through the channel's sides

@@ -93,6 +93,15 @@ public:
   add_summary (Summary &summary) const override;
   void
   report (std::ostream &out) const override;
+  std::string
+  checkpoint_limitation () const override
+  {
+    return point_particles ? "rigid point particles in the gas have no "
+                             "checkpoint yet"
+                           : "";
+  }
+  void
+  checkpoint (CheckpointArchive &archive) override;
 
   /// cells.csv at the end of a run.
   void
@@ -118,6 +127,8 @@ private:
   double                                      first_dt          = 0;
   bool                                        warned_small_step = false;
   std::vector<std::pair<double, std::string>> pvd;
+  /// The gas of rigid point particles (no checkpoint yet).
+  bool point_particles = false;
 };
 } // namespace ricochet
 

@@ -55,6 +55,11 @@ public:
   add_summary (Summary &summary) const override;
   void
   report (std::ostream &out) const override;
+  std::string
+  checkpoint_limitation () const override
+  {
+    return "rigid point particles in the gas have no checkpoint yet";
+  }
 
 private:
   MPI_Comm                               comm;

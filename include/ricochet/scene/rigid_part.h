@@ -64,6 +64,11 @@ public:
   add_summary (Summary &summary) const override;
   void
   report (std::ostream &out) const override;
+  std::string
+  checkpoint_limitation () const override
+  {
+    return "rigid particles (Particles/Model = rigid) have no checkpoint yet";
+  }
 
   /// Whether rows and the summary list every particle and pair.
   bool

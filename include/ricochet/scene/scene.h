@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <ricochet/scene/checkpointer.h>
 #include <ricochet/scene/coupling_part.h>
 #include <ricochet/scene/gas_part.h>
 #include <ricochet/scene/input.h>
@@ -33,14 +34,26 @@ namespace ricochet
 template <int dim> class Scene
 {
 public:
+  /// `input_file`: the parameter file prm was read from (checkpoints copy
+  /// it); `restart`: a checkpoint directory to continue from (empty: start
+  /// at t = 0).
   Scene (MPI_Comm                  comm,
          dealii::ParameterHandler &prm,
-         const InputLayout        &layout);
+         const InputLayout        &layout,
+         const std::string        &input_file = "",
+         const std::string        &restart    = "");
 
   ~Scene ();
 
+  /// How run () ended.
+  enum class Outcome
+  {
+    finished, ///< at the End time
+    stopped   ///< by a signal, after writing a checkpoint
+  };
+
   /// Runs the study; writes summary.json, timeseries.csv and fields.
-  void
+  Outcome
   run ();
 
   /// What `ricochet --check` says of the scene beyond its validity: the
@@ -51,9 +64,12 @@ public:
 
 private:
   /// Builds, sets up and starts every part, creates the output directory
-  /// and the time series.
+  /// and the time series; on a restart, reads the checkpoint.
   void
   prepare (std::ostream &log);
+  /// Writes or reads the scene's state and every part's.
+  void
+  checkpoint (CheckpointArchive &archive);
   /// One time-series row after a step of size dt (every part adds its
   /// values).
   void
@@ -88,6 +104,12 @@ private:
   std::unique_ptr<TimeSeriesWriter> series;
   TimeSeriesRow                     row;
   unsigned int                      field_index = 0;
+  /// Loop steps taken (a restart goes on counting).
+  unsigned long loop_steps = 0;
+  /// Checkpoints (null where the scene has none; see its constructor).
+  std::unique_ptr<Checkpointer> checkpointer;
+  /// The checkpoint a restart continues from (empty directory: none).
+  CheckpointInfo restart_from;
 };
 } // namespace ricochet
 

@@ -9,6 +9,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /// The names of the axes in column and summary names (p0_vx, momentum_y).
 inline constexpr const char *axis_names[3] = {"x", "y", "z"};
 
@@ -60,6 +62,21 @@ public:
   }
   virtual void
   add_summary (Summary &summary) const = 0;
+
+  /// Whether checkpoint () can write and read this part's state, and if
+  /// not, why (empty: it can).
+  virtual std::string
+  checkpoint_limitation () const
+  {
+    return "this part has no checkpoint";
+  }
+  /// Writes or reads everything of the part's state that a restarted run
+  /// needs to go on bit for bit (issue 35 item 1); called after start ()
+  /// on a restart, at the end of a loop step when writing (collective).
+  virtual void
+  checkpoint (CheckpointArchive & /*archive*/)
+  {
+  }
   /// The closing lines of the run (rank 0 prints them).
   virtual void
   report (std::ostream &out) const = 0;

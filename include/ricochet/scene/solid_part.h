@@ -162,6 +162,13 @@ public:
   add_summary (Summary &summary) const override;
   void
   report (std::ostream &out) const override;
+  std::string
+  checkpoint_limitation () const override
+  {
+    return "";
+  }
+  void
+  checkpoint (CheckpointArchive &archive) override;
 
 private:
   /// Books the contact forces of the solid step just taken.

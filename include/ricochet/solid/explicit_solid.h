@@ -35,6 +35,8 @@ template <int dim, int spacedim> class DataOut;
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /// Rigid-body summary of one particle at one instant (SI units).
 template <int dim> struct ParticleState
 {
@@ -452,6 +454,10 @@ public:
   /// along x, 2R - extent_x is the permanent flattening.
   std::vector<dealii::Tensor<1, dim>>
   particle_extents () const;
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   void

@@ -11,6 +11,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * Mixed fidelity (issue 33 item 4, doc/mixed-fidelity.md): a finite-element
  * particle moves as a rigid body while nothing is near it, and as a
@@ -91,6 +93,10 @@ public:
   /// (the share of the kernel's work that is left).
   double
   deformable_fraction () const;
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   Parameters         parameters;

@@ -9,6 +9,8 @@
 
 namespace ricochet
 {
+class CheckpointArchive;
+
 /**
  * The solid's time-step policy: the step starts at the safety factor times
  * the critical step of the undeformed mesh and follows the deformed mesh
@@ -46,6 +48,10 @@ public:
   {
     return smallest;
   }
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   double        initial, safety_factor;
@@ -93,6 +99,10 @@ public:
   {
     return initial_energy > 0 ? max_created / initial_energy : 0.;
   }
+
+  /// Writes or reads the state a restart needs (issue 35 item 1).
+  void
+  checkpoint (CheckpointArchive &archive);
 
 private:
   double      initial_energy;
