@@ -58,25 +58,45 @@ main (int argc, char *argv[])
   solid.step (dt); // warm up
   const double before_contact = solid.contact_seconds ();
   const double before_kernel  = solid.kernel_seconds ();
+  const auto   before_traffic = penalty->exchange_statistics ();
   for (unsigned int n = 0; n < steps; ++n)
     solid.step (dt);
   const double contact = Utilities::MPI::max (
       solid.contact_seconds () - before_contact, MPI_COMM_WORLD);
+  // Rank-seconds: the cost a rank count pays (perfect scaling keeps the
+  // sum of the ranks' contact time per face-step at its 1-rank value).
+  const double contact_sum = Utilities::MPI::sum (
+      solid.contact_seconds () - before_contact, MPI_COMM_WORLD);
   const double kernel = Utilities::MPI::max (
       solid.kernel_seconds () - before_kernel, MPI_COMM_WORLD);
   const unsigned int faces = solid.n_boundary_faces ();
-  const auto         areas = penalty->particle_pair_areas ();
+  // Traffic of the face exchange per step: the largest over the ranks of
+  // the bytes sent point to point (faces out, reactions back) and of the
+  // boxes received in the all-gather; messages summed over the ranks.
+  const auto   traffic = penalty->exchange_statistics ();
+  const double bytes   = Utilities::MPI::max (
+      (traffic.bytes - before_traffic.bytes) / steps, MPI_COMM_WORLD);
+  const double box_bytes = Utilities::MPI::max (
+      (traffic.box_bytes - before_traffic.box_bytes) / steps, MPI_COMM_WORLD);
+  const double messages = Utilities::MPI::sum (
+      double (traffic.messages - before_traffic.messages) / steps,
+      MPI_COMM_WORLD);
+  const auto areas = penalty->particle_pair_areas ();
   if (Utilities::MPI::this_mpi_process (MPI_COMM_WORLD) == 0)
     std::cout << "  " << std::setw (7) << faces << " boundary faces  "
               << std::setw (8) << solid.n_cells () << " cells  "
               << Utilities::MPI::n_mpi_processes (MPI_COMM_WORLD)
               << " rank(s)  contact " << std::fixed << std::setprecision (1)
               << std::setw (9) << 1e6 * contact / steps
-              << " us/step = " << std::setw (6)
-              << 1e9 * contact / (steps * faces)
-              << " ns/face-step;  solid kernel " << std::setw (9)
-              << 1e6 * kernel / steps << " us/step;  contact area / pi a^2 "
-              << std::setprecision (3)
-              << areas[1] / (M_PI * std::pow (0.2 * R, 2)) << std::endl;
+              << " us/step (slowest rank);  " << std::setw (6)
+              << 1e9 * contact_sum / (steps * faces)
+              << " ns/face-step summed over the ranks;  solid kernel "
+              << std::setw (9) << 1e6 * kernel / steps
+              << " us/step;  contact area / pi a^2 " << std::setprecision (3)
+              << areas[1] / (M_PI * std::pow (0.2 * R, 2))
+              << ";  per step: " << std::setprecision (0) << bytes
+              << " B sent by the busiest rank, " << box_bytes
+              << " B of boxes received, " << std::setprecision (1) << messages
+              << " messages" << std::endl;
   return 0;
 }

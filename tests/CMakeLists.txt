@@ -461,9 +461,10 @@ add_test(NAME particle_mass_of_the_body
 # column's scale (measured 6e-14; the stable step is now found on the same
 # cells on every partition). The total momentum, angular momentum and spins
 # of a head-on pair are zero up to round-off: judged against m v, m v R and
-# v / R. Axisymmetric elastic-plastic contact amplifies the round-off of the
-# contact force sums (1 vs 3 ranks: rebound ratio 2.1e-3, duration 3.3e-3,
-# filtered peak force 1.7e-4): the collision results within 5e-3.
+# v / R. Axisymmetric elastic-plastic contact, 1 vs 3 ranks: the collision
+# results within 1e-9 (measured at b365f04: rebound ratio 6e-15, filtered
+# peak force 1e-16, duration 0, impulse 3e-15, plastic work 2e-15; an
+# earlier version amplified the contact sums' round-off to 2e-3).
 foreach(n 3 4)
   add_test(NAME mpi_${n}_ranks_particle_contact
            COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
@@ -476,7 +477,7 @@ add_test(NAME mpi_3_ranks_wall_contact
          COMMAND ${TEST_DIR}/compare_ranks.sh ${RICOCHET_EXE}
                  ${PRM_DIR}/oblique-impact.prm 3)
 add_test(NAME mpi_3_ranks_axisymmetric_j2
-         COMMAND bash -c "sed s/SPEED/150/g ${TEST_DIR}/inputs/rebound_axisymmetric_j2.prm > axisymmetric-j2-150.prm && /usr/bin/python3 ${TEST_DIR}/compare_summaries.py ${RICOCHET_EXE} $PWD/axisymmetric-j2-150.prm 3 5e-3 pair0_1_normal_rebound_ratio pair0_1_peak_normal_force_filtered pair0_1_contact_duration pair0_1_impulse_x p0_plastic_work")
+         COMMAND bash -c "sed s/SPEED/150/g ${TEST_DIR}/inputs/rebound_axisymmetric_j2.prm > axisymmetric-j2-150.prm && /usr/bin/python3 ${TEST_DIR}/compare_summaries.py ${RICOCHET_EXE} $PWD/axisymmetric-j2-150.prm 3 1e-9 pair0_1_normal_rebound_ratio pair0_1_peak_normal_force_filtered pair0_1_contact_duration pair0_1_impulse_x p0_plastic_work")
 set_tests_properties(mpi_3_ranks_wall_contact mpi_3_ranks_axisymmetric_j2
                      PROPERTIES PROCESSORS 2)
 # Plane wave in a bar hitting a wall end-on (parameter_files/bar-impact.prm):

@@ -306,3 +306,41 @@ def write_gas_only_study(template, study, entries, dimension=2):
     text = open(study).read()
     open(study, "w").write(
         re.sub(r"  subsection Particle \d.*?\n  end\n", "", text, flags=re.S))
+
+
+def mpi_environment(**extra):
+    """os.environ with what mpirun needs as root and on more ranks than
+    cores, and `extra`."""
+    return dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
+                OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+                OMPI_MCA_rmaps_base_oversubscribe="1", **extra)
+
+
+def set_options(arguments, flags=()):
+    """The `--set ENTRY=VALUE` options of a command line as a dict, and the
+    other options in `flags` (name -> number of values) as a dict of their
+    values (a flag without values: True). An unknown option fails."""
+    entries, options = {}, {}
+    arguments = list(arguments)
+    while arguments:
+        word = arguments.pop(0)
+        if word == "--set":
+            key, value = arguments.pop(0).split("=", 1)
+            entries[key] = value
+        elif word in flags:
+            n = flags[word]
+            options[word] = True if n == 0 else (
+                arguments.pop(0) if n == 1 else [arguments.pop(0)
+                                                 for _ in range(n)])
+        else:
+            raise SystemExit(f"FAIL: unknown argument {word}")
+    return entries, options
+
+
+def boolean_checker(results):
+    """A check(name, ok, detail) that prints PASS/FAIL (the detail on a
+    failure) and records ok in `results`."""
+    def check(name, ok, detail):
+        results.append(bool(ok))
+        print(f"{'PASS' if ok else 'FAIL'} {name}" + ("" if ok else f": {detail}"))
+    return check

@@ -4,8 +4,8 @@
 Runs the study PRM on 1 and on NP MPI ranks and asserts that every KEY of
 summary.json agrees within the relative TOLERANCE (a missing key or a value
 that is not finite fails). For results that are not bit-identical across
-partitions (2D/axisymmetric contact amplifies the round-off of the contact
-force sums), this states what does hold."""
+partitions (sums over ranks in another order), this states what does
+hold."""
 import json
 import math
 import os

@@ -1,7 +1,14 @@
 #include <ricochet/base/checkpoint_archive.h>
 
+#include <deal.II/base/data_out_base.h>
+
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/vector.hpp>
+
 #include <istream>
 #include <ostream>
+#include <sstream>
 
 namespace ricochet
 {
@@ -97,6 +104,27 @@ CheckpointArchive::io (const char                                         *name,
       v.locally_owned_size () + v.get_partitioner ()->n_ghost_indices ();
   entry (name, sizeof (double), n, nullptr, false);
   payload (v.begin (), sizeof (double) * n);
+}
+
+void
+CheckpointArchive::io (const char                     *name,
+                       std::vector<dealii::XDMFEntry> &entries)
+{
+  std::string bytes;
+  if (saving ())
+  {
+    std::ostringstream              text;
+    boost::archive::binary_oarchive archive (text);
+    archive << entries;
+    bytes = text.str ();
+  }
+  io (name, bytes);
+  if (!saving ())
+  {
+    std::istringstream              text (bytes);
+    boost::archive::binary_iarchive archive (text);
+    archive >> entries;
+  }
 }
 
 void

@@ -10,13 +10,6 @@ namespace ricochet
 {
 using namespace dealii;
 
-namespace
-{
-// Packed face record: particle, owner rank, local face, orientation,
-// stiffness, mass per area, then node positions and node velocities.
-constexpr unsigned int header_size = 6;
-} // namespace
-
 template <int dim>
 ParticleContact<dim>::ParticleContact (const ContactParameters &parameters,
                                        const unsigned int       n_particles,
@@ -98,8 +91,6 @@ ParticleContact<dim>::initialize (const SurfacePoints &surface,
   sliding.assign (surface.size (), 0);
   last_kt.assign (surface.size (), 0.);
   record_size = header_size + 2 * faces.nodes_per_face * dim;
-  counts.resize (Utilities::MPI::n_mpi_processes (comm));
-  offsets.resize (counts.size ());
 }
 
 template <int dim>
@@ -184,9 +175,8 @@ ParticleContact<dim>::add_forces (const double *X,
                                   double       *force,
                                   double       *heat)
 {
-  const unsigned int np   = n_particles;
-  const unsigned int nn   = faces.nodes_per_face;
-  const unsigned int rank = Utilities::MPI::this_mpi_process (comm);
+  const unsigned int np = n_particles;
+  const unsigned int nn = faces.nodes_per_face;
   std::fill (forces.begin (), forces.end (), Tensor<1, dim> ());
   std::fill (areas.begin (), areas.end (), 0.);
   std::fill (energy.stored.begin (), energy.stored.end (), 0.);
@@ -235,59 +225,12 @@ ParticleContact<dim>::add_forces (const double *X,
       }
     }
 
-  // 3. Faces inside an overlap region are shared with every rank.
-  send.clear ();
-  for (unsigned int f = 0; f < faces.size (); ++f)
-  {
-    const unsigned int p = faces.particle[f];
-    Point<dim>         centre;
-    for (unsigned int a = 0; a < nn; ++a)
-      for (unsigned int c = 0; c < dim; ++c)
-      {
-        const unsigned int i = faces.dof_index[(f * nn + a) * dim + c];
-        centre[c] += (X[i] + u[i]) / nn;
-      }
-    bool near = false;
-    for (unsigned int k = 0; k < pairs.size () && !near; ++k)
-      near = (pairs[k].first == p || pairs[k].second == p) &&
-             overlap[k].point_inside (centre);
-    if (!near)
-      continue;
-    send.push_back (p);
-    send.push_back (rank);
-    send.push_back (f);
-    send.push_back (faces.orientation[f]);
-    send.push_back (faces.stiffness[f]);
-    send.push_back (faces.mass_per_area[f]);
-    for (unsigned int a = 0; a < nn; ++a)
-      for (unsigned int c = 0; c < dim; ++c)
-        send.push_back (X[faces.dof_index[(f * nn + a) * dim + c]] +
-                        u[faces.dof_index[(f * nn + a) * dim + c]]);
-    for (unsigned int a = 0; a < nn; ++a)
-      for (unsigned int c = 0; c < dim; ++c)
-        send.push_back (v[faces.dof_index[(f * nn + a) * dim + c]]);
-  }
-  const int my_count = send.size ();
-  MPI_Allgather (&my_count, 1, MPI_INT, counts.data (), 1, MPI_INT, comm);
-  int total = 0;
-  for (unsigned int r = 0; r < counts.size (); ++r)
-  {
-    offsets[r] = total;
-    total += counts[r];
-  }
-  shared.resize (total);
-  MPI_Allgatherv (send.data (),
-                  my_count,
-                  MPI_DOUBLE,
-                  shared.data (),
-                  counts.data (),
-                  offsets.data (),
-                  MPI_DOUBLE,
-                  comm);
-  const unsigned int n_shared = total / record_size;
-  // The faces' nodal reactions, then (with heat) their nodal heat.
-  const std::size_t heat_offset = std::size_t (n_shared) * nn * dim;
-  reaction.assign (heat_offset + (heat != nullptr ? n_shared * nn : 0), 0.);
+  // 3. The faces a rank's points can touch, and only those, go to it.
+  exchange_faces (X, u, v);
+  const unsigned int n_shared = shared.size () / record_size;
+  // Per shared face: its nodal reactions, then (with heat) its nodal heat.
+  const std::size_t stride = nn * dim + (heat != nullptr ? nn : 0);
+  reaction.assign (std::size_t (n_shared) * stride, 0.);
 
   // 4. R-tree of the shared faces' bounding boxes (widened by the margin).
   std::vector<std::pair<BoundingBox<dim>, unsigned int>> leaves;
@@ -320,14 +263,12 @@ ParticleContact<dim>::add_forces (const double *X,
     const unsigned int  p  = points->particle[q];
     const unsigned int *id = &points->dof_index[std::size_t (q) * npf * dim];
     const double       *N  = &points->shape[std::size_t (q) * npf];
-    Point<dim>          x;
-    Tensor<1, dim>      vq;
+    // (Its position from step 3.)
+    const Point<dim> &x = point_position[q];
+    Tensor<1, dim>    vq;
     for (unsigned int a = 0; a < npf; ++a)
       for (unsigned int c = 0; c < dim; ++c)
-      {
-        x[c] += N[a] * (X[id[a * dim + c]] + u[id[a * dim + c]]);
         vq[c] += N[a] * v[id[a * dim + c]];
-      }
     const double w = points->weight[q];
 
     // Only points inside the overlap box of a pair of their particle can
@@ -421,7 +362,7 @@ ParticleContact<dim>::add_forces (const double *X,
         deepest = std::max (deepest, -gap);
         record_contact_point (active, p, other, x, gap, t, closest.normal, 2.);
         // Reaction on the face's nodes at the projection; work on both.
-        double *r = &reaction[std::size_t (best) * nn * dim];
+        double *r = &reaction[std::size_t (best) * stride];
         for (unsigned int a = 0; a < nn; ++a)
           for (unsigned int c = 0; c < dim; ++c)
             r[a * dim + c] -= phi[a] * w * t[c];
@@ -451,7 +392,7 @@ ParticleContact<dim>::add_forces (const double *X,
         heat[id[a * dim]] += N[a] * own * h;
       if (own < 1)
       {
-        double *r = &reaction[heat_offset + std::size_t (best) * nn];
+        double *r = &reaction[std::size_t (best) * stride + nn * dim];
         for (unsigned int a = 0; a < nn; ++a)
           r[a] += phi[a] * (1 - own) * h;
       }
@@ -476,25 +417,7 @@ ParticleContact<dim>::add_forces (const double *X,
   }
 
   // 6. Reactions back to the ranks that own the faces.
-  if (n_shared > 0)
-  {
-    Utilities::MPI::sum (reaction, comm, reaction);
-    for (unsigned int f = 0; f < n_shared; ++f)
-    {
-      const double *record = &shared[std::size_t (f) * record_size];
-      if (static_cast<unsigned int> (record[1]) != rank)
-        continue;
-      const unsigned int local = record[2];
-      for (unsigned int a = 0; a < nn; ++a)
-        for (unsigned int c = 0; c < dim; ++c)
-          force[faces.dof_index[(local * nn + a) * dim + c]] +=
-              reaction[(std::size_t (f) * nn + a) * dim + c];
-      if (heat != nullptr)
-        for (unsigned int a = 0; a < nn; ++a)
-          heat[faces.dof_index[(local * nn + a) * dim]] +=
-              reaction[heat_offset + std::size_t (f) * nn + a];
-    }
-  }
+  return_reactions (stride, force, heat);
 }
 
 template class ParticleContact<2>;

@@ -2,13 +2,6 @@
 #include <ricochet/fluid/compressible_fv.h>
 #include <ricochet/fluid/laplacian_mesh_motion.h>
 
-#include <deal.II/base/data_out_base.h>
-
-#include <boost/archive/binary_iarchive.hpp>
-#include <boost/archive/binary_oarchive.hpp>
-
-#include <sstream>
-
 namespace ricochet
 {
 namespace
@@ -146,22 +139,7 @@ CompressibleFV<dim>::checkpoint (CheckpointArchive &archive)
   archive.io ("gas/laplacian", with_laplacian);
   if (laplacian)
     laplacian->checkpoint (archive);
-  // The XDMF time collection so far (deal.II serializes its entries).
-  std::string xdmf;
-  if (archive.saving ())
-  {
-    std::ostringstream              text;
-    boost::archive::binary_oarchive out (text);
-    out << xdmf_entries;
-    xdmf = text.str ();
-  }
-  archive.io ("gas/xdmf_entries", xdmf);
-  if (!archive.saving ())
-  {
-    std::istringstream              text (xdmf);
-    boost::archive::binary_iarchive in (text);
-    in >> xdmf_entries;
-  }
+  archive.io ("gas/xdmf_entries", xdmf_entries);
 }
 
 template void

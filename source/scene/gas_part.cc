@@ -203,6 +203,16 @@ GasPart<dim>::add_row (TimeSeriesRow &row)
 }
 
 template <int dim>
+double
+GasPart<dim>::field_values () const
+{
+  // Cell data at every vertex of every cell: coordinates, density,
+  // velocity, pressure, temperature, Mach number (and k, epsilon, mu_t).
+  return model->n_cells () * std::pow (2., dim) *
+         (2 * dim + 4 + (model->turbulent () ? 3 : 0));
+}
+
+template <int dim>
 void
 GasPart<dim>::write_fields (const std::string &directory,
                             const unsigned int index)

@@ -326,14 +326,23 @@ SimulationParameters::declare_parameters (ParameterHandler &prm)
                      "start and end); 0 writes none. Steps are solid steps, "
                      "or gas steps in a scene with gas (each holds several "
                      "solid subcycles when particles are in it).");
+  prm.declare_entry ("Field output time interval",
+                     "0",
+                     Patterns::Double (0),
+                     "Write the fields also after the first step that "
+                     "reaches each multiple of this simulated time [s] (and "
+                     "at the start and end); 0: not by time. Either "
+                     "interval, or both, may be set.");
   field_output_format_choice ().declare (
       prm,
       "Field output format",
       FieldFormat::vtu,
-      "Format of the gas fields: vtu (VTU/PVTU pieces and a "
-      "PVD time collection), hdf5 (one parallel HDF5 file per "
-      "output and an XDMF time collection gas.xdmf, for "
-      "large runs), or both. Particle fields are VTU.");
+      "Format of the fields of the gas and of the finite-element "
+      "particles: vtu (VTU/PVTU pieces, one per rank, and a PVD time "
+      "collection gas.pvd / solid.pvd), hdf5 (one parallel HDF5 file per "
+      "output time for all ranks, gas_NNNN.h5 / solid_NNNN.h5, and an "
+      "XDMF time collection gas.xdmf / solid.xdmf, for large runs), or "
+      "both.");
   prm.declare_entry ("Time series interval",
                      "10",
                      Patterns::Integer (1),
@@ -364,6 +373,7 @@ SimulationParameters::parse_parameters (ParameterHandler &prm)
   end_time              = parameters::get_positive (prm, where, "End time");
   output_directory      = prm.get ("Output directory");
   field_output_interval = prm.get_integer ("Field output interval");
+  field_output_time_interval = prm.get_double ("Field output time interval");
   const FieldFormat format =
       field_output_format_choice ().get (prm, where, "Field output format");
   write_vtu            = format != FieldFormat::hdf5;

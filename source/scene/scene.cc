@@ -7,6 +7,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -177,6 +178,25 @@ Scene<dim>::prepare (std::ostream &log)
         log, simulation.output_directory, simulation.time_series_interval);
   for (ScenePart *part : parts)
     part->start (log);
+  if (simulation.field_output_interval > 0 ||
+      simulation.field_output_time_interval > 0)
+  {
+    // Single precision values (VTU compresses below this, HDF5 does not).
+    double values = 0;
+    for (const ScenePart *part : parts)
+      values += part->field_values ();
+    const double formats =
+        (simulation.write_vtu ? 1. : 0.) + (simulation.write_hdf5 ? 1. : 0.);
+    log << "  field output: about " << 4e-6 * values * formats
+        << " MB per output time";
+    if (simulation.field_output_time_interval > 0)
+      log << ", "
+          << std::floor (simulation.end_time /
+                         simulation.field_output_time_interval) +
+                 2
+          << " outputs or more to the End time";
+    log << " (estimate; VTU compresses below it)" << std::endl;
+  }
   const bool        root = Utilities::MPI::this_mpi_process (comm) == 0;
   const std::string name = simulation.output_directory + "/timeseries.csv";
   if (!restarting)
@@ -204,6 +224,7 @@ Scene<dim>::checkpoint (CheckpointArchive &archive)
   archive.expect ("scene/parts", parts.size ());
   archive.io ("scene/loop_steps", loop_steps);
   archive.io ("scene/field_index", field_index);
+  archive.io ("scene/next_field_time", next_field_time);
   archive.io ("scene/next_checkpoint_time", checkpointer->next_time ());
   for (ScenePart *part : parts)
     part->checkpoint (archive);
@@ -295,11 +316,27 @@ Scene<dim>::run ()
       Utilities::MPI::this_mpi_process (comm) == 0 ? std::cout : no_output;
   prepare (log);
 
-  const unsigned int fields = simulation.field_output_interval;
+  const unsigned int fields       = simulation.field_output_interval;
+  const double       field_period = simulation.field_output_time_interval;
+  const bool         any_fields   = fields > 0 || field_period > 0;
+  // Fields after loop step n ending at time t (not the last).
+  auto fields_due = [&] (const unsigned long n, const double t)
+  {
+    if (fields > 0 && n % fields == 0)
+      return true;
+    if (field_period > 0 && t >= next_field_time * (1 - 1e-12))
+    {
+      while (next_field_time <= t * (1 + 1e-12))
+        next_field_time += field_period;
+      return true;
+    }
+    return false;
+  };
   if (restart_from.directory.empty ())
   {
+    next_field_time = field_period;
     write_row (0.);
-    if (fields > 0)
+    if (any_fields)
       write_fields ();
   }
   const double end = simulation.end_time * (1. - 1e-12);
@@ -339,7 +376,7 @@ Scene<dim>::run ()
       write_failure (collapse_message (dt), dt, log);
       AssertThrow (false, ExcSolverFailure (collapse_message (dt)));
     }
-    if (fields > 0 && (n_loop % fields == 0 || last))
+    if (any_fields && (fields_due (n_loop, stepper->time ()) || last))
       write_fields ();
     progress.update (n_loop, stepper->time (), dt, simulation.end_time);
     if (checkpointer && !last)

@@ -478,6 +478,7 @@ SolidPart<dim>::checkpoint (CheckpointArchive &archive)
   archive.io ("solid_part/peak_temperature", peak_temperature);
   archive.io ("solid_part/max_heat_balance_error", max_heat_balance_error);
   archive.io ("solid_part/pvd", pvd);
+  archive.io ("solid_part/xdmf", xdmf);
 }
 
 template <int dim>
@@ -665,6 +666,19 @@ SolidPart<dim>::add_row (TimeSeriesRow &row)
 }
 
 template <int dim>
+double
+SolidPart<dim>::field_values () const
+{
+  // Patches of degree^dim subcells, their vertices not merged: per vertex
+  // the coordinates, displacement, velocity, stresses, von Mises stress,
+  // particle id, plastic strain (and temperature).
+  const unsigned int k        = solid_parameters.degree;
+  const double       vertices = model->n_cells () * std::pow (k + 1., dim);
+  const unsigned int n_stress = dim == 2 ? 4 : 6;
+  return vertices * (3 * dim + n_stress + 3 + (heat ? 1 : 0));
+}
+
+template <int dim>
 void
 SolidPart<dim>::write_fields (const std::string &directory,
                               const unsigned int index)
@@ -680,8 +694,15 @@ SolidPart<dim>::write_fields (const std::string &directory,
       data_out.add_data_vector (
           heat->get_dof_handler (), heat->temperature (), "temperature");
     };
-  pvd.emplace_back (model->time (),
-                    model->write_fields (directory, index, add_temperature));
+  const std::string pvtu =
+      model->write_fields (directory,
+                           index,
+                           add_temperature,
+                           simulation.write_vtu,
+                           simulation.write_hdf5 ? &xdmf : nullptr);
+  if (!simulation.write_vtu)
+    return;
+  pvd.emplace_back (model->time (), pvtu);
   if (Utilities::MPI::this_mpi_process (comm) == 0)
   {
     std::ofstream out (directory + "/solid.pvd");

@@ -245,7 +245,9 @@ std::string
 ExplicitSolid<dim>::write_fields (
     const std::string                                       &directory,
     const unsigned int                                       index,
-    const std::function<void (dealii::DataOut<dim, dim> &)> &add_fields) const
+    const std::function<void (dealii::DataOut<dim, dim> &)> &add_fields,
+    const bool                                               vtu,
+    std::vector<dealii::XDMFEntry>                          *xdmf) const
 {
   constexpr unsigned int      W       = kernel::simd_width;
   const unsigned int          ns      = elements.n_stress;
@@ -325,8 +327,25 @@ ExplicitSolid<dim>::write_fields (
   if (add_fields)
     add_fields (data_out);
   data_out.build_patches (mapping, parameters.degree);
-  return data_out.write_vtu_with_pvtu_record (
-      directory + "/", "solid", index, comm, 4);
+  std::string pvtu;
+  if (vtu)
+    pvtu = data_out.write_vtu_with_pvtu_record (
+        directory + "/", "solid", index, comm, 4);
+  if (xdmf)
+  {
+    // One file for all ranks; vertices not merged, so that the cell data
+    // (stresses, particle id) keep one value per cell.
+    DataOutBase::DataOutFilter filter (
+        DataOutBase::DataOutFilterFlags (false, true));
+    data_out.write_filtered_data (filter);
+    const std::string h5 =
+        "solid_" + Utilities::int_to_string (index, 4) + ".h5";
+    data_out.write_hdf5_parallel (filter, directory + "/" + h5, comm);
+    xdmf->push_back (
+        data_out.create_xdmf_entry (filter, h5, current_time, comm));
+    data_out.write_xdmf_file (*xdmf, directory + "/solid.xdmf", comm);
+  }
+  return pvtu;
 }
 
 template <int dim>

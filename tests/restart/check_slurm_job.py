@@ -30,14 +30,7 @@ exe, template = [os.path.abspath(a) for a in sys.argv[1:3]]
 ranks = int(sys.argv[3])
 job_script = os.path.join(os.path.dirname(os.path.dirname(here)), "scripts",
                           "slurm-job")
-entries = {}
-arguments = sys.argv[4:]
-while arguments:
-    word = arguments.pop(0)
-    if word != "--set":
-        sys.exit(f"FAIL: unknown argument {word}")
-    key, value = arguments.pop(0).split("=", 1)
-    entries[key] = value
+entries, _ = check_tools.set_options(sys.argv[4:])
 
 root = tempfile.mkdtemp()
 stubs = os.path.join(root, "stubs")
@@ -51,20 +44,14 @@ with open(os.path.join(stubs, "sbatch"), "w") as f:
             'echo >> "$RICOCHET_TEST_QUEUE"\necho "Submitted batch job 1"\n')
 for name in ("srun", "sbatch"):
     os.chmod(os.path.join(stubs, name), 0o755)
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
-           OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1", RICOCHET=exe,
-           PATH=stubs + os.pathsep + os.environ["PATH"],
-           RICOCHET_TEST_QUEUE=queue)
+ENV = check_tools.mpi_environment(
+    RICOCHET=exe, PATH=stubs + os.pathsep + os.environ["PATH"],
+    RICOCHET_TEST_QUEUE=queue)
 for name in ("RICOCHET_JOB_NUMBER", "RICOCHET_MAX_JOBS", "RICOCHET_TOP",
              "RICOCHET_CHECKPOINT", "RICOCHET_LAUNCH", "SLURM_SUBMIT_DIR"):
     ENV.pop(name, None)
 results = []
-
-
-def check(name, ok, detail):
-    results.append(bool(ok))
-    print(f"{'PASS' if ok else 'FAIL'} {name}" + ("" if ok else f": {detail}"))
+check = check_tools.boolean_checker(results)
 
 
 def study(folder):

@@ -12,6 +12,11 @@
 #include <utility>
 #include <vector>
 
+namespace dealii
+{
+class XDMFEntry;
+}
+
 namespace ricochet
 {
 /// A checkpoint that does not fit the run reading it (names the entry).
@@ -112,6 +117,10 @@ public:
   /// mesh on the same partition).
   void
   io (const char *name, dealii::LinearAlgebra::distributed::Vector<double> &v);
+
+  /// An XDMF time collection (deal.II's serialization of its entries).
+  void
+  io (const char *name, std::vector<dealii::XDMFEntry> &entries);
 
   /// A check only: writes `value`, and on reading requires the stored one
   /// to equal it (a count the rebuilt scene has, such as cells or points).

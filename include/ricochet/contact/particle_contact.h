@@ -138,13 +138,65 @@ private:
   /// when it ends), and the particles' heat share weights.
   std::vector<double> last_kt, heat_weight;
 
+  /// Packed face record: particle, owner rank, local face, orientation,
+  /// stiffness, mass per area, then node positions and node velocities.
+  static constexpr unsigned int header_size = 6;
+
+  /**
+   * Step 3 of add_forces: every rank states, per pair and side, the box
+   * of its surface points inside the pair's overlap ("need") and the box
+   * of its faces there widened as in the search tree ("have"; one
+   * all-gather of these boxes). A face goes to exactly the ranks whose
+   * need box of the partner particle its widened box meets, point to
+   * point; `shared` then holds the faces this rank's points can touch,
+   * ordered by owner rank. Both sides find the partners from the same
+   * gathered boxes, so every message is expected.
+   */
+  void
+  exchange_faces (const double *X, const double *u, const double *v);
+  /// Step 6: each shared face's reactions (and heat) back to its owner,
+  /// which adds them to `force` (and `heat`) in rank order.
+  void
+  return_reactions (std::size_t stride, double *force, double *heat);
+
   // Work arrays, kept between calls.
-  std::vector<double>       boxes;  // [particle][2 dim] (-min, max)
-  std::vector<double>       send;   // packed local faces near contact
-  std::vector<double>       shared; // packed faces of all ranks
-  std::vector<double>       reaction;
-  std::vector<int>          counts, offsets;
-  std::vector<unsigned int> shared_faces_of_rank;
+  std::vector<double> boxes;  // [particle][2 dim] (-min, max)
+  std::vector<double> shared; // packed faces this rank's points can touch
+  std::vector<double> reaction;
+  /// [pair][side][need, have][2 dim] of this rank, and of every rank.
+  std::vector<double> local_boxes, all_boxes;
+  /// Ranks this one sends faces to, and receives faces from (increasing).
+  std::vector<unsigned int> send_to, receive_from;
+  /// [send_to entry]: packed faces, their local indices, the reactions
+  /// that come back.
+  std::vector<std::vector<double>>       outgoing, returned;
+  std::vector<std::vector<unsigned int>> sent_faces;
+  /// [receive_from entry]: first shared face from that rank; last: end.
+  std::vector<unsigned int> received_start;
+  std::vector<MPI_Request>  requests;
+  /// [point]: its position at this call (step 3; step 5 reads it).
+  std::vector<dealii::Point<dim>> point_position;
+  /// Local faces in an overlap: index, widened box [-min, max] (2 dim).
+  std::vector<unsigned int> near_faces;
+  std::vector<double>       near_boxes;
+
+public:
+  /// The exchange's traffic since the start (this rank): calls, messages
+  /// and bytes sent point to point (faces and reactions), and bytes
+  /// received in the all-gather of the boxes.
+  struct ExchangeStatistics
+  {
+    unsigned long calls = 0, messages = 0;
+    double        bytes = 0, box_bytes = 0;
+  };
+  const ExchangeStatistics &
+  exchange_statistics () const
+  {
+    return traffic;
+  }
+
+private:
+  ExchangeStatistics                                 traffic;
   std::vector<std::pair<unsigned int, unsigned int>> pairs;
   std::vector<dealii::BoundingBox<dim>>              overlap;
 

@@ -119,6 +119,16 @@ public:
   void
   write_contact_points (const std::string &file_name) const;
 
+  /// The face exchange's traffic between particles (zeros without
+  /// particle contact; this rank).
+  typename ParticleContact<dim>::ExchangeStatistics
+  exchange_statistics () const
+  {
+    return particle_contact
+               ? particle_contact->exchange_statistics ()
+               : typename ParticleContact<dim>::ExchangeStatistics ();
+  }
+
   /// Writes or reads the contact history a restart needs (issue 35).
   void
   checkpoint (CheckpointArchive &archive);

@@ -85,6 +85,8 @@ public:
   add_row (TimeSeriesRow &row) override;
   void
   write_fields (const std::string &directory, unsigned int index) override;
+  double
+  field_values () const override;
   /// cells.csv: every cell's centroid, rho, u, p (the last good state: the
   /// gas keeps it when a step fails).
   void

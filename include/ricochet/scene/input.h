@@ -54,6 +54,8 @@ struct SimulationParameters
   double       end_time              = 1e-6;
   std::string  output_directory      = "output";
   unsigned int field_output_interval = 0;
+  /// Fields every this much simulated time as well [s] (0: not by time).
+  double field_output_time_interval = 0;
   /// Field output formats (gas): VTU/PVD and/or HDF5/XDMF.
   bool         write_vtu = true, write_hdf5 = false;
   unsigned int time_series_interval = 10;

@@ -106,6 +106,8 @@ private:
   unsigned int                      field_index = 0;
   /// Loop steps taken (a restart goes on counting).
   unsigned long loop_steps = 0;
+  /// The simulated time of the next field output by time.
+  double next_field_time = 0;
   /// Checkpoints (null where the scene has none; see its constructor).
   std::unique_ptr<Checkpointer> checkpointer;
   /// The checkpoint a restart continues from (empty directory: none).

@@ -55,6 +55,13 @@ public:
   /// Writes the part's fields as output number `index` (collective).
   virtual void
   write_fields (const std::string &directory, unsigned int index) = 0;
+  /// Values one field output writes (points times their coordinates and
+  /// fields, all ranks; for the start-up's size estimate).
+  virtual double
+  field_values () const
+  {
+    return 0;
+  }
   /// After a failure, files beside the failed state's fields (collective).
   virtual void
   write_failure_state (const std::string & /*directory*/)

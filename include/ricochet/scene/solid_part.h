@@ -1,6 +1,7 @@
 #ifndef ricochet_scene_solid_part_h
 #define ricochet_scene_solid_part_h
 
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <ricochet/contact/contact_sizing.h>
@@ -158,6 +159,8 @@ public:
   sample () override;
   void
   write_fields (const std::string &directory, unsigned int index) override;
+  double
+  field_values () const override;
   void
   add_summary (Summary &summary) const override;
   void
@@ -239,6 +242,8 @@ private:
   std::unique_ptr<ContactStatistics<dim>>     wall_statistics;
   std::unique_ptr<ContactStatistics<dim>>     pair_statistics;
   std::vector<std::pair<double, std::string>> pvd;
+  /// The HDF5 outputs' XDMF time collection (Field output format hdf5).
+  std::vector<dealii::XDMFEntry> xdmf;
 };
 } // namespace ricochet
 

@@ -31,7 +31,8 @@
 namespace dealii
 {
 template <int dim, int spacedim> class DataOut;
-}
+class XDMFEntry;
+} // namespace dealii
 
 namespace ricochet
 {
@@ -257,15 +258,19 @@ public:
   std::vector<ParticleState<dim>>
   particle_states () const;
 
-  /// Writes VTU/PVTU of displacement, velocity, stress, von Mises stress and
+  /// Writes displacement, velocity, stress, von Mises stress and
   /// particle id, and what `add_fields` adds (fields of other modules on
-  /// this mesh: the temperature); returns the name of the .pvtu record
-  /// (collective).
+  /// this mesh: the temperature): with `vtu` as VTU/PVTU pieces, returning
+  /// the name of the .pvtu record (else empty); with `xdmf` given, as one
+  /// parallel HDF5 file solid_NNNN.h5 (issue 35 item 4), its entry added
+  /// to `xdmf` and solid.xdmf rewritten (collective).
   std::string
-  write_fields (const std::string &directory,
-                unsigned int       index,
-                const std::function<void (dealii::DataOut<dim, dim> &)>
-                    &add_fields = {}) const;
+  write_fields (
+      const std::string                                       &directory,
+      unsigned int                                             index,
+      const std::function<void (dealii::DataOut<dim, dim> &)> &add_fields = {},
+      bool                                                     vtu = true,
+      std::vector<dealii::XDMFEntry> *xdmf = nullptr) const;
 
   /// Largest von Mises stress over all quadrature points (collective).
   double
