@@ -50,6 +50,7 @@ ParticleContact<dim>::checkpoint (CheckpointArchive &archive)
   archive.io ("particle_contact/forces", forces);
   archive.io ("particle_contact/deepest", deepest);
   archive.io ("particle_contact/active", active);
+  archive.io ("particle_contact/traffic", traffic);
 }
 
 template <int dim>

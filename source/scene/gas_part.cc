@@ -257,6 +257,13 @@ GasPart<dim>::add_summary (Summary &summary) const
     add ("axisymmetric", gas_parameters.axisymmetric ? 1. : 0.);
   add ("n_cells", double (model->n_cells ()));
   add ("n_steps", double (model->n_steps ()));
+  // The partition (issue 35 item 5): load balance and halo size.
+  add ("cells_per_rank_max",
+       Utilities::MPI::max (double (model->n_owned_cells ()), comm));
+  add ("cells_per_rank_mean",
+       double (model->n_cells ()) / Utilities::MPI::n_mpi_processes (comm));
+  add ("ghost_entries_max",
+       Utilities::MPI::max (double (model->n_ghost_entries ()), comm));
   add ("min_time_step", min_dt);
   add ("initial_mass", initial[0]);
   add ("final_mass", totals[0]);

@@ -719,6 +719,33 @@ SolidPart<dim>::add_summary (Summary &summary) const
   summary.add ("n_particles", double (descriptions.size ()));
   summary.add ("n_cells", double (model->n_cells ()));
   summary.add ("n_dofs", double (model->n_dofs ()));
+  // The partition (issue 35 item 5): load balance, halo size, and the
+  // contact exchange's traffic per step.
+  summary.add ("solid_cells_per_rank_max",
+               Utilities::MPI::max (
+                   double (model->get_triangulation ()
+                               .n_locally_owned_active_cells ()),
+                   comm));
+  summary.add ("solid_cells_per_rank_mean",
+               double (model->n_cells ()) /
+                   Utilities::MPI::n_mpi_processes (comm));
+  summary.add ("solid_ghost_entries_max",
+               Utilities::MPI::max (
+                   double (model->displacement ()
+                               .get_partitioner ()
+                               ->n_ghost_indices ()),
+                   comm));
+  if (has_pairs ())
+  {
+    const auto   traffic = contact->exchange_statistics ();
+    const double calls   = std::max (1., double (traffic.calls));
+    summary.add ("contact_bytes_per_step_max",
+                 Utilities::MPI::max (traffic.bytes / calls, comm));
+    summary.add ("contact_box_bytes_per_step_max",
+                 Utilities::MPI::max (traffic.box_bytes / calls, comm));
+    summary.add ("contact_messages_per_step",
+                 Utilities::MPI::sum (double (traffic.messages) / calls, comm));
+  }
   summary.add ("fe_degree", double (solid_parameters.degree));
   for (unsigned int p = 0; p < descriptions.size (); ++p)
     summary.add ("p" + std::to_string (p) + "_local_levels",

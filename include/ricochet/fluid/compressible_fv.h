@@ -526,6 +526,13 @@ public:
   {
     return mesh.n_owned;
   }
+  /// Ghost entries of the primitive state (all components) on this rank:
+  /// what one halo exchange of the state receives.
+  unsigned int
+  n_ghost_entries () const
+  {
+    return W.get_partitioner ()->n_ghost_indices ();
+  }
   /// The gas of an owned cell at the end of the last step.
   struct CellState
   {
