@@ -721,20 +721,20 @@ SolidPart<dim>::add_summary (Summary &summary) const
   summary.add ("n_dofs", double (model->n_dofs ()));
   // The partition (issue 35 item 5): load balance, halo size, and the
   // contact exchange's traffic per step.
-  summary.add ("solid_cells_per_rank_max",
-               Utilities::MPI::max (
-                   double (model->get_triangulation ()
-                               .n_locally_owned_active_cells ()),
-                   comm));
+  summary.add (
+      "solid_cells_per_rank_max",
+      Utilities::MPI::max (
+          double (model->get_triangulation ().n_locally_owned_active_cells ()),
+          comm));
   summary.add ("solid_cells_per_rank_mean",
                double (model->n_cells ()) /
                    Utilities::MPI::n_mpi_processes (comm));
-  summary.add ("solid_ghost_entries_max",
-               Utilities::MPI::max (
-                   double (model->displacement ()
-                               .get_partitioner ()
-                               ->n_ghost_indices ()),
-                   comm));
+  summary.add (
+      "solid_ghost_entries_max",
+      Utilities::MPI::max (
+          double (
+              model->displacement ().get_partitioner ()->n_ghost_indices ()),
+          comm));
   if (has_pairs ())
   {
     const auto   traffic = contact->exchange_statistics ();
