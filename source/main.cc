@@ -6,8 +6,12 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <string>
+#include <thread>
 
 namespace
 {
@@ -30,6 +34,60 @@ print_usage (std::ostream &out)
          "Exit codes: 0 done, 1 input or solver error, 2 usage, 75 stopped\n"
          "by SIGTERM/SIGUSR1 after writing a checkpoint.\n";
 }
+/**
+ * Ends a run after an exception on this rank. An error every rank meets
+ * (bad input, a collective check) is printed once, by rank 0, and the run
+ * returns 1. An error only some ranks meet (a local assertion in a solver)
+ * would leave the others waiting forever in their next collective call, so
+ * when not every rank arrives here within a grace period, each rank that
+ * failed prints its message with its rank and MPI_Abort ends the job.
+ */
+int
+fail (const MPI_Comm error_comm, const std::string &message)
+{
+  using namespace dealii;
+  const unsigned int rank     = Utilities::MPI::this_mpi_process (error_comm);
+  const unsigned int size     = Utilities::MPI::n_mpi_processes (error_comm);
+  bool               everyone = size == 1;
+  if (!everyone)
+  {
+    // How long to wait for the other ranks: they reach the same check at
+    // most a few solver steps apart.
+    double grace = 5;
+    if (const char *value = std::getenv ("RICOCHET_ERROR_GRACE_SECONDS"))
+      grace = std::atof (value);
+    MPI_Request request;
+    MPI_Ibarrier (error_comm, &request);
+    const auto start = std::chrono::steady_clock::now ();
+    for (;;)
+    {
+      int done = 0;
+      MPI_Test (&request, &done, MPI_STATUS_IGNORE);
+      if (done)
+      {
+        everyone = true;
+        break;
+      }
+      if (std::chrono::duration<double> (std::chrono::steady_clock::now () -
+                                         start)
+              .count () > grace)
+        break;
+      std::this_thread::sleep_for (std::chrono::milliseconds (10));
+    }
+  }
+  if (everyone)
+  {
+    if (rank == 0)
+      std::cerr << message << std::endl;
+    return 1;
+  }
+  std::cerr << "ricochet: rank " << rank << " of " << size
+            << " failed alone (the other ranks did not reach an error "
+               "within the grace period); aborting every rank:\n"
+            << message << std::endl;
+  MPI_Abort (MPI_COMM_WORLD, 1);
+  return 1;
+}
 } // namespace
 
 int
@@ -39,6 +97,15 @@ main (int argc, char *argv[])
   Utilities::MPI::MPI_InitFinalize mpi (argc, argv, 1);
   const MPI_Comm                   comm = MPI_COMM_WORLD;
   const bool root = Utilities::MPI::this_mpi_process (comm) == 0;
+  // A communicator of its own for the error handshake (fail above), so that
+  // it never matches a collective call of the solvers.
+  MPI_Comm error_comm;
+  MPI_Comm_dup (comm, &error_comm);
+  struct FreeComm
+  {
+    MPI_Comm &c;
+    ~FreeComm () { MPI_Comm_free (&c); }
+  } free_error_comm{error_comm};
 
   bool        check_only = false;
   std::string filename, restart;
@@ -142,10 +209,21 @@ main (int argc, char *argv[])
     ParameterHandler prm;
     ricochet::declare_parameters (prm, layout);
     ricochet::parse_input_file (prm, filename);
+    // Test hook (tests/check_rank_failure.py): rank N fails alone right
+    // before the run, while the others go on into it.
+    auto fail_alone_for_test = [&comm] ()
+    {
+      if (const char *value = std::getenv ("RICOCHET_TEST_FAIL_ON_RANK"))
+        AssertThrow (unsigned (std::atoi (value)) !=
+                         Utilities::MPI::this_mpi_process (comm),
+                     ExcMessage ("RICOCHET_TEST_FAIL_ON_RANK: this rank "
+                                 "fails alone (a test)"));
+    };
     // One scene for every study: particles, gas or both.
     if (layout.dimension == 2)
     {
       ricochet::Scene<2> scene (comm, prm, layout, filename, restart);
+      fail_alone_for_test ();
       if (!check_only)
         stopped = scene.run () == ricochet::Scene<2>::Outcome::stopped;
       else if (root)
@@ -154,6 +232,7 @@ main (int argc, char *argv[])
     else
     {
       ricochet::Scene<3> scene (comm, prm, layout, filename, restart);
+      fail_alone_for_test ();
       if (!check_only)
         stopped = scene.run () == ricochet::Scene<3>::Outcome::stopped;
       else if (root)
@@ -167,20 +246,15 @@ main (int argc, char *argv[])
   }
   catch (const ExceptionBase &e)
   {
-    if (root)
-    {
-      std::cerr << "ricochet: error in <" << filename << ">:\n";
-      e.print_info (std::cerr);
-      std::cerr << std::endl;
-    }
-    return 1;
+    std::ostringstream message;
+    message << "ricochet: error in <" << filename << ">:\n";
+    e.print_info (message);
+    return fail (error_comm, message.str ());
   }
   catch (const std::exception &e)
   {
-    if (root)
-      std::cerr << "ricochet: error in <" << filename << ">:\n"
-                << e.what () << std::endl;
-    return 1;
+    return fail (error_comm,
+                 "ricochet: error in <" + filename + ">:\n" + e.what ());
   }
   // EX_TEMPFAIL: the run is not over; a batch script resubmits it.
   return stopped ? 75 : 0;

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""compare_summaries.py RICOCHET PRM NP TOLERANCE KEY [KEY ...]
+"""compare_summaries.py RICOCHET PRM NP TOLERANCE [--set ENTRY=VALUE ...] KEY [KEY ...]
 
-Runs the study PRM on 1 and on NP MPI ranks and asserts that every KEY of
+Runs the study PRM (its entries changed by the --set options) on 1 and on
+NP MPI ranks and asserts that every KEY of
 summary.json agrees within the relative TOLERANCE (a missing key or a value
 that is not finite fails). For results that are not bit-identical across
 partitions (sums over ranks in another order), this states what does
@@ -13,12 +14,30 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_tools import mpi_environment, write_study  # noqa: E402
+
+if len(sys.argv) < 6:
+    sys.exit(__doc__)
 exe, prm, np, tolerance = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
-keys = sys.argv[5:]
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1")
+rest, entries, keys = sys.argv[5:], {}, []
+while rest:
+    word = rest.pop(0)
+    if word == "--set":
+        key, value = rest.pop(0).split("=", 1)
+        entries[key] = value
+    else:
+        keys.append(word)
+if not keys:
+    sys.exit("FAIL: no summary key to compare")
+# (yield when idle: more ranks than cores wait without spinning.)
+env = mpi_environment(OMPI_MCA_mpi_yield_when_idle="1")
 summaries = {}
 with tempfile.TemporaryDirectory() as tmp:
+    if entries:
+        study = os.path.join(tmp, "study.prm")
+        write_study(prm, study, entries)
+        prm = study
     for n in ("1", np):
         directory = os.path.join(tmp, n)
         os.makedirs(directory)

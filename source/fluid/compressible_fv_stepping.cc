@@ -478,9 +478,17 @@ CompressibleFV<dim>::advance_moving (const double max_dt)
   const auto             start  = std::chrono::steady_clock::now ();
   // Gas/Rezone: a step whose mesh would have a poor cell relaxes the mesh
   // and remaps the state first; otherwise its predicted positions serve.
-  double     predicted_dt = 0;
+  // (Its prediction of the step's positions is mesh motion; the relaxation
+  // and remap are the gas's, timed by the rezone statistics.)
+  double       predicted_dt = 0;
+  const double rezone_before =
+      rezone_stats.relax_seconds + rezone_stats.remap_seconds;
   const bool predicted =
       parameters.rezone.active () && rezone_if_needed (max_dt, predicted_dt);
+  motion_seconds +=
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - start)
+          .count () -
+      (rezone_stats.relax_seconds + rezone_stats.remap_seconds - rezone_before);
   std::copy (U.begin (), U.end (), U0.begin ());
   std::copy (mesh.volume.begin (), mesh.volume.end (), volume0.begin ());
   for (const unsigned int v : mesh.moving_vertex)

@@ -325,22 +325,26 @@ GasRezone<dim>::relax (MPI_Comm                          comm,
   for (unsigned int c = 0; c < n_cells; ++c)
     if (!cell_closed[c])
       result.worst_after = std::min (result.worst_after, q[c]);
+  // Back to this rank's vertices: only those the relaxation moved. The
+  // others keep this rank's own position (the ranks' positions of a shared
+  // vertex on the particles' surfaces may differ at round-off, and the one
+  // gathered last must not overwrite this rank's).
+  std::vector<unsigned char> moved (n, 0);
   for (const unsigned int v : relaxed)
     for (unsigned int d = 0; d < dim; ++d)
       if (x[v * dim + d] != start[v * dim + d])
       {
         ++result.n_moved;
+        moved[v] = 1;
         break;
       }
-
-  // Back to this rank's vertices.
   for (std::size_t v = 0; v < position.size () / dim; ++v)
   {
     Key key;
     for (unsigned int d = 0; d < dim; ++d)
       key[d] = reference[v * dim + d];
     const auto found = index.find (key);
-    if (found != index.end ())
+    if (found != index.end () && moved[found->second])
       for (unsigned int d = 0; d < dim; ++d)
         position[v * dim + d] = x[found->second * dim + d];
   }
