@@ -194,6 +194,7 @@ CompressibleFV<dim>::setup ()
                                                parameters.lower,
                                                parameters.upper,
                                                true);
+  partition_by_cost ();
   build_geometry ();
   setup_motion ();
 
@@ -283,6 +284,47 @@ CompressibleFV<dim>::setup ()
     fv::compute_primitive (mesh, settings, U.data (), W.begin ());
     W.update_ghost_values ();
   }
+}
+
+template <int dim>
+void
+CompressibleFV<dim>::partition_by_cost ()
+{
+  if (!source_moves || Utilities::MPI::n_mpi_processes (comm) == 1)
+    return;
+  // A cell's weight: Moving cell weight if the particles' motion moves one
+  // of its vertices (the rule of setup_motion), else 1; in thousandths
+  // (p4est balances integer weights).
+  const unsigned int moving_weight =
+      std::lround (1000 * parameters.moving_cell_weight);
+  auto weight = [&] (const auto &cell) -> unsigned int
+  {
+    for (const unsigned int v : cell->vertex_indices ())
+      if (source_moves (cell->vertex (v)))
+        return moving_weight;
+    return 1000;
+  };
+  auto imbalance = [&] ()
+  {
+    double mine = 0;
+    for (const auto &cell : triangulation.active_cell_iterators ())
+      if (cell->is_locally_owned ())
+        mine += weight (cell);
+    const double largest = Utilities::MPI::max (mine, comm);
+    const double mean    = Utilities::MPI::sum (mine, comm) /
+                        Utilities::MPI::n_mpi_processes (comm);
+    return largest / mean;
+  };
+  imbalance_by_count = imbalance_used = imbalance ();
+  if (imbalance_by_count <= parameters.imbalance_threshold)
+    return;
+  const auto connection = triangulation.signals.weight.connect (
+      [&] (const typename Triangulation<dim>::cell_iterator &cell,
+           const typename Triangulation<dim>::CellStatus)
+      { return weight (cell); });
+  triangulation.repartition ();
+  connection.disconnect ();
+  imbalance_used = imbalance ();
 }
 
 template <int dim>

@@ -73,6 +73,25 @@ GasParameters<dim>::declare_parameters (ParameterHandler &prm)
       "for subsonic viscous flow (drag, wakes, boundary layers).");
   GasMeshMotion<dim>::declare_parameters (prm);
   GasRezone<dim>::Parameters::declare_parameters (prm);
+  prm.enter_subsection ("Partition");
+  prm.declare_entry (
+      "Moving cell weight",
+      "1.3",
+      Patterns::Double (1, 100),
+      "On several ranks, the cost of a cell that the particles' motion "
+      "moves (its mesh motion, swept volumes and metrics every step) "
+      "relative to a fixed one: 1.3 measured on "
+      "parameter_files/coupled-collision-3d.prm (gas 43 us, mesh motion "
+      "13 us per cell over 33 steps). The mesh is first split by cell "
+      "count; when the ranks' summed weights then differ by more than "
+      "Imbalance threshold, it is split again by weight (particles "
+      "clustered in one part of the domain). 1: by count only.");
+  prm.declare_entry ("Imbalance threshold",
+                     "1.05",
+                     Patterns::Double (1),
+                     "The largest rank's summed weight over the mean above "
+                     "which the gas mesh is split again by weight.");
+  prm.leave_subsection ();
   prm.declare_entry ("Order",
                      "2",
                      Patterns::Integer (1, 2),
@@ -449,6 +468,11 @@ GasParameters<dim>::parse_parameters (ParameterHandler &prm)
   runge_kutta         = prm.get_integer ("Runge-Kutta stages");
   motion.parse_parameters (prm);
   rezone.parse_parameters (prm, motion.minimum_scaled_jacobian ());
+  {
+    const parameters::Subsection partition (prm, "Partition", gas);
+    moving_cell_weight  = prm.get_double ("Moving cell weight");
+    imbalance_threshold = prm.get_double ("Imbalance threshold");
+  }
   positivity_retries   = prm.get_integer ("Positivity retries");
   const auto cfl_entry = gas.entry ("CFL number");
   cfl                  = cfl_entry.number ();

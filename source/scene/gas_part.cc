@@ -264,6 +264,9 @@ GasPart<dim>::add_summary (Summary &summary) const
        double (model->n_cells ()) / Utilities::MPI::n_mpi_processes (comm));
   add ("ghost_entries_max",
        Utilities::MPI::max (double (model->n_ghost_entries ()), comm));
+  // Weighted by cost (Gas/Partition): the split by count, the split used.
+  add ("partition_imbalance_by_count", model->partition_imbalance ()[0]);
+  add ("partition_imbalance", model->partition_imbalance ()[1]);
   add ("min_time_step", min_dt);
   add ("initial_mass", initial[0]);
   add ("final_mass", totals[0]);

@@ -533,6 +533,14 @@ public:
   {
     return W.get_partitioner ()->n_ghost_indices ();
   }
+  /// The largest rank's summed cell weight over the mean (Gas/Partition)
+  /// of the split by cell count, and of the split the run uses (the same
+  /// unless the first exceeded the threshold); 1 on one rank.
+  std::array<double, 2>
+  partition_imbalance () const
+  {
+    return {{imbalance_by_count, imbalance_used}};
+  }
   /// The gas of an owned cell at the end of the last step.
   struct CellState
   {
@@ -688,10 +696,15 @@ private:
   std::unique_ptr<LaplacianMeshMotion<dim>> laplacian;
   PositionSource                            position_source;
   MovingVertexTest                          source_moves;
-  GapSource                                 gap_source;
-  double                                    source_closed_gap = 0;
-  StageHook                                 stage_hook;
-  std::vector<double>                       reference_position;
+  /// Splits the mesh again by cost when the particles' moving cells
+  /// crowd some ranks (Gas/Partition); before the mesh arrays are built.
+  void
+                      partition_by_cost ();
+  double              imbalance_by_count = 1, imbalance_used = 1;
+  GapSource           gap_source;
+  double              source_closed_gap = 0;
+  StageHook           stage_hook;
+  std::vector<double> reference_position;
   /// Face speeds of the moving faces that sweep their step volumes in dt
   /// (the other faces stay at rest).
   void

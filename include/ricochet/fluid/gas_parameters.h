@@ -102,6 +102,10 @@ template <int dim> struct GasParameters
   GasMeshMotion<dim> motion;
   /// The rezone of the moving mesh (subsection Gas/Rezone).
   typename GasRezone<dim>::Parameters rezone;
+  /// Gas/Partition: the cost of a moving cell relative to a fixed one, and
+  /// the weighted imbalance above which the mesh is split by weight.
+  double moving_cell_weight  = 1.3;
+  double imbalance_threshold = 1.05;
 
   static void
   declare_parameters (dealii::ParameterHandler &prm);
