@@ -81,6 +81,10 @@ main (int argc, char *argv[])
   const double messages = Utilities::MPI::sum (
       double (traffic.messages - before_traffic.messages) / steps,
       MPI_COMM_WORLD);
+  // Of the summed contact time, the share spent in the exchange's MPI calls
+  // (arriving before the other rank included).
+  const double mpi_sum = Utilities::MPI::sum (
+      traffic.mpi_seconds - before_traffic.mpi_seconds, MPI_COMM_WORLD);
   const auto areas = penalty->particle_pair_areas ();
   if (Utilities::MPI::this_mpi_process (MPI_COMM_WORLD) == 0)
     std::cout << "  " << std::setw (7) << faces << " boundary faces  "
@@ -90,9 +94,11 @@ main (int argc, char *argv[])
               << std::setw (9) << 1e6 * contact / steps
               << " us/step (slowest rank);  " << std::setw (6)
               << 1e9 * contact_sum / (steps * faces)
-              << " ns/face-step summed over the ranks;  solid kernel "
-              << std::setw (9) << 1e6 * kernel / steps
-              << " us/step;  contact area / pi a^2 " << std::setprecision (3)
+              << " ns/face-step summed over the ranks (" << std::setw (5)
+              << 1e9 * mpi_sum / (steps * faces)
+              << " in MPI calls);  solid kernel " << std::setw (9)
+              << 1e6 * kernel / steps << " us/step;  contact area / pi a^2 "
+              << std::setprecision (3)
               << areas[1] / (M_PI * std::pow (0.2 * R, 2))
               << ";  per step: " << std::setprecision (0) << bytes
               << " B sent by the busiest rank, " << box_bytes

@@ -233,7 +233,7 @@ ParticleContact<dim>::add_forces (const double *X,
   reaction.assign (std::size_t (n_shared) * stride, 0.);
 
   // 4. R-tree of the shared faces' bounding boxes (widened by the margin).
-  std::vector<std::pair<BoundingBox<dim>, unsigned int>> leaves;
+  leaves.clear ();
   if (n_shared > 0)
     for (unsigned int f = 0; f < n_shared; ++f)
     {
@@ -256,7 +256,6 @@ ParticleContact<dim>::add_forces (const double *X,
   const auto tree = pack_rtree (leaves);
 
   // 5. Every local surface point near a pair: closest face of the partner.
-  std::vector<std::pair<BoundingBox<dim>, unsigned int>> hits;
   const unsigned int npf = points->nodes_per_face;
   for (unsigned int q = 0; q < points->size (); ++q)
   {

@@ -1,6 +1,7 @@
 #include <ricochet/contact/particle_contact.h>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 
 namespace ricochet
@@ -11,6 +12,26 @@ namespace
 {
 constexpr int face_tag     = 7301;
 constexpr int reaction_tag = 7302;
+
+/// Adds the wall time of its scope to a counter [s].
+class ScopedSeconds
+{
+public:
+  explicit ScopedSeconds (double &total)
+      : total (total), start (std::chrono::steady_clock::now ())
+  {
+  }
+  ~ScopedSeconds ()
+  {
+    total += std::chrono::duration<double> (std::chrono::steady_clock::now () -
+                                            start)
+                 .count ();
+  }
+
+private:
+  double                                     &total;
+  const std::chrono::steady_clock::time_point start;
+};
 
 /// Whether two boxes stored as (-min, max) meet (an empty box, -inf
 /// everywhere, meets nothing).
@@ -115,6 +136,8 @@ ParticleContact<dim>::exchange_faces (const double *X,
   // needs to know whom it sends to and whom it hears from).
   all_boxes.resize (std::size_t (per_rank) * n_ranks);
   if (per_rank > 0)
+  {
+    const ScopedSeconds timer (traffic.mpi_seconds);
     MPI_Allgather (local_boxes.data (),
                    per_rank,
                    MPI_DOUBLE,
@@ -122,6 +145,7 @@ ParticleContact<dim>::exchange_faces (const double *X,
                    per_rank,
                    MPI_DOUBLE,
                    comm);
+  }
   auto box_of =
       [&] (unsigned int r, unsigned int k, unsigned int side, unsigned int kind)
   {
@@ -193,6 +217,7 @@ ParticleContact<dim>::exchange_faces (const double *X,
   }
 
   // Send, then receive in rank order (this rank's own faces in its place).
+  const ScopedSeconds timer (traffic.mpi_seconds);
   requests.clear ();
   for (unsigned int i = 0; i < send_to.size (); ++i)
     if (send_to[i] != rank)
@@ -250,6 +275,7 @@ ParticleContact<dim>::return_reactions (const std::size_t stride,
   const unsigned int rank = Utilities::MPI::this_mpi_process (comm);
   // The reactions on the faces from rank r go back to r in one message
   // (the faces in the order r sent them).
+  const ScopedSeconds timer (traffic.mpi_seconds);
   requests.clear ();
   for (unsigned int i = 0; i < receive_from.size (); ++i)
     if (receive_from[i] != rank)

@@ -179,15 +179,20 @@ private:
   /// Local faces in an overlap: index, widened box [-min, max] (2 dim).
   std::vector<unsigned int> near_faces;
   std::vector<double>       near_boxes;
+  /// The search tree's leaves (shared faces' widened boxes) and one
+  /// query's hits (step 4 and 5; kept so that no step allocates them).
+  std::vector<std::pair<dealii::BoundingBox<dim>, unsigned int>> leaves, hits;
 
 public:
   /// The exchange's traffic since the start (this rank): calls, messages
-  /// and bytes sent point to point (faces and reactions), and bytes
-  /// received in the all-gather of the boxes.
+  /// and bytes sent point to point (faces and reactions), bytes received
+  /// in the all-gather of the boxes, and the wall time spent in the
+  /// exchange's MPI calls (waiting for the other ranks to arrive included:
+  /// the part of the contact time that is not this rank's own work).
   struct ExchangeStatistics
   {
     unsigned long calls = 0, messages = 0;
-    double        bytes = 0, box_bytes = 0;
+    double        bytes = 0, box_bytes = 0, mpi_seconds = 0;
   };
   const ExchangeStatistics &
   exchange_statistics () const
