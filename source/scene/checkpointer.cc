@@ -84,16 +84,17 @@ Checkpointer::Parameters::declare_parameters (ParameterHandler &prm)
                      "0",
                      Patterns::Double (0),
                      "Write a checkpoint every this much wall time [s] "
-                     "(for runs that a machine may lose); 0: not by wall "
-                     "time.");
+                     "(for runs that a machine may lose; checked every 10 "
+                     "loop steps); 0: not by wall time.");
   prm.declare_entry (
       "Write on signal",
       "true",
       Patterns::Bool (),
       "On SIGTERM or SIGUSR1 (what batch systems send before a job's "
-      "wall-time limit; Slurm: --signal=USR1@300), finish the step, write a "
-      "checkpoint and stop with exit code 75. Scenes without a checkpoint "
-      "(rigid particles) keep the default signal behaviour.");
+      "wall-time limit; Slurm: --signal=USR1@300), write a checkpoint "
+      "within 10 loop steps (the ranks agree on it every 10 steps) and "
+      "stop with exit code 75. Scenes without a checkpoint (rigid "
+      "particles) keep the default signal behaviour.");
   prm.declare_entry ("Directory",
                      "",
                      Patterns::Anything (),
@@ -153,8 +154,11 @@ Checkpointer::due (const unsigned long n, const double t)
     while (next_checkpoint_time <= t * (1 + 1e-12))
       next_checkpoint_time += parameters.time_interval;
   }
-  // Signals and wall clocks differ between ranks: the largest decides.
-  if (parameters.on_signal || parameters.wall_time_interval > 0)
+  // Signals and wall clocks differ between ranks: the largest decides, in
+  // one reduction every signal_check_interval loop steps (not every step:
+  // at many ranks each reduction waits for the slowest rank).
+  if ((parameters.on_signal || parameters.wall_time_interval > 0) &&
+      n % signal_check_interval == 0)
   {
     int flags[2] = {received_signal != 0 ? 1 : 0, 0};
     if (parameters.wall_time_interval > 0 &&

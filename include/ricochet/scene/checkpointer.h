@@ -87,6 +87,9 @@ public:
   };
   Decision
   due (unsigned long n, double t);
+  /// The loop steps between the ranks' agreements on a signal or the wall
+  /// time (one MPI reduction each).
+  static constexpr unsigned int signal_check_interval = 10;
 
   /// Writes a checkpoint (collective): `save` writes this rank's state into
   /// the archive; `info` goes to state.txt.
