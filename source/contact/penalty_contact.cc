@@ -11,37 +11,6 @@ namespace ricochet
 {
 using namespace dealii;
 
-namespace
-{
-// Sum of per-rank force vectors over all ranks. The radial components of
-// ring forces cancel around the axis: only the axial part of an
-// axisymmetric force is a force on the body.
-template <int dim>
-std::vector<Tensor<1, dim>>
-sum_over_ranks (const std::vector<Tensor<1, dim>> &local,
-                MPI_Comm                           comm,
-                const bool                         axisymmetric)
-{
-  std::vector<double> flat;
-  for (const auto &f : local)
-    for (unsigned int d = 0; d < dim; ++d)
-      flat.push_back (f[d]);
-  Utilities::MPI::sum (flat, comm, flat);
-  std::vector<Tensor<1, dim>> result (local.size ());
-  for (unsigned int i = 0; i < result.size (); ++i)
-    for (unsigned int d = 0; d < dim; ++d)
-      result[i][d] = axisymmetric && d == dim - 1 ? 0. : flat[i * dim + d];
-  return result;
-}
-
-std::vector<double>
-sum_over_ranks (std::vector<double> values, MPI_Comm comm)
-{
-  Utilities::MPI::sum (values, comm, values);
-  return values;
-}
-} // namespace
-
 template <int dim>
 PenaltyContact<dim>::PenaltyContact (MPI_Comm                 comm,
                                      const ContactParameters &parameters,
@@ -170,39 +139,80 @@ PenaltyContact<dim>::damping_ratio () const
 }
 
 template <int dim>
+const typename PenaltyContact<dim>::Totals &
+PenaltyContact<dim>::totals () const
+{
+  static const std::vector<Tensor<1, dim>> no_forces;
+  static const std::vector<double>         no_areas;
+  const auto                              &pair_forces =
+      particle_contact ? particle_contact->pair_forces () : no_forces;
+  const auto &pair_areas =
+      particle_contact ? particle_contact->pair_areas () : no_areas;
+  const auto &wall_forces =
+      wall_contact ? wall_contact->wall_forces () : no_forces;
+  const auto &wall_areas =
+      wall_contact ? wall_contact->contact_areas () : no_areas;
+  // This rank's values in one flat buffer, one sum over the ranks.
+  summed_flat.clear ();
+  for (const auto *forces : {&pair_forces, &wall_forces})
+    for (const auto &f : *forces)
+      for (unsigned int d = 0; d < dim; ++d)
+        summed_flat.push_back (f[d]);
+  summed_flat.insert (
+      summed_flat.end (), pair_areas.begin (), pair_areas.end ());
+  summed_flat.insert (
+      summed_flat.end (), wall_areas.begin (), wall_areas.end ());
+  if (!summed_flat.empty ())
+    MPI_Allreduce (MPI_IN_PLACE,
+                   summed_flat.data (),
+                   summed_flat.size (),
+                   MPI_DOUBLE,
+                   MPI_SUM,
+                   comm);
+  // The radial components of ring forces cancel around the axis: only the
+  // axial part of an axisymmetric force is a force on the body.
+  const double *x      = summed_flat.data ();
+  auto          unpack = [&] (const std::size_t n, auto &forces)
+  {
+    forces.resize (n);
+    for (auto &f : forces)
+      for (unsigned int d = 0; d < dim; ++d, ++x)
+        f[d] = axisymmetric && d == dim - 1 ? 0. : *x;
+  };
+  unpack (pair_forces.size (), summed.pair_forces);
+  unpack (wall_forces.size (), summed.wall_forces);
+  summed.pair_areas.assign (x, x + pair_areas.size ());
+  x += pair_areas.size ();
+  summed.wall_areas.assign (x, x + wall_areas.size ());
+  return summed;
+}
+
+template <int dim>
 std::vector<Tensor<1, dim>>
 PenaltyContact<dim>::particle_pair_forces () const
 {
-  return particle_contact ? sum_over_ranks (particle_contact->pair_forces (),
-                                            comm,
-                                            axisymmetric)
-                          : std::vector<Tensor<1, dim>> ();
+  return totals ().pair_forces;
 }
 
 template <int dim>
 std::vector<double>
 PenaltyContact<dim>::particle_pair_areas () const
 {
-  return particle_contact
-             ? sum_over_ranks (particle_contact->pair_areas (), comm)
-             : std::vector<double> ();
+  return totals ().pair_areas;
 }
 
 template <int dim>
 std::vector<Tensor<1, dim>>
 PenaltyContact<dim>::wall_forces () const
 {
-  return wall_contact
-             ? sum_over_ranks (wall_contact->wall_forces (), comm, axisymmetric)
-             : std::vector<Tensor<1, dim>> ();
+  return totals ().wall_forces;
 }
 
 template <int dim>
 std::vector<double>
 PenaltyContact<dim>::wall_contact_areas () const
 {
-  return wall_contact ? sum_over_ranks (wall_contact->contact_areas (), comm)
-                      : std::vector<double> ();
+  return totals ().wall_areas;
 }
 
 template <int dim>

@@ -485,16 +485,16 @@ template <int dim>
 void
 SolidPart<dim>::sample_contact (const double step)
 {
+  if (!pair_statistics && !wall_statistics)
+    return;
+  // (One reduction for both.)
+  const auto &totals = contact->totals ();
   if (pair_statistics)
-    pair_statistics->update (model->time (),
-                             step,
-                             contact->particle_pair_forces (),
-                             contact->particle_pair_areas ());
+    pair_statistics->update (
+        model->time (), step, totals.pair_forces, totals.pair_areas);
   if (wall_statistics)
-    wall_statistics->update (model->time (),
-                             step,
-                             contact->wall_forces (),
-                             contact->wall_contact_areas ());
+    wall_statistics->update (
+        model->time (), step, totals.wall_forces, totals.wall_areas);
 }
 
 template <int dim>

@@ -108,6 +108,17 @@ public:
   std::vector<double>
   wall_contact_areas () const;
 
+  /// The four above at the last step, summed over the ranks in one
+  /// reduction into buffers kept between calls (collective; what the
+  /// contact statistics read every step).
+  struct Totals
+  {
+    std::vector<dealii::Tensor<1, dim>> pair_forces, wall_forces;
+    std::vector<double>                 pair_areas, wall_areas;
+  };
+  const Totals &
+  totals () const;
+
   /// Deepest penetration into any wall or particle at the last step
   /// (collective).
   double
@@ -134,6 +145,8 @@ public:
   checkpoint (CheckpointArchive &archive);
 
 private:
+  mutable Totals              summed;
+  mutable std::vector<double> summed_flat;
   /// Friction heat output (set_friction_heat; null: none).
   VectorType                 *friction_heat = nullptr;
   MPI_Comm                    comm;
